@@ -1,0 +1,25 @@
+"""Physical constants, SI units, one per line with unit and source.
+
+Sources
+-------
+[MODEL] ../shared/MODEL.md §7 (the values the two source documents use).
+[IAU]   IERS Conventions (2010), Table 1.1 (GM of the Earth, EGM/WGS-84 value).
+[CGPM]  3rd CGPM (1901), standard acceleration of gravity.
+[IGRF]  IGRF-13 (Alken et al. 2021, Earth Planets Space 73:49), epoch 2020 dipole terms.
+"""
+
+import math
+
+MU_EARTH_M3_S2 = 3.986004418e14  # [m^3/s^2] Earth's gravitational parameter [MODEL], [IAU]
+R_EARTH_M = 6.371e6  # [m] mean Earth radius, used by both sources [MODEL]
+G0_M_S2 = 9.80665  # [m/s^2] standard gravity [CGPM]
+
+# Earth's magnetic dipole, IGRF-13 at epoch 2020.0: g10 = -29404.8 nT, g11 = -1450.9 nT,
+# h11 = 4652.5 nT [IGRF]. B0 = sqrt(g10^2 + g11^2 + h11^2) is the equatorial surface field.
+IGRF2020_G10_T = -29404.8e-9  # [T] [IGRF]
+IGRF2020_G11_T = -1450.9e-9  # [T] [IGRF]
+IGRF2020_H11_T = 4652.5e-9  # [T] [IGRF]
+DIPOLE_B0_T = math.sqrt(IGRF2020_G10_T**2 + IGRF2020_G11_T**2 + IGRF2020_H11_T**2)  # [T] ≈ 2.98e-5
+DIPOLE_TILT_RAD = math.acos(-IGRF2020_G10_T / DIPOLE_B0_T)  # [rad] ≈ 9.4°, angle of the dipole axis from the spin axis
+
+DEG = math.pi / 180.0  # [rad/deg] conversion factor, for the edges (config, CLI, tables) only

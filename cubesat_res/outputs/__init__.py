@@ -1,0 +1,1 @@
+"""Writers of results: MCAP logs, PNG charts, tables."""
