@@ -1,0 +1,134 @@
+"""Resonance-margin check of a design for CI (``cubesat-res check``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cubesat_res.analysis.critical import CriticalCurve, CriticalResult
+
+
+@dataclass(frozen=True)
+class MarginFinding:
+    """How close one excitable critical curve comes to the spin band.
+
+    The distance of a critical rate ω_c from the band [lo, hi] is 0 inside it,
+    (lo − ω_c)/lo below it and (ω_c − hi)/hi above it (a fraction of the nearer edge).
+    The margin is violated where that distance is below ``margin``.
+
+    Attributes
+    ----------
+    ratio_label, precession : str
+    violated : bool
+    intervals_m : tuple of (float, float)
+        Altitude intervals where the margin is violated [m] (grid resolution).
+    closest_altitude_m : float
+        Altitude of the closest approach [m].
+    closest_rate_rad_s : float
+        Critical rate there [rad/s].
+    closest_distance : float
+        Distance there, as a fraction (0 = inside the band).
+    inside_band : bool
+        The curve enters the spin band itself.
+    """
+
+    ratio_label: str
+    ratio_value: float
+    precession: str
+    causes: tuple[str, ...]
+    violated: bool
+    intervals_m: tuple[tuple[float, float], ...]
+    closest_altitude_m: float
+    closest_rate_rad_s: float
+    closest_distance: float
+    inside_band: bool
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """All excitable curves' findings; ``passed`` when none violates the margin."""
+
+    satellite: str
+    atmosphere: dict
+    spin_rad_s: tuple[float, float]
+    altitude_m: tuple[float, float]
+    precessions: tuple[str, ...]
+    margin: float
+    findings: tuple[MarginFinding, ...]
+
+    @property
+    def violations(self) -> tuple[MarginFinding, ...]:
+        return tuple(f for f in self.findings if f.violated)
+
+    @property
+    def passed(self) -> bool:
+        return not self.violations
+
+
+def band_distance(rate_rad_s: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """Relative distance of critical rates from the band [lo, hi] (0 inside; NaN where no rate)."""
+    r = np.asarray(rate_rad_s, dtype=float)
+    below = (lo - r) / lo if lo > 0 else np.where(r < lo, np.inf, 0.0)
+    above = (r - hi) / hi if hi > 0 else np.where(r > hi, np.inf, 0.0)
+    return np.where(r < lo, below, np.where(r > hi, above, 0.0))
+
+
+def _intervals(h: np.ndarray, mask: np.ndarray) -> tuple[tuple[float, float], ...]:
+    out = []
+    i = 0
+    n = len(mask)
+    while i < n:
+        if mask[i]:
+            j = i
+            while j + 1 < n and mask[j + 1]:
+                j += 1
+            out.append((float(h[i]), float(h[j])))
+            i = j + 1
+        else:
+            i += 1
+    return tuple(out)
+
+
+def _finding(curve: CriticalCurve, h: np.ndarray, lo: float, hi: float, margin: float) -> MarginFinding | None:
+    if not curve.has_solution:
+        return None
+    dist = band_distance(curve.rate_rad_s, lo, hi)
+    finite = np.isfinite(curve.rate_rad_s)
+    masked = np.where(finite, dist, np.inf)
+    k = int(np.argmin(masked))
+    bad = finite & (dist < margin)
+    return MarginFinding(
+        ratio_label=curve.ratio.label, ratio_value=curve.ratio.value, precession=curve.precession,
+        causes=curve.ratio.causes, violated=bool(bad.any()), intervals_m=_intervals(h, bad),
+        closest_altitude_m=float(h[k]), closest_rate_rad_s=float(curve.rate_rad_s[k]),
+        closest_distance=float(masked[k]), inside_band=bool((finite & (dist == 0.0)).any()),
+    )
+
+
+def check_margins(result: CriticalResult, spin_rad_s: tuple[float, float], precessions: tuple[str, ...],
+                  margin: float) -> CheckResult:
+    """Check every excitable curve of ``result`` against the spin band with a relative ``margin``.
+
+    Parameters
+    ----------
+    result : CriticalResult
+        Curves over the mission's altitude range (a fine grid: the intervals have its resolution).
+    spin_rad_s : (float, float)
+        Spin band [lo, hi] [rad/s].
+    precessions : tuple of str
+        Precession types to check.
+    margin : float
+        Required relative margin (0.1 = 10 %).
+    """
+    lo, hi = spin_rad_s
+    findings = []
+    for c in result.curves:
+        if c.excitable and c.precession in precessions:
+            f = _finding(c, result.altitudes_m, lo, hi, margin)
+            if f is not None:
+                findings.append(f)
+    findings.sort(key=lambda f: (not f.violated, f.closest_distance))
+    return CheckResult(result.satellite, result.atmosphere, (lo, hi),
+                       (float(result.altitudes_m[0]), float(result.altitudes_m[-1])), tuple(precessions), margin,
+                       tuple(findings))

@@ -1,0 +1,88 @@
+"""Critical longitudinal spin rates against altitude (Barinova et al. 2021, eq. (29) and its table)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Iterator
+
+import numpy as np
+
+from cubesat_res.models import resonance
+from cubesat_res.models.resonance import PRECESSIONS, ResonantRatio
+from cubesat_res.models.satellite import SatelliteParams
+
+
+@dataclass(frozen=True)
+class CriticalCurve:
+    """ω_x,kr(H) of one ratio and precession type.
+
+    Attributes
+    ----------
+    ratio : ResonantRatio
+    precession : str
+        "direct" | "reverse".
+    rate_rad_s : numpy.ndarray
+        Critical rate at each altitude of the result [rad/s]; NaN where eq. (29) has no real solution.
+    excitable : bool
+        The design has one of the ratio's causes.
+    """
+
+    ratio: ResonantRatio
+    precession: str
+    rate_rad_s: np.ndarray
+    excitable: bool
+
+    @property
+    def has_solution(self) -> bool:
+        return bool(np.isfinite(self.rate_rad_s).any())
+
+
+@dataclass(frozen=True)
+class CriticalResult:
+    """Critical curves of a satellite over an altitude grid."""
+
+    satellite: str
+    atmosphere: dict
+    altitudes_m: np.ndarray
+    density_kg_m3: np.ndarray
+    omega_a_rad_s: np.ndarray
+    ix_bar: float
+    causes_present: frozenset[str]
+    curves: tuple[CriticalCurve, ...] = field(default=())
+
+    def curves_for(self, precession: str) -> tuple[CriticalCurve, ...]:
+        return tuple(c for c in self.curves if c.precession == precession)
+
+    def rows(self) -> Iterator[tuple[float, CriticalCurve, float]]:
+        """(altitude_m, curve, rate_rad_s) for every altitude, precession and ratio."""
+        for i, h in enumerate(self.altitudes_m):
+            for c in self.curves:
+                yield float(h), c, float(c.rate_rad_s[i])
+
+
+def critical_curves(sat: SatelliteParams, density_function: Callable[[np.ndarray], np.ndarray],
+                    altitudes_m: np.ndarray, atmosphere: dict | None = None) -> CriticalResult:
+    """Critical rates for all 19 direct and 7 reverse ratios over ``altitudes_m``.
+
+    Parameters
+    ----------
+    sat : SatelliteParams
+        The satellite.
+    density_function : callable
+        ρ(H) [kg/m^3] for H [m].
+    altitudes_m : array_like
+        Altitudes [m].
+    atmosphere : dict, optional
+        Description of the atmosphere model (for result headers).
+    """
+    h = np.asarray(altitudes_m, dtype=float)
+    rho = np.asarray(density_function(h), dtype=float)
+    wa = resonance.omega_a_rad_s(h, rho, sat)
+    ix_bar = resonance.relative_axial_inertia(sat)
+    present = resonance.design_causes(sat)
+    curves = []
+    for prec in PRECESSIONS:
+        for r in resonance.ratios_for(prec):
+            rate = resonance.critical_rate_rad_s(r.value, prec, wa, ix_bar)
+            curves.append(CriticalCurve(r, prec, rate, resonance.is_excitable(r, present)))
+    return CriticalResult(sat.name, dict(atmosphere or {}), h, rho, wa, ix_bar, present, tuple(curves))

@@ -1,0 +1,76 @@
+"""Derived properties of a satellite / scenario (``cubesat-res inspect``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cubesat_res.models import resonance
+
+
+@dataclass(frozen=True)
+class InitialMotion:
+    """R, G and precession type of a scenario's initial state (Barinova et al. 2021, eq. (6))."""
+
+    omega_rel_rad_s: np.ndarray
+    r_rad_s: float
+    g_rad_s: float
+    precession: str
+
+
+@dataclass(frozen=True)
+class Inspection:
+    """Derived properties of a design."""
+
+    name: str
+    mass_kg: float
+    com_offset_m: np.ndarray
+    inertia_kg_m2: np.ndarray
+    principal_moments_kg_m2: np.ndarray
+    ix_bar: float
+    delta_i: float
+    side_area_ratio: float
+    m_nk: float
+    causes_present: frozenset[str]
+    altitudes_m: np.ndarray
+    omega_a_rad_s: np.ndarray
+    density_kg_m3: np.ndarray
+    initial: InitialMotion | None
+
+
+def inspect_scenario(scenario, altitudes_m=(200e3, 250e3, 300e3, 350e3, 400e3, 450e3, 500e3)) -> Inspection:
+    """Mass properties, Īx, Δi, m_nk, ω_a(H) and, with an initial state, R, G and precession type."""
+    sat = scenario.satellite.derived()
+    atm = scenario.environment.atmosphere
+    lo, hi = atm.altitude_range_m()
+    h = np.array([a for a in altitudes_m if lo <= a <= hi], dtype=float)
+    if scenario.orbit is not None and scenario.orbit.altitude_m not in h:
+        h = np.sort(np.append(h, scenario.orbit.altitude_m))
+    rho = np.asarray(atm.density_function()(h), dtype=float) if h.size else np.array([])
+    wa = resonance.omega_a_rad_s(h, rho, sat) if h.size else np.array([])
+    in_ = sat.transverse_inertia_kg_m2
+    ix_bar = resonance.relative_axial_inertia(sat)
+    initial = None
+    st = scenario.initial_state
+    if st is not None:
+        w = st.rates_rad_s
+        if st.rates_frame == "inertial":
+            if scenario.orbit is None:
+                from cubesat_res.errors import ScenarioError
+
+                raise ScenarioError(f"{scenario.name}: rates_frame: inertial needs the 'orbit' section (for ω0)")
+            w0 = float(resonance.orbital_rate_rad_s(scenario.orbit.altitude_m))
+            from cubesat_res.models import frames
+
+            dcm = frames.dcm_from_euler(st.psi_rad, st.alpha_rad, st.phi_rad)
+            w = frames.omega_rel_from_absolute(w, dcm, w0)
+        r, g = resonance.rg_from_rates(w, st.alpha_rad, st.phi_rad, ix_bar)
+        initial = InitialMotion(w, float(r), float(g), str(resonance.precession_type(r, g)))
+    return Inspection(
+        name=sat.name, mass_kg=sat.mass_kg, com_offset_m=sat.com_offset_m, inertia_kg_m2=sat.inertia_kg_m2,
+        principal_moments_kg_m2=np.linalg.eigvalsh(sat.inertia_kg_m2), ix_bar=ix_bar,
+        delta_i=float(sat.inertia_kg_m2[2, 2] - sat.inertia_kg_m2[1, 1]) / in_, side_area_ratio=sat.side_area_ratio,
+        m_nk=resonance.m_nk(sat.side_area_ratio), causes_present=resonance.design_causes(sat), altitudes_m=h,
+        omega_a_rad_s=wa, density_kg_m3=rho, initial=initial,
+    )

@@ -1,0 +1,72 @@
+"""Text and JSON reports of :class:`~cubesat_res.analysis.inspect.Inspection`."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from cubesat_res.analysis.inspect import Inspection
+from cubesat_res.constants import DEG
+
+
+def inspection_dict(r: Inspection) -> dict:
+    d = {
+        "name": r.name,
+        "mass_kg": r.mass_kg,
+        "com_offset_m": dict(zip("xyz", map(float, r.com_offset_m))),
+        "inertia_kg_m2": (np.round(r.inertia_kg_m2, 12) + 0.0).tolist(),
+        "principal_moments_kg_m2": [float(x) for x in r.principal_moments_kg_m2],
+        "ix_bar": r.ix_bar,
+        "delta_i": r.delta_i,
+        "delta_x_m": float(r.com_offset_m[0]),
+        "side_area_ratio": r.side_area_ratio,
+        "m_nk": r.m_nk,
+        "causes_present": sorted(r.causes_present),
+        "omega_a": [{"altitude_km": h / 1e3, "density_kg_m3": float(rho), "omega_a_deg_s": float(w) / DEG}
+                    for h, rho, w in zip(r.altitudes_m, r.density_kg_m3, r.omega_a_rad_s)],
+    }
+    if r.initial is not None:
+        d["initial"] = {
+            "omega_rel_deg_s": dict(zip("xyz", (float(x) / DEG for x in r.initial.omega_rel_rad_s))),
+            "R_deg_s": r.initial.r_rad_s / DEG,
+            "G_deg_s": r.initial.g_rad_s / DEG,
+            "precession": r.initial.precession,
+        }
+    return d
+
+
+def inspection_json(r: Inspection) -> str:
+    return json.dumps(inspection_dict(r), indent=1, ensure_ascii=False)
+
+
+def inspection_text(r: Inspection) -> str:
+    pm = ", ".join(f"{x:.6g}" for x in r.principal_moments_kg_m2)
+    c = r.com_offset_m
+    lines = [
+        f"{r.name}",
+        f"  mass                      {r.mass_kg:.6g} kg",
+        f"  centre of mass offset Δ   ({c[0]:.6g}, {c[1]:.6g}, {c[2]:.6g}) m  (from the geometric centre, body axes)",
+        "  inertia tensor [kg m²]    " + "\n                            ".join(
+            "  ".join(f"{v + 0.0:11.6g}" for v in row) for row in r.inertia_kg_m2),
+        f"  principal moments         {pm} kg m²",
+        f"  Īx = Ix/In                {r.ix_bar:.6g}",
+        f"  Δi = (Iz − Iy)/In         {r.delta_i:.6g}",
+        f"  Δx                        {c[0]:.6g} m  ({'statically stable' if c[0] > 0 else 'NOT statically stable'})",
+        f"  k_s                       {r.side_area_ratio:.6g}",
+        f"  m_nk = (4 + 8 k_s)/(3π)   {r.m_nk:.6g}",
+        f"  resonance causes present  {', '.join(sorted(r.causes_present))}",
+        "  ω_a(H) = sqrt(−m0 m_nk) (Barinova et al. 2021, eq. (27)):",
+        f"    {'H [km]':>8} {'ρ [kg/m³]':>12} {'ω_a [°/s]':>10}",
+    ]
+    for h, rho, w in zip(r.altitudes_m, r.density_kg_m3, r.omega_a_rad_s):
+        lines.append(f"    {h / 1e3:8.1f} {rho:12.4e} {w / DEG:10.4f}")
+    if r.initial is not None:
+        w = r.initial.omega_rel_rad_s / DEG
+        lines += [
+            "  initial state (rates relative to the trajectory frame, body axes):",
+            f"    ω_rel = ({w[0]:.4g}, {w[1]:.4g}, {w[2]:.4g}) °/s",
+            f"    R = {r.initial.r_rad_s / DEG:.5g} °/s, G = {r.initial.g_rad_s / DEG:.5g} °/s "
+            f"-> {r.initial.precession} precession (Barinova et al. 2021, eq. (6))",
+        ]
+    return "\n".join(lines) + "\n"

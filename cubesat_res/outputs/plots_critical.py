@@ -1,0 +1,73 @@
+"""Critical curves against altitude (like Barinova et al. 2021, Figs 11–12)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from cubesat_res.analysis.critical import CriticalResult
+from cubesat_res.constants import DEG
+from cubesat_res.models.resonance import PRECESSIONS
+
+
+def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | None = None,
+                    omega_x_track: tuple[np.ndarray, np.ndarray] | None = None):
+    """A figure with one panel per precession type: critical rate [°/s] against altitude [km].
+
+    Excitable ratios are drawn bold and solid, the others thin and dashed; ``spin_deg_s``
+    shades the spin band; ``omega_x_track`` = (altitude_m, omega_x_rad_s) overlays a trajectory.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6), sharey=False, constrained_layout=True)
+    h_km = result.altitudes_m / 1000.0
+    for ax, prec in zip(axes, PRECESSIONS):
+        curves = [c for c in result.curves_for(prec) if c.has_solution]
+        top = 0.0
+        for c in curves:
+            y = c.rate_rad_s / DEG
+            top = max(top, float(np.nanmax(y)))
+            style = dict(lw=2.2, ls="-") if c.excitable else dict(lw=0.9, ls="--", alpha=0.7)
+            (line,) = ax.plot(h_km, y, **style)
+            finite = np.flatnonzero(np.isfinite(y))
+            if finite.size:
+                j = finite[-1]
+                ax.annotate(c.ratio.label, (h_km[j], y[j]), xytext=(3, 0), textcoords="offset points",
+                            fontsize=8, color=line.get_color(), va="center",
+                            fontweight="bold" if c.excitable else "normal")
+        if spin_deg_s is not None:
+            ax.axhspan(spin_deg_s[0], spin_deg_s[1], color="tab:red", alpha=0.12,
+                       label=f"spin band {spin_deg_s[0]:g}–{spin_deg_s[1]:g} °/s")
+            ax.legend(loc="upper left")
+        if omega_x_track is not None:
+            ax.plot(omega_x_track[0] / 1000.0, omega_x_track[1] / DEG, color="k", lw=1.0, label="ω_x (simulation)")
+        ax.set_xlabel("altitude H [km]")
+        ax.set_ylabel("critical longitudinal rate ω_x,kr [°/s]")
+        ax.set_title(f"{prec} precession — {result.satellite}\n(bold: excitable ratios; dashed: not excited by this design)",
+                     fontsize=10)
+        ax.set_xlim(h_km[0], h_km[-1] + 0.06 * (h_km[-1] - h_km[0] + 1e-9))
+        ax.set_ylim(0, min(top * 1.05, 12.0) if top > 0 else 1.0)
+        ax.grid(True, alpha=0.3)
+    return fig
+
+
+def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
+    """Save a figure as PNG under a temporary name in the same folder, then rename."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if tmp.exists():
+            tmp.unlink()
+    return path
