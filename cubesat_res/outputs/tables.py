@@ -103,7 +103,7 @@ def check_json(result: CheckResult) -> str:
         "satellite": result.satellite,
         "atmosphere": result.atmosphere,
         "passed": result.passed,
-        "spin_deg_s": [result.spin_rad_s[0] / DEG, result.spin_rad_s[1] / DEG],
+        "spin_deg_s": [round(result.spin_rad_s[0] / DEG, 9), round(result.spin_rad_s[1] / DEG, 9)],
         "altitude_km": [result.altitude_m[0] / 1000.0, result.altitude_m[1] / 1000.0],
         "precession": list(result.precessions),
         "margin_pct": 100.0 * result.margin,
