@@ -24,35 +24,40 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(13, 6), sharey=False, constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(15, 6.5), sharey=False, constrained_layout=True)
     h_km = result.altitudes_m / 1000.0
     for ax, prec in zip(axes, PRECESSIONS):
         curves = [c for c in result.curves_for(prec) if c.has_solution]
-        top = 0.0
-        for c in curves:
+        top, bottom = 0.0, np.inf
+        cmap = plt.get_cmap("tab20")
+        for i, c in enumerate(sorted(curves, key=lambda c: -c.ratio.value)):
             y = c.rate_rad_s / DEG
             top = max(top, float(np.nanmax(y)))
-            style = dict(lw=2.2, ls="-") if c.excitable else dict(lw=0.9, ls="--", alpha=0.7)
-            (line,) = ax.plot(h_km, y, **style)
+            bottom = min(bottom, float(np.nanmin(y)))
+            style = dict(lw=2.4, ls="-") if c.excitable else dict(lw=1.0, ls="--", alpha=0.8)
+            label = f"λ/ω = {c.ratio.label}" + ("  (excitable)" if c.excitable else "")
+            (line,) = ax.plot(h_km, y, color=cmap(i % 20), label=label, **style)
             finite = np.flatnonzero(np.isfinite(y))
             if finite.size:
                 j = finite[-1]
                 ax.annotate(c.ratio.label, (h_km[j], y[j]), xytext=(3, 0), textcoords="offset points",
-                            fontsize=8, color=line.get_color(), va="center",
+                            fontsize=7, color=line.get_color(), va="center",
                             fontweight="bold" if c.excitable else "normal")
         if spin_deg_s is not None:
-            ax.axhspan(spin_deg_s[0], spin_deg_s[1], color="tab:red", alpha=0.12,
+            ax.axhspan(max(spin_deg_s[0], 1e-6), spin_deg_s[1], color="tab:red", alpha=0.12,
                        label=f"spin band {spin_deg_s[0]:g}–{spin_deg_s[1]:g} °/s")
-            ax.legend(loc="upper left")
         if omega_x_track is not None:
             ax.plot(omega_x_track[0] / 1000.0, omega_x_track[1] / DEG, color="k", lw=1.0, label="ω_x (simulation)")
         ax.set_xlabel("altitude H [km]")
-        ax.set_ylabel("critical longitudinal rate ω_x,kr [°/s]")
+        ax.set_ylabel("critical longitudinal rate ω_x,kr [°/s] (log scale)")
         ax.set_title(f"{prec} precession — {result.satellite}\n(bold: excitable ratios; dashed: not excited by this design)",
                      fontsize=10)
         ax.set_xlim(h_km[0], h_km[-1] + 0.06 * (h_km[-1] - h_km[0] + 1e-9))
-        ax.set_ylim(0, min(top * 1.05, 12.0) if top > 0 else 1.0)
-        ax.grid(True, alpha=0.3)
+        ax.set_yscale("log")
+        if np.isfinite(bottom) and top > 0:
+            ax.set_ylim(bottom / 1.3, top * 1.3)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
     return fig
 
 
