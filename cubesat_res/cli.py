@@ -61,6 +61,9 @@ def _domain_errors(fn):
             return fn(*args, **kwargs)
         except CubesatResError as exc:
             _fail(str(exc), exc.exit_code)
+        except OSError as exc:  # e.g. an output path that cannot be written
+            where = f"{exc.filename}: " if exc.filename else ""
+            _fail(f"{where}{exc.strerror or exc}", 2)
         except KeyboardInterrupt:
             typer.echo("cubesat-res: interrupted", err=True)
             raise typer.Exit(130)
@@ -96,9 +99,10 @@ def _altitude_grid_m(scenario, text: str, flag: str, default_step_km: float):
     if lo * 1e3 < a or hi * 1e3 > b:
         raise ScenarioError(f"{flag}: {lo:g}:{hi:g} km is outside the {scenario.environment.atmosphere.model} "
                             f"range {a / 1e3:g}..{b / 1e3:g} km")
-    n = int(np.floor((hi - lo) / step + 1e-9)) + 1
-    if n > 200_001:
-        raise ScenarioError(f"{flag}: {n} altitudes is too many (at most 200001); use a larger STEP")
+    count = (hi - lo) / step
+    if not np.isfinite(count) or count > 200_000:
+        raise ScenarioError(f"{flag}: STEP {step:g} km gives too many altitudes (at most 200001); use a larger STEP")
+    n = int(np.floor(count + 1e-9)) + 1
     grid = lo + step * np.arange(n)
     if grid[-1] < hi - 1e-9:
         grid = np.append(grid, hi)
@@ -135,7 +139,6 @@ def _critical(file, alt, fmt, plot, spin, output):
     band = _spin_band(spin)
     result = critical_curves(sat, atm.density_function(), grid, atm.describe())
     text = {"text": tables.critical_text, "csv": tables.critical_csv, "json": tables.critical_json}[fmt](result)
-    _emit(text, output)
     if plot is not None:
         import numpy as np
 
@@ -146,6 +149,7 @@ def _critical(file, alt, fmt, plot, spin, output):
         fine_result = critical_curves(sat, atm.density_function(), fine, atm.describe())
         save_figure(critical_figure(fine_result, band), plot)
         typer.echo(f"wrote {plot}", err=True)
+    _emit(text, output)
 
 
 _ALT_HELP = "altitude range LO:HI[:STEP] [km] (LO = HI for one altitude); default step 10 km (text) or 1 km (csv/json)"
@@ -257,20 +261,341 @@ def schema(output: Optional[Path] = typer.Option(None, "--output", "-o", help="w
 
 
 # === simulate command (helper) ===
+class IntegratorChoice(str, Enum):
+    dopri853 = "dopri853"
+    scipy = "scipy"
+
+
+@app.command("simulate")
+@_domain_errors
+def simulate_cmd(
+    scenario: Path = typer.Argument(..., help="scenario YAML (needs orbit, initial_state, simulation)"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<scenario name>/)"),
+    duration: Optional[float] = typer.Option(None, "--duration", help="simulated time [s], overrides the scenario"),
+    no_plots: bool = typer.Option(False, "--no-plots", help="do not draw the PNG charts"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar, no console report"),
+    integrator: Optional[IntegratorChoice] = typer.Option(None, "--integrator", help="override simulation.integrator"),
+) -> None:
+    """Spatial attitude motion with orbital decay: MCAP log (Foxglove), PNG charts, summary.json, resonances."""
+    import math
+    import time
+
+    from cubesat_res.analysis.simulate import build_setup, run_setup
+    from cubesat_res.outputs.mcap_log import simulation_topics, write_topics
+    from cubesat_res.outputs.summary import simulation_summary, write_json_atomic
+
+    sc = _load(scenario, allow_satellite=False)
+    setup = build_setup(sc, duration_s=duration, integrator=integrator.value if integrator else None)
+    out_dir = out if out is not None else Path("runs") / sc.name
+    progress_state: dict = {}
+    wall0 = time.perf_counter()
+
+    def progress(t_s: float) -> None:
+        if quiet:
+            return
+        bar = progress_state.get("bar")
+        if bar is None:
+            if time.perf_counter() - wall0 < 1.0:
+                return
+            from rich.console import Console
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            bar = Progress(TextColumn("simulate"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
+                           TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+            bar.start()
+            progress_state["bar"] = bar
+            progress_state["task"] = bar.add_task("run", total=setup.duration_s)
+        bar.update(progress_state["task"], completed=min(t_s, setup.duration_s))
+
+    try:
+        result = run_setup(setup, progress=progress)
+    finally:
+        if "bar" in progress_state:
+            progress_state["bar"].stop()
+    interrupted = result.stop_reason == "interrupted"
+    mcap_path = write_topics(out_dir / f"{sc.name}.mcap", simulation_topics(result))
+    pngs = []
+    if not no_plots and not interrupted:
+        from cubesat_res.outputs.plots_simulate import write_simulation_plots
+
+        pngs = write_simulation_plots(result, out_dir, sc.name)
+    write_json_atomic(out_dir / "summary.json", simulation_summary(result, scenario_name=sc.name))
+    if not quiet:
+        deg = 180.0 / math.pi
+        typer.echo(f"{sc.name}: {result.t_end_s:.0f} s simulated ({result.integrator}, {result.n_steps} steps, "
+                   f"{result.n_rhs} RHS evaluations, integration {result.integration_wall_s:.3f} s); "
+                   f"altitude {result.altitude_m[0] / 1e3:.3f} -> {result.altitude_m[-1] / 1e3:.3f} km; "
+                   f"alpha max {result.alpha_max_rad * deg:.2f} deg; precession at start: {result.precession_start}")
+        if result.stop_reason == "altitude_floor":
+            typer.echo(f"stopped: altitude floor {result.floor_altitude_m / 1e3:g} km reached at t = "
+                       f"{result.t_end_s:.1f} s")
+        for e in result.detection.events:
+            typer.echo(f"resonance: lambda/omega ~ {e.label} ({e.precession}) from t = {e.t_s:.0f} s at "
+                       f"{e.altitude_m / 1e3:.2f} km, alpha max {e.alpha_max_start_rad * deg:.1f} -> "
+                       f"{e.alpha_max_peak_rad * deg:.1f} deg")
+        if not result.detection.events:
+            typer.echo("resonance: none detected")
+        typer.echo(f"wrote {mcap_path}, {out_dir / 'summary.json'}" + (f" and {len(pngs)} PNGs" if pngs else ""))
+    if interrupted:
+        typer.echo("cubesat-res: interrupted; the log and summary hold what was integrated", err=True)
+        raise typer.Exit(130)
 # === end simulate command ===
 
 # === planar command (helper) ===
+@app.command("planar")
+@_domain_errors
+def planar_cmd(
+    scenario_file: Path = typer.Argument(..., help="scenario YAML (orbit; initial_state.alpha_deg/alpha_rate_deg_s optional)"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory for the PNG (default runs/<scenario name>/)"),
+    fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
+    no_plots: bool = typer.Option(False, "--no-plots", help="skip the phase-portrait PNG"),
+) -> None:
+    """Planar model: k_a, |k_g|, equilibria with stability and frequency, phase portrait (Belokonov & Kramlikh 2022, ch. 2)."""
+    import json
+
+    from cubesat_res.analysis.planar import analyse_planar
+
+    scenario = _load(scenario_file, allow_satellite=False)
+    result = analyse_planar(scenario)
+    summary = result.summary()
+    if fmt.value == "json":
+        _emit(json.dumps(summary, indent=1, ensure_ascii=False), None)
+    else:
+        lines = [f"{summary['scenario']}: H = {summary['altitude_km']:g} km, k_a = {summary['k_a_per_s2']:.4g} 1/s^2, "
+                 f"|k_g| = {summary['k_g_per_s2']:.4g} 1/s^2"
+                 + (f" (given: {', '.join(summary['overridden'])})" if summary["overridden"] else "")]
+        if summary["balancing_angle_deg"] is not None:
+            lines.append(f"balancing angle alpha_b = {summary['balancing_angle_deg']:.3f} deg (cos alpha_b = k_a/|k_g|)")
+        lines.append(f"{'alpha [deg]':>12}  {'kind':<14} {'stable':<7} {'stiffness [1/s^2]':>18}  {'frequency [rad/s]':>18}")
+        for e in summary["equilibria"]:
+            fq = "-" if e["frequency_rad_s"] is None else f"{e['frequency_rad_s']:.5g}"
+            lines.append(f"{e['alpha_deg']:12.3f}  {e['kind']:<14} {str(e['stable']).lower():<7} "
+                         f"{e['stiffness_per_s2']:18.5g}  {fq:>18}")
+        _emit("\n".join(lines), None)
+    if not no_plots:
+        from cubesat_res.outputs.plots_planar import planar_portrait_figure, save_figure
+
+        folder = out if out is not None else Path("runs") / scenario.name
+        path = save_figure(planar_portrait_figure(result), folder / f"{scenario.name}-phase-portrait.png")
+        typer.echo(f"wrote {path}", err=True)
 # === end planar command ===
 
 # === damp command (helper) ===
+def _damp_control_messages(result):
+    """``/control`` and ``/planar`` messages of a damp result (log time = simulation time in ns)."""
+    import math
+
+    from cubesat_res.outputs.mcap_log import time_ns
+
+    deg = 180.0 / math.pi
+    mode = result.summary()["mode"]
+    if mode == "bdot":
+        run = result.run
+        for i in range(run.t_s.size):
+            m, tq = run.dipole_Am2[i], run.torque_Nm[i]
+            yield "/control", time_ns(float(run.t_s[i])), {
+                "t_s": float(run.t_s[i]), "mode": mode,
+                "torque_Nm": {"x": float(tq[0]), "y": float(tq[1]), "z": float(tq[2])},
+                "dipole_Am2": {"x": float(m[0]), "y": float(m[1]), "z": float(m[2])},
+                "rate_deg_s": float(run.rate_rad_s[i] * deg), "kinetic_energy_J": float(run.energy_J[i])}
+        return
+    run = result.run
+    for i in range(run.t_s.size):
+        t = float(run.t_s[i])
+        a, r = float(run.alpha_rad[i]), float(run.rate_rad_s[i])
+        if mode == "passive":
+            u = -result.damping_per_s * r * result.coefficients.transverse_inertia_kg_m2
+            extra = {"sliding": False}
+        else:
+            u = float(run.torque_Nm[i])
+            extra = {"sliding": bool(run.sliding[i])}
+        yield "/planar", time_ns(t), {"t_s": t, "alpha_deg": a * deg, "alpha_rate_deg_s": r * deg}
+        yield "/control", time_ns(t), {"t_s": t, "mode": mode, "torque_Nm": {"x": 0.0, "y": u, "z": 0.0},
+                                       "dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.0}, **extra}
+
+
+_VEC3_SCHEMA = {"type": "object", "properties": {k: {"type": "number"} for k in "xyz"}, "required": ["x", "y", "z"]}
+_CONTROL_SCHEMA = {
+    "title": "cubesat_res.Control", "type": "object",
+    "properties": {"t_s": {"type": "number"}, "mode": {"type": "string", "enum": ["passive", "bdot", "relay"]},
+                   "torque_Nm": _VEC3_SCHEMA, "dipole_Am2": _VEC3_SCHEMA, "sliding": {"type": "boolean"},
+                   "rate_deg_s": {"type": "number"}, "kinetic_energy_J": {"type": "number"}},
+    "required": ["t_s", "mode", "torque_Nm", "dipole_Am2"],
+}
+_PLANAR_SCHEMA = {
+    "title": "cubesat_res.PlanarState", "type": "object",
+    "properties": {"t_s": {"type": "number"}, "alpha_deg": {"type": "number"}, "alpha_rate_deg_s": {"type": "number"}},
+    "required": ["t_s", "alpha_deg", "alpha_rate_deg_s"],
+}
+
+
+def _write_damp_mcap(result, scenario, path: Path) -> Path:
+    from cubesat_res.outputs.mcap_log import McapLog
+
+    msgs = list(_damp_control_messages(result))
+    with McapLog(path) as log:
+        log.add_topic("/control", "cubesat_res.Control", _CONTROL_SCHEMA)
+        if any(topic == "/planar" for topic, _, _ in msgs):
+            log.add_topic("/planar", "cubesat_res.PlanarState", _PLANAR_SCHEMA)
+        for topic, ns, msg in msgs:
+            log.write(topic, ns, msg)
+        if result.summary()["mode"] == "bdot":
+            # the spatial state and attitude, with the topics and schemas of `simulate`
+            import numpy as np
+
+            from cubesat_res.models.frames import euler_from_quat
+            from cubesat_res.outputs.mcap_log import (FRAME_TRANSFORM_SCHEMA, FRAME_TRANSFORM_SCHEMA_NAME, foxglove_time,
+                                                      time_ns)
+
+            ys = result.run.y
+            log.add_topic("/tf", FRAME_TRANSFORM_SCHEMA_NAME, FRAME_TRANSFORM_SCHEMA)
+            for i in range(ys.shape[0]):
+                ns = time_ns(float(result.run.t_s[i]))
+                q = ys[i, 0:4] / np.linalg.norm(ys[i, 0:4])
+                log.write("/tf", ns, {"timestamp": foxglove_time(ns), "parent_frame_id": "trajectory",
+                                      "child_frame_id": "body", "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
+                                      "rotation": {"x": float(q[1]), "y": float(q[2]), "z": float(q[3]),
+                                                   "w": float(q[0])}})
+    return path
+
+
+@app.command("damp")
+@_domain_errors
+def damp_cmd(
+    scenario_file: Path = typer.Argument(..., help="scenario YAML with control.mode passive | bdot | relay"),
+    design: bool = typer.Option(False, "--design", help="design k_d (passive) or the gain k (bdot) from control.target"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<scenario name>/)"),
+    no_plots: bool = typer.Option(False, "--no-plots", help="skip the PNG charts"),
+) -> None:
+    """Damping and stabilisation: passive k_d design (T 2.8–2.14), B-dot detumbling (T 3.1–3.5), relay law (T 3.6–3.9)."""
+    from cubesat_res.analysis.damping import analyse_damp
+    from cubesat_res.outputs.summary import write_json_atomic
+
+    scenario = _load(scenario_file, allow_satellite=False)
+    result = analyse_damp(scenario, design=design)
+    summary = result.summary()
+    folder = out if out is not None else Path("runs") / scenario.name
+    folder.mkdir(parents=True, exist_ok=True)
+    write_json_atomic(folder / "summary.json", summary)
+    _write_damp_mcap(result, scenario, folder / f"{scenario.name}.mcap")
+    mode = summary["mode"]
+    if not no_plots:
+        from cubesat_res.outputs import plots_planar as pp
+
+        fig = {"passive": pp.passive_figure, "relay": pp.relay_figure, "bdot": pp.bdot_figure}[mode](result)
+        pp.save_figure(fig, folder / f"{scenario.name}-{mode}.png")
+    if mode == "passive":
+        s = summary
+        typer.echo(f"{scenario.name}: k_d = {s['damping_per_s']:.5g} 1/s ({'designed' if s['designed'] else 'given'}); "
+                   f"after {s['duration_s']:.0f} s ({s['orbits']:.2f} orbits): amplitude {s['final_angle_amplitude_deg']:.4g} deg, "
+                   f"{s['final_rate_amplitude_deg_s']:.4g} deg/s; target met: {s['target_met']}")
+    elif mode == "relay":
+        s = summary
+        ttt = "not reached" if s["time_to_target_s"] is None else f"{s['time_to_target_s']:.1f} s"
+        typer.echo(f"{scenario.name}: M = {s['max_torque_Nm']:.4g} N m; {s['switches']} switches; sliding mode: "
+                   f"{s['sliding_mode']}; target box entered: {ttt}")
+    else:
+        s = summary
+        ttt = "not reached" if s["time_to_target_s"] is None else f"{s['time_to_target_s']:.0f} s"
+        typer.echo(f"{scenario.name}: k = {s['gain']:.5g} A m^2 s/T; time to target: {ttt}; final |omega| "
+                   f"{s['final_rate_deg_s']:.4g} deg/s; planar textbook model: "
+                   f"{s['planar_textbook_model']['time_to_target_s']} s")
+    typer.echo(f"wrote {folder}", err=True)
 # === end damp command ===
 
 # === reorient command (helper) ===
+class ReorientMethod(str, Enum):
+    inverse = "inverse"
+    time_optimal = "time-optimal"
+    min_energy = "min-energy"
+    all = "all"
+
+
+@app.command("reorient")
+@_domain_errors
+def reorient_cmd(
+    scenario: Path = typer.Argument(..., help="scenario YAML with orbit and control.mode: reorient"),
+    method: ReorientMethod = typer.Option(..., "--method", "-m", help="program: inverse | time-optimal | min-energy | all"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<scenario name>/)"),
+    fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="console report format"),
+) -> None:
+    """Planned reorientation in the orbit plane: inverse dynamics, time-optimal, minimum energy (textbook §3.3–3.4)."""
+    import json
+
+    from cubesat_res.analysis.reorient import (TABLE_COLUMNS, analyse, comparison_rows, problem_from_scenario,
+                                               summary_dict, verdict)
+    from cubesat_res.errors import InfeasibleError
+    from cubesat_res.outputs.mcap_log import write_topics
+    from cubesat_res.outputs.plots_reorient import reorient_topics, write_reorient_plots
+    from cubesat_res.outputs.summary import write_json_atomic
+
+    sc = _load(scenario, allow_satellite=False)
+    sc.require("orbit")
+    problem = problem_from_scenario(sc)
+    result = analyse(problem, method.value)
+    out_dir = out if out is not None else Path("runs") / sc.name
+    summary = summary_dict(result)
+    mcap_path = write_topics(out_dir / f"{sc.name}.mcap", reorient_topics(result))
+    pngs = write_reorient_plots(result, out_dir, sc.name)
+    json_path = write_json_atomic(out_dir / "summary.json", summary)
+    if fmt.value == "json":
+        _emit(json.dumps(summary, indent=1, ensure_ascii=False, default=str), None)
+    else:
+        rows = [TABLE_COLUMNS] + comparison_rows(result)
+        widths = [max(len(r[i]) for r in rows) for i in range(len(TABLE_COLUMNS))]
+        lines = [f"{sc.name}: reorientation, --method {method.value} (k_a = {problem.k_a_per_s2:.4g} 1/s^2, "
+                 f"|k_g| = {problem.k_g_per_s2:.4g} 1/s^2, u_max = {problem.max_torque_Nm:.4g} N m)"]
+        lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+        for key, r in result.methods.items():
+            d = r.details
+            if key == "time-optimal":
+                lines.append(f"time-optimal (double integrator): T* = {d['analytic_duration_s']:.2f} s, switch at "
+                             f"{d['analytic_switch_time_s']:.2f} s; flown on the planar model: "
+                             f"{'reached' if d['reached'] else 'NOT reached'} after {r.duration_s:.2f} s "
+                             f"(extra {d['extra_time_s']:+.2f} s, {d['switches']} switches, "
+                             f"{d['sliding_time_s']:.1f} s sliding)")
+            if d.get("shortest_feasible_duration_s") is not None:
+                lines.append(f"{key}: shortest feasible duration {d['shortest_feasible_duration_s']:.2f} s")
+            if key == "min-energy":
+                lines.append(f"min-energy: solve_bvp converged ({d['bvp_nodes']} nodes); |u| <= u_max: "
+                             f"{'yes' if r.feasible else 'NO'}")
+        cmp = summary.get("comparison")
+        if cmp:
+            lines.append(f"at T = {cmp['duration_s']:.2f} s inverse dynamics needs "
+                         f"{cmp['inverse_energy_saving_percent']:.1f} % less energy than the bang-bang "
+                         f"(but breaks the torque limit)")
+        lines.append(f"wrote {json_path}, {mcap_path}, " + ", ".join(str(p) for p in pngs))
+        _emit("\n".join(lines), None)
+    message = verdict(result)
+    if message is not None:
+        raise InfeasibleError(message)
 # === end reorient command ===
 
 
-def main() -> None:  # pragma: no cover - console entry point is `app`
-    app()
+def main() -> None:
+    """Console entry point: typer's usage errors become one line and exit code 2."""
+    try:
+        code = app(standalone_mode=False)
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except typer.Abort:
+        typer.echo("cubesat-res: interrupted", err=True)
+        sys.exit(130)
+    except typer.TyperException as exc:  # usage errors: bad option, bad choice, missing argument
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see `{ctx.command_path} --help`)" if ctx is not None else ""
+        fmt = getattr(exc, "format_message", None)
+        message = " ".join((fmt() if fmt else str(exc)).split())
+        message = message.replace("Value error, ", "")
+        if message:  # an empty message follows the help printed for a bare `cubesat-res`
+            typer.echo(f"cubesat-res: error: {message}{hint}", err=True)
+        sys.exit(getattr(exc, "exit_code", 2) or 2)
+        typer.echo("cubesat-res: interrupted", err=True)
+        sys.exit(130)
+    except KeyboardInterrupt:
+        typer.echo("cubesat-res: interrupted", err=True)
+        sys.exit(130)
+    sys.exit(code if isinstance(code, int) else 0)
 
 
 if __name__ == "__main__":  # pragma: no cover

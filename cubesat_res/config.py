@@ -24,7 +24,7 @@ from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from cubesat_res.constants import DEG
 from cubesat_res.errors import ScenarioError
@@ -37,8 +37,15 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, populate_by_name=True)
 
 
-PositiveFloat = Annotated[float, Field(gt=0)]
-NonNegativeFloat = Annotated[float, Field(ge=0)]
+def _no_bool(value: Any) -> Any:
+    if isinstance(value, bool):
+        raise ValueError("expected a number, got a boolean")
+    return value
+
+
+Number = Annotated[float, BeforeValidator(_no_bool)]
+PositiveFloat = Annotated[float, Field(gt=0), BeforeValidator(_no_bool)]
+NonNegativeFloat = Annotated[float, Field(ge=0), BeforeValidator(_no_bool)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -47,9 +54,9 @@ NonNegativeFloat = Annotated[float, Field(ge=0)]
 class Vector3(_Model):
     """A vector in body axes; the unit is given by the field that holds it."""
 
-    x: float = 0.0
-    y: float = 0.0
-    z: float = 0.0
+    x: Number = 0.0
+    y: Number = 0.0
+    z: Number = 0.0
 
     def as_array(self) -> np.ndarray:
         return np.array([self.x, self.y, self.z], dtype=float)
@@ -76,9 +83,9 @@ class Inertia(_Model):
     xx: PositiveFloat = Field(description="I_x about the long axis [kg m^2]")
     yy: PositiveFloat = Field(description="I_y [kg m^2]")
     zz: PositiveFloat = Field(description="I_z [kg m^2]")
-    xy: float = Field(0.0, description="product of inertia I_xy [kg m^2]")
-    xz: float = Field(0.0, description="product of inertia I_xz [kg m^2]")
-    yz: float = Field(0.0, description="product of inertia I_yz [kg m^2]")
+    xy: Number = Field(0.0, description="product of inertia I_xy [kg m^2]")
+    xz: Number = Field(0.0, description="product of inertia I_xz [kg m^2]")
+    yz: Number = Field(0.0, description="product of inertia I_yz [kg m^2]")
 
     def tensor(self) -> np.ndarray:
         return np.array(
@@ -98,11 +105,11 @@ class Component(_Model):
 def _check_tensor(tensor: np.ndarray) -> None:
     principal = np.linalg.eigvalsh(tensor)
     if principal[0] <= 0.0:
-        raise ValueError(f"inertia tensor is not positive definite (principal moments {principal.tolist()} kg m^2)")
+        raise ValueError(f"inertia_kg_m2: the tensor is not positive definite (principal moments {principal.tolist()} kg m^2)")
     a, b, c = principal
     if a + b < c * (1.0 - 1e-9):
         raise ValueError(
-            f"principal moments {a:.6g}, {b:.6g}, {c:.6g} kg m^2 break the triangle inequality (I1 + I2 >= I3)"
+            f"inertia_kg_m2: principal moments {a:.6g}, {b:.6g}, {c:.6g} kg m^2 break the triangle inequality (I1 + I2 >= I3)"
         )
 
 
@@ -114,7 +121,7 @@ class Satellite(_Model):
     length_m: PositiveFloat | None = Field(None, description="length l of the long (x) edge [m]")
     reference_area_m2: PositiveFloat | None = Field(None, description="S, area of the front (+x) face [m^2]")
     side_area_ratio: PositiveFloat | None = Field(None, description="k_s = side-face area / S [-]")
-    drag_coefficient: float = Field(2.2, ge=2.0, le=3.0, description="c0, free-molecular drag factor, 2..3 [-]")
+    drag_coefficient: Number = Field(2.2, ge=2.0, le=3.0, description="c0, free-molecular drag factor, 2..3 [-]")
     inertia_kg_m2: Inertia | None = Field(None, description="inertia tensor about the centre of mass [kg m^2]")
     com_offset_m: Vector3 | None = Field(
         None, description="centre of mass relative to the geometric centre, body axes [m]; x > 0 is statically stable"
@@ -135,7 +142,11 @@ class Satellite(_Model):
                        if getattr(self, n) is None]
             if missing:
                 raise ValueError(f"missing {', '.join(missing)} (or give components)")
-        _check_tensor(self.derived().inertia_kg_m2)
+        with np.errstate(all="ignore"):  # absurd inputs end in the clean tensor error below
+            tensor = self.derived().inertia_kg_m2
+        if not np.isfinite(tensor).all():
+            raise ValueError("inertia_kg_m2: the derived inertia tensor is not finite")
+        _check_tensor(tensor)
         return self
 
     @functools.cached_property
@@ -169,7 +180,7 @@ def _derive(sat: Satellite) -> SatelliteParams:
     centre = 0.5 * (lo + hi)
     extent = hi - lo
     tensor = np.zeros((3, 3))
-    for m, p, s in zip(masses, pos, size):
+    for m, p, s in zip(masses, pos, size):  # parallel-axis theorem about the centre of mass
         a2 = s * s
         own = m / 12.0 * np.diag([a2[1] + a2[2], a2[0] + a2[2], a2[0] + a2[1]])
         d = p - com
@@ -238,8 +249,8 @@ class NrlmsisAtmosphere(_Atmosphere):
     f107a: PositiveFloat = Field(description="81-day average F10.7 [sfu]")
     ap: NonNegativeFloat = Field(description="daily Ap index [-]")
     date: _dt.datetime = Field(description="UTC date and time, ISO 8601")
-    latitude_deg: float = Field(0.0, ge=-90, le=90, description="geodetic latitude [deg]")
-    longitude_deg: float = Field(0.0, ge=-180, le=360, description="longitude [deg]")
+    latitude_deg: Number = Field(0.0, ge=-90, le=90, description="geodetic latitude [deg]")
+    longitude_deg: Number = Field(0.0, ge=-180, le=360, description="longitude [deg]")
 
     def model_kwargs(self) -> dict[str, Any]:
         t = self.date.replace(tzinfo=None) if self.date.tzinfo is None else self.date.astimezone(_dt.timezone.utc).replace(tzinfo=None)
@@ -253,7 +264,7 @@ class TableAtmosphere(_Atmosphere):
 
     model: Literal["table"]
     file: str | None = Field(None, description="CSV path with header altitude_km,density_kg_m3")
-    altitude_km: tuple[float, ...] = Field(description="altitudes, strictly increasing [km]")
+    altitude_km: tuple[Number, ...] = Field(description="altitudes, strictly increasing [km]")
     density_kg_m3: tuple[PositiveFloat, ...] = Field(description="densities [kg/m^3]")
 
     @model_validator(mode="after")
@@ -303,8 +314,8 @@ class Orbit(_Model):
     """Circular orbit."""
 
     altitude_km: PositiveFloat = Field(description="initial altitude above the mean Earth radius [km]")
-    inclination_deg: float = Field(51.6, ge=0.0, le=180.0, description="inclination [deg]")
-    argument_of_latitude_deg: float = Field(0.0, ge=-360.0, le=360.0, description="initial argument of latitude u0 [deg]")
+    inclination_deg: Number = Field(51.6, ge=0.0, le=180.0, description="inclination [deg]")
+    argument_of_latitude_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="initial argument of latitude u0 [deg]")
 
     @property
     def altitude_m(self) -> float:
@@ -322,14 +333,14 @@ class Orbit(_Model):
 class InitialState(_Model):
     """Initial attitude: Euler angles ψ, α, φ (MODEL.md §1) and body rates, or α, α' for planar analyses."""
 
-    alpha_deg: float = Field(0.0, ge=-180.0, le=360.0, description="angle of attack α [deg] (spatial: 0..180)")
-    psi_deg: float = Field(0.0, ge=-360.0, le=360.0, description="precession angle ψ [deg]")
-    phi_deg: float = Field(0.0, ge=-360.0, le=360.0, description="proper-rotation angle φ [deg]")
+    alpha_deg: Number = Field(0.0, ge=-180.0, le=360.0, description="angle of attack α [deg] (spatial: 0..180)")
+    psi_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="precession angle ψ [deg]")
+    phi_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="proper-rotation angle φ [deg]")
     rates_deg_s: Vector3 = Field(Vector3(), description="body rates ω_x, ω_y, ω_z [deg/s], body axes")
     rates_frame: Literal["trajectory", "inertial"] = Field(
         "trajectory", description="rates relative to the trajectory frame (default) or absolute (inertial)"
     )
-    alpha_rate_deg_s: float = Field(0.0, description="α' for planar analyses [deg/s]")
+    alpha_rate_deg_s: Number = Field(0.0, description="α' for planar analyses [deg/s]")
 
     @property
     def alpha_rad(self) -> float:
@@ -357,8 +368,8 @@ class Simulation(_Model):
 
     duration_s: PositiveFloat = Field(description="simulated time [s]")
     output_step_s: PositiveFloat = Field(5.0, description="output (log) step [s]")
-    rtol: float = Field(1e-9, gt=0, lt=1e-2, description="relative tolerance of the adaptive integrator")
-    atol: float = Field(1e-12, gt=0, lt=1e-2, description="absolute tolerance of the adaptive integrator")
+    rtol: Number = Field(1e-9, gt=0, lt=1e-2, description="relative tolerance of the adaptive integrator")
+    atol: Number = Field(1e-12, gt=0, lt=1e-2, description="absolute tolerance of the adaptive integrator")
     integrator: Literal["dopri853", "scipy"] = Field("dopri853", description="compiled Dormand–Prince or scipy DOP853")
     window_s: PositiveFloat | None = Field(None, description="resonance-analysis window [s]; default chosen from ω")
 
@@ -384,10 +395,10 @@ def _range(name: str, lo_min: float | None = None):
 class Requirements(_Model):
     """Resonance-margin requirements checked by ``cubesat-res check``."""
 
-    spin_deg_s: tuple[float, float] = Field(description="[lo, hi] longitudinal spin range the deployer can give [deg/s]")
-    altitude_km: tuple[float, float] = Field(description="[lo, hi] altitude range of the mission [km]")
+    spin_deg_s: tuple[Number, Number] = Field(description="[lo, hi] longitudinal spin range the deployer can give [deg/s]")
+    altitude_km: tuple[Number, Number] = Field(description="[lo, hi] altitude range of the mission [km]")
     precession: Literal["direct", "reverse", "both"] = Field("both", description="precession types to check")
-    margin_pct: float = Field(10.0, ge=0.0, lt=100.0, description="required margin between spin band and critical rates [%]")
+    margin_pct: Number = Field(10.0, ge=0.0, lt=100.0, description="required margin between spin band and critical rates [%]")
 
     _spin = field_validator("spin_deg_s")(_range("spin_deg_s", 0.0))
     _alt = field_validator("altitude_km")(_range("altitude_km", 0.0))
@@ -440,7 +451,7 @@ class FieldModel(_Model):
     """Geomagnetic field model along the orbit."""
 
     model: Literal["dipole"] = Field("dipole", description="centred dipole with IGRF-13 (2020) strength")
-    tilt_deg: float = Field(0.0, ge=0.0, le=180.0, description="dipole axis tilt from Earth's spin axis [deg]")
+    tilt_deg: Number = Field(0.0, ge=0.0, le=180.0, description="dipole axis tilt from Earth's spin axis [deg]")
 
     @property
     def tilt_rad(self) -> float:
@@ -478,8 +489,8 @@ class RelayGains(_Model):
 class RelayTarget(_Model):
     """Target point of the relay law and the box counted as arrival."""
 
-    alpha_deg: float = Field(ge=-180.0, le=360.0, description="α_k [deg]")
-    rate_deg_s: float = Field(0.0, description="α'_k [deg/s]")
+    alpha_deg: Number = Field(ge=-180.0, le=360.0, description="α_k [deg]")
+    rate_deg_s: Number = Field(0.0, description="α'_k [deg/s]")
     tolerance_deg: PositiveFloat = Field(0.5, description="half-width of the target box in α [deg]")
     tolerance_deg_s: PositiveFloat = Field(0.005, description="half-width of the target box in α' [deg/s]")
 
@@ -512,8 +523,8 @@ class ControlRelay(_Model):
 class BoundaryState(_Model):
     """A boundary state of a reorientation."""
 
-    alpha_deg: float = Field(ge=-180.0, le=360.0, description="α [deg], in [-180, 360]")
-    rate_deg_s: float = Field(0.0, description="α' [deg/s]")
+    alpha_deg: Number = Field(ge=-180.0, le=360.0, description="α [deg], in [-180, 360]")
+    rate_deg_s: Number = Field(0.0, description="α' [deg/s]")
 
     @property
     def alpha_rad(self) -> float:
@@ -582,6 +593,8 @@ class Scenario(_Model):
 def _read_yaml(path: Path, what: str = "file") -> Any:
     try:
         text = path.read_text(encoding="utf-8")
+    except ValueError:
+        raise ScenarioError(f"invalid path {str(path)!r}") from None
     except FileNotFoundError:
         raise ScenarioError(f"{path}: {what} not found") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -593,8 +606,8 @@ def _read_yaml(path: Path, what: str = "file") -> Any:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         line = f" line {mark.line + 1}, column {mark.column + 1}:" if mark is not None else ""
         raise ScenarioError(f"{path}: YAML syntax error at{line} {problem}") from None
-    except (ValueError, TypeError, RecursionError) as exc:  # e.g. out-of-range timestamps
-        raise ScenarioError(f"{path}: cannot parse YAML: {exc}") from None
+    except Exception as exc:  # PyYAML raises assorted errors on malformed tagged scalars
+        raise ScenarioError(f"{path}: cannot parse YAML: {type(exc).__name__}: {exc}") from None
 
 
 def _deep_merge(base: dict, over: dict) -> dict:
@@ -609,7 +622,10 @@ def _resolve_reference(value: Any, here: Path, field: str, depth: int = 0) -> An
     if depth > 8:
         raise ScenarioError(f"{here}: {field}: references nest too deeply (a cycle?)")
     if isinstance(value, str):
-        ref = (here.parent / value).resolve()
+        try:
+            ref = (here.parent / value).resolve()
+        except (ValueError, OSError):
+            raise ScenarioError(f"{here}: {field}: invalid path {value!r}") from None
         data = _read_yaml(ref, f"{field} file referenced from {here}")
         if isinstance(data, dict) and field in data and isinstance(data[field], (dict, str)) and len(data) <= 2:
             data = data[field]  # a file holding {satellite: ...} or {environment: ...}
@@ -630,7 +646,10 @@ def _load_table_file(env: Any, here: Path) -> Any:
         return env
     atm = env.get("atmosphere")
     if isinstance(atm, dict) and atm.get("model") == "table" and isinstance(atm.get("file"), str):
-        path = (here.parent / atm["file"]).resolve()
+        try:
+            path = (here.parent / atm["file"]).resolve()
+        except (ValueError, OSError):
+            raise ScenarioError(f"{here}: environment.atmosphere.file: invalid path {atm['file']!r}") from None
         try:
             with path.open(newline="", encoding="utf-8") as fh:
                 rows = list(csv.DictReader(fh))
@@ -646,21 +665,101 @@ def _load_table_file(env: Any, here: Path) -> Any:
     return env
 
 
-def _format_validation_error(path: Path, exc: ValidationError) -> str:
+def _one_line(text: str) -> str:
+    """Make a message printable on one line (escape control characters, line separators)."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+_UNION_FIELDS = {"control", "atmosphere"}
+
+
+def _field_path(loc: tuple) -> tuple:
+    out = []
+    skip_next = False
+    for p in loc:
+        if skip_next:
+            skip_next = False
+            continue
+        if isinstance(p, str) and p.startswith("function-"):
+            continue
+        out.append(p)
+        if p in _UNION_FIELDS:
+            skip_next = True  # pydantic puts the union tag after the field: not a path in the file
+    return tuple(out)
+
+
+def _allowed_keys(loc: tuple, data: Any) -> list[str] | None:
+    """The keys allowed at ``loc`` (the parent of an unknown key), walking the model tree."""
+    import typing
+
+    model: Any = Scenario
+    node = data
+    for p in loc:
+        if isinstance(p, int):
+            node = node[p] if isinstance(node, (list, tuple)) and p < len(node) else None
+            continue
+        fields = getattr(model, "model_fields", None)
+        if fields is None:
+            return None
+        name = next((n for n, f in fields.items() if n == p or f.alias == p), None)
+        if name is None:
+            return None
+        ann = fields[name].annotation
+        node = node.get(p) if isinstance(node, dict) else None
+        model = None
+        for cand in _model_candidates(ann):
+            tag_field = next((n for n in ("mode", "model") if n in cand.model_fields), None)
+            if tag_field is None or not isinstance(node, dict):
+                model = cand
+                break
+            lit = typing.get_args(cand.model_fields[tag_field].annotation)
+            if node.get(tag_field, cand.model_fields[tag_field].default) in lit:
+                model = cand
+                break
+        if model is None:
+            return None
+    fields = getattr(model, "model_fields", None)
+    if fields is None:
+        return None
+    return [f.alias or n for n, f in fields.items()]
+
+
+def _model_candidates(ann: Any) -> list:
+    import typing
+
+    out = []
+    stack = [ann]
+    while stack:
+        a = stack.pop(0)
+        if isinstance(a, type) and issubclass(a, BaseModel):
+            out.append(a)
+            continue
+        stack.extend(typing.get_args(a))
+    return out
+
+
+def _format_validation_error(path: Path, exc: ValidationError, data: Any = None) -> str:
     errors = exc.errors(include_url=False)
     first = errors[0]
-    loc = ".".join(str(p) for p in first["loc"] if not (isinstance(p, str) and p.startswith("function-")))
+    loc_t = _field_path(tuple(first["loc"]))
+    loc = ".".join(str(p) for p in loc_t)
     msg = first["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
     if first["type"] == "extra_forbidden":
-        msg = "unknown key"
-    if first["type"] == "literal_error" and "expected" in first.get("ctx", {}):
-        msg = f"{msg}"
+        allowed = None
+        try:
+            allowed = _allowed_keys(loc_t[:-1], data)
+        except Exception:  # the hint is best effort; the error itself stands
+            allowed = None
+        msg = "unknown key" + (f" (allowed: {', '.join(allowed)})" if allowed else "")
     value = first.get("input")
     shown = ""
-    if first["type"] not in ("missing",) and isinstance(value, (int, float, str)) and not isinstance(value, bool):
+    if first["type"] not in ("missing", "extra_forbidden") and isinstance(value, (int, float, str)) \
+            and not isinstance(value, bool) and len(repr(value)) < 80:
         shown = f" (got {value!r})"
     more = f" [and {len(errors) - 1} more error(s)]" if len(errors) > 1 else ""
-    return f"{path}: {loc or '(top level)'}: {msg}{shown}{more}"
+    return _one_line(f"{path}: {loc or '(top level)'}: {msg}{shown}{more}")
 
 
 def _is_satellite_mapping(data: dict) -> bool:
@@ -677,6 +776,13 @@ def load_scenario(path: str | Path, *, allow_satellite: bool = True) -> Scenario
     ScenarioError
         One line naming the file, the field path and the allowed values or range.
     """
+    try:
+        return _load_scenario(path, allow_satellite=allow_satellite)
+    except ScenarioError as exc:
+        raise ScenarioError(_one_line(str(exc))) from None
+
+
+def _load_scenario(path: str | Path, *, allow_satellite: bool = True) -> Scenario:
     path = Path(path)
     data = _read_yaml(path)
     if data is None:
@@ -710,9 +816,9 @@ def validate_scenario(data: dict, path: str | Path = "<scenario>") -> Scenario:
     try:
         return Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(_format_validation_error(Path(path), exc)) from None
+        raise ScenarioError(_format_validation_error(Path(path), exc, data)) from None
     except (ValueError, TypeError, ArithmeticError, np.linalg.LinAlgError, RecursionError) as exc:
-        raise ScenarioError(f"{path}: {exc}") from None
+        raise ScenarioError(_one_line(f"{path}: {exc}")) from None
 
 
 def default_satellite_path() -> Path:

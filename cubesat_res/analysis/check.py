@@ -71,7 +71,7 @@ def band_distance(rate_rad_s: np.ndarray, lo: float, hi: float) -> np.ndarray:
     r = np.asarray(rate_rad_s, dtype=float)
     below = (lo - r) / lo if lo > 0 else np.where(r < lo, np.inf, 0.0)
     above = (r - hi) / hi if hi > 0 else np.where(r > hi, np.inf, 0.0)
-    return np.where(r < lo, below, np.where(r > hi, above, 0.0))
+    return np.where(np.isnan(r), np.nan, np.where(r < lo, below, np.where(r > hi, above, 0.0)))
 
 
 def _intervals(h: np.ndarray, mask: np.ndarray) -> tuple[tuple[float, float], ...]:

@@ -70,7 +70,7 @@ def critical_text(result: CriticalResult) -> str:
     for prec in PRECESSIONS:
         curves = result.curves_for(prec)
         heads = [c.ratio.label + ("*" if c.excitable else "") for c in curves]
-        width = max(6, max(len(h) for h in heads) + 1)
+        width = max(7, max(len(h) for h in heads) + 1)
         lines.append("")
         lines.append(f"{prec} precession (λ/ω = k_res)")
         lines.append("H [km] " + "".join(h.rjust(width) for h in heads))

@@ -1,0 +1,710 @@
+"""Planned reorientation in the orbit plane: inverse dynamics, time-optimal and minimum-energy programs.
+
+MODEL.md §6 "Reorientation"; Belokonov & Kramlikh 2022, §3.3–3.4. Each method is a function
+``(problem) -> MethodResult`` in :data:`METHODS`; :func:`analyse` runs one of them (or ``all``).
+
+- ``inverse``: the cubic through the boundary conditions and u = J_n(α̃'' − f(α̃)) (T 3.13–3.16);
+  max |u| is checked against u_max and, if it is exceeded, the shortest feasible duration is found by
+  a scan and bisection on T.
+- ``time-optimal``: the analytic bang-bang program of the double integrator (T 3.17–3.28), then the
+  switching-curve feedback flown closed-loop on the full planar model (scipy ``solve_ivp`` with an
+  event at each switch; Filippov sliding where the relay would chatter).
+- ``min-energy``: the Pontryagin boundary-value problem (T 3.29–3.35) solved with ``solve_bvp``,
+  started from the inverse-dynamics solution.
+
+The final-state errors of the programs (``inverse``, ``min-energy``) are those of the program's
+torque u(t) flown open-loop on the planar model with ``solve_ivp`` (DOP853, rtol 1e-10): a check of
+the program on the plant, not just of its own trajectory. Energies are ∫u² dt [N² m² s].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Mapping
+
+import numpy as np
+
+from cubesat_res.errors import AnalysisError, InfeasibleError, ScenarioError
+from cubesat_res.models import reorient as rm
+from cubesat_res.models.planar import planar_rhs, restoring_acceleration
+
+DENSE_POINTS = 20001  # grid for max |u| and the energy quadrature (Simpson); u is smooth on it
+FLIGHT_RTOL = 1e-10
+FLIGHT_ATOL = 1e-12
+BVP_TOL = 1e-8
+BVP_MAX_NODES = 100_000
+FEASIBILITY_RTOL = 1e-9  # |u| ≤ u_max (1 + this): rounding, not a physical margin
+
+
+@dataclass(frozen=True)
+class ReorientProblem:
+    """A planar reorientation: boundary states, torque limit, plant.
+
+    Attributes
+    ----------
+    alpha0_rad, rate0_rad_s : float
+        Initial α [rad] and α' [rad/s].
+    alpha_target_rad, rate_target_rad_s : float
+        Final α [rad] and α' [rad/s] (not wrapped).
+    max_torque_Nm : float
+        u_max [N m].
+    transverse_inertia_kg_m2 : float
+        J_n [kg m²].
+    k_a_per_s2, k_g_per_s2 : float
+        Aerodynamic and gravity-gradient coefficients [1/s²] (0, 0: the double integrator).
+    duration_s : float or None
+        Manoeuvre time T for inverse and min-energy [s].
+    name : str
+        Scenario name.
+    altitude_m : float or None
+        Altitude the coefficients were evaluated at [m] (information only).
+    """
+
+    alpha0_rad: float
+    rate0_rad_s: float
+    alpha_target_rad: float
+    rate_target_rad_s: float
+    max_torque_Nm: float
+    transverse_inertia_kg_m2: float
+    k_a_per_s2: float
+    k_g_per_s2: float
+    duration_s: float | None = None
+    name: str = "reorient"
+    altitude_m: float | None = None
+
+    def __post_init__(self):
+        if not self.max_torque_Nm > 0.0:
+            raise ScenarioError(f"{self.name}: control.max_torque_Nm must be > 0, got {self.max_torque_Nm!r}")
+        if self.duration_s is not None and not self.duration_s > 0.0:
+            raise ScenarioError(f"{self.name}: control.duration_s must be > 0, got {self.duration_s!r}")
+        if not self.transverse_inertia_kg_m2 > 0.0:
+            raise ScenarioError(f"{self.name}: J_n must be > 0")
+
+    @property
+    def control_accel_rad_s2(self) -> float:
+        """a = u_max / J_n [rad/s²]."""
+        return self.max_torque_Nm / self.transverse_inertia_kg_m2
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A sampled reorientation: t [s], α [rad], α' [rad/s], u [N m] (arrays of equal length)."""
+
+    time_s: np.ndarray
+    alpha_rad: np.ndarray
+    rate_rad_s: np.ndarray
+    torque_Nm: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class MethodResult:
+    """One method's outcome.
+
+    Attributes
+    ----------
+    method : str
+        Key in the summary (``inverse``, ``time-optimal``, ``min-energy``, ``inverse-at-time-optimal``).
+    duration_s : float
+        Manoeuvre time [s] (for ``time-optimal``, the closed-loop flight's time to the target).
+    energy_N2m2s : float
+        ∫u² dt [N² m² s].
+    max_torque_Nm : float
+        max |u| [N m].
+    final_alpha_error_rad, final_rate_error_rad_s : float
+        α(T) − α^T [rad], α'(T) − α'^T [rad/s] of the flown program.
+    feasible : bool
+        |u| ≤ u_max throughout (and, for ``time-optimal``, the target reached).
+    trajectory : Trajectory
+        Samples for plots and logs.
+    converged : bool or None
+        ``min-energy`` only: solve_bvp converged.
+    details : Mapping
+        Method-specific numbers (SI), e.g. ``shortest_feasible_duration_s``, ``analytic_duration_s``.
+    """
+
+    method: str
+    duration_s: float
+    energy_N2m2s: float
+    max_torque_Nm: float
+    final_alpha_error_rad: float
+    final_rate_error_rad_s: float
+    feasible: bool
+    trajectory: Trajectory
+    converged: bool | None = None
+    details: Mapping[str, object] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, eq=False)
+class ReorientResult:
+    """All methods run for one problem, in run order."""
+
+    problem: ReorientProblem
+    method: str
+    methods: Mapping[str, MethodResult]
+
+
+# ------------------------------------------------------------------------------------------
+# Problem from a scenario
+# ------------------------------------------------------------------------------------------
+def problem_from_scenario(scenario) -> ReorientProblem:
+    """Build the problem from a validated scenario with ``control.mode: reorient`` and an ``orbit``.
+
+    Raises
+    ------
+    ScenarioError
+        When the control section is not a reorientation.
+    """
+    from cubesat_res.analysis.environment import planar_coefficients
+
+    ctl = scenario.control
+    if getattr(ctl, "mode", None) != "reorient":
+        raise ScenarioError(f"{scenario.name}: reorient needs control.mode: reorient "
+                            f"(got control.mode: {getattr(ctl, 'mode', None)})")
+    coeff = planar_coefficients(scenario)
+    return ReorientProblem(
+        alpha0_rad=ctl.from_.alpha_rad, rate0_rad_s=ctl.from_.rate_rad_s,
+        alpha_target_rad=ctl.to.alpha_rad, rate_target_rad_s=ctl.to.rate_rad_s,
+        max_torque_Nm=float(ctl.max_torque_Nm), transverse_inertia_kg_m2=float(coeff.transverse_inertia_kg_m2),
+        k_a_per_s2=float(coeff.k_a_per_s2), k_g_per_s2=float(coeff.k_g_per_s2),
+        duration_s=None if ctl.duration_s is None else float(ctl.duration_s),
+        name=scenario.name, altitude_m=float(coeff.altitude_m))
+
+
+def _required_duration(p: ReorientProblem, method: str) -> float:
+    if p.duration_s is None:
+        raise ScenarioError(f"{p.name}: control.duration_s is required for --method {method}")
+    return p.duration_s
+
+
+# ------------------------------------------------------------------------------------------
+# Helpers
+# ------------------------------------------------------------------------------------------
+def _energy(time_s: np.ndarray, torque_Nm: np.ndarray) -> float:
+    from scipy.integrate import simpson
+
+    return float(simpson(torque_Nm * torque_Nm, x=time_s))
+
+
+def _fly_open_loop(p: ReorientProblem, torque_of_t: Callable[[float], float], duration_s: float):
+    """Integrate the planar model under a torque program; return (α(T), α'(T))."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(t, y):
+        return planar_rhs(t, y, p.k_a_per_s2, p.k_g_per_s2, 0.0, torque_of_t(t), p.transverse_inertia_kg_m2)
+
+    sol = solve_ivp(rhs, (0.0, duration_s), [p.alpha0_rad, p.rate0_rad_s], method="DOP853",
+                    rtol=FLIGHT_RTOL, atol=FLIGHT_ATOL)
+    if not sol.success or not np.all(np.isfinite(sol.y[:, -1])):
+        from cubesat_res.errors import IntegrationError
+
+        raise IntegrationError(f"{p.name}: open-loop flight of the program failed: {sol.message}")
+    return float(sol.y[0, -1]), float(sol.y[1, -1])
+
+
+def _cubic_torque(p: ReorientProblem, coeffs, t):
+    return rm.inverse_dynamics_torque(t, coeffs, p.k_a_per_s2, p.k_g_per_s2, p.transverse_inertia_kg_m2)
+
+
+def inverse_max_torque_Nm(p: ReorientProblem, duration_s: float) -> float:
+    """max |u| of the inverse-dynamics program of duration T [N m] (T 3.16), on a dense grid."""
+    coeffs = rm.cubic_coefficients(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, duration_s)
+    t = np.linspace(0.0, duration_s, DENSE_POINTS)
+    return float(np.max(np.abs(_cubic_torque(p, coeffs, t))))
+
+
+def shortest_feasible_inverse_duration(p: ReorientProblem, lower_s: float | None = None,
+                                       upper_s: float | None = None) -> float:
+    """Shortest T for which the inverse-dynamics program keeps |u| ≤ u_max [s].
+
+    Scans T upwards on a geometric grid (ratio 1.02) from ``lower_s`` (default: half the double-integrator
+    minimum time, a lower bound up to the disturbances) to ``upper_s`` (default 200 × that time), then
+    bisects between the last infeasible and the first feasible grid point to 1e-6 relative. max |u| need
+    not be monotonic in T: the result is the shortest found on that grid.
+
+    Raises
+    ------
+    InfeasibleError
+        When no T in the range is feasible.
+    """
+    t_star = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s,
+                                     p.max_torque_Nm, p.transverse_inertia_kg_m2).duration_s
+    base = max(t_star, 1.0)
+    lo = 0.5 * base if lower_s is None else lower_s
+    hi = 200.0 * base if upper_s is None else upper_s
+    limit = p.max_torque_Nm * (1.0 + FEASIBILITY_RTOL)
+
+    def ok(T):
+        return inverse_max_torque_Nm(p, T) <= limit
+
+    if ok(lo):
+        return float(lo)
+    prev = lo
+    T = lo
+    while True:
+        T = min(T * 1.02, hi)
+        if ok(T):
+            break
+        if T >= hi:
+            raise InfeasibleError(f"{p.name}: inverse dynamics: no duration in [{lo:.6g}, {hi:.6g}] s keeps "
+                                  f"|u| <= {p.max_torque_Nm:g} N m")
+        prev = T
+    a, b = prev, T
+    while b - a > 1e-6 * b:
+        m = 0.5 * (a + b)
+        a, b = (a, m) if ok(m) else (m, b)
+    return float(b)
+
+
+# ------------------------------------------------------------------------------------------
+# Methods
+# ------------------------------------------------------------------------------------------
+def run_inverse(p: ReorientProblem, duration_s: float | None = None, key: str = "inverse",
+                search: bool = True) -> MethodResult:
+    """Inverse-dynamics program (Belokonov & Kramlikh 2022, eqs (3.13)–(3.16)) of duration T.
+
+    ``duration_s`` defaults to ``p.duration_s``. When max |u| > u_max and ``search`` is set, the
+    shortest feasible duration is in ``details['shortest_feasible_duration_s']`` (None if none found).
+    """
+    T = _required_duration(p, key) if duration_s is None else float(duration_s)
+    coeffs = rm.cubic_coefficients(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
+    t = np.linspace(0.0, T, DENSE_POINTS)
+    alpha, rate, _, _ = rm.cubic_state(t, coeffs)
+    u = _cubic_torque(p, coeffs, t)
+    umax = float(np.max(np.abs(u)))
+    feasible = umax <= p.max_torque_Nm * (1.0 + FEASIBILITY_RTOL)
+    aT, vT = _fly_open_loop(p, lambda tt: float(_cubic_torque(p, coeffs, tt)), T)
+    details: dict[str, object] = {"cubic_coefficients": [float(c) for c in coeffs]}
+    if not feasible and search:
+        try:
+            details["shortest_feasible_duration_s"] = shortest_feasible_inverse_duration(p)
+        except InfeasibleError:
+            details["shortest_feasible_duration_s"] = None
+    step = max(1, (DENSE_POINTS - 1) // 2000)
+    traj = Trajectory(t[::step], alpha[::step], rate[::step], u[::step])
+    return MethodResult(key, T, _energy(t, u), umax, aT - p.alpha_target_rad, vT - p.rate_target_rad_s,
+                        bool(feasible), traj, None, details)
+
+
+@dataclass(frozen=True, eq=False)
+class _Flight:
+    trajectory: Trajectory
+    reached: bool
+    end_time_s: float
+    switches: int
+    sliding_time_s: float
+    final_state: tuple[float, float]
+
+
+def fly_bang_bang(p: ReorientProblem, t_max_s: float, tolerance_rad: float = 1e-7,
+                  tolerance_rad_s: float = 1e-9, max_switches: int = 2000, samples: int = 2000) -> _Flight:
+    """Fly u = −u_max sign(s(α − α^T, α')) closed-loop on the full planar model (T 3.28, MODEL.md §6).
+
+    Each arc of constant torque is integrated with ``solve_ivp`` (DOP853) with a terminal event on
+    s = 0. At a switch, if the new torque would drive the state straight back across s = 0 (the relay
+    would chatter), the state slides along the curve under the equivalent torque
+    u_eq = −sign(α' − α'^T) u_max − J_n f(α) (:func:`cubesat_res.models.reorient.sliding_torque`) until
+    it reaches α' = α'^T (the target) or |u_eq| reaches u_max. The flight stops when the state is
+    within (``tolerance_rad``, ``tolerance_rad_s``) of the target, after ``max_switches`` switches or
+    at ``t_max_s``.
+    """
+    from scipy.integrate import solve_ivp
+
+    a = p.control_accel_rad_s2
+    xT, vT, J, umax = p.alpha_target_rad, p.rate_target_rad_s, p.transverse_inertia_kg_m2, p.max_torque_Nm
+    ka, kg = p.k_a_per_s2, p.k_g_per_s2
+
+    def s_of(y):
+        return float(rm.switching_function(y[0] - xT, y[1], vT, a))
+
+    def sdot(y, u):
+        f = float(restoring_acceleration(y[0], ka, kg))
+        return y[1] + float(rm.switching_function_rate_derivative(y[1], vT, a)) * (f + u / J)
+
+    def ueq(y, b):
+        return float(rm.sliding_torque(y[0], y[1], b, ka, kg, umax, J))
+
+    def close(y):
+        return abs(y[0] - xT) <= tolerance_rad and abs(y[1] - vT) <= tolerance_rad_s
+
+    def decide(y, m_old):
+        m_new = -m_old
+        scale = 1e-9 * (abs(y[1]) + abs(vT)) + 1e-300
+        if sdot(y, m_new * umax) * m_old > scale:  # mode m lives on the side sign(s) = −m
+            return m_new
+        b = float(np.sign(y[1] - vT))
+        if b != 0.0 and abs(ueq(y, b)) <= umax * (1.0 + FEASIBILITY_RTOL):
+            return 0
+        return m_new
+
+    t_span_hint = max(t_max_s, 1.0)
+    ts, als, rts, us = [], [], [], []
+
+    def record(t0, t1, solfun, torque_fn):
+        n = int(min(5000, max(2, samples * (t1 - t0) / t_span_hint)))
+        tt = np.linspace(t0, t1, n)
+        yy = solfun(tt) if t1 > t0 else np.repeat(np.asarray(y)[:, None], n, axis=1)
+        ts.append(tt)
+        als.append(yy[0])
+        rts.append(yy[1])
+        us.append(np.array([torque_fn(yy[:, i]) for i in range(n)]))
+
+    t = 0.0
+    y = np.array([p.alpha0_rad, p.rate0_rad_s], dtype=float)
+    s0 = s_of(y)
+    mode = -1 if s0 > 0 else 1
+    if s0 == 0.0:
+        mode = decide(y, -int(np.sign(-(y[1] - vT)) or 1))
+    branch = float(np.sign(y[1] - vT))
+    switches, sliding_time, reached = 0, 0.0, close(y)
+    while not reached and t < t_max_s and switches <= max_switches:
+        if mode != 0:
+            u = mode * umax
+
+            def rhs(tt, yy, u=u):
+                return planar_rhs(tt, yy, ka, kg, 0.0, u, J)
+
+            # mode m lives on the side sign(s) = −m. If rounding left the start a hair on the wrong side
+            # (a tangency of the arc with the curve), watch for s moving further that way instead of
+            # for a crossing of 0, which would then never be seen.
+            s_start = s_of(y)
+            s_ref = 2.0 * s_start if s_start * mode > 0.0 else 0.0
+
+            def ev_s(tt, yy, s_ref=s_ref):
+                return s_of(yy) - s_ref
+
+            ev_s.terminal = True
+            ev_s.direction = 1.0 if mode == 1 else -1.0
+
+            def ev_v(tt, yy):
+                return yy[1] - vT
+
+            sol = solve_ivp(rhs, (t, t_max_s), y, method="DOP853", rtol=FLIGHT_RTOL, atol=FLIGHT_ATOL,
+                            events=[ev_s, ev_v], dense_output=True)
+            if sol.status < 0:
+                from cubesat_res.errors import IntegrationError
+
+                raise IntegrationError(f"{p.name}: closed-loop flight failed: {sol.message}")
+            end_t, end_y = sol.t[-1], sol.y[:, -1]
+            for te, ye in zip(sol.t_events[1], sol.y_events[1]):
+                if close(ye):
+                    end_t, end_y, reached = float(te), ye, True
+                    break
+            record(t, end_t, sol.sol, lambda yy, u=u: u)
+            t, y = float(end_t), np.array(end_y, dtype=float)
+            if reached or sol.status != 1:
+                break
+            switches += 1
+            if close(y):
+                reached = True
+                break
+            branch = float(np.sign(y[1] - vT))
+            mode = decide(y, mode)
+        else:
+            b = branch if branch != 0.0 else float(np.sign(y[1] - vT))
+
+            def u_slide(yy, b=b):
+                return float(np.clip(ueq(yy, b), -umax, umax))
+
+            def rhs(tt, yy, b=b):
+                return planar_rhs(tt, yy, ka, kg, 0.0, u_slide(yy), J)
+
+            def ev_v(tt, yy):
+                return yy[1] - vT
+
+            ev_v.terminal = True
+
+            def ev_sat(tt, yy, b=b):
+                return umax * (1.0 + FEASIBILITY_RTOL) - abs(ueq(yy, b))
+
+            ev_sat.terminal = True
+            ev_sat.direction = -1.0
+            sol = solve_ivp(rhs, (t, t_max_s), y, method="DOP853", rtol=FLIGHT_RTOL, atol=FLIGHT_ATOL,
+                            events=[ev_v, ev_sat], dense_output=True)
+            if sol.status < 0:
+                from cubesat_res.errors import IntegrationError
+
+                raise IntegrationError(f"{p.name}: closed-loop flight (sliding) failed: {sol.message}")
+            end_t, end_y = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
+            record(t, end_t, sol.sol, u_slide)
+            sliding_time += end_t - t
+            t, y = end_t, end_y
+            if sol.status != 1:
+                break
+            if sol.t_events[0].size:
+                reached = close(y) or abs(y[0] - xT) <= tolerance_rad
+                if not reached:  # crossed α' = α'^T away from the target: continue as a relay
+                    mode = -1 if s_of(y) > 0 else 1
+                    continue
+                break
+            switches += 1
+            m = float(np.sign(ueq(y, b)))
+            mode = int(m if rm.switching_function_rate_derivative(y[1], vT, a) > 0 else -m)
+    traj = Trajectory(np.concatenate(ts) if ts else np.array([0.0]), np.concatenate(als) if als else y[:1],
+                      np.concatenate(rts) if rts else y[1:], np.concatenate(us) if us else np.array([0.0]))
+    return _Flight(traj, bool(reached), float(t), switches, float(sliding_time), (float(y[0]), float(y[1])))
+
+
+def run_time_optimal(p: ReorientProblem, key: str = "time-optimal") -> MethodResult:
+    """Time-optimal bang-bang: analytic double-integrator solution (T 3.17–3.28), then flown closed-loop.
+
+    ``duration_s`` is the closed-loop flight's time to the target on the full planar model;
+    ``details`` holds the analytic ``analytic_duration_s``, ``analytic_switch_time_s``,
+    ``analytic_energy_N2m2s`` (u_max² T*) and ``extra_time_s`` = flight time − T*. The relay's
+    |u| is u_max at every instant (also while it chatters along the curve), so its energy is u_max² × time.
+    """
+    prog = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s,
+                                   p.max_torque_Nm, p.transverse_inertia_kg_m2)
+    t_max = 5.0 * prog.duration_s + 1000.0
+    flight = fly_bang_bang(p, t_max)
+    aT, vT = flight.final_state
+    details = {
+        "analytic_duration_s": prog.duration_s,
+        "analytic_switch_time_s": prog.switch_time_s,
+        "analytic_first_torque_sign": prog.first_sign,
+        "analytic_switch_alpha_rad": prog.switch_alpha_rad,
+        "analytic_switch_rate_rad_s": prog.switch_rate_rad_s,
+        "analytic_energy_N2m2s": p.max_torque_Nm**2 * prog.duration_s,
+        "extra_time_s": flight.end_time_s - prog.duration_s,
+        "reached": flight.reached,
+        "switches": flight.switches,
+        "sliding_time_s": flight.sliding_time_s,
+        "flight_time_limit_s": t_max,
+    }
+    return MethodResult(key, flight.end_time_s, p.max_torque_Nm**2 * flight.end_time_s, p.max_torque_Nm,
+                        aT - p.alpha_target_rad, vT - p.rate_target_rad_s, flight.reached, flight.trajectory,
+                        None, details)
+
+
+def solve_min_energy(p: ReorientProblem, duration_s: float, nodes: int = 101):
+    """Solve the minimum-energy BVP (T 3.29–3.35) with ``scipy.integrate.solve_bvp`` from the inverse-dynamics guess.
+
+    A coarse solve (tol 1e-6; retried on a 10× finer initial mesh if it fails) is refined to ``BVP_TOL``.
+    Returns the scipy result (``sol.sol(τ)`` gives the scaled state of
+    :func:`cubesat_res.models.reorient.min_energy_rhs_scaled`).
+    """
+    from scipy.integrate import solve_bvp
+
+    T = float(duration_s)
+    ka, kg = p.k_a_per_s2, p.k_g_per_s2
+    coeffs = rm.cubic_coefficients(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
+    tau = np.linspace(0.0, 1.0, nodes)
+    alpha, rate, _, _ = rm.cubic_state(tau * T, coeffs)
+    w, mu = rm.inverse_dynamics_costates(tau * T, coeffs, ka, kg)
+    z0 = np.vstack([alpha, T * rate, T**2 * w, T**3 * mu])
+
+    def fun(x, z):
+        return rm.min_energy_rhs_scaled(x, z, T, ka, kg)
+
+    def fun_jac(x, z):
+        from cubesat_res.models.planar import restoring_slope
+
+        n = z.shape[1]
+        jac = np.zeros((4, 4, n))
+        fp = restoring_slope(z[0], ka, kg)
+        # f'' of f = −k_a sin α + |k_g| sin α cos α
+        fpp = ka * np.sin(z[0]) - 2.0 * kg * np.sin(2.0 * z[0])
+        jac[0, 1] = 1.0
+        jac[1, 0] = T * T * fp
+        jac[1, 2] = 1.0
+        jac[2, 3] = -1.0
+        jac[3, 0] = -T * T * fpp * z[2]
+        jac[3, 2] = -T * T * fp
+        return jac
+
+    def bc(za, zb):
+        return rm.min_energy_bc(za, zb, p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
+
+    # Continuation in tolerance: a coarse solve (1e-6) from the cubic, then the fine one from it. Going to
+    # 1e-8 in one step from the guess can spend the whole node budget refining a far-off iterate.
+    sol = solve_bvp(fun, bc, tau, z0, fun_jac=fun_jac, tol=1e-6, bc_tol=1e-6, max_nodes=BVP_MAX_NODES // 5)
+    if not sol.success:
+        tau = np.linspace(0.0, 1.0, 10 * nodes)
+        alpha, rate, _, _ = rm.cubic_state(tau * T, coeffs)
+        w, mu = rm.inverse_dynamics_costates(tau * T, coeffs, ka, kg)
+        z0 = np.vstack([alpha, T * rate, T**2 * w, T**3 * mu])
+        sol = solve_bvp(fun, bc, tau, z0, fun_jac=fun_jac, tol=1e-6, bc_tol=1e-6, max_nodes=BVP_MAX_NODES // 5)
+    if not sol.success or BVP_TOL >= 1e-6:
+        return sol
+    return solve_bvp(fun, bc, sol.x, sol.y, fun_jac=fun_jac, tol=BVP_TOL, bc_tol=BVP_TOL, max_nodes=BVP_MAX_NODES)
+
+
+def run_min_energy(p: ReorientProblem, duration_s: float | None = None, key: str = "min-energy") -> MethodResult:
+    """Minimum-energy program ∫u² dt → min (Belokonov & Kramlikh 2022, eqs (3.29)–(3.35)).
+
+    Raises
+    ------
+    AnalysisError
+        When solve_bvp does not converge.
+    """
+    T = _required_duration(p, key) if duration_s is None else float(duration_s)
+    sol = solve_min_energy(p, T)
+    if not sol.success:
+        raise AnalysisError(f"{p.name}: min-energy: solve_bvp did not converge for T = {T:g} s "
+                            f"({sol.message}; {sol.x.size} nodes)")
+    J = p.transverse_inertia_kg_m2
+    tau = np.linspace(0.0, 1.0, DENSE_POINTS)
+    z = sol.sol(tau)
+    t = tau * T
+    u = J * z[2] / T**2
+    umax = float(np.max(np.abs(u)))
+    aT, vT = _fly_open_loop(p, lambda tt: float(J * sol.sol(tt / T)[2] / T**2), T)
+    step = max(1, (DENSE_POINTS - 1) // 2000)
+    traj = Trajectory(t[::step], z[0][::step], z[1][::step] / T, u[::step])
+    details = {"bvp_nodes": int(sol.x.size), "bvp_max_rms_residual": float(np.max(sol.rms_residuals)),
+               "bvp_message": str(sol.message)}
+    return MethodResult(key, T, _energy(t, u), umax, aT - p.alpha_target_rad, vT - p.rate_target_rad_s,
+                        bool(umax <= p.max_torque_Nm * (1.0 + FEASIBILITY_RTOL)), traj, True, details)
+
+
+def _single(fn):
+    def run(p: ReorientProblem) -> dict[str, MethodResult]:
+        r = fn(p)
+        return {r.method: r}
+
+    run.__doc__ = fn.__doc__
+    return run
+
+
+def run_all(p: ReorientProblem) -> dict[str, MethodResult]:
+    """The three methods and the inverse-dynamics program flown at the time-optimal (analytic) duration."""
+    out = {}
+    out["inverse"] = run_inverse(p)
+    out["time-optimal"] = run_time_optimal(p)
+    out["min-energy"] = run_min_energy(p)
+    t_star = float(out["time-optimal"].details["analytic_duration_s"])
+    out["inverse-at-time-optimal"] = run_inverse(p, duration_s=t_star, key="inverse-at-time-optimal", search=False)
+    return out
+
+
+METHODS: dict[str, Callable[[ReorientProblem], dict[str, MethodResult]]] = {
+    "inverse": _single(run_inverse),
+    "time-optimal": _single(run_time_optimal),
+    "min-energy": _single(run_min_energy),
+    "all": run_all,
+}
+
+
+def analyse(p: ReorientProblem, method: str) -> ReorientResult:
+    """Run ``method`` (a key of :data:`METHODS`) and return every method result it produced.
+
+    A program that breaks the torque limit is marked ``feasible: False``, not raised; see
+    :func:`verdict` for the failure of a method run alone.
+
+    Raises
+    ------
+    AnalysisError
+        ``min-energy`` (alone or in ``all``) when solve_bvp does not converge.
+    ScenarioError
+        Unknown method, or a missing ``control.duration_s``.
+    """
+    if method not in METHODS:
+        raise ScenarioError(f"--method: unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    return ReorientResult(p, method, METHODS[method](p))
+
+
+def verdict(result: ReorientResult) -> str | None:
+    """The failure message of a method run alone (the CLI raises it as InfeasibleError, exit 1), else None.
+
+    - ``inverse``: max |u| > u_max (the message gives the shortest feasible duration found by search);
+    - ``time-optimal``: the closed-loop flight did not reach the target within its time limit.
+    ``min-energy`` only reports whether |u| ≤ u_max, and ``all`` marks infeasible programs in its table.
+    """
+    p = result.problem
+    if result.method == "inverse":
+        r = result.methods["inverse"]
+        if not r.feasible:
+            best = r.details.get("shortest_feasible_duration_s")
+            hint = (f"; the shortest feasible duration is {best:.6g} s" if best is not None
+                    else "; no feasible duration was found by search")
+            return (f"{p.name}: inverse dynamics over T = {r.duration_s:g} s needs max |u| = "
+                    f"{r.max_torque_Nm:.4g} N m > u_max = {p.max_torque_Nm:.4g} N m{hint}")
+    if result.method == "time-optimal":
+        r = result.methods["time-optimal"]
+        if not r.feasible:
+            return (f"{p.name}: time-optimal: the closed-loop flight did not reach the target within "
+                    f"{r.details['flight_time_limit_s']:.6g} s (final errors {math.degrees(r.final_alpha_error_rad):.3g} deg, "
+                    f"{math.degrees(r.final_rate_error_rad_s):.3g} deg/s)")
+    return None
+
+
+# ------------------------------------------------------------------------------------------
+# Summary (plain data for JSON and tables)
+# ------------------------------------------------------------------------------------------
+def _num(x):
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(float(x)) else None
+    if isinstance(x, (list, tuple)):
+        return [_num(v) for v in x]
+    return x
+
+
+def method_summary(r: MethodResult) -> dict:
+    """One method's summary entry (degrees at the edge: errors in deg and deg/s)."""
+    out = {
+        "duration_s": _num(r.duration_s),
+        "energy_N2m2s": _num(r.energy_N2m2s),
+        "max_torque_Nm": _num(r.max_torque_Nm),
+        "final_alpha_error_deg": _num(math.degrees(r.final_alpha_error_rad)),
+        "final_rate_error_deg_s": _num(math.degrees(r.final_rate_error_rad_s)),
+        "feasible": bool(r.feasible),
+    }
+    if r.converged is not None:
+        out["converged"] = bool(r.converged)
+    for k, v in r.details.items():
+        out[k] = _num(v)
+    return out
+
+
+def summary_dict(result: ReorientResult) -> dict:
+    """The ``summary.json`` content: the problem (edge units) and a ``methods`` mapping."""
+    p = result.problem
+    methods = {k: method_summary(v) for k, v in result.methods.items()}
+    out = {
+        "command": "reorient",
+        "scenario": p.name,
+        "method": result.method,
+        "problem": {
+            "from": {"alpha_deg": math.degrees(p.alpha0_rad), "rate_deg_s": math.degrees(p.rate0_rad_s)},
+            "to": {"alpha_deg": math.degrees(p.alpha_target_rad), "rate_deg_s": math.degrees(p.rate_target_rad_s)},
+            "duration_s": p.duration_s,
+            "max_torque_Nm": p.max_torque_Nm,
+            "transverse_inertia_kg_m2": p.transverse_inertia_kg_m2,
+            "k_a_per_s2": p.k_a_per_s2,
+            "k_g_per_s2": p.k_g_per_s2,
+            "altitude_km": None if p.altitude_m is None else p.altitude_m / 1000.0,
+        },
+        "methods": methods,
+    }
+    inv, bb = result.methods.get("inverse-at-time-optimal"), result.methods.get("time-optimal")
+    if inv is not None and bb is not None:
+        e_bb = float(bb.details["analytic_energy_N2m2s"])
+        out["comparison"] = {
+            "duration_s": inv.duration_s,
+            "bang_bang_energy_N2m2s": e_bb,
+            "inverse_energy_N2m2s": inv.energy_N2m2s,
+            "inverse_energy_saving_percent": 100.0 * (e_bb - inv.energy_N2m2s) / e_bb,
+            "note": "inverse dynamics vs the analytic bang-bang at the same (time-optimal) duration; "
+                    "the inverse program breaks the torque limit there (feasible: false)",
+        }
+    return out
+
+
+TABLE_COLUMNS = ("method", "T [s]", "∫u² dt [N²m²s]", "max|u| [N m]", "Δα(T) [deg]", "Δα'(T) [deg/s]", "feasible")
+
+
+def comparison_rows(result: ReorientResult) -> list[tuple[str, ...]]:
+    """Rows of the comparison table (strings, edge units)."""
+    rows = []
+    for k, r in result.methods.items():
+        feas = "yes" if r.feasible else "NO (infeasible)"
+        if r.converged is False:
+            feas += ", not converged"
+        rows.append((k, f"{r.duration_s:.2f}", f"{r.energy_N2m2s:.4e}", f"{r.max_torque_Nm:.4e}",
+                     f"{math.degrees(r.final_alpha_error_rad):+.3e}", f"{math.degrees(r.final_rate_error_rad_s):+.3e}",
+                     feas))
+    return rows

@@ -1,0 +1,359 @@
+"""The one spatial right-hand side: attitude about the centre of mass with orbital decay.
+
+Equations (MODEL.md §1–3):
+
+- kinematics: ``q' = ½ q ⊗ (0, ω_rel)``, ``ω_rel = ω − ω0 (b12, b22, b32)`` (Barinova et al. 2021,
+  eq. (4) in quaternion form), q the body relative to the trajectory frame;
+- dynamics: ``I ω' = M_a + M_g + M_c − ω × (I ω)`` (Barinova et al. 2021, eq. (3)), ω absolute;
+- decay: ``H' = −2 σ q V / g``, ``σ = c0 S̃ S / m`` (Barinova et al. 2021, eq. (12));
+- argument of latitude: ``u' = ω0``.
+
+The trajectory frame turns about ``Y_k`` at the instantaneous orbital rate ``ω0(H) = sqrt(μ / r³)``,
+``r = R_E + H``; the quaternion is relative to that frame and ``u`` integrates its angle, so a
+slowly decaying orbit is handled consistently (the flight-path angle of the decaying orbit,
+``|H'| / V`` ≈ 1e-7 rad, is neglected: the frame stays the circular-orbit frame at the current H).
+
+State vector ``y`` (``N_STATE`` = 9), SI units:
+
+=====  ==========================================================================
+index  meaning
+=====  ==========================================================================
+0–3    quaternion (w, x, y, z) of the body in the trajectory frame [-]
+4–6    absolute body rate ω, body axes [rad/s]
+7      altitude H [m]
+8      argument of latitude u [rad] (angle of the trajectory frame about Y_k)
+=====  ==========================================================================
+
+Parameter vector ``p`` (float64; build it with :func:`build_params`): see the ``P_*`` indices.
+Environment switches are 0/1 entries. The atmosphere is a table of ln ρ on a uniform altitude
+grid (any model of :mod:`cubesat_res.models.atmosphere` sampled once; linear interpolation in
+ln ρ, exact for an exponential atmosphere; one node = constant density).
+
+Control-torque seam: ``p[P_CONTROL_LAW]`` holds an integer law code; :func:`control_torque_nb`
+dispatches on it and receives the law's own parameters ``p[P_CONTROL : P_CONTROL + N_CONTROL]``
+together with the state, the rotation matrix and ω_rel. Code 0 (``"none"``) gives no torque. A
+control module adds its law by a branch there (see that function's docstring).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
+from cubesat_res.models.frames import body_to_traj_nb, dcm_from_euler, njit, quat_from_dcm
+from cubesat_res.models.satellite import SatelliteParams
+from cubesat_res.models.torques import aerodynamic_torque_nb, gravity_gradient_torque_nb
+
+N_STATE = 9
+IDX_Q = 0
+IDX_OMEGA = 4
+IDX_ALT = 7
+IDX_U = 8
+
+P_INERTIA = 0  # 9 entries, inertia tensor row-major [kg m^2]
+P_INERTIA_INV = 9  # 9 entries, its inverse [1/(kg m^2)]
+P_DELTA = 18  # 3 entries, Δ [m]
+P_C0S = 21  # c0 · S [m^2]
+P_KS = 22  # k_s [-]
+P_MASS = 23  # m [kg]
+P_AERO_ON = 24  # 1: aerodynamic torque on
+P_GG_ON = 25  # 1: gravity-gradient torque on
+P_DECAY_ON = 26  # 1: orbital decay on
+P_MU = 27  # μ [m^3/s^2]
+P_RE = 28  # R_E [m]
+P_CONTROL_LAW = 29  # integer code of the control law (CONTROL_LAWS)
+P_CONTROL = 30  # first of N_CONTROL law parameters (meaning defined by the law)
+N_CONTROL = 16
+P_RHO_H0 = P_CONTROL + N_CONTROL  # altitude of the first density node [m]
+P_RHO_DH = P_RHO_H0 + 1  # node spacing [m]
+P_RHO_N = P_RHO_H0 + 2  # number of nodes
+P_RHO_TABLE = P_RHO_H0 + 3  # ln ρ [ln(kg/m^3)] at the nodes follow
+
+#: Control laws known to the right-hand side: name -> integer code in ``p[P_CONTROL_LAW]``.
+CONTROL_NONE = 0
+CONTROL_LAWS = {"none": CONTROL_NONE}
+
+
+@njit(cache=True)
+def density_nb(altitude_m, p):
+    """Density from the ln ρ table in ``p`` [kg/m^3], linear in ln ρ, extrapolated at the ends.
+
+    Parameters
+    ----------
+    altitude_m : float
+        H [m].
+    p : numpy.ndarray
+        Parameter vector (:func:`build_params`).
+    """
+    n = int(p[P_RHO_N])
+    if n == 1:
+        return math.exp(p[P_RHO_TABLE])
+    x = (altitude_m - p[P_RHO_H0]) / p[P_RHO_DH]
+    i = int(math.floor(x))
+    if i < 0:
+        i = 0
+    elif i > n - 2:
+        i = n - 2
+    f = x - i
+    a = p[P_RHO_TABLE + i]
+    return math.exp(a + f * (p[P_RHO_TABLE + i + 1] - a))
+
+
+@njit(cache=True)
+def control_torque_nb(law, t, y, cp, r, wrx, wry, wrz, omega0):
+    """Control torque in body axes [N m], chosen by the integer ``law`` (the control seam).
+
+    Parameters
+    ----------
+    law : int
+        Code from :data:`CONTROL_LAWS` (``p[P_CONTROL_LAW]``).
+    t : float
+        Time [s].
+    y : numpy.ndarray, shape (N_STATE,)
+        State (see the module docstring); ``y[IDX_U]`` is the argument of latitude u [rad],
+        ``y[IDX_ALT]`` the altitude [m], ``y[4:7]`` the absolute rate [rad/s].
+    cp : numpy.ndarray, shape (N_CONTROL,)
+        The law's parameters ``p[P_CONTROL : P_CONTROL + N_CONTROL]`` (layout defined by the law).
+    r : tuple of 9 float
+        ``R = B^T`` body → trajectory, row-major: ``v_traj = R v_body``, ``v_body = R^T v_traj``.
+    wrx, wry, wrz : float
+        ω_rel, body axes [rad/s].
+    omega0 : float
+        Current orbital rate [rad/s] (so ``u' = omega0``).
+
+    Returns
+    -------
+    tuple of 3 float
+        (M_x, M_y, M_z) [N m].
+
+    Notes
+    -----
+    To add a law: give it a new code in :data:`CONTROL_LAWS` and a branch
+    ``elif law == CODE: return my_law_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0)``, with
+    ``my_law_torque_nb`` an ``@njit(cache=True)`` function in the law's own models module (it
+    must not import this module at module level, to avoid a cycle).
+    """
+    return 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def rhs_nb(t, y, p, dydt):
+    """Right-hand side of the spatial motion, written into ``dydt`` (MODEL.md §1–3).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    y : numpy.ndarray, shape (N_STATE,)
+        State (module docstring).
+    p : numpy.ndarray
+        Parameters (:func:`build_params`).
+    dydt : numpy.ndarray, shape (N_STATE,)
+        Output: dy/dt in the units of y per second.
+    """
+    qw, qx, qy, qz = y[0], y[1], y[2], y[3]
+    wx, wy, wz = y[4], y[5], y[6]
+    alt = y[7]
+    mu = p[P_MU]
+    rad = p[P_RE] + alt
+    omega0_sq = mu / (rad * rad * rad)
+    omega0 = math.sqrt(omega0_sq)
+
+    r = body_to_traj_nb(qw, qx, qy, qz)
+    # rows of R: e_v = (b11, b21, b31); orbit normal (b12, b22, b32); e_r = (b13, b23, b33)
+    wrx = wx - omega0 * r[3]
+    wry = wy - omega0 * r[4]
+    wrz = wz - omega0 * r[5]
+
+    dydt[0] = -0.5 * (qx * wrx + qy * wry + qz * wrz)
+    dydt[1] = 0.5 * (qw * wrx + qy * wrz - qz * wry)
+    dydt[2] = 0.5 * (qw * wry + qz * wrx - qx * wrz)
+    dydt[3] = 0.5 * (qw * wrz + qx * wry - qy * wrx)
+
+    mx = 0.0
+    my = 0.0
+    mz = 0.0
+    aero = p[P_AERO_ON] != 0.0
+    decay = p[P_DECAY_ON] != 0.0
+    if aero or decay:
+        rho = density_nb(alt, p)
+        v_sq = mu / rad
+        qdyn = 0.5 * rho * v_sq
+        ax, ay, az, s_tilde = aerodynamic_torque_nb(r[0], r[1], r[2], qdyn, p[P_C0S], p[P_KS],
+                                                    p[P_DELTA], p[P_DELTA + 1], p[P_DELTA + 2])
+        if aero:
+            mx += ax
+            my += ay
+            mz += az
+        if decay:
+            g = mu / (rad * rad)
+            sigma = p[P_C0S] * s_tilde / p[P_MASS]
+            dydt[7] = -2.0 * sigma * qdyn * math.sqrt(v_sq) / g
+        else:
+            dydt[7] = 0.0
+    else:
+        dydt[7] = 0.0
+    if p[P_GG_ON] != 0.0:
+        gx, gy, gz = gravity_gradient_torque_nb(r[6], r[7], r[8], p[P_INERTIA:P_INERTIA + 9], omega0_sq)
+        mx += gx
+        my += gy
+        mz += gz
+    law = int(p[P_CONTROL_LAW])
+    if law != CONTROL_NONE:
+        cx, cy, cz = control_torque_nb(law, t, y, p[P_CONTROL:P_CONTROL + N_CONTROL], r, wrx, wry, wrz,
+                                       omega0)
+        mx += cx
+        my += cy
+        mz += cz
+
+    # gyroscopic term: M − ω × (I ω)
+    hx = p[0] * wx + p[1] * wy + p[2] * wz
+    hy = p[3] * wx + p[4] * wy + p[5] * wz
+    hz = p[6] * wx + p[7] * wy + p[8] * wz
+    tx = mx - (wy * hz - wz * hy)
+    ty = my - (wz * hx - wx * hz)
+    tz = mz - (wx * hy - wy * hx)
+    j = P_INERTIA_INV
+    dydt[4] = p[j] * tx + p[j + 1] * ty + p[j + 2] * tz
+    dydt[5] = p[j + 3] * tx + p[j + 4] * ty + p[j + 5] * tz
+    dydt[6] = p[j + 6] * tx + p[j + 7] * ty + p[j + 8] * tz
+    dydt[8] = omega0
+
+
+def rhs(t, y, p):
+    """Python-callable wrapper of :func:`rhs_nb` returning a new array (for scipy's solvers).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    y : array_like, shape (N_STATE,)
+        State.
+    p : numpy.ndarray
+        Parameters.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N_STATE,)
+        dy/dt.
+    """
+    out = np.empty(N_STATE)
+    rhs_nb(float(t), np.ascontiguousarray(y, dtype=float), p, out)
+    return out
+
+
+def orbital_rate_rad_s(altitude_m):
+    """ω0 = sqrt(μ / (R_E + H)³) [rad/s] (MODEL.md §1).
+
+    Parameters
+    ----------
+    altitude_m : array_like
+        H [m].
+    """
+    return np.sqrt(MU_EARTH_M3_S2 / (R_EARTH_M + np.asarray(altitude_m, dtype=float)) ** 3)
+
+
+def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodynamics=True,
+                 gravity_gradient=True, orbital_decay=True, control_law="none", control_params=None,
+                 table_step_m=50.0):
+    """Assemble the parameter vector of :func:`rhs_nb`.
+
+    Parameters
+    ----------
+    sat : SatelliteParams
+        Mass properties [kg, kg m^2], geometry [m, m^2], c0, k_s, Δ [m] (body axes).
+    density_fn : callable
+        ρ(H) [kg/m^3] for H [m], vectorised.
+    altitude_range_m : tuple of float
+        (H_lo, H_hi) [m] over which the density is tabulated; with ``orbital_decay`` False only
+        ``H_hi`` is used (constant density at the fixed altitude).
+    aerodynamics, gravity_gradient, orbital_decay : bool
+        Environment switches (scenario ``environment``).
+    control_law : str
+        A key of :data:`CONTROL_LAWS`.
+    control_params : array_like, optional
+        Up to ``N_CONTROL`` law parameters (units defined by the law).
+    table_step_m : float
+        Node spacing of the ln ρ table [m]; 50 m keeps the linear-in-ln ρ interpolation error
+        below 1e-6 relative for scale heights above 30 km.
+
+    Returns
+    -------
+    numpy.ndarray
+        p (float64).
+    """
+    if control_law not in CONTROL_LAWS:
+        raise ValueError(f"control_law must be one of {sorted(CONTROL_LAWS)}, got {control_law!r}")
+    inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
+    lo, hi = float(altitude_range_m[0]), float(altitude_range_m[1])
+    if orbital_decay and hi > lo:
+        n = int(math.ceil((hi - lo) / table_step_m)) + 1
+        nodes = lo + table_step_m * np.arange(n)
+        dh = table_step_m
+    else:
+        nodes = np.array([hi])
+        dh = 1.0
+    rho = np.asarray(density_fn(nodes), dtype=float).reshape(nodes.shape)
+    if not np.all(np.isfinite(rho)) or np.any(rho <= 0.0):
+        raise ValueError("the density model returned a non-positive or non-finite density")
+    p = np.zeros(P_RHO_TABLE + nodes.size)
+    p[P_INERTIA:P_INERTIA + 9] = inertia.ravel()
+    p[P_INERTIA_INV:P_INERTIA_INV + 9] = np.linalg.inv(inertia).ravel()
+    p[P_DELTA:P_DELTA + 3] = np.asarray(sat.com_offset_m, dtype=float)
+    p[P_C0S] = sat.drag_coefficient * sat.reference_area_m2
+    p[P_KS] = sat.side_area_ratio
+    p[P_MASS] = sat.mass_kg
+    p[P_AERO_ON] = float(bool(aerodynamics))
+    p[P_GG_ON] = float(bool(gravity_gradient))
+    p[P_DECAY_ON] = float(bool(orbital_decay))
+    p[P_MU] = MU_EARTH_M3_S2
+    p[P_RE] = R_EARTH_M
+    p[P_CONTROL_LAW] = CONTROL_LAWS[control_law]
+    if control_params is not None:
+        cp = np.asarray(control_params, dtype=float).ravel()
+        if cp.size > N_CONTROL:
+            raise ValueError(f"at most {N_CONTROL} control parameters")
+        p[P_CONTROL:P_CONTROL + cp.size] = cp
+    p[P_RHO_H0] = nodes[0]
+    p[P_RHO_DH] = dh
+    p[P_RHO_N] = nodes.size
+    p[P_RHO_TABLE:] = np.log(rho)
+    return p
+
+
+def initial_state(psi_rad, alpha_rad, phi_rad, rates_rad_s, altitude_m, *, rates_frame="trajectory",
+                  u0_rad=0.0):
+    """Initial state vector from the Euler angles and the body rates.
+
+    Parameters
+    ----------
+    psi_rad, alpha_rad, phi_rad : float
+        ψ, α, φ [rad] (MODEL.md §1).
+    rates_rad_s : array_like, shape (3,)
+        Body rates in body axes [rad/s]: relative to the trajectory frame (``rates_frame =
+        "trajectory"``, the paper's convention, MODEL.md §2) or absolute (``"inertial"``).
+    altitude_m : float
+        H0 [m].
+    rates_frame : str
+        "trajectory" | "inertial".
+    u0_rad : float
+        Initial argument of latitude [rad].
+
+    Returns
+    -------
+    numpy.ndarray, shape (N_STATE,)
+    """
+    b = dcm_from_euler(psi_rad, alpha_rad, phi_rad)
+    w = np.asarray(rates_rad_s, dtype=float).reshape(3)
+    if rates_frame == "trajectory":
+        w = w + float(orbital_rate_rad_s(altitude_m)) * b[:, 1]
+    elif rates_frame != "inertial":
+        raise ValueError(f"rates_frame must be 'trajectory' or 'inertial', got {rates_frame!r}")
+    y = np.empty(N_STATE)
+    y[0:4] = quat_from_dcm(b)
+    y[4:7] = w
+    y[7] = altitude_m
+    y[8] = u0_rad
+    return y

@@ -1,0 +1,424 @@
+"""Geomagnetic dipole field along a circular orbit and the B-dot law (Belokonov & Kramlikh 2022, §3.1; MODEL.md §6).
+
+Frames
+------
+- ECI: z along Earth's spin axis, x towards the (arbitrary) epoch's reference direction.
+- Orbit: circular, inclination i, right ascension of the ascending node Ω, argument of latitude u.
+  Unit vectors in ECI: r̂ = cos u n̂ + sin u m̂ (radial, = Z_k), v̂ = −sin u n̂ + cos u m̂ (= X_k),
+  ĥ = r̂ × v̂ (= Y_k), with n̂ = (cos Ω, sin Ω, 0) the node and m̂ = ĥ × n̂. These are the trajectory-frame axes
+  of :mod:`cubesat_res.models.frames` (X_k along the velocity, Z_k radially out, Y_k = Z_k × X_k).
+
+Field
+-----
+Centred dipole, B(r) = B0 (R_E / r)³ [3 (d̂·r̂) r̂ − d̂], d̂ the unit dipole moment. With the IGRF-13 (2020)
+degree-1 Gauss coefficients the moment is ∝ (g11, h11, g10) in Earth-fixed axes (the potential
+a (a/r)² [g10 cos θ + (g11 cos λ + h11 sin λ) sin θ] is that of a dipole with those components), so it points to
+the southern hemisphere: d̂ = (sin θ_d cos λ_d, sin θ_d sin λ_d, −cos θ_d), θ_d the tilt
+(``constants.DIPOLE_TILT_RAD`` ≈ 9.4°), λ_d(t) = λ_d0 + ω_E t its ECI longitude turning with the Earth.
+B0 = ``constants.DIPOLE_B0_T``. Aligned dipole (θ_d = 0) in trajectory axes:
+B = B0 (R_E/r)³ (sin i cos u, cos i, −2 sin i sin u).
+
+B-dot (T 3.2–3.4)
+-----------------
+m = −k Ḃ_b (Ḃ_b the rate of the body-axis components of B), per-axis saturation, torque M = m × B_b (T 3.3).
+Ḃ_b = B_tb Ḃ_t − ω_rel × B_b, with B_tb the DCM trajectory → body and ω_rel the body rate relative to the
+trajectory frame. The "ideal" law keeps only the rotation term, Ḃ_b ≈ −ω × B_b (a field fixed in inertial
+space), for which ω·M = −k |ω × B|² ≤ 0 — also with per-axis saturation, since clipping keeps every
+component's sign. (T 3.5) is garbled in print and is not used; the torque follows from the field model.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cubesat_res.constants import DIPOLE_B0_T, IGRF2020_G11_T, IGRF2020_H11_T, R_EARTH_M
+from cubesat_res.models.frames import njit
+
+# [rad/s] Earth's rotation rate (sidereal), IERS Conventions (2010), Table 1.1 (nominal mean angular velocity).
+# Not yet in cubesat_res.constants (reported to the lead).
+EARTH_ROTATION_RAD_S = 7.292115e-5
+
+# [rad] Earth-fixed longitude of the horizontal part of the IGRF-13 (2020) dipole moment, atan2(h11, g11) ≈ 107.3°
+# (the north geomagnetic pole is opposite, ≈ 72.7° W).
+DIPOLE_LONGITUDE_RAD = math.atan2(IGRF2020_H11_T, IGRF2020_G11_T)
+
+
+def orbit_axes_eci(u_rad, inclination_rad, raan_rad=0.0):
+    """Trajectory-frame axes (X_k = v̂, Y_k = ĥ, Z_k = r̂) in ECI along a circular orbit.
+
+    Parameters
+    ----------
+    u_rad : array_like
+        Argument of latitude u [rad].
+    inclination_rad : float
+        i [rad].
+    raan_rad : float
+        Ω [rad].
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        Columns X_k, Y_k, Z_k in ECI: ``v_eci = E @ v_traj``.
+    """
+    u = np.asarray(u_rad, dtype=float)
+    ci, si = math.cos(inclination_rad), math.sin(inclination_rad)
+    co, so = math.cos(raan_rad), math.sin(raan_rad)
+    node = np.array([co, so, 0.0])
+    normal = np.array([so * si, -co * si, ci])
+    mid = np.cross(normal, node)
+    cu, su = np.cos(u)[..., None], np.sin(u)[..., None]
+    r_hat = cu * node + su * mid
+    v_hat = -su * node + cu * mid
+    h_hat = np.broadcast_to(normal, r_hat.shape)
+    return np.stack([v_hat, h_hat, r_hat], axis=-1)
+
+
+def dipole_axis_eci(t_s, tilt_rad, longitude0_rad=DIPOLE_LONGITUDE_RAD, earth_rate_rad_s=EARTH_ROTATION_RAD_S):
+    """Unit dipole moment d̂ in ECI, turning with the Earth (module docstring; IGRF-13 degree 1).
+
+    Parameters
+    ----------
+    t_s : array_like
+        Time since the epoch at which Earth-fixed and ECI x coincide [s].
+    tilt_rad : float
+        θ_d, angle between −d̂ and the spin axis [rad] (0: aligned).
+    longitude0_rad : float
+        λ_d at t = 0 [rad].
+    earth_rate_rad_s : float
+        ω_E [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        d̂ [-], ECI.
+    """
+    lam = longitude0_rad + earth_rate_rad_s * np.asarray(t_s, dtype=float)
+    st, ct = math.sin(tilt_rad), math.cos(tilt_rad)
+    return np.stack([st * np.cos(lam), st * np.sin(lam), np.full_like(lam, -ct)], axis=-1)
+
+
+def dipole_field_eci_T(position_m, dipole_axis, b0_T=DIPOLE_B0_T, reference_radius_m=R_EARTH_M):
+    """Centred-dipole field B = B0 (R/r)³ [3 (d̂·r̂) r̂ − d̂] [T], ECI.
+
+    Parameters
+    ----------
+    position_m : array_like, shape (..., 3)
+        Position, ECI [m].
+    dipole_axis : array_like, shape (..., 3)
+        Unit dipole moment d̂, ECI [-].
+    b0_T : float
+        Equatorial surface field of the dipole [T] (IGRF-13 2020: ``DIPOLE_B0_T``).
+    reference_radius_m : float
+        R [m] (the Earth radius of the coefficients; the project uses the mean radius).
+    """
+    r = np.asarray(position_m, dtype=float)
+    d = np.asarray(dipole_axis, dtype=float)
+    rn = np.linalg.norm(r, axis=-1, keepdims=True)
+    rh = r / rn
+    k = b0_T * (reference_radius_m / rn) ** 3
+    return k * (3.0 * np.sum(d * rh, axis=-1, keepdims=True) * rh - d)
+
+
+def field_trajectory_frame_T(t_s, radius_m, orbital_rate_rad_s, inclination_rad, u0_rad=0.0, raan_rad=0.0,
+                             tilt_rad=0.0, longitude0_rad=DIPOLE_LONGITUDE_RAD,
+                             earth_rate_rad_s=EARTH_ROTATION_RAD_S, b0_T=DIPOLE_B0_T,
+                             reference_radius_m=R_EARTH_M):
+    """Dipole field and the rate of its components in the trajectory frame along a circular orbit.
+
+    u = u0 + ω0 t. Ḃ_t = E^T Ḃ_eci − Ω_t × B_t with Ω_t = (0, ω0, 0) the frame's rotation, and
+    Ḃ_eci = K [3 (ḋ·r̂ + d̂·ṙ̂) r̂ + 3 (d̂·r̂) ṙ̂ − ḋ], ṙ̂ = ω0 v̂, ḋ = ω_E ẑ × d̂ (K = B0 (R/r)³, r constant).
+
+    Parameters
+    ----------
+    t_s : array_like
+        Time [s].
+    radius_m : float
+        Orbit radius r = R_E + H [m].
+    orbital_rate_rad_s : float
+        ω0 [rad/s].
+    inclination_rad, u0_rad, raan_rad : float
+        i, u at t = 0, Ω [rad].
+    tilt_rad, longitude0_rad, earth_rate_rad_s : float
+        Dipole tilt [rad], its ECI longitude at t = 0 [rad], Earth's rate [rad/s] (see :func:`dipole_axis_eci`).
+    b0_T, reference_radius_m : float
+        Dipole strength [T] and reference radius [m].
+
+    Returns
+    -------
+    tuple of numpy.ndarray, shape (..., 3)
+        (B_t [T], Ḃ_t [T/s]) in trajectory axes (X_k along the velocity, Y_k orbit normal, Z_k radial).
+    """
+    t = np.asarray(t_s, dtype=float)
+    w0 = orbital_rate_rad_s
+    axes = orbit_axes_eci(u0_rad + w0 * t, inclination_rad, raan_rad)
+    v_hat, r_hat = axes[..., :, 0], axes[..., :, 2]
+    d = dipole_axis_eci(t, tilt_rad, longitude0_rad, earth_rate_rad_s)
+    d_dot = earth_rate_rad_s * np.stack([-d[..., 1], d[..., 0], np.zeros_like(d[..., 2])], axis=-1)
+    k = b0_T * (reference_radius_m / radius_m) ** 3
+    dr = np.sum(d * r_hat, axis=-1, keepdims=True)
+    r_hat_dot = w0 * v_hat
+    b_eci = k * (3.0 * dr * r_hat - d)
+    dr_dot = np.sum(d_dot * r_hat + d * r_hat_dot, axis=-1, keepdims=True)
+    b_eci_dot = k * (3.0 * dr_dot * r_hat + 3.0 * dr * r_hat_dot - d_dot)
+    et = np.swapaxes(axes, -1, -2)
+    b_t = np.einsum("...ij,...j->...i", et, b_eci)
+    omega_t = np.zeros_like(b_t)
+    omega_t[..., 1] = w0
+    b_t_dot = np.einsum("...ij,...j->...i", et, b_eci_dot) - np.cross(omega_t, b_t)
+    return b_t, b_t_dot
+
+
+def field_rate_body_T_s(field_rate_traj_in_body_T_s, field_body_T, omega_rel_rad_s):
+    """Rate of the body-axis field components, Ḃ_b = B_tb Ḃ_t − ω_rel × B_b [T/s].
+
+    Parameters
+    ----------
+    field_rate_traj_in_body_T_s : array_like, shape (..., 3)
+        B_tb Ḃ_t: the trajectory-frame component rates rotated into body axes [T/s].
+    field_body_T : array_like, shape (..., 3)
+        B_b [T], body axes.
+    omega_rel_rad_s : array_like, shape (..., 3)
+        Body rate relative to the trajectory frame, body axes [rad/s].
+    """
+    return np.asarray(field_rate_traj_in_body_T_s, float) - np.cross(omega_rel_rad_s, field_body_T)
+
+
+def bdot_dipole_Am2(field_rate_body_T_s, gain, max_dipole_Am2=None):
+    """B-dot dipole m = −k Ḃ_b with per-axis saturation [A m^2] (Belokonov & Kramlikh 2022, eq. (3.2)).
+
+    Parameters
+    ----------
+    field_rate_body_T_s : array_like, shape (..., 3)
+        Ḃ_b [T/s], body axes.
+    gain : float
+        k [A m^2 s / T] (> 0).
+    max_dipole_Am2 : float or None
+        Per-axis limit |m_i| ≤ m_max [A m^2]; None: unlimited.
+    """
+    m = -gain * np.asarray(field_rate_body_T_s, dtype=float)
+    if max_dipole_Am2 is not None:
+        m = np.clip(m, -max_dipole_Am2, max_dipole_Am2)
+    return m
+
+
+def ideal_bdot_dipole_Am2(omega_rad_s, field_body_T, gain, max_dipole_Am2=None):
+    """Ideal B-dot, Ḃ_b ≈ −ω × B_b, so m = k ω × B_b, saturated per axis [A m^2] (T 3.2 for a fixed field).
+
+    Parameters
+    ----------
+    omega_rad_s : array_like, shape (..., 3)
+        Body rate relative to the field (inertial when the field is fixed), body axes [rad/s].
+    field_body_T : array_like, shape (..., 3)
+        B_b [T].
+    gain : float
+        k [A m^2 s / T].
+    max_dipole_Am2 : float or None
+        Per-axis limit [A m^2].
+    """
+    return bdot_dipole_Am2(-np.cross(omega_rad_s, field_body_T), gain, max_dipole_Am2)
+
+
+def magnetic_torque_Nm(dipole_Am2, field_body_T):
+    """M = m × B [N m], body axes (Belokonov & Kramlikh 2022, eqs (3.3)–(3.4)).
+
+    Parameters
+    ----------
+    dipole_Am2 : array_like, shape (..., 3)
+        m [A m^2].
+    field_body_T : array_like, shape (..., 3)
+        B [T].
+    """
+    return np.cross(dipole_Am2, field_body_T)
+
+
+def planar_field_rate_coefficient(u_rad, radius_m, inclination_rad, b0_T=DIPOLE_B0_T, reference_radius_m=R_EARTH_M):
+    """|B_⊥|² = B_x² + B_z² of the aligned dipole in the orbit plane [T^2] (for the planar B-dot model).
+
+    For rotation α' about the orbit normal, the ideal law gives the torque about the normal
+    M = −k α' (B_x² + B_z²) = −k α' B0² (R/r)⁶ sin² i (cos² u + 4 sin² u): a time-varying damping
+    k_d(t) = k |B_⊥|² / J_n of the planar model (orbital motion of the field neglected, as the textbook
+    neglects the orbital rate, T §1.4).
+
+    Parameters
+    ----------
+    u_rad : array_like
+        Argument of latitude [rad].
+    radius_m : float
+        Orbit radius [m].
+    inclination_rad : float
+        i [rad].
+    b0_T, reference_radius_m : float
+        Dipole strength [T], reference radius [m].
+    """
+    u = np.asarray(u_rad, dtype=float)
+    k = b0_T * (reference_radius_m / radius_m) ** 3
+    return (k * math.sin(inclination_rad)) ** 2 * (np.cos(u) ** 2 + 4.0 * np.sin(u) ** 2)
+
+
+FIELD_MODELS = {"dipole": field_trajectory_frame_T}
+
+
+# --------------------------------------------------------------------------------------------
+# Compiled B-dot torque for the spatial right-hand side (cubesat_res.models.dynamics control seam)
+# --------------------------------------------------------------------------------------------
+#: Layout of the B-dot law's parameters ``cp`` (``p[P_CONTROL:]`` of the spatial right-hand side).
+BDOT_GAIN = 0  # k [A m^2 s/T]
+BDOT_MAX_DIPOLE = 1  # per-axis limit [A m^2]; <= 0: unlimited
+BDOT_INCLINATION = 2  # i [rad]
+BDOT_RAAN = 3  # Ω [rad]
+BDOT_TILT = 4  # dipole tilt θ_d [rad]
+BDOT_LONGITUDE0 = 5  # dipole ECI longitude at t = 0 [rad]
+BDOT_EARTH_RATE = 6  # ω_E [rad/s]
+BDOT_B0 = 7  # dipole strength [T]
+BDOT_RADIUS0 = 8  # reference radius of the field and of the orbit, r = R + H [m]
+BDOT_IDEAL = 9  # 1: ideal law Ḃ_b = −ω × B_b (field fixed in inertial space); 0: full Ḃ_b
+N_BDOT_PARAMS = 10
+
+
+def bdot_params(gain, max_dipole_Am2, inclination_rad, raan_rad=0.0, tilt_rad=0.0,
+                longitude0_rad=DIPOLE_LONGITUDE_RAD, earth_rate_rad_s=EARTH_ROTATION_RAD_S, b0_T=DIPOLE_B0_T,
+                reference_radius_m=R_EARTH_M, ideal=False):
+    """Parameter vector of :func:`bdot_torque_nb` (layout ``BDOT_*``).
+
+    Parameters
+    ----------
+    gain : float
+        k [A m^2 s / T].
+    max_dipole_Am2 : float or None
+        Per-axis limit [A m^2]; None: unlimited.
+    inclination_rad, raan_rad, tilt_rad, longitude0_rad : float
+        Orbit and dipole geometry [rad] (see :func:`field_trajectory_frame_T`).
+    earth_rate_rad_s, b0_T, reference_radius_m : float
+        ω_E [rad/s], B0 [T], R [m].
+    ideal : bool
+        Use Ḃ_b = −ω × B_b (absolute ω) instead of the full rate of the body-axis components.
+    """
+    cp = np.zeros(N_BDOT_PARAMS)
+    cp[BDOT_GAIN] = gain
+    cp[BDOT_MAX_DIPOLE] = -1.0 if max_dipole_Am2 is None else max_dipole_Am2
+    cp[BDOT_INCLINATION] = inclination_rad
+    cp[BDOT_RAAN] = raan_rad
+    cp[BDOT_TILT] = tilt_rad
+    cp[BDOT_LONGITUDE0] = longitude0_rad
+    cp[BDOT_EARTH_RATE] = earth_rate_rad_s
+    cp[BDOT_B0] = b0_T
+    cp[BDOT_RADIUS0] = reference_radius_m
+    cp[BDOT_IDEAL] = 1.0 if ideal else 0.0
+    return cp
+
+
+@njit(cache=True)
+def field_body_nb(t, u, altitude_m, cp, r, wrx, wry, wrz, omega0):
+    """Dipole field and the rate of its body-axis components, scalar compiled version.
+
+    Same model as :func:`field_trajectory_frame_T` followed by :func:`field_rate_body_T_s`.
+
+    Parameters
+    ----------
+    t : float
+        Time [s] (turns the tilted dipole with the Earth).
+    u : float
+        Argument of latitude [rad].
+    altitude_m : float
+        H [m]; r = cp[BDOT_RADIUS0] + H.
+    cp : numpy.ndarray
+        ``BDOT_*`` parameters.
+    r : tuple of 9 float
+        ``R`` body → trajectory, row-major (``v_body = R^T v_traj``).
+    wrx, wry, wrz : float
+        ω_rel (body relative to the trajectory frame), body axes [rad/s].
+    omega0 : float
+        Orbital rate [rad/s].
+
+    Returns
+    -------
+    tuple of 6 float
+        (B_bx, B_by, B_bz) [T], (Ḃ_bx, Ḃ_by, Ḃ_bz) [T/s], body axes.
+    """
+    inc = cp[BDOT_INCLINATION]
+    ci, si = math.cos(inc), math.sin(inc)
+    co, so = math.cos(cp[BDOT_RAAN]), math.sin(cp[BDOT_RAAN])
+    nx, ny = co, so  # node (z = 0)
+    hx, hy, hz = so * si, -co * si, ci  # orbit normal
+    mx, my, mz = hy * 0.0 - hz * ny, hz * nx - hx * 0.0, hx * ny - hy * nx  # h × n
+    cu, su = math.cos(u), math.sin(u)
+    rx, ry, rz = cu * nx + su * mx, cu * ny + su * my, su * mz
+    vx, vy, vz = -su * nx + cu * mx, -su * ny + cu * my, cu * mz
+    st, ct = math.sin(cp[BDOT_TILT]), math.cos(cp[BDOT_TILT])
+    we = cp[BDOT_EARTH_RATE]
+    lam = cp[BDOT_LONGITUDE0] + we * t
+    dx, dy, dz = st * math.cos(lam), st * math.sin(lam), -ct
+    ddx, ddy = -we * dy, we * dx
+    rad = cp[BDOT_RADIUS0] + altitude_m
+    q = cp[BDOT_RADIUS0] / rad
+    k = cp[BDOT_B0] * q * q * q
+    dr = dx * rx + dy * ry + dz * rz
+    bx, by, bz = k * (3.0 * dr * rx - dx), k * (3.0 * dr * ry - dy), k * (3.0 * dr * rz - dz)
+    # ṙ̂ = ω0 v̂
+    dr_dot = ddx * rx + ddy * ry + omega0 * (dx * vx + dy * vy + dz * vz)
+    bdx = k * (3.0 * dr_dot * rx + 3.0 * dr * omega0 * vx - ddx)
+    bdy = k * (3.0 * dr_dot * ry + 3.0 * dr * omega0 * vy - ddy)
+    bdz = k * (3.0 * dr_dot * rz + 3.0 * dr * omega0 * vz)
+    # trajectory components (X_k = v̂, Y_k = ĥ, Z_k = r̂) and their rates (frame turns at ω0 about Y_k)
+    btx, bty, btz = vx * bx + vy * by + vz * bz, hx * bx + hy * by + hz * bz, rx * bx + ry * by + rz * bz
+    dtx = vx * bdx + vy * bdy + vz * bdz - omega0 * btz
+    dty = hx * bdx + hy * bdy + hz * bdz
+    dtz = rx * bdx + ry * bdy + rz * bdz + omega0 * btx
+    # body components: v_body = R^T v_traj
+    bbx = r[0] * btx + r[3] * bty + r[6] * btz
+    bby = r[1] * btx + r[4] * bty + r[7] * btz
+    bbz = r[2] * btx + r[5] * bty + r[8] * btz
+    gx = r[0] * dtx + r[3] * dty + r[6] * dtz
+    gy = r[1] * dtx + r[4] * dty + r[7] * dtz
+    gz = r[2] * dtx + r[5] * dty + r[8] * dtz
+    # Ḃ_b = R^T Ḃ_t − ω_rel × B_b
+    gx -= wry * bbz - wrz * bby
+    gy -= wrz * bbx - wrx * bbz
+    gz -= wrx * bby - wry * bbx
+    return bbx, bby, bbz, gx, gy, gz
+
+
+@njit(cache=True)
+def bdot_dipole_nb(t, u, altitude_m, cp, r, wx, wy, wz, wrx, wry, wrz, omega0):
+    """B-dot dipole m = −k Ḃ_b with per-axis saturation, and the body field (T 3.2), compiled.
+
+    Parameters
+    ----------
+    t, u, altitude_m, cp, r, wrx, wry, wrz, omega0
+        As :func:`field_body_nb`.
+    wx, wy, wz : float
+        Absolute body rate [rad/s] (used by the ideal law).
+
+    Returns
+    -------
+    tuple of 6 float
+        (m_x, m_y, m_z) [A m^2], (B_bx, B_by, B_bz) [T].
+    """
+    bbx, bby, bbz, gx, gy, gz = field_body_nb(t, u, altitude_m, cp, r, wrx, wry, wrz, omega0)
+    if cp[BDOT_IDEAL] != 0.0:
+        gx = -(wy * bbz - wz * bby)
+        gy = -(wz * bbx - wx * bbz)
+        gz = -(wx * bby - wy * bbx)
+    kg = cp[BDOT_GAIN]
+    m1, m2, m3 = -kg * gx, -kg * gy, -kg * gz
+    lim = cp[BDOT_MAX_DIPOLE]
+    if lim > 0.0:
+        m1 = min(max(m1, -lim), lim)
+        m2 = min(max(m2, -lim), lim)
+        m3 = min(max(m3, -lim), lim)
+    return m1, m2, m3, bbx, bby, bbz
+
+
+@njit(cache=True)
+def bdot_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0):
+    """B-dot control torque M = m × B_b [N m], body axes, for the spatial right-hand side's control seam.
+
+    Signature of ``cubesat_res.models.dynamics.control_torque_nb``'s law branches:
+    ``y`` the state (``y[4:7]`` absolute rate [rad/s], ``y[7]`` altitude [m], ``y[8]`` argument of latitude
+    [rad]), ``cp`` the ``BDOT_*`` parameters, ``r`` = R body → trajectory (row-major), ω_rel [rad/s], ω0 [rad/s].
+    (Belokonov & Kramlikh 2022, eqs (3.2)–(3.4).)
+    """
+    m1, m2, m3, bx, by, bz = bdot_dipole_nb(t, y[8], y[7], cp, r, y[4], y[5], y[6], wrx, wry, wrz, omega0)
+    return m2 * bz - m3 * by, m3 * bx - m1 * bz, m1 * by - m2 * bx

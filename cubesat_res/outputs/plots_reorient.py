@@ -1,0 +1,147 @@
+"""Charts of the reorientation programs (Belokonov & Kramlikh 2022, Figs 3.8–3.16): all methods on one chart.
+
+- :func:`phase_portrait_figure`: α' [°/s] against α [deg], one curve per method, boundary states marked;
+- :func:`torque_figure`: u(t) [N m] of every method, with the ±u_max limits.
+
+matplotlib (Agg) is imported inside the functions. :func:`save_figure_atomic` writes a PNG under a
+temporary name in the target directory and renames it when complete.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+_STYLES = {
+    "inverse": dict(color="tab:blue", lw=2.0, ls="-"),
+    "time-optimal": dict(color="tab:red", lw=1.6, ls="-"),
+    "min-energy": dict(color="tab:green", lw=1.6, ls="--"),
+    "inverse-at-time-optimal": dict(color="tab:purple", lw=1.4, ls=":"),
+}
+
+
+def _label(key, r) -> str:
+    tag = f"{key}, T = {r.duration_s:.0f} s"
+    if not r.feasible:
+        tag += " (infeasible)" if key != "time-optimal" else " (target not reached)"
+    return tag
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def phase_portrait_figure(result):
+    """Phase portraits α'(α) of all methods in ``result`` (a :class:`~cubesat_res.analysis.reorient.ReorientResult`)."""
+    plt = _pyplot()
+    p = result.problem
+    fig, ax = plt.subplots(figsize=(9, 6.5), constrained_layout=True)
+    for key, r in result.methods.items():
+        tr = r.trajectory
+        ax.plot(tr.alpha_rad * (180.0 / math.pi), tr.rate_rad_s * (180.0 / math.pi), label=_label(key, r),
+                **_STYLES.get(key, {}))
+    ax.plot([math.degrees(p.alpha0_rad)], [math.degrees(p.rate0_rad_s)], "ko", ms=6, label="start")
+    ax.plot([math.degrees(p.alpha_target_rad)], [math.degrees(p.rate_target_rad_s)], "k*", ms=11, label="target")
+    ax.set_xlabel("angle of attack α [deg]")
+    ax.set_ylabel("rate α' [deg/s]")
+    ax.set_title(f"Reorientation phase portraits — {p.name}\n"
+                 f"u_max = {p.max_torque_Nm:.3g} N m, k_a = {p.k_a_per_s2:.3g} s⁻², |k_g| = {p.k_g_per_s2:.3g} s⁻²",
+                 fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def torque_figure(result):
+    """Control torque u(t) of all methods in ``result`` with the ±u_max limits."""
+    plt = _pyplot()
+    p = result.problem
+    fig, ax = plt.subplots(figsize=(10, 5.5), constrained_layout=True)
+    for key, r in result.methods.items():
+        tr = r.trajectory
+        ax.plot(tr.time_s, tr.torque_Nm, label=_label(key, r), **_STYLES.get(key, {}))
+    for sgn in (1.0, -1.0):
+        ax.axhline(sgn * p.max_torque_Nm, color="k", lw=0.8, ls="--", label="±u_max" if sgn > 0 else None)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("control torque u [N m]")
+    ax.set_title(f"Control torque — {p.name} (time-optimal: relay ±u_max; "
+                 "where it chatters along the curve, the mean torque)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def save_figure_atomic(fig, path, dpi: int = 120) -> Path:
+    """Save ``fig`` as PNG to ``path`` atomically (temporary file in the same directory + os.replace), close it."""
+    import tempfile
+
+    plt = _pyplot()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    finally:
+        plt.close(fig)
+    return path
+
+
+def write_reorient_plots(result, out_dir, stem: str) -> list[Path]:
+    """Write ``<stem>-phase.png`` and ``<stem>-torque.png`` to ``out_dir``; returns the paths."""
+    out_dir = Path(out_dir)
+    return [save_figure_atomic(phase_portrait_figure(result), out_dir / f"{stem}-phase.png"),
+            save_figure_atomic(torque_figure(result), out_dir / f"{stem}-torque.png")]
+
+
+# ------------------------------------------------------------------------------------------
+# MCAP topics (written with cubesat_res.outputs.mcap_log.write_topics)
+# ------------------------------------------------------------------------------------------
+REORIENT_SCHEMA_NAME = "cubesat_res.ReorientSample"
+REORIENT_SCHEMA = {
+    "title": "cubesat_res.ReorientSample",
+    "description": "One sample of a planar reorientation program (Belokonov & Kramlikh 2022, §3.3–3.4)",
+    "type": "object",
+    "properties": {
+        "t_s": {"type": "number", "description": "time from the start of the manoeuvre [s]"},
+        "alpha_deg": {"type": "number", "description": "angle of attack α in the orbit plane [deg]"},
+        "alpha_rate_deg_s": {"type": "number", "description": "rate α' [deg/s]"},
+        "torque_Nm": {"type": "number", "description": "control torque u about the orbit normal [N m]"},
+    },
+    "required": ["t_s", "alpha_deg", "alpha_rate_deg_s", "torque_Nm"],
+    "additionalProperties": False,
+}
+
+
+def reorient_topics(result):
+    """``(topic, schema_name, schema, messages)`` entries: one topic ``/reorient/<method>`` per method.
+
+    Log time = manoeuvre time in ns; samples at equal times within a method (the switch instants of
+    the relay, recorded on both sides) get strictly increasing log times by 1 ns.
+    """
+    deg = 180.0 / math.pi
+    topics = []
+    for key, r in result.methods.items():
+        tr = r.trajectory
+
+        def messages(tr=tr):
+            last = -1
+            for t, a, w, u in zip(tr.time_s.tolist(), tr.alpha_rad.tolist(), tr.rate_rad_s.tolist(),
+                                  tr.torque_Nm.tolist()):
+                t_ns = max(int(round(t * 1e9)), last + 1)
+                last = t_ns
+                yield t_ns, {"t_s": t, "alpha_deg": a * deg, "alpha_rate_deg_s": w * deg, "torque_Nm": u}
+
+        topics.append((f"/reorient/{key}", REORIENT_SCHEMA_NAME, REORIENT_SCHEMA, messages()))
+    return topics

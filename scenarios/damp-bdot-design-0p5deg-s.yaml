@@ -1,0 +1,26 @@
+# Belokonov & Kramlikh 2022, §3.1 (Fig. 3.2): B-dot detumbling, m = −k dB/dt (T 3.2), torque m × B (T 3.3),
+# k = 42400 A m^2 s/T, from 10 °/s (about the orbit normal, as in the textbook's planar example) towards
+# 0.005 °/s; the textbook reaches it in 5646 s (inclination and dipole limit not given). Here on the full
+# spatial dynamics with aerodynamic and gravity-gradient torques at 450 km, aligned dipole, i = 51.6°.
+# --design: the smallest gain bringing |ω| below 0.5 °/s within 4500 s with |m_i| ≤ 0.2 A m^2.
+name: damp-bdot-design-0p5deg-s
+satellite: ../configs/textbook-appendix-a.yaml
+orbit: {altitude_km: 450, inclination_deg: 51.6}
+environment:
+  atmosphere: {model: ussa76}
+  aerodynamics: true
+  gravity_gradient: true
+  orbital_decay: false
+initial_state:
+  alpha_deg: 62.3
+  psi_deg: 0
+  phi_deg: 0
+  rates_deg_s: {x: 0.0, y: 10.0, z: 0.0}
+  rates_frame: trajectory
+control:
+  mode: bdot
+  gain: 42400   # replaced by --design
+  max_dipole_Am2: 0.2
+  field: {model: dipole, tilt_deg: 0}
+  target: {rate_deg_s: 0.5, time_s: 4500}
+simulation: {duration_s: 12000, output_step_s: 5, rtol: 1.0e-9, atol: 1.0e-10}
