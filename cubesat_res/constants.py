@@ -22,4 +22,9 @@ IGRF2020_H11_T = 4652.5e-9  # [T] [IGRF]
 DIPOLE_B0_T = math.sqrt(IGRF2020_G10_T**2 + IGRF2020_G11_T**2 + IGRF2020_H11_T**2)  # [T] ≈ 2.98e-5
 DIPOLE_TILT_RAD = math.acos(-IGRF2020_G10_T / DIPOLE_B0_T)  # [rad] ≈ 9.4°, angle of the dipole axis from the spin axis
 
+# Earth-fixed longitude of the horizontal part of the IGRF-13 (2020) dipole moment, atan2(h11, g11) ≈ 107.3°
+# (the north geomagnetic pole is opposite, ≈ 72.7° W) [IGRF].
+DIPOLE_LONGITUDE_RAD = math.atan2(IGRF2020_H11_T, IGRF2020_G11_T)  # [rad]
+EARTH_ROTATION_RAD_S = 7.292115e-5  # [rad/s] nominal mean angular velocity of the Earth [IAU] (IERS 2010, Table 1.1)
+
 DEG = math.pi / 180.0  # [rad/deg] conversion factor, for the edges (config, CLI, tables) only

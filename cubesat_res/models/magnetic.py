@@ -33,16 +33,8 @@ import math
 
 import numpy as np
 
-from cubesat_res.constants import DIPOLE_B0_T, IGRF2020_G11_T, IGRF2020_H11_T, R_EARTH_M
+from cubesat_res.constants import DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, EARTH_ROTATION_RAD_S, R_EARTH_M
 from cubesat_res.models.frames import njit
-
-# [rad/s] Earth's rotation rate (sidereal), IERS Conventions (2010), Table 1.1 (nominal mean angular velocity).
-# Not yet in cubesat_res.constants (reported to the lead).
-EARTH_ROTATION_RAD_S = 7.292115e-5
-
-# [rad] Earth-fixed longitude of the horizontal part of the IGRF-13 (2020) dipole moment, atan2(h11, g11) ≈ 107.3°
-# (the north geomagnetic pole is opposite, ≈ 72.7° W).
-DIPOLE_LONGITUDE_RAD = math.atan2(IGRF2020_H11_T, IGRF2020_G11_T)
 
 
 def orbit_axes_eci(u_rad, inclination_rad, raan_rad=0.0):
