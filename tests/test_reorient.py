@@ -154,7 +154,7 @@ def test_bang_bang_slides_along_the_curve_when_the_disturbance_opposes():
 # ------------------------------------------------------------------------------------------
 def test_min_energy_equals_the_cubic_without_disturbances():
     # For α'' = u/J_n the minimiser of ∫u² with fixed end states is the cubic (u linear in t): solve_bvp
-    # started from it must stay on it. Tolerance 1e-6 of max |u|: solve_bvp tol 1e-8 on O(100) scaled values.
+    # started from it must stay on it. Tolerance 1e-6 of max |u|: solve_bvp tol 1e-7 on O(100) scaled values.
     p = problem(k_a=0.0, k_g=0.0)
     inv, me = ar.run_inverse(p), ar.run_min_energy(p)
     assert me.converged
@@ -183,7 +183,8 @@ def test_min_energy_equals_the_cubic_from_a_perturbed_start():
 def test_min_energy_meets_the_boundary_conditions():
     # T 3.30 on the BVP solution and on the program flown open-loop on the plant; the tolerances.
     p = problem()
-    sol = ar.solve_min_energy(p, p.duration_s)
+    sol, start, _ = ar.solve_min_energy(p, p.duration_s)
+    assert start != "none"
     z0, z1 = sol.sol(0.0), sol.sol(1.0)
     T = p.duration_s
     assert abs(z0[0] - p.alpha0_rad) < ANGLE_TOL and abs(z1[0] - p.alpha_target_rad) < ANGLE_TOL
@@ -209,7 +210,7 @@ def test_min_energy_physical_and_scaled_rhs_agree():
 def test_min_energy_never_costs_more_than_inverse_dynamics(a0, v0, aT, vT, T, k_a, k_g):
     # MODEL.md §6: at the same T and boundary conditions the Pontryagin optimum cannot cost more than the
     # cubic (which is one admissible program). Tolerance 1e-6 relative: the quadrature and solve_bvp's
-    # tolerance (1e-8 on the scaled control) bound the energy error well below it.
+    # tolerance (1e-7 on the scaled control) bound the energy error well below it.
     p = problem(a0, v0, aT, vT, k_a=k_a, k_g=k_g, T=T)
     inv, me = ar.run_inverse(p, search=False), ar.run_min_energy(p)
     assert me.converged

@@ -32,7 +32,7 @@ from cubesat_res.models.planar import planar_rhs, restoring_acceleration
 DENSE_POINTS = 20001  # grid for max |u| and the energy quadrature (Simpson); u is smooth on it
 FLIGHT_RTOL = 1e-10
 FLIGHT_ATOL = 1e-12
-BVP_TOL = 1e-8
+BVP_TOL = 1e-7  # solve_bvp tol on the scaled state (O(1..100)); see solve_min_energy
 BVP_MAX_NODES = 100_000
 FEASIBILITY_RTOL = 1e-9  # |u| ≤ u_max (1 + this): rounding, not a physical margin
 
@@ -452,6 +452,11 @@ def run_time_optimal(p: ReorientProblem, key: str = "time-optimal") -> MethodRes
     ``details`` holds the analytic ``analytic_duration_s``, ``analytic_switch_time_s``,
     ``analytic_energy_N2m2s`` (u_max² T*) and ``extra_time_s`` = flight time − T*. The relay's
     |u| is u_max at every instant (also while it chatters along the curve), so its energy is u_max² × time.
+
+    Restriction: the law and the analytic program are exact for any target rate α'^T on the double
+    integrator. On the disturbed plant with α'^T ≠ 0 the target is a moving point, a miss does not shrink
+    on the next pass, and the flight may not reach it within its time limit (``reached: False``,
+    ``feasible: False``); with α'^T = 0 the misses shrink and the target is reached.
     """
     prog = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s,
                                    p.max_torque_Nm, p.transverse_inertia_kg_m2)
@@ -476,57 +481,104 @@ def run_time_optimal(p: ReorientProblem, key: str = "time-optimal") -> MethodRes
                         None, details)
 
 
-def solve_min_energy(p: ReorientProblem, duration_s: float, nodes: int = 101):
-    """Solve the minimum-energy BVP (T 3.29–3.35) with ``scipy.integrate.solve_bvp`` from the inverse-dynamics guess.
+def _bvp_energy(sol, p: ReorientProblem, T: float) -> float:
+    tau = np.linspace(0.0, 1.0, DENSE_POINTS)
+    return _energy(tau * T, p.transverse_inertia_kg_m2 * sol.sol(tau)[2] / T**2)
 
-    A coarse solve (tol 1e-6; retried on a 10× finer initial mesh if it fails) is refined to ``BVP_TOL``.
-    Returns the scipy result (``sol.sol(τ)`` gives the scaled state of
-    :func:`cubesat_res.models.reorient.min_energy_rhs_scaled`).
+
+def solve_min_energy(p: ReorientProblem, duration_s: float, nodes: int = 101):
+    """Solve the minimum-energy BVP (T 3.29–3.35) with ``scipy.integrate.solve_bvp`` from the inverse-dynamics solution.
+
+    The Pontryagin conditions are necessary only: with the sin terms and long manoeuvres the BVP has several
+    extremals, and the one solve_bvp reaches from the cubic can cost more than the cubic itself. Two starts
+    are therefore tried and the converged extremal of lower ∫u² dt is kept:
+
+    1. ``direct``: the cubic of the full problem (α̃, α̃', and the costates of
+       :func:`cubesat_res.models.reorient.inverse_dynamics_costates`);
+    2. ``homotopy``: the disturbance-free problem, whose optimum *is* the cubic, continued in steps of the
+       disturbance scale λ (k_a, |k_g| → λ k_a, λ |k_g|, λ: 0 → 1), which follows the branch of the convex
+       problem's unique optimum.
+
+    Each start is solved to tol 1e-6 and the chosen one refined to ``BVP_TOL`` (kept at 1e-6 if the
+    refinement runs out of nodes).
+
+    Returns
+    -------
+    (scipy BVP result, str, float)
+        The result (``sol.sol(τ)`` gives the scaled state of
+        :func:`cubesat_res.models.reorient.min_energy_rhs_scaled`), the start used and the tolerance reached;
+        ``(last failed result, "none", 1e-6)`` when no start converged.
     """
     from scipy.integrate import solve_bvp
+
+    from cubesat_res.models.planar import restoring_slope
 
     T = float(duration_s)
     ka, kg = p.k_a_per_s2, p.k_g_per_s2
     coeffs = rm.cubic_coefficients(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
-    tau = np.linspace(0.0, 1.0, nodes)
-    alpha, rate, _, _ = rm.cubic_state(tau * T, coeffs)
-    w, mu = rm.inverse_dynamics_costates(tau * T, coeffs, ka, kg)
-    z0 = np.vstack([alpha, T * rate, T**2 * w, T**3 * mu])
 
-    def fun(x, z):
-        return rm.min_energy_rhs_scaled(x, z, T, ka, kg)
-
-    def fun_jac(x, z):
-        from cubesat_res.models.planar import restoring_slope
-
-        n = z.shape[1]
-        jac = np.zeros((4, 4, n))
-        fp = restoring_slope(z[0], ka, kg)
-        # f'' of f = −k_a sin α + |k_g| sin α cos α
-        fpp = ka * np.sin(z[0]) - 2.0 * kg * np.sin(2.0 * z[0])
-        jac[0, 1] = 1.0
-        jac[1, 0] = T * T * fp
-        jac[1, 2] = 1.0
-        jac[2, 3] = -1.0
-        jac[3, 0] = -T * T * fpp * z[2]
-        jac[3, 2] = -T * T * fp
-        return jac
-
-    def bc(za, zb):
-        return rm.min_energy_bc(za, zb, p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
-
-    # Continuation in tolerance: a coarse solve (1e-6) from the cubic, then the fine one from it. Going to
-    # 1e-8 in one step from the guess can spend the whole node budget refining a far-off iterate.
-    sol = solve_bvp(fun, bc, tau, z0, fun_jac=fun_jac, tol=1e-6, bc_tol=1e-6, max_nodes=BVP_MAX_NODES // 5)
-    if not sol.success:
-        tau = np.linspace(0.0, 1.0, 10 * nodes)
+    def guess(n, lam):
+        tau = np.linspace(0.0, 1.0, n)
         alpha, rate, _, _ = rm.cubic_state(tau * T, coeffs)
-        w, mu = rm.inverse_dynamics_costates(tau * T, coeffs, ka, kg)
-        z0 = np.vstack([alpha, T * rate, T**2 * w, T**3 * mu])
-        sol = solve_bvp(fun, bc, tau, z0, fun_jac=fun_jac, tol=1e-6, bc_tol=1e-6, max_nodes=BVP_MAX_NODES // 5)
-    if not sol.success or BVP_TOL >= 1e-6:
-        return sol
-    return solve_bvp(fun, bc, sol.x, sol.y, fun_jac=fun_jac, tol=BVP_TOL, bc_tol=BVP_TOL, max_nodes=BVP_MAX_NODES)
+        w, mu = rm.inverse_dynamics_costates(tau * T, coeffs, lam * ka, lam * kg)
+        return tau, np.vstack([alpha, T * rate, T**2 * w, T**3 * mu])
+
+    def solve(x, z, lam, tol, max_nodes):
+        a, g = lam * ka, lam * kg
+
+        def fun(_, zz):
+            return rm.min_energy_rhs_scaled(_, zz, T, a, g)
+
+        def fun_jac(_, zz):
+            n = zz.shape[1]
+            jac = np.zeros((4, 4, n))
+            fp = restoring_slope(zz[0], a, g)
+            fpp = a * np.sin(zz[0]) - 2.0 * g * np.sin(2.0 * zz[0])  # f'' of f = −k_a sin α + |k_g| sin α cos α
+            jac[0, 1] = 1.0
+            jac[1, 0] = T * T * fp
+            jac[1, 2] = 1.0
+            jac[2, 3] = -1.0
+            jac[3, 0] = -T * T * fpp * zz[2]
+            jac[3, 2] = -T * T * fp
+            return jac
+
+        def bc(za, zb):
+            return rm.min_energy_bc(za, zb, p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
+
+        return solve_bvp(fun, bc, x, z, fun_jac=fun_jac, tol=tol, bc_tol=tol, max_nodes=max_nodes)
+
+    coarse = max(BVP_TOL, 1e-6)
+    candidates, last = [], None
+    # 1. direct from the cubic of the full problem (retried on a finer initial mesh)
+    for n in (nodes, 10 * nodes):
+        sol = solve(*guess(n, 1.0), 1.0, coarse, BVP_MAX_NODES // 5)
+        last = sol
+        if sol.success:
+            candidates.append((sol, "direct"))
+            break
+    # 2. homotopy in the disturbance scale from the disturbance-free optimum (the cubic)
+    if ka != 0.0 or kg != 0.0:
+        x, z = guess(nodes, 0.0)
+        lam, step = 0.0, 0.2
+        while lam < 1.0 and step > 1e-3:
+            trial = min(1.0, lam + step)
+            sol = solve(x, z, trial, coarse, BVP_MAX_NODES // 5)
+            if sol.success:
+                lam, x, z = trial, sol.x, sol.y
+                step = min(0.5, 1.5 * step)
+            else:
+                step *= 0.5
+                last = sol
+        if lam == 1.0:
+            candidates.append((sol, "homotopy"))
+    if not candidates:
+        return last, "none", coarse
+    best, start = min(candidates, key=lambda c: _bvp_energy(c[0], p, T))
+    if BVP_TOL < coarse:
+        fine = solve(best.x, best.y, 1.0, BVP_TOL, BVP_MAX_NODES // 2)
+        if fine.success:
+            return fine, start, BVP_TOL
+    return best, start, coarse
 
 
 def run_min_energy(p: ReorientProblem, duration_s: float | None = None, key: str = "min-energy") -> MethodResult:
@@ -538,8 +590,8 @@ def run_min_energy(p: ReorientProblem, duration_s: float | None = None, key: str
         When solve_bvp does not converge.
     """
     T = _required_duration(p, key) if duration_s is None else float(duration_s)
-    sol = solve_min_energy(p, T)
-    if not sol.success:
+    sol, start, tol = solve_min_energy(p, T)
+    if start == "none" or not sol.success:
         raise AnalysisError(f"{p.name}: min-energy: solve_bvp did not converge for T = {T:g} s "
                             f"({sol.message}; {sol.x.size} nodes)")
     J = p.transverse_inertia_kg_m2
@@ -551,7 +603,7 @@ def run_min_energy(p: ReorientProblem, duration_s: float | None = None, key: str
     aT, vT = _fly_open_loop(p, lambda tt: float(J * sol.sol(tt / T)[2] / T**2), T)
     step = max(1, (DENSE_POINTS - 1) // 2000)
     traj = Trajectory(t[::step], z[0][::step], z[1][::step] / T, u[::step])
-    details = {"bvp_nodes": int(sol.x.size), "bvp_max_rms_residual": float(np.max(sol.rms_residuals)),
+    details = {"bvp_start": start, "bvp_tolerance": tol, "bvp_nodes": int(sol.x.size), "bvp_max_rms_residual": float(np.max(sol.rms_residuals)),
                "bvp_message": str(sol.message)}
     return MethodResult(key, T, _energy(t, u), umax, aT - p.alpha_target_rad, vT - p.rate_target_rad_s,
                         bool(umax <= p.max_torque_Nm * (1.0 + FEASIBILITY_RTOL)), traj, True, details)
