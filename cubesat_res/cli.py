@@ -156,6 +156,7 @@ _ALT_HELP = "altitude range LO:HI[:STEP] [km] (LO = HI for one altitude); defaul
 
 
 @app.command("critical")
+@app.command("critical-speeds", help="Alias of `critical`.")
 @_domain_errors
 def critical(
     file: Optional[Path] = typer.Argument(None, help="satellite config or scenario (default: embedded SamSat-218D)"),
@@ -166,20 +167,6 @@ def critical(
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="write the table to this file"),
 ) -> None:
     """Critical longitudinal spin rates against altitude for every resonant ratio (Barinova et al. 2021, eq. (29))."""
-    _critical(file, alt, fmt.value, plot, spin, output)
-
-
-@app.command("critical-speeds")
-@_domain_errors
-def critical_speeds(
-    file: Optional[Path] = typer.Argument(None, help="satellite config or scenario (default: embedded SamSat-218D)"),
-    alt: Optional[str] = typer.Option(None, "--alt", help=_ALT_HELP + "; default 200:400 or the file's requirements"),
-    fmt: TableFormat = typer.Option(TableFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the critical curves to this PNG"),
-    spin: Optional[str] = typer.Option(None, "--spin", help="spin band LO:HI [°/s] shaded on the plot"),
-    output: Optional[Path] = typer.Option(None, "--output", "-o", help="write the table to this file"),
-) -> None:
-    """Alias of `critical`."""
     _critical(file, alt, fmt.value, plot, spin, output)
 
 
