@@ -142,7 +142,8 @@ def _critical(file, alt, fmt, plot, spin, output):
     if plot is not None:
         import numpy as np
 
-        from cubesat_res.outputs.plots_critical import critical_figure, save_figure
+        from cubesat_res.outputs.figures import save_figure
+        from cubesat_res.outputs.plots_critical import critical_figure
 
         lo, hi = grid[0], grid[-1]
         fine = np.linspace(lo, hi, max(2, min(2001, int((hi - lo) / 250.0) + 1))) if hi > lo else grid
@@ -213,7 +214,8 @@ def check(
     result = check_margins(curves, (spin_band[0] * DEG, spin_band[1] * DEG), precs, margin_pct / 100.0)
     _emit(tables.check_json(result) if fmt.value == "json" else tables.check_text(result), None)
     if plot is not None:
-        from cubesat_res.outputs.plots_critical import critical_figure, save_figure
+        from cubesat_res.outputs.figures import save_figure
+        from cubesat_res.outputs.plots_critical import critical_figure
 
         save_figure(critical_figure(curves, spin_band), plot)
     raise typer.Exit(0 if result.passed else 1)
@@ -360,7 +362,8 @@ def planar_cmd(
                          f"{e['stiffness_per_s2']:18.5g}  {fq:>18}")
         _emit("\n".join(lines), None)
     if not no_plots:
-        from cubesat_res.outputs.plots_planar import planar_portrait_figure, save_figure
+        from cubesat_res.outputs.figures import save_figure
+        from cubesat_res.outputs.plots_planar import planar_portrait_figure
 
         folder = out if out is not None else Path("runs") / scenario.name
         path = save_figure(planar_portrait_figure(result), folder / f"{scenario.name}-phase-portrait.png")

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import numpy as np
 
 from cubesat_res.analysis.critical import CriticalResult
 from cubesat_res.constants import DEG
 from cubesat_res.models.resonance import PRECESSIONS
+from cubesat_res.outputs.figures import pyplot
 
 
 def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | None = None,
@@ -19,11 +17,7 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
     Excitable ratios are drawn bold and solid, the others thin and dashed; ``spin_deg_s``
     shades the spin band; ``omega_x_track`` = (altitude_m, omega_x_rad_s) overlays a trajectory.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(15, 6.5), sharey=False, constrained_layout=True)
     h_km = result.altitudes_m / 1000.0
     for ax, prec in zip(axes, PRECESSIONS):
@@ -59,20 +53,3 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
     return fig
-
-
-def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
-    """Save a figure as PNG under a temporary name in the same folder, then rename."""
-    import matplotlib.pyplot as plt
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        fig.savefig(tmp, dpi=dpi, format="png")
-        os.replace(tmp, path)
-    finally:
-        plt.close(fig)
-        if tmp.exists():
-            tmp.unlink()
-    return path

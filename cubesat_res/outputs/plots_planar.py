@@ -7,20 +7,11 @@ import math
 
 import numpy as np
 
-from cubesat_res.outputs.plots_critical import save_figure
+from cubesat_res.outputs.figures import pyplot as _plt, save_figure
 
 __all__ = ["planar_portrait_figure", "passive_figure", "relay_figure", "bdot_figure", "save_figure"]
 
 _DEG = 180.0 / math.pi
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def planar_portrait_figure(result):

@@ -3,15 +3,16 @@
 - :func:`phase_portrait_figure`: α' [°/s] against α [deg], one curve per method, boundary states marked;
 - :func:`torque_figure`: u(t) [N m] of every method, with the ±u_max limits.
 
-matplotlib (Agg) is imported inside the functions. :func:`save_figure_atomic` writes a PNG under a
+matplotlib (Agg) is imported inside the functions. :func:`~cubesat_res.outputs.figures.save_figure` writes a PNG under a
 temporary name in the target directory and renames it when complete.
 """
 
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
+
+from cubesat_res.outputs.figures import pyplot as _pyplot, save_figure
 
 _STYLES = {
     "inverse": dict(color="tab:blue", lw=2.0, ls="-"),
@@ -26,15 +27,6 @@ def _label(key, r) -> str:
     if not r.feasible:
         tag += " (infeasible)" if key != "time-optimal" else " (target not reached)"
     return tag
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def phase_portrait_figure(result):
@@ -77,32 +69,11 @@ def torque_figure(result):
     return fig
 
 
-def save_figure_atomic(fig, path, dpi: int = 120) -> Path:
-    """Save ``fig`` as PNG to ``path`` atomically (temporary file in the same directory + os.replace), close it."""
-    import tempfile
-
-    plt = _pyplot()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=dpi, format="png")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    finally:
-        plt.close(fig)
-    return path
-
-
 def write_reorient_plots(result, out_dir, stem: str) -> list[Path]:
     """Write ``<stem>-phase.png`` and ``<stem>-torque.png`` to ``out_dir``; returns the paths."""
     out_dir = Path(out_dir)
-    return [save_figure_atomic(phase_portrait_figure(result), out_dir / f"{stem}-phase.png"),
-            save_figure_atomic(torque_figure(result), out_dir / f"{stem}-torque.png")]
+    return [save_figure(phase_portrait_figure(result), out_dir / f"{stem}-phase.png"),
+            save_figure(torque_figure(result), out_dir / f"{stem}-torque.png")]
 
 
 # ------------------------------------------------------------------------------------------
