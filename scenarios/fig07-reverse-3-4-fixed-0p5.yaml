@@ -1,5 +1,5 @@
-# Fixed-altitude variant with ω_x = 0.5 °/s (must not resonate) (orbital_decay: false) of Barinova et al. 2021, Fig. 7: λ = 3ω/4 with reverse precession (MODEL.md §5).
-# Published: growth from ≈62 600 s (≈311 km), ω_x,kr = 0.36 °/s.
+# Fixed-altitude variant (orbital_decay: false) of Barinova et al. 2021, Fig. 7, with ω_x = 0.5 °/s instead of 0.35:
+# away from the 3/4 critical rate (0.353 °/s by eq. (29) at 312.5 km), so no resonance must be flagged.
 name: fig07-reverse-3-4-fixed-0p5
 satellite: ../configs/samsat-218d.yaml
 orbit: {altitude_km: 312.5, inclination_deg: 51.6}

@@ -149,7 +149,7 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
             h_abs = min_step
         rejected = False
         while True:
-            if h_abs < min_step:
+            if not h_abs >= min_step:  # also catches NaN
                 counters[C_STATUS] = _TOO_SMALL
                 state[0] = t
                 state[1] = h_abs
@@ -194,6 +194,11 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
                 err = 0.0
             else:
                 err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            if not math.isfinite(err):
+                h_abs *= 0.2
+                rejected = True
+                counters[C_REJECTED] += 1
+                continue
             if err < 1.0:
                 if err == 0.0:
                     factor = 10.0
@@ -373,6 +378,8 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
         raise IntegrationError(f"y0 must have {N_STATE} entries")
     atol_v = atol_vector(atol)
     f = rhs(t0_s, y, p)
+    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(f))):
+        raise IntegrationError(f"non-finite initial state or derivative at t = {t0_s:.6g} s")
     if first_step_s is not None:
         h0 = min(float(first_step_s), t_end_s - t0_s)
     else:
@@ -439,6 +446,8 @@ def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_step_
     _check_args(t0_s, t_end_s, output_step_s, rtol, atol)
     p = np.ascontiguousarray(p, dtype=float)
     y0 = np.array(y0, dtype=float)
+    if not np.all(np.isfinite(y0)):
+        raise IntegrationError(f"non-finite initial state at t = {t0_s:.6g} s")
     solver = DOP853(lambda t, yy: rhs(t, yy, p), float(t0_s), y0, float(t_end_s), rtol=rtol, atol=atol_vector(atol),
                     max_step=max_step_s, first_step=first_step_s)
     n_out = _grid_size(t0_s, t_end_s, output_step_s)

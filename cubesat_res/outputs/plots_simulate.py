@@ -141,7 +141,8 @@ def plot_ratio(result):
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("λ/ω [-]")
     ax.set_title(f"{result.name}: measured λ/ω (dotted: direct ratios, dashed: reverse)")
-    ax.legend(loc="best", fontsize=7)
+    if w:
+        ax.legend(loc="best", fontsize=7)
     return fig
 
 

@@ -1,0 +1,95 @@
+"""Speed benchmark of `simulate` (issue 3). Prints numbers; asserts nothing.
+
+Run from the repository root:  python benchmarks/bench_simulate.py [--skip-decay]
+
+1. Integration wall time of one simulated day (86 400 s) of the Fig. 7 scenario at the default
+   accuracy, and the α error of that run against an rtol = 1e-12 reference over the first 10 000 s.
+2. The scipy DOP853 path for the same day (for scale).
+3. The whole CLI run (startup, MCAP, PNGs) for that day, cold (fresh numba cache dir) and warm.
+4. A decay run of SamSat-218D from 320 km to the floor (wall time, simulated time).
+5. Peak memory of a 1e6 s run (output decimated to output_step_s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+FIG07 = ROOT / "scenarios" / "fig07-reverse-3-4.yaml"
+
+
+def _cli(args, env=None):
+    t = time.perf_counter()
+    subprocess.run(["cubesat-res", *args],
+                   check=True, env=env, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--skip-decay", action="store_true", help="skip the 320 km -> floor decay run")
+    ap.add_argument("--skip-scipy", action="store_true", help="skip the slow scipy path")
+    args = ap.parse_args()
+
+    import numpy as np
+
+    from cubesat_res.analysis import simulate as sm
+    from cubesat_res.analysis.integrate import integrate_dopri853
+    from cubesat_res.config import load_scenario
+    from cubesat_res.models.frames import euler_from_quat
+
+    sc = load_scenario(FIG07)
+    setup = sm.build_setup(sc)
+    sm.run_setup(sm.build_setup(sc, duration_s=100.0))  # compile / load the cache
+    best = math.inf
+    for _ in range(3):
+        r = sm.run_setup(setup)
+        best = min(best, r.integration_wall_s)
+    print(f"[1] Fig. 7, 86 400 s, dopri853 rtol={setup.rtol:g} atol={setup.atol:g}: integration {best:.3f} s "
+          f"(best of 3), {r.n_steps} steps, {r.n_rejected} rejected, {r.n_rhs} RHS evaluations")
+    ref = integrate_dopri853(setup.params, setup.y0, 0.0, 10000.0, rtol=1e-12, atol=1e-15,
+                             output_step_s=setup.output_step_s)
+    a_ref = euler_from_quat(ref.y[:, :4])[1]
+    n = a_ref.size
+    err = float(np.max(np.abs(r.alpha_rad[:n] - a_ref)))
+    print(f"    alpha error vs rtol=1e-12 reference over 0..10 000 s: {math.degrees(err):.2e} deg")
+
+    if not args.skip_scipy:
+        rs = sm.run_setup(sm.build_setup(sc, integrator="scipy"))
+        print(f"[2] same day, scipy DOP853 path: integration {rs.integration_wall_s:.2f} s, {rs.n_rhs} RHS evaluations")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(Path(tmp) / "numba-cache"))
+        cold = _cli(["simulate", str(FIG07), "--out", str(Path(tmp) / "cold"), "--quiet"], env=env)
+        warm = min(_cli(["simulate", str(FIG07), "--out", str(Path(tmp) / "warm"), "--quiet"], env=env)
+                   for _ in range(2))
+        print(f"[3] CLI simulate Fig. 7 day (MCAP + 5 PNGs + summary): cold JIT cache {cold:.2f} s, warm {warm:.2f} s")
+
+    if not args.skip_decay:
+        sc320 = sc.model_copy(update={"orbit": sc.orbit.model_copy(update={"altitude_km": 320.0})})
+        st = sm.build_setup(sc320, duration_s=5.0e7)
+        st = sm.SimulationSetup(**{**st.__dict__, "output_step_s": 60.0})
+        t0 = time.perf_counter()
+        rd = sm.run_setup(st)
+        print(f"[4] decay 320 km -> floor {st.floor_altitude_m / 1e3:g} km: stop '{rd.stop_reason}' at "
+              f"t = {rd.t_end_s:.0f} s ({rd.t_end_s / 86400:.1f} d), H = {rd.altitude_m[-1] / 1e3:.2f} km; "
+              f"integration {rd.integration_wall_s:.1f} s, total {time.perf_counter() - t0:.1f} s, "
+              f"{rd.n_steps} steps")
+
+    st = sm.build_setup(sc, duration_s=1.0e6)  # Fig. 7 with decay: 1e6 s stays above the floor
+    r6 = sm.run_setup(st)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(f"[5] 1e6 s run (output every {st.output_step_s:g} s, {r6.t_s.size} samples): peak RSS of this "
+          f"process {peak_mb:.0f} MB")
+
+
+if __name__ == "__main__":
+    main()
