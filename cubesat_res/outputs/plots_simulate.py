@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import numpy as np
@@ -31,11 +30,10 @@ def _figure(figsize=(8.0, 4.5)):
 
 
 def _save(fig, path: Path) -> Path:
+    from cubesat_res.outputs.figures import save_figure
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part.png")
-    fig.savefig(tmp, format="png")
-    os.replace(tmp, path)
-    return path
+    return save_figure(fig, path, dpi=100)
 
 
 def _decimate(n: int, limit: int = 20000) -> slice:
@@ -159,7 +157,11 @@ def plot_omega_x(result, density_fn):
     lo, hi = float(np.min(h)), float(np.max(h))
     pad = max(1e3, 0.5 * (hi - lo))
     grid = np.linspace(lo - pad, hi + pad, 200)
-    rho = np.asarray(density_fn(grid), dtype=float)
+    try:
+        rho = np.asarray(density_fn(grid), dtype=float)
+    except ValueError:  # the padding left the atmosphere model's range (a run down to its floor)
+        grid = np.linspace(lo, hi, 200)
+        rho = np.asarray(density_fn(grid), dtype=float)
     om_a = res.omega_a_rad_s(grid, rho, result.sat)
     ix = res.relative_axial_inertia(result.sat)
     wx = result.omega_rel_rad_s[:, 0] * _DEG
