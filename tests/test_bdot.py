@@ -110,3 +110,23 @@ def test_planar_model_reaches_textbook_target():
                               42400.0, 20000.0, target_rate_rad_s=math.radians(0.005), output_step_s=10.0)
         assert run.time_to_target_s is not None and 3000.0 < run.time_to_target_s < 3 * 2 * math.pi / w0
         assert np.all(np.diff(run.energy_J) <= 1e-15)  # dE/dt = −k_d α'² ≤ 0
+
+
+def test_compiled_seam_matches_scipy_path():
+    """The B-dot branch of the compiled right-hand side (models.dynamics.control_torque_nb) against the
+    scipy path (dynamics.rhs + I⁻¹ (m × B) added in Python): the same model integrated twice at
+    rtol 1e-10 must agree to 1e-6 relative in |ω| over 1500 s of detumbling from 10 °/s."""
+    from cubesat_res.analysis.damping import run_bdot_spatial
+    from cubesat_res.config import load_scenario
+
+    from pathlib import Path
+
+    sc = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "damp-bdot-10deg-s.yaml")
+    c = sc.control
+    args = (sc.satellite.derived(), sc.environment, sc.orbit, sc.initial_state, c.gain, c.max_dipole_Am2,
+            c.field.tilt_rad, 1500.0)
+    a = run_bdot_spatial(*args, output_step_s=10.0, rtol=1e-10, atol=1e-12, integrator="compiled")
+    b = run_bdot_spatial(*args, output_step_s=10.0, rtol=1e-10, atol=1e-12, integrator="scipy")
+    assert a.t_s.shape == b.t_s.shape
+    assert a.rate_rad_s[-1] < 0.5 * a.rate_rad_s[0]  # it does detumble
+    np.testing.assert_allclose(a.rate_rad_s, b.rate_rad_s, rtol=1e-6)
