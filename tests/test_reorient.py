@@ -122,14 +122,17 @@ def test_textbook_switching_law_form_for_zero_target_rate():
 def test_bang_bang_reaches_the_target_on_the_double_integrator(a0, v0, aT, vT):
     # Flown closed-loop through the switching curve on the disturbance-free planar model (k_a = k_g = 0):
     # it must reach the target (also with a non-zero target rate) in the analytic time. Tolerances: the
-    # issue's 1e-6 rad / 1e-8 rad/s; time to 1e-6 relative (event location is at ~1e-12 s), or 1e-4 s
-    # absolute: a start already inside the target tolerance ends the flight at t = 0 while the analytic
-    # time is a few microseconds.
+    # issue's 1e-6 rad / 1e-8 rad/s; time to 1e-6 relative (event location is at ~1e-12 s), or, absolute,
+    # the time the last arc needs to cross the target box: the flight stops on entering the box
+    # (|Δα| < ANGLE_TOL, |Δα'| < RATE_TOL), up to sqrt(2 ANGLE_TOL/a) + RATE_TOL/a ≈ 0.09 s before the
+    # analytic end (a = u_max/J_n) — that is all that separates them for a start near the target.
     p = problem(a0, v0, aT, vT, k_a=0.0, k_g=0.0)
     r = ar.run_time_optimal(p)
     assert r.feasible and r.details["reached"]
     assert abs(r.final_alpha_error_rad) < ANGLE_TOL and abs(r.final_rate_error_rad_s) < RATE_TOL
-    assert r.duration_s == pytest.approx(r.details["analytic_duration_s"], rel=1e-6, abs=1e-4)
+    a = U_MAX / J_N
+    box_time_s = math.sqrt(2 * ANGLE_TOL / a) + RATE_TOL / a
+    assert r.duration_s == pytest.approx(r.details["analytic_duration_s"], rel=1e-6, abs=box_time_s)
     assert r.details["switches"] <= 1  # one switch at most (T 3.23: ψ2 linear in t)
 
 
