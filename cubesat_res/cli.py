@@ -271,7 +271,8 @@ def simulate_cmd(
 
     from cubesat_res.analysis.simulate import build_setup, run_setup
     from cubesat_res.outputs.mcap_log import simulation_topics, write_topics
-    from cubesat_res.outputs.summary import simulation_summary, write_json_atomic
+    from cubesat_res.outputs.files import write_json_atomic
+    from cubesat_res.outputs.summary import simulation_summary
 
     sc = _load(scenario, allow_satellite=False)
     setup = build_setup(sc, duration_s=duration, integrator=integrator.value if integrator else None)
@@ -459,7 +460,7 @@ def damp_cmd(
 ) -> None:
     """Damping and stabilisation: passive k_d design (T 2.8–2.14), B-dot detumbling (T 3.1–3.5), relay law (T 3.6–3.9)."""
     from cubesat_res.analysis.damping import analyse_damp
-    from cubesat_res.outputs.summary import write_json_atomic
+    from cubesat_res.outputs.files import write_json_atomic
 
     scenario = _load(scenario_file, allow_satellite=False)
     result = analyse_damp(scenario, design=design)
@@ -517,7 +518,7 @@ def reorient_cmd(
     from cubesat_res.errors import InfeasibleError
     from cubesat_res.outputs.mcap_log import write_topics
     from cubesat_res.outputs.plots_reorient import reorient_topics, write_reorient_plots
-    from cubesat_res.outputs.summary import write_json_atomic
+    from cubesat_res.outputs.files import write_json_atomic
 
     sc = _load(scenario, allow_satellite=False)
     sc.require("orbit")

@@ -435,3 +435,18 @@ def test_console_script(tmp_path):
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.splitlines() == ["cubesat-res: error: nope.yaml: file not found"]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_outputs_are_not_private(runner, tmp_path):
+    """Atomic writes go through mkstemp (mode 0o600); the renamed result gets the usual 0o666 & ~umask."""
+    import os
+    import stat
+
+    out = tmp_path / "t.txt"
+    png = tmp_path / "t.png"
+    r = run(runner, "critical", "--alt", "300", "-o", out, "--plot", png)
+    assert r.exit_code == 0, r.stderr
+    mask = os.umask(0)
+    os.umask(mask)
+    for f in (out, png):
+        assert stat.S_IMODE(f.stat().st_mode) == 0o666 & ~mask

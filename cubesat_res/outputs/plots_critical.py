@@ -41,7 +41,8 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
             ax.axhspan(max(spin_deg_s[0], 1e-6), spin_deg_s[1], color="tab:red", alpha=0.12,
                        label=f"spin band {spin_deg_s[0]:g}–{spin_deg_s[1]:g} °/s")
         if omega_x_track is not None:
-            ax.plot(omega_x_track[0] / 1000.0, omega_x_track[1] / DEG, color="k", lw=1.0, label="ω_x (simulation)")
+            ax.plot(omega_x_track[0] / 1000.0, omega_x_track[1] / DEG, ".", ms=1.5, color="k",
+                    label="ω_x relative to the trajectory frame (simulation)")
         ax.set_xlabel("altitude H [km]")
         ax.set_ylabel("critical longitudinal rate ω_x,kr [°/s] (log scale)")
         ax.set_title(f"{prec} precession — {result.satellite}\n(bold: excitable ratios; dashed: not excited by this design)",

@@ -145,42 +145,24 @@ def plot_ratio(result):
 
 
 def plot_omega_x(result, density_fn):
-    """Measured ω_x against altitude over the critical curves of the table (P eq. (29))."""
-    from cubesat_res.models import resonance as res
+    """Measured ω_x against altitude over the critical curves of the table (P eq. (29)), both precession types.
 
-    fig = _figure()
-    ax = fig.subplots()
+    The same chart as ``cubesat-res critical --plot`` over the run's altitude range (at least ±2 km),
+    with the simulated ω_x (relative to the trajectory frame) overlaid.
+    """
+    from cubesat_res.analysis.critical import critical_curves
+    from cubesat_res.outputs.plots_critical import critical_figure
+
     h = result.altitude_m
-    s = _decimate(h.size)
-    hk = h[s] / 1e3
-    ax.plot(hk, result.omega_rel_rad_s[s, 0] * _DEG, ".", ms=1, color="k", label="ω_x (simulated)")
     lo, hi = float(np.min(h)), float(np.max(h))
-    pad = max(1e3, 0.5 * (hi - lo))
-    grid = np.linspace(lo - pad, hi + pad, 200)
+    pad = max(2e3, 0.05 * (hi - lo))
+    grid = np.linspace(lo - pad, hi + pad, 400)
     try:
-        rho = np.asarray(density_fn(grid), dtype=float)
+        curves = critical_curves(result.sat, density_fn, grid)
     except ValueError:  # the padding left the atmosphere model's range (a run down to its floor)
-        grid = np.linspace(lo, hi, 200)
-        rho = np.asarray(density_fn(grid), dtype=float)
-    om_a = res.omega_a_rad_s(grid, rho, result.sat)
-    ix = res.relative_axial_inertia(result.sat)
-    wx = result.omega_rel_rad_s[:, 0] * _DEG
-    ymax = max(1.0, 2.0 * float(np.nanmax(np.abs(wx)))) if wx.size else 1.0
-    for prec, style in (("direct", ":"), ("reverse", "--")):
-        for r in res.ratios_for(prec):
-            c = res.critical_rate_rad_s(r.value, prec, om_a, ix) * _DEG
-            if np.all(~np.isfinite(c)) or np.nanmin(c) > ymax:
-                continue
-            ax.plot(grid / 1e3, c, style, lw=0.8, color="tab:blue" if prec == "direct" else "tab:red")
-            j = int(np.nanargmin(np.abs(c - ymax / 2))) if np.any(np.isfinite(c)) else 0
-            ax.text(grid[j] / 1e3, c[j], f"{r.label} {prec[0]}", fontsize=6)
-    ax.set_ylim(0.0, ymax)
-    ax.invert_xaxis()
-    ax.set_xlabel("altitude H [km]")
-    ax.set_ylabel("ω_x relative to the trajectory frame [deg/s]")
-    ax.set_title(f"{result.name}: ω_x over the critical curves (dotted: direct, dashed: reverse)")
-    ax.legend(loc="best", fontsize=7)
-    return fig
+        curves = critical_curves(result.sat, density_fn, np.linspace(lo, hi, 400) if hi > lo else np.array([lo, lo]))
+    s = _decimate(h.size)
+    return critical_figure(curves, omega_x_track=(h[s], result.omega_rel_rad_s[s, 0]))
 
 
 def write_simulation_plots(result, out_dir, name: str) -> list[Path]:
