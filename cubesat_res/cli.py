@@ -344,10 +344,11 @@ def planar_cmd(
     import json
 
     from cubesat_res.analysis.planar import analyse_planar
+    from cubesat_res.outputs.summaries import planar_summary
 
     scenario = _load(scenario_file, allow_satellite=False)
     result = analyse_planar(scenario)
-    summary = result.summary()
+    summary = planar_summary(result)
     if fmt.value == "json":
         _emit(json.dumps(summary, indent=1, ensure_ascii=False), None)
     else:
@@ -377,9 +378,10 @@ def _damp_control_messages(result):
     import math
 
     from cubesat_res.outputs.mcap_log import time_ns
+    from cubesat_res.outputs.summaries import summary
 
     deg = 180.0 / math.pi
-    mode = result.summary()["mode"]
+    mode = summary(result)["mode"]
     if mode == "bdot":
         run = result.run
         for i in range(run.t_s.size):
@@ -422,6 +424,7 @@ _PLANAR_SCHEMA = {
 
 def _write_damp_mcap(result, scenario, path: Path) -> Path:
     from cubesat_res.outputs.mcap_log import McapLog
+    from cubesat_res.outputs.summaries import summary
 
     msgs = list(_damp_control_messages(result))
     with McapLog(path) as log:
@@ -430,7 +433,7 @@ def _write_damp_mcap(result, scenario, path: Path) -> Path:
             log.add_topic("/planar", "cubesat_res.PlanarState", _PLANAR_SCHEMA)
         for topic, ns, msg in msgs:
             log.write(topic, ns, msg)
-        if result.summary()["mode"] == "bdot":
+        if summary(result)["mode"] == "bdot":
             # the spatial state and attitude, with the topics and schemas of `simulate`
             import numpy as np
 
@@ -461,10 +464,11 @@ def damp_cmd(
     """Damping and stabilisation: passive k_d design (T 2.8–2.14), B-dot detumbling (T 3.1–3.5), relay law (T 3.6–3.9)."""
     from cubesat_res.analysis.damping import analyse_damp
     from cubesat_res.outputs.files import write_json_atomic
+    from cubesat_res.outputs.summaries import summary as damp_summary
 
     scenario = _load(scenario_file, allow_satellite=False)
     result = analyse_damp(scenario, design=design)
-    summary = result.summary()
+    summary = damp_summary(result)
     folder = out if out is not None else Path("runs") / scenario.name
     folder.mkdir(parents=True, exist_ok=True)
     write_json_atomic(folder / "summary.json", summary)
@@ -513,26 +517,27 @@ def reorient_cmd(
     """Planned reorientation in the orbit plane: inverse dynamics, time-optimal, minimum energy (textbook §3.3–3.4)."""
     import json
 
-    from cubesat_res.analysis.reorient import (TABLE_COLUMNS, analyse, comparison_rows, problem_from_scenario,
-                                               summary_dict, verdict)
+    from cubesat_res.analysis.reorient import analyse, problem_from_scenario, verdict
     from cubesat_res.errors import InfeasibleError
     from cubesat_res.outputs.mcap_log import write_topics
     from cubesat_res.outputs.plots_reorient import reorient_topics, write_reorient_plots
     from cubesat_res.outputs.files import write_json_atomic
+    from cubesat_res.outputs.summaries import REORIENT_TABLE_COLUMNS as TABLE_COLUMNS
+    from cubesat_res.outputs.summaries import reorient_comparison_rows, reorient_summary
 
     sc = _load(scenario, allow_satellite=False)
     sc.require("orbit")
     problem = problem_from_scenario(sc)
     result = analyse(problem, method.value)
     out_dir = out if out is not None else Path("runs") / sc.name
-    summary = summary_dict(result)
+    summary = reorient_summary(result)
     mcap_path = write_topics(out_dir / f"{sc.name}.mcap", reorient_topics(result))
     pngs = write_reorient_plots(result, out_dir, sc.name)
     json_path = write_json_atomic(out_dir / "summary.json", summary)
     if fmt.value == "json":
         _emit(json.dumps(summary, indent=1, ensure_ascii=False, default=str), None)
     else:
-        rows = [TABLE_COLUMNS] + comparison_rows(result)
+        rows = [TABLE_COLUMNS] + reorient_comparison_rows(result)
         widths = [max(len(r[i]) for r in rows) for i in range(len(TABLE_COLUMNS))]
         lines = [f"{sc.name}: reorientation, --method {method.value} (k_a = {problem.k_a_per_s2:.4g} 1/s^2, "
                  f"|k_g| = {problem.k_g_per_s2:.4g} 1/s^2, u_max = {problem.max_torque_Nm:.4g} N m)"]

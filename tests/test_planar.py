@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from cubesat_res.analysis.planar import analyse_planar, oscillation_amplitudes, phase_portrait, well_of, wells
 from cubesat_res.config import load_scenario
 from cubesat_res.models import planar
+from cubesat_res.outputs.summaries import planar_summary
 
 SCEN = Path(__file__).resolve().parents[1] / "scenarios"
 coef = st.floats(1e-8, 1e-4)
@@ -65,7 +66,7 @@ def test_appendix_a_scenario():
     # textbook appendix A at 450 km: α_b ≈ 62–63° (MODEL.md §6)
     r = analyse_planar(load_scenario(SCEN / "planar-appendix-a-450km.yaml"))
     assert 62.0 <= math.degrees(r.balancing_angle_rad) <= 63.0
-    s = r.summary()
+    s = planar_summary(r)
     stable = [e for e in s["equilibria"] if e["stable"]]
     assert len(stable) == 2
     # frequency = sqrt(Δk) = sqrt(|k_g| sin² α_b) (T 2.7 at cos α_b = k_a/|k_g|)

@@ -9,6 +9,7 @@ import pytest
 from cubesat_res.analysis.damping import analyse_relay, integrate_relay
 from cubesat_res.config import load_scenario
 from cubesat_res.models import relay
+from cubesat_res.outputs.summaries import relay_summary
 
 SCEN = Path(__file__).resolve().parents[1] / "scenarios"
 D = math.pi / 180
@@ -58,7 +59,7 @@ def test_relay_converges_from_grid(a0, r0):
 
 def test_scenario_summary():
     r = analyse_relay(load_scenario(SCEN / "damp-relay.yaml"))
-    s = r.summary()
+    s = relay_summary(r)
     assert s["sliding_mode"] is True and s["switches"] >= 1 and s["time_to_target_s"] is not None
     # the default M is twice the peak gravity-gradient torque 3 ω0² (J_n − J_x)/2 = |k_g| J_n / 2
     assert s["max_torque_default"] and s["max_torque_Nm"] == pytest.approx(2.8e-6 * r.coefficients.transverse_inertia_kg_m2)

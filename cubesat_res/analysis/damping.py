@@ -112,49 +112,6 @@ class PassiveResult:
     target_met_within_tolerance: bool | None
     reduced_check: PassiveRun | None = None
 
-    def summary(self) -> dict:
-        """JSON summary (edge units in the key names)."""
-        deg = math.degrees
-
-        def ratio(v, t):
-            return None if t is None else v / t
-
-        out = {
-            "mode": "passive",
-            "scenario": self.scenario_name,
-            "k_a_per_s2": self.coefficients.k_a_per_s2,
-            "k_g_per_s2": self.coefficients.k_g_per_s2,
-            "equilibrium_deg": deg(self.well.equilibrium.alpha_rad),
-            "stiffness_per_s2": self.well.equilibrium.stiffness_per_s2,
-            "designed": self.designed,
-            "damping_per_s": self.damping_per_s,
-            "duration_s": self.duration_s,
-            "orbits": self.duration_s / self.coefficients.orbital_period_s,
-            "target": None if self.angle_target_rad is None else {
-                "angle_deg": deg(self.angle_target_rad), "rate_deg_s": deg(self.rate_target_rad_s)},
-            "linear_angle_amplitude_deg": None if self.linear_angle_amplitude_rad is None
-            else deg(self.linear_angle_amplitude_rad),
-            "linear_rate_amplitude_deg_s": None if self.linear_rate_amplitude_rad_s is None
-            else deg(self.linear_rate_amplitude_rad_s),
-            "final_angle_amplitude_deg": deg(self.run.final_angle_amplitude_rad),
-            "final_rate_amplitude_deg_s": deg(self.run.final_rate_amplitude_rad_s),
-            "angle_ratio_to_target": ratio(self.run.final_angle_amplitude_rad, self.angle_target_rad),
-            "rate_ratio_to_target": ratio(self.run.final_rate_amplitude_rad_s, self.rate_target_rad_s),
-            "target_met": self.target_met,
-            "target_met_within_tolerance": self.target_met_within_tolerance,
-            "verification_tolerance": VERIFICATION_TOLERANCE,
-        }
-        if self.reduced_check is not None:
-            r = self.reduced_check
-            out["reduced_check"] = {
-                "damping_per_s": r.damping_per_s,
-                "final_angle_amplitude_deg": deg(r.final_angle_amplitude_rad),
-                "final_rate_amplitude_deg_s": deg(r.final_rate_amplitude_rad_s),
-                "target_met": bool(r.final_angle_amplitude_rad <= self.angle_target_rad
-                                   and r.final_rate_amplitude_rad_s <= self.rate_target_rad_s),
-            }
-        return out
-
 
 def run_passive(k_a_per_s2, k_g_per_s2, well: Well, alpha0_rad, rate0_rad_s, damping_per_s, duration_s,
                 output_step_s=None, rtol=1e-10, atol=1e-12) -> PassiveRun:
@@ -523,40 +480,6 @@ class RelayResult:
     closed_form_max_switch_time_error_s: float | None
     closed_form_compared: int
 
-    def summary(self) -> dict:
-        """JSON summary (edge units in the key names)."""
-        deg = math.degrees
-        run = self.run
-        cf = self.closed_form
-        return {
-            "mode": "relay",
-            "scenario": self.scenario_name,
-            "k_a_per_s2": self.coefficients.k_a_per_s2,
-            "k_g_per_s2": self.coefficients.k_g_per_s2,
-            "max_torque_Nm": self.max_torque_Nm,
-            "max_torque_default": self.max_torque_default,
-            "gains": {"angle_per_rad": self.gains[0], "rate_s_per_rad": self.gains[1]},
-            "target": {"alpha_deg": deg(self.target[0]), "rate_deg_s": deg(self.target[1]),
-                       "tolerance_deg": deg(self.target[2]), "tolerance_deg_s": deg(self.target[3])},
-            "duration_s": self.duration_s,
-            "time_to_target_s": run.time_to_target_s,
-            "remains_in_target": run.remains_in_target,
-            "first_entry_s": run.first_entry_s,
-            "switches": int(run.switch_times_s.size),
-            "switch_times_s": [float(x) for x in run.switch_times_s[:50]],
-            "sliding_mode": bool(run.sliding_intervals_s),
-            "sliding_intervals_s": [[float(a), float(b)] for a, b in run.sliding_intervals_s],
-            "final_alpha_deg": deg(float(run.alpha_rad[-1])) if run.alpha_rad.size else None,
-            "final_rate_deg_s": deg(float(run.rate_rad_s[-1])) if run.rate_rad_s.size else None,
-            "closed_form": None if cf is None else {
-                "switch_times_s": [float(x) for x in cf.switch_times_s[:50]],
-                "sliding_start_s": cf.sliding_start_s,
-                "ends": cf.ends,
-                "compared_switches": self.closed_form_compared,
-                "max_switch_time_error_s": self.closed_form_max_switch_time_error_s,
-            },
-        }
-
 
 def default_relay_torque_Nm(c: PlanarCoefficients) -> float:
     """Twice the peak gravity-gradient torque, 2 · 3 ω0² (J_n − J_x)/2 [N m] (Belokonov & Kramlikh 2022, §3.2).
@@ -883,56 +806,6 @@ class BdotResult:
     inclination_runs: tuple
     designed: bool
     design_trials: tuple = ()
-
-    def summary(self) -> dict:
-        """JSON summary (edge units in the key names)."""
-        deg = math.degrees
-
-        def milestones(run):
-            return {f"{deg(m):g}": settle_time_s(run.t_s, run.rate_rad_s, m) for m in BDOT_MILESTONES_RAD_S}
-
-        r = self.run
-        met = None
-        if self.target_time_s is not None:
-            met = r.time_to_target_s is not None and r.time_to_target_s <= self.target_time_s
-        return {
-            "mode": "bdot",
-            "scenario": self.scenario_name,
-            "gain": self.gain,
-            "designed": self.designed,
-            "max_dipole_Am2": self.max_dipole_Am2,
-            "field": {"model": "dipole", "tilt_deg": deg(self.tilt_rad)},
-            "inclination_deg": deg(self.inclination_rad),
-            "rate_measure": "absolute body rate |omega| (inertial)",
-            "target": None if self.target_rate_rad_s is None else {
-                "rate_deg_s": deg(self.target_rate_rad_s), "time_s": self.target_time_s},
-            "time_to_target_s": r.time_to_target_s,
-            "target_met": met,
-            "final_rate_deg_s": deg(r.final_rate_rad_s),
-            "final_rate_rel_deg_s": deg(float(r.other_rate_rad_s[-1])),
-            "initial_kinetic_energy_J": float(r.energy_J[0]),
-            "final_kinetic_energy_J": float(r.energy_J[-1]),
-            "peak_dipole_Am2": r.peak_dipole_Am2,
-            "saturated_fraction": r.saturated_fraction,
-            "milestones_s": milestones(r),
-            "integrator": r.integrator,
-            "planar_textbook_model": {
-                "time_to_target_s": self.planar_run.time_to_target_s,
-                "final_rate_deg_s": deg(self.planar_run.final_rate_rad_s),
-                "peak_dipole_Am2": self.planar_run.peak_dipole_Am2,
-                "milestones_s": milestones(self.planar_run),
-            },
-            "inclinations": [{
-                "inclination_deg": deg(i),
-                "spatial_time_to_target_s": sp.time_to_target_s,
-                "spatial_final_rate_deg_s": deg(sp.final_rate_rad_s),
-                "spatial_milestones_s": milestones(sp),
-                "planar_time_to_target_s": pl.time_to_target_s,
-                "planar_final_rate_deg_s": deg(pl.final_rate_rad_s),
-            } for i, sp, pl in self.inclination_runs],
-            "design_trials": [{"gain": g, "time_to_target_s": t, "final_rate_deg_s": deg(f)}
-                              for g, t, f in self.design_trials],
-        }
 
 
 def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):

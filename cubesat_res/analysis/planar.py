@@ -183,24 +183,6 @@ class PlanarResult:
     balancing_angle_rad: float | None
     portrait: PhasePortrait
 
-    def summary(self) -> dict:
-        """The JSON summary (edge units: degrees in the ``*_deg`` keys)."""
-        c = self.coefficients
-        return {
-            "scenario": self.scenario_name,
-            "altitude_km": c.altitude_m / 1e3,
-            "k_a_per_s2": c.k_a_per_s2,
-            "k_g_per_s2": c.k_g_per_s2,
-            "overridden": list(c.overridden),
-            "orbital_period_s": c.orbital_period_s,
-            "balancing_angle_deg": None if self.balancing_angle_rad is None else math.degrees(self.balancing_angle_rad),
-            "equilibria": [{"alpha_deg": math.degrees(e.alpha_rad), "stable": e.stable,
-                            "frequency_rad_s": e.frequency_rad_s, "stiffness_per_s2": e.stiffness_per_s2,
-                            "kind": e.kind} for e in self.equilibria],
-            "initial_state": {"alpha_deg": math.degrees(self.portrait.initial_alpha_rad),
-                              "alpha_rate_deg_s": math.degrees(self.portrait.initial_rate_rad_s)},
-        }
-
 
 def phase_portrait(k_a_per_s2: float, k_g_per_s2: float, initial_alpha_rad: float = 0.0,
                    initial_rate_rad_s: float = 0.0, n_family: int = 5, grid=(721, 401)) -> PhasePortrait:
