@@ -373,86 +373,6 @@ def planar_cmd(
 # === end planar command ===
 
 # === damp command (helper) ===
-def _damp_control_messages(result):
-    """``/control`` and ``/planar`` messages of a damp result (log time = simulation time in ns)."""
-    import math
-
-    from cubesat_res.outputs.mcap_log import time_ns
-    from cubesat_res.outputs.summaries import summary
-
-    deg = 180.0 / math.pi
-    mode = summary(result)["mode"]
-    if mode == "bdot":
-        run = result.run
-        for i in range(run.t_s.size):
-            m, tq = run.dipole_Am2[i], run.torque_Nm[i]
-            yield "/control", time_ns(float(run.t_s[i])), {
-                "t_s": float(run.t_s[i]), "mode": mode,
-                "torque_Nm": {"x": float(tq[0]), "y": float(tq[1]), "z": float(tq[2])},
-                "dipole_Am2": {"x": float(m[0]), "y": float(m[1]), "z": float(m[2])},
-                "rate_deg_s": float(run.rate_rad_s[i] * deg), "kinetic_energy_J": float(run.energy_J[i])}
-        return
-    run = result.run
-    for i in range(run.t_s.size):
-        t = float(run.t_s[i])
-        a, r = float(run.alpha_rad[i]), float(run.rate_rad_s[i])
-        if mode == "passive":
-            u = -result.damping_per_s * r * result.coefficients.transverse_inertia_kg_m2
-            extra = {"sliding": False}
-        else:
-            u = float(run.torque_Nm[i])
-            extra = {"sliding": bool(run.sliding[i])}
-        yield "/planar", time_ns(t), {"t_s": t, "alpha_deg": a * deg, "alpha_rate_deg_s": r * deg}
-        yield "/control", time_ns(t), {"t_s": t, "mode": mode, "torque_Nm": {"x": 0.0, "y": u, "z": 0.0},
-                                       "dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.0}, **extra}
-
-
-_VEC3_SCHEMA = {"type": "object", "properties": {k: {"type": "number"} for k in "xyz"}, "required": ["x", "y", "z"]}
-_CONTROL_SCHEMA = {
-    "title": "cubesat_res.Control", "type": "object",
-    "properties": {"t_s": {"type": "number"}, "mode": {"type": "string", "enum": ["passive", "bdot", "relay"]},
-                   "torque_Nm": _VEC3_SCHEMA, "dipole_Am2": _VEC3_SCHEMA, "sliding": {"type": "boolean"},
-                   "rate_deg_s": {"type": "number"}, "kinetic_energy_J": {"type": "number"}},
-    "required": ["t_s", "mode", "torque_Nm", "dipole_Am2"],
-}
-_PLANAR_SCHEMA = {
-    "title": "cubesat_res.PlanarState", "type": "object",
-    "properties": {"t_s": {"type": "number"}, "alpha_deg": {"type": "number"}, "alpha_rate_deg_s": {"type": "number"}},
-    "required": ["t_s", "alpha_deg", "alpha_rate_deg_s"],
-}
-
-
-def _write_damp_mcap(result, scenario, path: Path) -> Path:
-    from cubesat_res.outputs.mcap_log import McapLog
-    from cubesat_res.outputs.summaries import summary
-
-    msgs = list(_damp_control_messages(result))
-    with McapLog(path) as log:
-        log.add_topic("/control", "cubesat_res.Control", _CONTROL_SCHEMA)
-        if any(topic == "/planar" for topic, _, _ in msgs):
-            log.add_topic("/planar", "cubesat_res.PlanarState", _PLANAR_SCHEMA)
-        for topic, ns, msg in msgs:
-            log.write(topic, ns, msg)
-        if summary(result)["mode"] == "bdot":
-            # the spatial state and attitude, with the topics and schemas of `simulate`
-            import numpy as np
-
-            from cubesat_res.models.frames import euler_from_quat
-            from cubesat_res.outputs.mcap_log import (FRAME_TRANSFORM_SCHEMA, FRAME_TRANSFORM_SCHEMA_NAME, foxglove_time,
-                                                      time_ns)
-
-            ys = result.run.y
-            log.add_topic("/tf", FRAME_TRANSFORM_SCHEMA_NAME, FRAME_TRANSFORM_SCHEMA)
-            for i in range(ys.shape[0]):
-                ns = time_ns(float(result.run.t_s[i]))
-                q = ys[i, 0:4] / np.linalg.norm(ys[i, 0:4])
-                log.write("/tf", ns, {"timestamp": foxglove_time(ns), "parent_frame_id": "trajectory",
-                                      "child_frame_id": "body", "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
-                                      "rotation": {"x": float(q[1]), "y": float(q[2]), "z": float(q[3]),
-                                                   "w": float(q[0])}})
-    return path
-
-
 @app.command("damp")
 @_domain_errors
 def damp_cmd(
@@ -464,6 +384,8 @@ def damp_cmd(
     """Damping and stabilisation: passive k_d design (T 2.8–2.14), B-dot detumbling (T 3.1–3.5), relay law (T 3.6–3.9)."""
     from cubesat_res.analysis.damping import analyse_damp
     from cubesat_res.outputs.files import write_json_atomic
+    from cubesat_res.outputs.mcap_control import damp_topics
+    from cubesat_res.outputs.mcap_log import write_topics
     from cubesat_res.outputs.summaries import summary as damp_summary
 
     scenario = _load(scenario_file, allow_satellite=False)
@@ -472,8 +394,8 @@ def damp_cmd(
     folder = out if out is not None else Path("runs") / scenario.name
     folder.mkdir(parents=True, exist_ok=True)
     write_json_atomic(folder / "summary.json", summary)
-    _write_damp_mcap(result, scenario, folder / f"{scenario.name}.mcap")
     mode = summary["mode"]
+    write_topics(folder / f"{scenario.name}.mcap", damp_topics(result, mode))
     if not no_plots:
         from cubesat_res.outputs import plots_planar as pp
 
@@ -520,7 +442,8 @@ def reorient_cmd(
     from cubesat_res.analysis.reorient import analyse, problem_from_scenario, verdict
     from cubesat_res.errors import InfeasibleError
     from cubesat_res.outputs.mcap_log import write_topics
-    from cubesat_res.outputs.plots_reorient import reorient_topics, write_reorient_plots
+    from cubesat_res.outputs.mcap_control import reorient_topics
+    from cubesat_res.outputs.plots_reorient import write_reorient_plots
     from cubesat_res.outputs.files import write_json_atomic
     from cubesat_res.outputs.summaries import REORIENT_TABLE_COLUMNS as TABLE_COLUMNS
     from cubesat_res.outputs.summaries import reorient_comparison_rows, reorient_summary

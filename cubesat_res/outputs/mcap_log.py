@@ -18,6 +18,8 @@ import os
 from pathlib import Path
 from typing import Any, Iterable, Optional
 
+import numpy as np
+
 _NS = 1_000_000_000
 
 #: foxglove.FrameTransform, the exact JSON Schema published by Foxglove (foxglove-sdk,
@@ -248,10 +250,19 @@ def state_messages(result):
         }
 
 
-def tf_messages(result, parent: str = "trajectory", child: str = "body"):
-    """``/tf`` ``foxglove.FrameTransform`` messages: the body's orientation in the trajectory frame."""
-    t = result.t_s.tolist()
-    q = result.quaternion.tolist()
+def tf_messages(t_s, quaternion, parent: str = "trajectory", child: str = "body"):
+    """``/tf`` ``foxglove.FrameTransform`` messages: the body's orientation in the trajectory frame.
+
+    Parameters
+    ----------
+    t_s : array_like, shape (n,)
+        Sample times [s] (log time).
+    quaternion : array_like, shape (n, 4)
+        Unit quaternions (w, x, y, z) of the body relative to the trajectory frame.
+    """
+    t = np.asarray(t_s, dtype=float).tolist()
+    qa = np.asarray(quaternion, dtype=float)
+    q = (qa / np.linalg.norm(qa, axis=1, keepdims=True)).tolist()
     for i in range(len(t)):
         ns = time_ns(t[i])
         yield ns, {"timestamp": foxglove_time(ns), "parent_frame_id": parent, "child_frame_id": child,
@@ -281,6 +292,6 @@ def simulation_topics(result):
     """The simulate topics as ``(topic, schema_name, json_schema, messages)`` for :func:`write_topics`."""
     return [
         ("/state", STATE_SCHEMA_NAME, STATE_SCHEMA, state_messages(result)),
-        ("/tf", FRAME_TRANSFORM_SCHEMA_NAME, FRAME_TRANSFORM_SCHEMA, tf_messages(result)),
+        ("/tf", FRAME_TRANSFORM_SCHEMA_NAME, FRAME_TRANSFORM_SCHEMA, tf_messages(result.t_s, result.quaternion)),
         ("/resonance", RESONANCE_SCHEMA_NAME, RESONANCE_SCHEMA, resonance_messages(result)),
     ]
