@@ -514,6 +514,15 @@ def main() -> None:
     except KeyboardInterrupt:
         typer.echo("cubesat-res: interrupted", err=True)
         sys.exit(130)
+    except Exception as exc:  # a bug, not bad input: one line, the traceback on request
+        import os
+
+        if os.environ.get("CUBESAT_RES_DEBUG"):
+            raise
+        message = " ".join(str(exc).split())
+        typer.echo(f"cubesat-res: internal error: {type(exc).__name__}: {message} "
+                   "(set CUBESAT_RES_DEBUG=1 for the traceback, and please report it)", err=True)
+        sys.exit(1)
     sys.exit(code if isinstance(code, int) else 0)
 
 
