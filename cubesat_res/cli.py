@@ -249,7 +249,8 @@ def schema(output: Optional[Path] = typer.Option(None, "--output", "-o", help="w
     _emit(json.dumps(scenario_json_schema(), indent=1, ensure_ascii=False), output)
 
 
-# === simulate command (helper) ===
+# --------------------------------------------------------------------------------------------
+# simulate
 class IntegratorChoice(str, Enum):
     dopri853 = "dopri853"
     scipy = "scipy"
@@ -329,9 +330,9 @@ def simulate_cmd(
     if interrupted:
         typer.echo("cubesat-res: interrupted; the log and summary hold what was integrated", err=True)
         raise typer.Exit(130)
-# === end simulate command ===
 
-# === planar command (helper) ===
+# --------------------------------------------------------------------------------------------
+# planar
 @app.command("planar")
 @_domain_errors
 def planar_cmd(
@@ -370,9 +371,9 @@ def planar_cmd(
         folder = out if out is not None else Path("runs") / scenario.name
         path = save_figure(planar_portrait_figure(result), folder / f"{scenario.name}-phase-portrait.png")
         typer.echo(f"wrote {path}", err=True)
-# === end planar command ===
 
-# === damp command (helper) ===
+# --------------------------------------------------------------------------------------------
+# damp
 @app.command("damp")
 @_domain_errors
 def damp_cmd(
@@ -418,9 +419,9 @@ def damp_cmd(
                    f"{s['final_rate_deg_s']:.4g} deg/s; planar textbook model: "
                    f"{s['planar_textbook_model']['time_to_target_s']} s")
     typer.echo(f"wrote {folder}", err=True)
-# === end damp command ===
 
-# === reorient command (helper) ===
+# --------------------------------------------------------------------------------------------
+# reorient
 class ReorientMethod(str, Enum):
     inverse = "inverse"
     time_optimal = "time-optimal"
@@ -488,7 +489,6 @@ def reorient_cmd(
     message = verdict(result)
     if message is not None:
         raise InfeasibleError(message)
-# === end reorient command ===
 
 
 def main() -> None:

@@ -231,7 +231,7 @@ def test_appendix_b_min_energy_is_close_to_inverse_dynamics():
 
 
 # ------------------------------------------------------------------------------------------
-# CLI (the lead's cli.py, reorient block)
+# CLI (cubesat-res reorient)
 # ------------------------------------------------------------------------------------------
 def _run(args):
     from typer.testing import CliRunner
