@@ -77,7 +77,7 @@ def test_torque_free_body_loses_energy_monotonically():
 
     inertia = np.diag([0.007, 0.029, 0.031])
     sat = SatelliteParams("t", 4.3, 0.3, 0.01, 3.0, 2.2, inertia, np.zeros(3))
-    p = dynamics.build_params(sat, lambda h: np.full_like(np.asarray(h, float), 1e-12), (4e5, 5e5), aerodynamics=False,
+    p = dynamics.build_params(sat, lambda h: np.full_like(np.asarray(h, float), 1e-12), (4.5e5, 4.5e5), aerodynamics=False,
                               gravity_gradient=False, orbital_decay=False)
     cp = magnetic.bdot_params(5e4, 0.2, 1.2, ideal=True)
     y0 = dynamics.initial_state(0.2, 1.0, 0.3, np.radians([3.0, 8.0, -4.0]), 450e3)
@@ -130,3 +130,25 @@ def test_compiled_seam_matches_scipy_path():
     assert a.t_s.shape == b.t_s.shape
     assert a.rate_rad_s[-1] < 0.5 * a.rate_rad_s[0]  # it does detumble
     np.testing.assert_allclose(a.rate_rad_s, b.rate_rad_s, rtol=1e-6)
+
+
+def test_fixed_altitude_runs_use_the_density_at_the_orbit():
+    """Regression: B-dot runs with orbital_decay false once tabulated the density at the top of the
+    atmosphere model (1000 km) instead of at the orbit (450 km), switching the aerodynamic torque off.
+    Both spatial analyses now build their parameters through analysis.simulate.spatial_params, and
+    build_params refuses an ambiguous altitude range for a fixed-altitude run."""
+    from pathlib import Path
+
+    from cubesat_res.analysis.simulate import spatial_params
+    from cubesat_res.config import load_scenario
+    from cubesat_res.models import dynamics
+
+    sc = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "damp-bdot-10deg-s.yaml")
+    assert sc.environment.orbital_decay is False
+    p = spatial_params(sc.satellite.derived(), sc.environment, sc.orbit.altitude_m)
+    rho = float(sc.environment.atmosphere.density_function()(np.array([sc.orbit.altitude_m]))[0])
+    assert int(p[dynamics.P_RHO_N]) == 1
+    assert math.exp(p[dynamics.P_RHO_TABLE]) == pytest.approx(rho, rel=1e-12)
+    with pytest.raises(ValueError, match="fixed altitude"):
+        dynamics.build_params(sc.satellite.derived(), sc.environment.atmosphere.density_function(), (86e3, 1000e3),
+                              orbital_decay=False)

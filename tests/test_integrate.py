@@ -21,7 +21,7 @@ def exp_density(h):
 
 def fig07_setup(**sw):
     h0 = 3.125e5
-    p = dyn.build_params(SAT, exp_density, (2.0e5, h0), **sw)
+    p = dyn.build_params(SAT, exp_density, (2.0e5, h0) if sw.get("orbital_decay", True) else (h0, h0), **sw)
     y0 = dyn.initial_state(0.0, math.radians(30), 0.0, np.radians([0.35, 0.0, 0.0]), h0)
     return p, y0
 

@@ -637,10 +637,9 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
     cp = bdot_params(gain, max_dipole_Am2, orbit.inclination_rad, 0.0, tilt_rad, ideal=ideal)
     use_compiled = integrator == "compiled" or (integrator == "auto" and bdot_law_available())
     law = "bdot" if use_compiled else "none"
-    p = dynamics.build_params(sat, environment.atmosphere.density_function(), environment.atmosphere.altitude_range_m(),
-                              aerodynamics=environment.aerodynamics, gravity_gradient=environment.gravity_gradient,
-                              orbital_decay=environment.orbital_decay, control_law=law,
-                              control_params=cp if use_compiled else None)
+    from cubesat_res.analysis.simulate import spatial_params
+
+    p = spatial_params(sat, environment, orbit.altitude_m, control_law=law, control_params=cp if use_compiled else None)
     y0 = dynamics.initial_state(initial_state.psi_rad, initial_state.alpha_rad, initial_state.phi_rad,
                                 initial_state.rates_rad_s, orbit.altitude_m, rates_frame=initial_state.rates_frame,
                                 u0_rad=orbit.argument_of_latitude_rad)

@@ -122,10 +122,7 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     if env.orbital_decay and h0 <= floor:
         raise ScenarioError(f"{scenario.name}: orbit.altitude_km ({h0 / 1e3:g}) must be above the floor "
                             f"({floor / 1e3:g} km)")
-    table_lo = max(float(lo), floor - 1e3)
-    params = dyn.build_params(sat, density_fn, (table_lo, h0) if env.orbital_decay else (h0, h0),
-                              aerodynamics=env.aerodynamics, gravity_gradient=env.gravity_gradient,
-                              orbital_decay=env.orbital_decay)
+    params = spatial_params(sat, env, h0)
     st = scenario.initial_state
     rates = np.array(st.rates_rad_s, dtype=float)
     if st.alpha_rate_rad_s != 0.0:
@@ -208,6 +205,31 @@ def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], No
         duration_requested_s=setup.duration_s, t_end_s=out.t_end_s, floor_altitude_m=setup.floor_altitude_m,
         quaternion_norm_drift=d["quaternion_norm_drift"], detection=det, sat=setup.sat,
         density_fn=setup.density_fn)
+
+
+def spatial_params(sat, env, altitude_m: float, *, control_law: str = "none", control_params=None):
+    """The spatial right-hand side's parameter vector for a scenario environment starting at ``altitude_m``.
+
+    With orbital decay the density is tabulated from 1 km below the floor (or the bottom of the
+    atmosphere model) up to ``altitude_m``; without it, the density is the one at ``altitude_m``.
+
+    Parameters
+    ----------
+    sat : SatelliteParams
+    env : cubesat_res.config.Environment
+        Atmosphere, torque switches, floor.
+    altitude_m : float
+        Initial altitude [m].
+    control_law, control_params
+        As :func:`cubesat_res.models.dynamics.build_params`.
+    """
+    lo, _ = env.atmosphere.altitude_range_m()
+    floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
+    table_lo = max(float(lo), min(floor - 1e3, altitude_m))
+    h = float(altitude_m)
+    return dyn.build_params(sat, env.atmosphere.density_function(), (table_lo, h) if env.orbital_decay else (h, h),
+                            aerodynamics=env.aerodynamics, gravity_gradient=env.gravity_gradient,
+                            orbital_decay=env.orbital_decay, control_law=control_law, control_params=control_params)
 
 
 def simulate(scenario, *, duration_s: Optional[float] = None, integrator: Optional[str] = None,

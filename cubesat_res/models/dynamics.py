@@ -271,8 +271,8 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     density_fn : callable
         ρ(H) [kg/m^3] for H [m], vectorised.
     altitude_range_m : tuple of float
-        (H_lo, H_hi) [m] over which the density is tabulated; with ``orbital_decay`` False only
-        ``H_hi`` is used (constant density at the fixed altitude).
+        (H_lo, H_hi) [m] over which the density is tabulated; with ``orbital_decay`` False it must
+        be (H, H), the fixed altitude (constant density).
     aerodynamics, gravity_gradient, orbital_decay : bool
         Environment switches (scenario ``environment``).
     control_law : str
@@ -292,6 +292,9 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
         raise ValueError(f"control_law must be one of {sorted(CONTROL_LAWS)}, got {control_law!r}")
     inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
     lo, hi = float(altitude_range_m[0]), float(altitude_range_m[1])
+    if not orbital_decay and lo != hi:
+        raise ValueError("with orbital_decay False the density is taken at one altitude: "
+                         "give altitude_range_m = (H, H) with the fixed altitude H")
     if orbital_decay and hi > lo:
         n = int(math.ceil((hi - lo) / table_step_m)) + 1
         nodes = lo + table_step_m * np.arange(n)
