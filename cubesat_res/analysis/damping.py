@@ -600,7 +600,7 @@ def bdot_law_available() -> bool:
 
 def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am2, tilt_rad, duration_s, *,
                      target_rate_rad_s=0.0, output_step_s=5.0, rtol=1e-9, atol=1e-10, ideal=False,
-                     integrator="auto") -> BdotRun:
+                     integrator="auto", inclination_rad=None) -> BdotRun:
     """B-dot on the spatial dynamics (:mod:`cubesat_res.models.dynamics`) with the dipole field along the orbit.
 
     Parameters
@@ -634,7 +634,8 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
     from cubesat_res.models.frames import body_to_traj_nb
     from cubesat_res.models.magnetic import bdot_dipole_nb, bdot_params
 
-    cp = bdot_params(gain, max_dipole_Am2, orbit.inclination_rad, 0.0, tilt_rad, ideal=ideal)
+    incl = orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
+    cp = bdot_params(gain, max_dipole_Am2, incl, 0.0, tilt_rad, ideal=ideal)
     use_compiled = integrator == "compiled" or (integrator == "auto" and bdot_law_available())
     law = "bdot" if use_compiled else "none"
     from cubesat_res.analysis.simulate import spatial_params
@@ -771,7 +772,7 @@ def run_bdot_planar(k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2, radius_m, 
 
 
 #: Inclinations [deg] of the B-dot comparison (the textbook does not give its inclination).
-BDOT_INCLINATIONS_DEG = (30.0, 51.6, 70.0, 90.0, 97.5)
+BDOT_INCLINATIONS_RAD = tuple(math.radians(x) for x in (30.0, 51.6, 70.0, 90.0, 97.5))
 #: Rate milestones [rad/s] reported for every B-dot run (1, 0.5, 0.1 °/s).
 BDOT_MILESTONES_RAD_S = tuple(math.radians(x) for x in (1.0, 0.5, 0.1))
 
@@ -787,7 +788,7 @@ class BdotResult:
     planar_run : BdotRun
         The textbook's planar model at the same inclination (ideal law, aligned dipole).
     inclination_runs : tuple of (float, BdotRun, BdotRun)
-        (i [rad], spatial run, planar run) for :data:`BDOT_INCLINATIONS_DEG` (only the times are kept).
+        (i [rad], spatial run, planar run) for :data:`BDOT_INCLINATIONS_RAD` (only the times are kept).
     designed : bool
     design_trials : tuple of (float, float or None, float)
         (gain, time to target [s] or None, final rate [rad/s]) of the gains tried by the design.
@@ -808,25 +809,25 @@ class BdotResult:
 
 
 def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
+    """The spatial run at the scenario's inclination, or at ``inclination_rad`` [rad] when given."""
     ctl = scenario.control
     sim = scenario.simulation
-    orbit = scenario.orbit if inclination_rad is None else \
-        scenario.orbit.model_copy(update={"inclination_deg": math.degrees(inclination_rad)})
-    sp = run_bdot_spatial(scenario.satellite.derived(), scenario.environment, orbit, scenario.initial_state, gain,
-                          ctl.max_dipole_Am2, ctl.field.tilt_rad, duration_s, target_rate_rad_s=target_rate,
-                          output_step_s=sim.output_step_s, rtol=sim.rtol, atol=sim.atol)
-    return sp, orbit
+    incl = scenario.orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
+    sp = run_bdot_spatial(scenario.satellite.derived(), scenario.environment, scenario.orbit, scenario.initial_state,
+                          gain, ctl.max_dipole_Am2, ctl.field.tilt_rad, duration_s, target_rate_rad_s=target_rate,
+                          output_step_s=sim.output_step_s, rtol=sim.rtol, atol=sim.atol, inclination_rad=incl)
+    return sp, incl
 
 
-def _bdot_planar(scenario, orbit, gain, duration_s, target_rate):
+def _bdot_planar(scenario, inclination_rad, gain, duration_s, target_rate):
     c = planar_coefficients(scenario)
     ist = scenario.initial_state
     w_ref = float(np.linalg.norm(ist.rates_rad_s))
     rate0 = float(ist.rates_rad_s[1]) if abs(ist.rates_rad_s[1]) > 0 else w_ref
     return run_bdot_planar(c.k_a_per_s2, c.k_g_per_s2, c.transverse_inertia_kg_m2,
                            R_EARTH_M + c.altitude_m,
-                           c.orbital_rate_rad_s, orbit.inclination_rad, ist.alpha_rad, rate0, gain, duration_s,
-                           u0_rad=orbit.argument_of_latitude_rad, max_dipole_Am2=scenario.control.max_dipole_Am2,
+                           c.orbital_rate_rad_s, inclination_rad, ist.alpha_rad, rate0, gain, duration_s,
+                           u0_rad=scenario.orbit.argument_of_latitude_rad, max_dipole_Am2=scenario.control.max_dipole_Am2,
                            target_rate_rad_s=target_rate, output_step_s=scenario.simulation.output_step_s)
 
 
@@ -868,7 +869,7 @@ def design_bdot_gain(scenario, gains=None, refine=6):
     return None, tuple(trials)
 
 
-def analyse_bdot(scenario, design: bool = False, inclinations_deg=BDOT_INCLINATIONS_DEG) -> BdotResult:
+def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATIONS_RAD) -> BdotResult:
     """``damp`` in bdot mode: the spatial run, the textbook's planar model, and a sweep of inclinations.
 
     Parameters
@@ -877,8 +878,8 @@ def analyse_bdot(scenario, design: bool = False, inclinations_deg=BDOT_INCLINATI
         Needs ``orbit``, ``initial_state`` (spatial), ``simulation``, ``control.mode: bdot``.
     design : bool
         Find the gain from ``control.target`` (:func:`design_bdot_gain`).
-    inclinations_deg : sequence of float
-        Inclinations of the comparison sweep (empty to skip).
+    inclinations_rad : sequence of float
+        Inclinations of the comparison sweep [rad] (empty to skip).
 
     Raises
     ------
@@ -908,13 +909,12 @@ def analyse_bdot(scenario, design: bool = False, inclinations_deg=BDOT_INCLINATI
         gain = float(ctl.gain)
     duration = scenario.simulation.duration_s
     target = tg.rate_rad_s if tg is not None else 0.0
-    run, orbit = _bdot_runs(scenario, gain, None, duration, target)
-    planar_run = _bdot_planar(scenario, orbit, gain, duration, target)
+    run, incl = _bdot_runs(scenario, gain, None, duration, target)
+    planar_run = _bdot_planar(scenario, incl, gain, duration, target)
     sweep = []
-    for i_deg in inclinations_deg:
-        sp, orb = _bdot_runs(scenario, gain, math.radians(i_deg), duration, target)
-        pl = _bdot_planar(scenario, orb, gain, duration, target)
-        sweep.append((math.radians(i_deg), sp, pl))
+    for i_rad in inclinations_rad:
+        sp, _ = _bdot_runs(scenario, gain, i_rad, duration, target)
+        sweep.append((i_rad, sp, _bdot_planar(scenario, i_rad, gain, duration, target)))
     return BdotResult(scenario.name, gain, ctl.max_dipole_Am2, ctl.field.tilt_rad, scenario.orbit.inclination_rad,
                       None if tg is None else tg.rate_rad_s, None if tg is None else tg.time_s, run, planar_run,
                       tuple(sweep), design, trials)
