@@ -1,10 +1,19 @@
 """Domain errors. The CLI maps each to an exit code; nothing else catches them."""
 
 
+#: Exit code of an internal error (a bug, not bad input and not a verdict): EX_SOFTWARE of sysexits.h.
+EXIT_INTERNAL = 70
+
+
 class CubesatResError(Exception):
-    """Base of all domain errors."""
+    """Base of all domain errors.
+
+    ``exit_code`` is the process exit code the CLI gives it, ``label`` the word that starts its one line
+    (``error`` for bad input, ``FAIL``/``MISSED`` for a verdict).
+    """
 
     exit_code = 2
+    label = "error"
 
 
 class ScenarioError(CubesatResError):
@@ -17,21 +26,28 @@ class ScenarioError(CubesatResError):
 
 
 class AnalysisError(CubesatResError):
-    """An analysis could not be carried out with valid input (exit code 1)."""
+    """A verdict: the design or plan fails what was asked of it (exit code 1, a ``FAIL:`` line)."""
 
     exit_code = 1
+    label = "FAIL"
 
 
 class IntegrationError(AnalysisError):
-    """The integrator failed (step size underflow, non-finite state)."""
+    """The integrator failed on valid input (step size underflow, non-finite state).
 
-    exit_code = 1
+    Not a verdict on the design: a numerical failure the project must fix, so it exits like an internal
+    error (70), with a message that says what failed.
+    """
+
+    exit_code = EXIT_INTERNAL
+    label = "error"
 
 
 class InfeasibleError(AnalysisError):
-    """A design or program found no feasible solution (exit code 1)."""
+    """A design target or program that cannot be met (exit code 1, a ``MISSED:`` line)."""
 
     exit_code = 1
+    label = "MISSED"
 
 
 

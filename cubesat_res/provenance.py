@@ -10,8 +10,10 @@ from __future__ import annotations
 import hashlib
 import shlex
 import sys
+from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
-from typing import Optional, Sequence
+from typing import Iterator, Optional, Sequence
 
 from cubesat_res import __version__
 
@@ -98,3 +100,33 @@ def provenance(scenario_path: Optional[str | Path] = None, *,
         "scenario_sha256": sha,
         "commit": git_commit(),
     }
+
+
+#: The scenario files loaded by the command that is running (set by the CLI, one run at a time).
+_RUN_FILES: ContextVar[tuple[str, ...]] = ContextVar("cubesat_res_run_files", default=())
+
+
+@contextmanager
+def run_context() -> Iterator[None]:
+    """Scope of one command: the files it loads are recorded (:func:`record_file`) and forgotten after."""
+    token = _RUN_FILES.set(())
+    try:
+        yield
+    finally:
+        _RUN_FILES.reset(token)
+
+
+def record_file(path: str | Path) -> None:
+    """Record a scenario file the running command loaded (its SHA-256 goes into the run's provenance)."""
+    _RUN_FILES.set(_RUN_FILES.get() + (str(path),))
+
+
+def current() -> dict:
+    """:func:`provenance` of the running command: its first loaded scenario file, if any."""
+    files = _RUN_FILES.get()
+    return provenance(files[0] if files else None)
+
+
+def with_provenance(doc: dict) -> dict:
+    """``doc`` with a ``provenance`` entry (:func:`current`) appended; ``doc`` itself is not changed."""
+    return {**doc, "provenance": current()}

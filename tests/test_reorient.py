@@ -319,7 +319,9 @@ def test_cli_min_energy_infeasible_is_exit_1_like_inverse(tmp_path):
            "  duration_s: 300")
     res = _run(["reorient", _scenario(tmp_path, ctl), "--method", "min-energy", "--out", tmp_path / "out"])
     assert res.exit_code == 1
-    err = [ln for ln in res.stderr.strip().splitlines() if "error" in ln]
+    # a verdict, not bad input: the line starts with MISSED, never with error
+    assert "error" not in res.stderr
+    err = [ln for ln in res.stderr.strip().splitlines() if ln.startswith("cubesat-res: MISSED:")]
     assert len(err) == 1 and "min-energy" in err[0] and "u_max" in err[0]
     summary = json.loads(next((tmp_path / "out").glob("*/summary.json")).read_text())
     assert summary["methods"]["min-energy"]["feasible"] is False and summary["interrupted"] is False

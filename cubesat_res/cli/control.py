@@ -128,6 +128,7 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
 
     from cubesat_res.analysis import reorient_spatial as rs
     from cubesat_res.outputs.files import write_json_atomic
+    from cubesat_res.provenance import with_provenance
     from cubesat_res.outputs.mcap_log import write_topics
     from cubesat_res.outputs.mcap_reorient_spatial import spatial_flight_topics
     from cubesat_res.outputs.plots_reorient_spatial import write_spatial_plot
@@ -147,6 +148,6 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
     paths = [write_topics(out_dir / f"{sc.name}-spatial-{key}.mcap", spatial_flight_topics(f, sat, sc.epoch_ns))
              for key, f in spatial.flights.items()]
     paths.append(write_spatial_plot(spatial, out_dir, sc.name))
-    paths.append(write_json_atomic(out_dir / "spatial-summary.json", spatial_summary(spatial, scans)))
+    paths.append(write_json_atomic(out_dir / "spatial-summary.json", with_provenance(spatial_summary(spatial, scans))))
     if echo:
         _emit("\n".join(spatial_lines(spatial, scans) + ["wrote " + ", ".join(str(p) for p in paths)]), None)

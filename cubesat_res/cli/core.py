@@ -27,6 +27,23 @@ app = typer.Typer(
 )
 
 
+def _print_version(value: bool) -> None:
+    if value:
+        from cubesat_res import __version__
+
+        typer.echo(f"cubesat-res {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_print_version, is_eager=True,
+                                 help="print the version and exit"),
+) -> None:
+    """Resonance analysis, simulation, damping and reorientation of aerodynamically stabilised CubeSats in low
+    orbit (200–500 km). Units at the edges: km, degrees, °/s; SI inside."""
+
+
 class TableFormat(str, Enum):
     text = "text"
     csv = "csv"
@@ -44,9 +61,24 @@ class PrecessionChoice(str, Enum):
     both = "both"
 
 
-def _fail(message: str, code: int) -> None:
-    typer.echo(f"cubesat-res: error: {message}", err=True)
+def _fail(message: str, code: int, label: str = "error") -> None:
+    """One line on stderr (``cubesat-res: <label>: <message>``), then exit with ``code``."""
+    typer.echo(f"cubesat-res: {label}: {message}", err=True)
     raise typer.Exit(code)
+
+
+def _internal_error(exc: BaseException) -> None:
+    """A bug: one line that says so and how to see the traceback, exit code 70 (EX_SOFTWARE)."""
+    import os
+
+    from cubesat_res.errors import EXIT_INTERNAL
+
+    if os.environ.get("CUBESAT_RES_DEBUG"):
+        raise exc
+    message = " ".join(str(exc).split())
+    typer.echo(f"cubesat-res: internal error (a bug in cubesat-res, not in your input): {type(exc).__name__}: "
+               f"{message} (set CUBESAT_RES_DEBUG=1 for the traceback, and please report it)", err=True)
+    raise typer.Exit(EXIT_INTERNAL)
 
 
 #: (file, scenario name) of the files loaded by the running command: analyses name the scenario in
@@ -68,12 +100,16 @@ def _domain_errors(fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         from cubesat_res.errors import CubesatResError
+        from cubesat_res.provenance import run_context
 
         _LOADED.clear()
         try:
-            return fn(*args, **kwargs)
+            with run_context():
+                return fn(*args, **kwargs)
+        except (typer.Exit, typer.Abort, typer.TyperException):  # exits and usage errors: main() handles them
+            raise
         except CubesatResError as exc:
-            _fail(_with_file(str(exc)), exc.exit_code)
+            _fail(_with_file(str(exc)), exc.exit_code, exc.label)
         except OSError as exc:  # e.g. an output path that cannot be written
             where = f"{exc.filename}: " if exc.filename else ""
             _fail(f"{where}{exc.strerror or exc}", 2)
@@ -82,6 +118,8 @@ def _domain_errors(fn):
 
             typer.echo("cubesat-res: interrupted", err=True)
             raise typer.Exit(interrupt_exit_code(exc))
+        except Exception as exc:  # noqa: BLE001 - a bug, not bad input: exit 70
+            _internal_error(exc)
 
     return wrapper
 
@@ -102,6 +140,9 @@ def _load(file: Optional[Path], *, allow_satellite: bool = True):
     path = file if file is not None else default_satellite_path()
     scenario = load_scenario(path, allow_satellite=allow_satellite)
     _LOADED.append((str(path), scenario.name))
+    from cubesat_res.provenance import record_file
+
+    record_file(path)
     return scenario
 
 
@@ -188,13 +229,9 @@ def main() -> None:
 
         typer.echo("cubesat-res: interrupted", err=True)
         sys.exit(interrupt_exit_code(exc))
-    except Exception as exc:  # a bug, not bad input: one line, the traceback on request
-        import os
-
-        if os.environ.get("CUBESAT_RES_DEBUG"):
-            raise
-        message = " ".join(str(exc).split())
-        typer.echo(f"cubesat-res: internal error: {type(exc).__name__}: {message} "
-                   "(set CUBESAT_RES_DEBUG=1 for the traceback, and please report it)", err=True)
-        sys.exit(1)
+    except Exception as exc:  # noqa: BLE001 - a bug outside a command (option parsing, start-up): exit 70
+        try:
+            _internal_error(exc)
+        except typer.Exit as done:
+            sys.exit(done.exit_code)
     sys.exit(code if isinstance(code, int) else 0)

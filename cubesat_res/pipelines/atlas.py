@@ -17,6 +17,7 @@ from cubesat_res.analysis.atlas import AtlasPlan, AtlasResult, assemble, run_atl
 from cubesat_res.errors import ScenarioError
 from cubesat_res.outputs import atlas_files as af
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
+from cubesat_res.provenance import with_provenance
 from cubesat_res.outputs.montecarlo_files import read_manifest
 from cubesat_res.pipelines.resumable import open_table, run_appending
 
@@ -85,5 +86,5 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
     if not partial:
         csv_file.rewrite(outcomes)
     write_text_atomic(folder / "bands.csv", af.bands_csv(result))
-    write_json_atomic(folder / "atlas.json", af.atlas_dict(result))
+    write_json_atomic(folder / "atlas.json", with_provenance(af.atlas_dict(result)))
     return AtlasRun(result=result, folder=folder, resumed_cells=len(old), interrupt=interrupt)

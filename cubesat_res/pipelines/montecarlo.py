@@ -17,6 +17,7 @@ from cubesat_res.analysis.montecarlo import MonteCarloPlan, MonteCarloSummary, r
 from cubesat_res.errors import ScenarioError
 from cubesat_res.outputs import montecarlo_files as mcf
 from cubesat_res.outputs.files import write_json_atomic
+from cubesat_res.provenance import with_provenance
 from cubesat_res.pipelines.resumable import open_table, run_appending
 
 
@@ -80,6 +81,6 @@ def execute(plan: MonteCarloPlan, folder: Path, *, workers: Optional[int] = None
                                           resumed_samples=len([o for o in old if o.index < plan.samples])))
     if not partial:
         csv_file.rewrite(outcomes)
-    write_json_atomic(folder / "summary.json", mcf.summary_dict(summary))
+    write_json_atomic(folder / "summary.json", with_provenance(mcf.summary_dict(summary)))
     return MonteCarloRun(summary=summary, outcomes=outcomes, folder=folder, resumed_from=len(old),
                          interrupt=interrupt)

@@ -94,6 +94,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
     """Run ``setup`` and write its outputs into ``opts.out_dir`` (see the module docstring)."""
     from cubesat_res.analysis.simulate import run_setup
     from cubesat_res.outputs.files import write_json_atomic
+    from cubesat_res.provenance import with_provenance
     from cubesat_res.pipelines.mcap_process import forked_sink
     from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box_m
     from cubesat_res.outputs.summary_simulate import simulation_summary
@@ -111,7 +112,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
             outputs={"mcap": rep.mcap_path.name if rep.mcap_path else None, "charts": [p.name for p in rep.charts]},
             charts_failed=rep.charts_failed, log_step_s=None if opts.summary_only else setup.output_step_s * every,
             epoch=opts.epoch_iso, gate=rep.gate)
-        rep.summary_path = write_json_atomic(out / "summary.json", doc)
+        rep.summary_path = write_json_atomic(out / "summary.json", with_provenance(doc))
 
     phase = "integration"
     workers = opts.worker_processes

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from cubesat_res.outputs.files import write_json_atomic
+from cubesat_res.provenance import with_provenance
 
 
 class StagedOutputs:
@@ -51,7 +52,7 @@ class StagedOutputs:
         out["interrupted_phase"] = self.phase if interrupted else None
         out["outputs"] = [str(p) for p in self.outputs]
         out["chart_errors"] = list(self.chart_errors)
-        return out
+        return with_provenance(out)
 
     def write_summary(self, summary: dict) -> Path:
         """Write ``summary`` (with the staging keys) now; it is rewritten by :meth:`finish`/:meth:`interrupted`."""
