@@ -104,7 +104,9 @@ def montecarlo_cmd(
         wx = [o.values.get(path, base_wx) for o in run.outcomes]
         pngs = write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))
     if fmt.value == "json":
-        _emit(json.dumps(json_safe(summary_dict(run.summary)), indent=1, ensure_ascii=False), None)
+        from cubesat_res.provenance import with_provenance
+
+        _emit(json.dumps(json_safe(with_provenance(summary_dict(run.summary))), indent=1, ensure_ascii=False), None)
     else:
         _emit(summary_text(run.summary), None)
     typer.echo(f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}"
@@ -214,7 +216,9 @@ def atlas_cmd(
 
         png = write_atlas_plot(run.result, folder)
     if fmt.value == "json":
-        _emit(json.dumps(json_safe(atlas_dict(run.result)), indent=1, ensure_ascii=False), None)
+        from cubesat_res.provenance import with_provenance
+
+        _emit(json.dumps(json_safe(with_provenance(atlas_dict(run.result))), indent=1, ensure_ascii=False), None)
     else:
         _emit(bands_text(run.result), None)
     typer.echo(f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
