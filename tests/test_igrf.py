@@ -157,3 +157,32 @@ def test_bdot_run_uses_igrf_along_the_whole_run():
         assert np.allclose(run.torque_Nm[j], torque, rtol=0, atol=np.linalg.norm(run.dipole_Am2[j]) * 1e-14)
     # it detumbles: |ω| from 10 °/s below 1 °/s within 3000 s (the full scenario: 1 °/s at 2580 s)
     assert math.degrees(run.rate_rad_s[-1]) < 1.0
+
+
+def test_shipped_coefficient_file_is_the_documented_one():
+    """The shipped IGRF-14 file is byte-identical to the one its provenance note names (SHA-256), and our
+    parser reads the same coefficients as ppigrf's reader (exact: both parse the same decimal text)."""
+    import hashlib
+    from importlib.resources import files
+
+    from cubesat_res.analysis import geomagnetic as gm
+
+    data = (files("cubesat_res") / "data" / "IGRF14.shc").read_bytes()
+    assert hashlib.sha256(data).hexdigest() == gm.SHC_SHA256
+    note = (files("cubesat_res") / "data" / "IGRF14.README.md").read_text(encoding="utf-8")
+    assert gm.SHC_SHA256 in note
+    times, gcols, gv, hcols, hv = gm.parse_shc(data.decode("utf-8"))
+    import os
+
+    import ppigrf.ppigrf as pp  # the reference reader (ppigrf is a test dependency only)
+
+    g, h = pp.read_shc(os.path.join(os.path.dirname(pp.__file__), "IGRF14.shc"))
+    assert gcols == list(g.columns)
+    np.testing.assert_array_equal(gv, g.values.astype(float))
+    # ppigrf also lists h_n^0 (identically zero): compare the h_n^m, m >= 1, by (n, m)
+    ref_h = {c: h[c].values.astype(float) for c in h.columns if c[1] > 0}
+    assert set(hcols) == set(ref_h) and not np.any(h[[c for c in h.columns if c[1] == 0]].values)
+    for j, c in enumerate(hcols):
+        np.testing.assert_array_equal(hv[:, j], ref_h[c])
+    ref_times = [t.to_pydatetime().timestamp() for t in g.index.tz_localize("UTC")]
+    np.testing.assert_array_equal(times, ref_times)

@@ -1,4 +1,5 @@
-"""IGRF coefficients at a scenario epoch, from the IGRF-14 file shipped with ``ppigrf`` (nothing is downloaded).
+"""IGRF coefficients at a scenario epoch, from the IGRF-14 coefficient file shipped in ``cubesat_res/data`` (nothing is
+downloaded; provenance in ``IGRF14.README.md`` beside it).
 
 The coefficients of the 5-yearly models are interpolated linearly in time to the epoch, as ``ppigrf`` and the
 IGRF definition do (Alken et al. 2021, §2); after the last main-field model (2025) the file's 2030 column is
@@ -15,7 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 
-#: Generation of the shipped coefficients (``ppigrf`` 2.x ships IGRF14.shc).
+#: Generation of the shipped coefficients (``cubesat_res/data/IGRF14.shc``).
 IGRF_GENERATION = "IGRF-14"
 _SHC_NAME = "IGRF14.shc"
 
@@ -47,15 +48,46 @@ class IgrfCoefficients:
         return coefficient_table(self.g_T, self.h_T)
 
 
+#: SHA-256 of the shipped coefficient file (``cubesat_res/data/IGRF14.README.md`` gives its provenance).
+SHC_SHA256 = "717f6dce821a8f2bfcc6a77f79cc227ba91f61aeb458d5433e8c72450d48f8e0"
+
+
+def parse_shc(text: str) -> tuple[np.ndarray, list[tuple[int, int]], np.ndarray, list[tuple[int, int]], np.ndarray]:
+    """Parse a spherical-harmonic-coefficient (SHC) file.
+
+    Returns ``(times_s, g_columns, g_values, h_columns, h_values)``: the epochs as POSIX times [s], the
+    (n, m) of each g and h coefficient, and their values [nT] with one row per epoch.
+    """
+    rows = [ln.split() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    n_times = int(rows[0][2])
+    years = [float(x) for x in rows[1][:n_times]]
+    times = []
+    for y in years:
+        year = int(y)
+        start = _dt.datetime(year, 1, 1, tzinfo=_dt.timezone.utc)
+        end = _dt.datetime(year + 1, 1, 1, tzinfo=_dt.timezone.utc)
+        times.append((start + (end - start) * (y - year)).timestamp())
+    gcols: list[tuple[int, int]] = []
+    hcols: list[tuple[int, int]] = []
+    gv: list[list[float]] = []
+    hv: list[list[float]] = []
+    for r in rows[2:]:
+        n, m = int(r[0]), int(r[1])
+        values = [float(x) for x in r[2:2 + n_times]]
+        if m >= 0:
+            gcols.append((n, m))
+            gv.append(values)
+        else:
+            hcols.append((n, -m))
+            hv.append(values)
+    return np.array(times), gcols, np.array(gv).T, hcols, np.array(hv).T
+
+
 @lru_cache(maxsize=1)
 def _read_shc():
-    import os
+    from importlib.resources import files
 
-    import ppigrf.ppigrf as pp
-
-    g, h = pp.read_shc(os.path.join(os.path.dirname(pp.__file__), _SHC_NAME))
-    times = np.array([t.to_pydatetime().replace(tzinfo=_dt.timezone.utc).timestamp() for t in g.index])
-    return times, list(g.columns), g.values.astype(float), list(h.columns), h.values.astype(float)
+    return parse_shc((files("cubesat_res") / "data" / _SHC_NAME).read_text(encoding="utf-8"))
 
 
 def _naive_utc(epoch: _dt.datetime) -> _dt.datetime:

@@ -17,7 +17,7 @@ normalisation.
 
 Coefficient table layout (``gh``): ``(N+1)²`` entries g̃_n^m = S_n^m g_n^m at ``n (N+1) + m``, then
 ``(N+1)²`` entries h̃_n^m = S_n^m h_n^m [T]. The coefficients themselves (read from the IGRF-14 file
-shipped with ``ppigrf``, interpolated to the epoch) are loaded by :mod:`cubesat_res.analysis.geomagnetic`.
+shipped in ``cubesat_res/data``, interpolated to the epoch) are loaded by :mod:`cubesat_res.analysis.geomagnetic`.
 
 Along the orbit: ECI with x towards the vernal equinox; Earth-fixed axes turned by the Earth rotation angle
 θ_E(t) = θ_G0 + ω_E t about z (θ_G0 the Greenwich mean sidereal time of the epoch, :func:`gmst_rad`;
