@@ -226,6 +226,38 @@ def _read_mcap(path: Path, altitude_range_m) -> Telemetry:
     return col.result(None)
 
 
+def mcap_scenario(path: str | Path):
+    """The scenario attached to a ``simulate`` MCAP (:mod:`cubesat_res.outputs.mcap_provenance`), or ``None``.
+
+    Raises
+    ------
+    cubesat_res.errors.ScenarioError
+        The file cannot be read as MCAP, or its attachment does not validate.
+    """
+    import yaml
+    from mcap.reader import make_reader
+
+    from cubesat_res.config.loader import validate_scenario
+    from cubesat_res.outputs.mcap_provenance import SCENARIO_MEDIA_TYPE, SCENARIO_SUFFIX
+
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            found = [a for a in make_reader(fh).iter_attachments()
+                     if a.media_type == SCENARIO_MEDIA_TYPE and a.name.endswith(SCENARIO_SUFFIX)]
+    except FileNotFoundError:
+        raise ScenarioError(f"{path}: telemetry file not found") from None
+    except Exception as exc:  # the mcap library raises its own types for a damaged file
+        raise ScenarioError(f"{path}: not a readable MCAP file ({type(exc).__name__}: {exc})") from None
+    if not found:
+        return None
+    try:
+        data = yaml.safe_load(found[0].data.decode("utf-8"))
+    except (UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise ScenarioError(f"{path}: attachment {found[0].name}: not YAML ({exc})") from None
+    return validate_scenario(data, f"{path}:{found[0].name}")
+
+
 def read_telemetry(path: str | Path, altitude_range_m: tuple[float, float]) -> Telemetry:
     """Read a telemetry CSV or a ``simulate`` MCAP (by suffix ``.mcap``).
 

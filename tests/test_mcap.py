@@ -13,7 +13,7 @@ from mcap.reader import make_reader
 from cubesat_res.analysis.simulate import run_setup, build_setup
 from cubesat_res.config import load_scenario
 from cubesat_res.outputs import mcap_log
-from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box_m
+from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box
 
 ROOT = Path(__file__).resolve().parents[1]
 SCEN = ROOT / "scenarios"
@@ -23,7 +23,7 @@ EPOCH_NS = 1767225600 * 10**9  # 2026-01-01T00:00:00Z
 
 def _log_run(path, scenario="fig07-reverse-3-4-fixed.yaml", duration=7000.0, every=1):
     setup = build_setup(load_scenario(SCEN / scenario), duration_s=duration)
-    log = SimulationLog(path, epoch_ns=EPOCH_NS, log_every=every, box_m=satellite_box_m(setup.sat))
+    log = SimulationLog(path, epoch_ns=EPOCH_NS, log_every=every, box=satellite_box(setup.sat))
     result = run_setup(setup, on_block=log, keep_history=True)
     log.finish()
     return result
@@ -177,7 +177,11 @@ def test_scene_box_and_flow_arrow(logged):
     assert box["size"]["x"] == pytest.approx(sat.length_m)
     assert box["size"]["y"] * box["size"]["z"] == pytest.approx(sat.reference_area_m2)
     assert box["size"]["x"] * box["size"]["y"] == pytest.approx(sat.side_area_ratio * sat.reference_area_m2)
-    assert front["pose"]["position"]["x"] > box["size"]["x"] / 2  # the marker sits on the +x face
+    # centred on the geometric centre, -Δ in the body frame (origin: the centre of mass), and the sizes are
+    # the decimal dimensions of configs/samsat-218d.yaml without float noise (0.1, not 0.09999999999999999)
+    assert box["pose"]["position"] == {"x": -0.05, "y": 0.0, "z": 0.0} == dict(zip("xyz", -sat.com_offset_m + 0.0))
+    assert box["size"] == {"x": 0.328, "y": 0.1, "z": 0.1}
+    assert front["pose"]["position"]["x"] > box["pose"]["position"]["x"] + box["size"]["x"] / 2  # on the +x face
     # the arrow (drawn along its pose's +x) points along -X_k: rotation by pi about z
     o = flow["arrows"][0]["pose"]["orientation"]
     assert (o["x"], o["y"], o["z"], o["w"]) == (0.0, 0.0, 1.0, 0.0)
@@ -221,14 +225,14 @@ def test_generic_writer_other_topics_and_interruption(tmp_path):
 
 def test_finish_again_after_an_interrupt_inside_it(tmp_path, monkeypatch):
     # a Ctrl-C while the summary section is written: a second finish() still gives a valid file
-    from mcap.records import Footer
+    from mcap.records import Statistics
 
     schema = {"type": "object", "properties": {"u": {"type": "number"}}, "required": ["u"]}
     log = mcap_log.McapLog(tmp_path / "f.mcap")
     log.add_topic("/x", "t", schema)
     for k in range(5000):
         log.write("/x", k, {"u": float(k)})
-    real = Footer.write
+    real = Statistics.write
     calls = {"n": 0}
 
     def flaky(self, rb):
@@ -237,7 +241,7 @@ def test_finish_again_after_an_interrupt_inside_it(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real(self, rb)
 
-    monkeypatch.setattr(Footer, "write", flaky)
+    monkeypatch.setattr(Statistics, "write", flaky)
     with pytest.raises(KeyboardInterrupt):
         log.finish()
     log.finish()

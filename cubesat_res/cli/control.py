@@ -27,6 +27,7 @@ def damp_cmd(
     from cubesat_res.outputs import tables
     from cubesat_res.outputs.mcap_control import damp_topics
     from cubesat_res.outputs.mcap_log import write_topics
+    from cubesat_res.outputs.mcap_provenance import mcap_provenance
     from cubesat_res.outputs.summaries_control import summary as damp_summary
 
     scenario = _load(scenario_file, allow_satellite=False)
@@ -39,7 +40,8 @@ def damp_cmd(
         staged.write_summary(summary)
         mode = summary["mode"]
         staged.output("mcap", lambda: write_topics(folder / f"{scenario.name}.mcap", damp_topics(result, mode, sat=scenario.satellite.derived(),
-                                                                                  epoch_ns=scenario.epoch_ns)))
+                                                                                  epoch_ns=scenario.epoch_ns),
+                                                   provenance=mcap_provenance(scenario, scenario_file)))
         if not no_plots:
             from cubesat_res.outputs import plots_planar as pp
 
@@ -90,6 +92,7 @@ def reorient_cmd(
     from cubesat_res.errors import InfeasibleError
     from cubesat_res.outputs.mcap_log import write_topics
     from cubesat_res.outputs.mcap_control import reorient_topics
+    from cubesat_res.outputs.mcap_provenance import mcap_provenance
     from cubesat_res.outputs.plots_reorient import phase_portrait_figure, torque_figure
     from cubesat_res.outputs import tables
     from cubesat_res.outputs.summaries_control import reorient_summary
@@ -97,6 +100,7 @@ def reorient_cmd(
     sc = _load(scenario, allow_satellite=False)
     sc.require("orbit")
     problem = problem_from_scenario(sc)
+    prov = mcap_provenance(sc, scenario)
     base_dir = out if out is not None else Path("runs") / sc.name
     out_dir = base_dir / method.value  # one folder per method: no method overwrites another's outputs
     staged = _staged_outputs(out_dir, {"command": "reorient", "scenario": sc.name, "method": method.value})
@@ -105,7 +109,8 @@ def reorient_cmd(
         result = analyse(problem, method.value)
         summary = reorient_summary(result)
         json_path = staged.write_summary(summary)
-        mcap_path = staged.output("mcap", lambda: write_topics(out_dir / f"{sc.name}.mcap", reorient_topics(result, epoch_ns=sc.epoch_ns)))
+        mcap_path = staged.output("mcap", lambda: write_topics(out_dir / f"{sc.name}.mcap", reorient_topics(result, epoch_ns=sc.epoch_ns),
+                                                          provenance=prov))
         pngs = [staged.chart(name, lambda fn=fn: fn(result), out_dir / f"{sc.name}-{name}.png")
                 for name, fn in (("phase", phase_portrait_figure), ("torque", torque_figure))]
         staged.finish()
@@ -116,13 +121,13 @@ def reorient_cmd(
             lines.append(f"wrote {json_path}, {mcap_path}, " + ", ".join(str(p) for p in pngs if p is not None))
             _emit("\n".join(lines), None)
     if (fly.value if fly is not None else sc.control.verify) == "spatial":
-        _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text")
+        _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text", prov)
     message = verdict(result)
     if message is not None:
         raise InfeasibleError(message)
 
 
-def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool) -> None:
+def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool, prov=None) -> None:
     """reorient --fly spatial: fly every method on the spatial model; MCAP per method, chart, spatial-summary.json."""
     import math
 
@@ -144,7 +149,8 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
         scans = [rs.largest_spin(setup, result.problem, r, max_spin_rad_s=math.radians(scan_max_deg_s))
                  for r in result.methods.values()]
     sat = sc.satellite.derived()
-    paths = [write_topics(out_dir / f"{sc.name}-spatial-{key}.mcap", spatial_flight_topics(f, sat, sc.epoch_ns))
+    paths = [write_topics(out_dir / f"{sc.name}-spatial-{key}.mcap", spatial_flight_topics(f, sat, sc.epoch_ns),
+                         provenance=prov)
              for key, f in spatial.flights.items()]
     paths.append(write_spatial_plot(spatial, out_dir, sc.name))
     paths.append(write_json_atomic(out_dir / "spatial-summary.json", spatial_summary(spatial, scans)))

@@ -16,7 +16,8 @@ from cubesat_res.cli.core import ReportFormat, _domain_errors, _emit, _load, app
 @_domain_errors
 def monitor_cmd(
     telemetry: Path = typer.Argument(..., metavar="TELEMETRY", help="telemetry CSV (time|t_s, altitude_km, omega_x_deg_s, ...) or a simulate MCAP"),
-    satellite: Optional[Path] = typer.Option(None, "--satellite", help="satellite config or scenario (default: embedded SamSat-218D)"),
+    satellite: Optional[Path] = typer.Option(None, "--satellite", help="satellite config or scenario (default: for a simulate MCAP the scenario attached to it; "
+                                             "for a CSV the embedded SamSat-218D)"),
     margin: float = typer.Option(10.0, "--margin", help="warning margin [%] (as `check` defines the distance)"),
     window: float = typer.Option(1.0, "--window", help="trend window over the latest samples [days]"),
     horizon: float = typer.Option(30.0, "--horizon-days", help="how far ahead the trend is extrapolated [days]"),
@@ -34,7 +35,7 @@ def monitor_cmd(
     for flag, value in (("--window", window), ("--horizon-days", horizon)):
         if not value > 0.0 or value > 3650.0:
             raise ScenarioError(f"{flag}: must be in (0, 3650] days, got {value:g}")
-    scenario = _load(satellite)
+    scenario = _monitor_scenario(telemetry, satellite)
     atm = scenario.environment.atmosphere
     tel = read_telemetry(telemetry, atm.altitude_range_m())
     result = monitor_track(tel, scenario.satellite.derived(), atm.density_function(), atm.altitude_range_m(),
@@ -48,3 +49,17 @@ def monitor_cmd(
                                    *atm.altitude_range_m()), plot)
         typer.echo(f"wrote {plot}", err=True)
     raise typer.Exit(1 if result.warning else 0)
+
+
+def _monitor_scenario(telemetry: Path, satellite: Optional[Path]):
+    """``--satellite``, else the scenario attached to an MCAP (an MCAP without one is an error), else the default."""
+    if satellite is not None or telemetry.suffix.lower() != ".mcap":
+        return _load(satellite)
+    from cubesat_res.errors import ScenarioError
+    from cubesat_res.telemetry import mcap_scenario
+
+    scenario = mcap_scenario(telemetry)
+    if scenario is None:
+        raise ScenarioError(f"{telemetry}: no scenario attached to this MCAP (not written by cubesat-res simulate, "
+                            "or by an older version): pass --satellite")
+    return scenario

@@ -41,6 +41,7 @@ def simulate_cmd(
 
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.errors import AnalysisError, ScenarioError, interrupt_exit_code
+    from cubesat_res.outputs.mcap_provenance import mcap_provenance
     from cubesat_res.pipelines.simulate import SimulateOptions, log_every, run_simulation
 
     sc = _load(scenario, allow_satellite=False)
@@ -57,7 +58,7 @@ def simulate_cmd(
     opts = SimulateOptions(out_dir=out_dir, name=sc.name, epoch_ns=sc.epoch_ns,
                            epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
                            log_step_s=log_step, summary_only=summary_only, plots=not no_plots,
-                           alpha_limit_deg=limit)
+                           alpha_limit_deg=limit, mcap_provenance=mcap_provenance(sc, scenario))
     progress_state: dict = {}
     wall0 = time.perf_counter()
 

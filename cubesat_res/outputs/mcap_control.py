@@ -5,19 +5,20 @@
   modes, with ``sliding``; ``cubesat_res.BdotControl`` for B-dot, with rate and kinetic energy);
 - ``/state`` (``cubesat_res.State``, as in ``simulate``): the spatial B-dot run;
 - ``/planar`` (``cubesat_res.PlanarState``): α, α' of the planar ``damp`` modes;
-- ``/tf`` (``foxglove.FrameTransform``): attitude of a spatial B-dot run (as in ``simulate``);
+- ``/tf`` (``foxglove.FrameTransform``): attitude of a spatial B-dot run (as in ``simulate``: the same
+  rounded quaternions as ``/state``);
+- ``/scene`` (``foxglove.SceneUpdate``, as in ``simulate``): the satellite box and the flow arrow;
 - ``/reorient/<method>`` (``cubesat_res.ReorientSample``): t, α, α', u of each reorientation program.
 """
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 
-import json
-
-from cubesat_res.outputs.mcap_log import FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema, tf_messages, time_ns
+from cubesat_res.outputs.mcap_log import FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema, time_ns
 
 _DEG = 180.0 / math.pi
 
@@ -118,18 +119,11 @@ def _planar_state(result, epoch_ns):
                            "alpha_rate_deg_s": float(run.rate_rad_s[i]) * _DEG}
 
 
-def _spatial_state(t_s, y, sat, epoch_ns):
-    """``/state`` of a spatial run, built as in ``simulate`` (:func:`cubesat_res.outputs.mcap_simulate.state_payloads`)."""
-    from cubesat_res.analysis.simulate import state_chunk
-    from cubesat_res.outputs.mcap_simulate import state_payloads
-
-    chunk = state_chunk(t_s, y, sat)
-    for t, body in zip(np.asarray(t_s).tolist(), state_payloads(chunk)):
-        yield time_ns(t, epoch_ns), json.loads(body)
-
-
 def spatial_run_topics(t_s, y, sat=None, epoch_ns: int = 0) -> list:
-    """``/state`` (as in ``simulate``; only with ``sat``) and ``/tf`` of a run of the spatial model.
+    """``/state`` and ``/scene`` (as in ``simulate``; only with ``sat``) and ``/tf`` of a run of the spatial model.
+
+    ``/tf`` carries the quaternions of ``/state``, rounded alike
+    (:data:`cubesat_res.outputs.mcap_simulate.LOG_DECIMALS`).
 
     Parameters
     ----------
@@ -138,27 +132,39 @@ def spatial_run_topics(t_s, y, sat=None, epoch_ns: int = 0) -> list:
     y : numpy.ndarray, shape (n, N_STATE)
         States (:mod:`cubesat_res.models.dynamics` layout; the quaternion first).
     sat : SatelliteParams, optional
-        For the derived quantities of ``/state``.
+        For the derived quantities of ``/state`` and the box of ``/scene``.
     epoch_ns : int
         Log time of t = 0 [ns since the Unix epoch].
     """
-    from cubesat_res.analysis.simulate import continuous_quaternions
-    from cubesat_res.outputs.mcap_simulate import STATE_SCHEMA, STATE_SCHEMA_NAME
+    from cubesat_res.analysis.simulate import continuous_quaternions, state_chunk
+    from cubesat_res.outputs.mcap_log import SCENE_UPDATE_SCHEMA_NAME, tf_payloads, times_ns
+    from cubesat_res.outputs.mcap_simulate import (LOG_DECIMALS, STATE_SCHEMA, STATE_SCHEMA_NAME, satellite_box,
+                                                   scene_message, scene_times_ns, state_payloads)
 
-    q = y[:, 0:4]
-    q = continuous_quaternions(q / np.linalg.norm(q, axis=1, keepdims=True))
+    t_ns = times_ns(np.asarray(t_s, dtype=float), epoch_ns)
     topics = []
     if sat is not None:
-        topics.append(("/state", STATE_SCHEMA_NAME, STATE_SCHEMA, _spatial_state(t_s, y, sat, epoch_ns)))
+        chunk = state_chunk(t_s, y, sat)
+        q = chunk.quaternion
+        topics.append(("/state", STATE_SCHEMA_NAME, STATE_SCHEMA,
+                       ((t, json.loads(b)) for t, b in zip(t_ns.tolist(), state_payloads(chunk)))))
+    else:
+        q = y[:, 0:4]
+        q = continuous_quaternions(q / np.linalg.norm(q, axis=1, keepdims=True))
+    tf = tf_payloads(t_ns, np.round(q, LOG_DECIMALS["quaternion"]))
     topics.append(("/tf", FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema("FrameTransform"),
-                   tf_messages(t_s, q, epoch_ns=epoch_ns)))
+                   ((t, json.loads(b)) for t, b in zip(t_ns.tolist(), tf))))
+    if sat is not None and t_ns.size:
+        box = satellite_box(sat)
+        topics.append(("/scene", SCENE_UPDATE_SCHEMA_NAME, foxglove_schema("SceneUpdate"),
+                       ((t, scene_message(t, box)) for t in scene_times_ns(int(t_ns[0]), int(t_ns[-1])))))
     return topics
 
 
 def damp_topics(result, mode: str, *, sat=None, epoch_ns: int = 0):
     """``(topic, schema_name, schema, messages)`` entries of a damp result (``mode``: passive | relay | bdot).
 
-    B-dot (spatial) gets ``/control``, ``/state`` (as in ``simulate``; needs ``sat``) and ``/tf``; the
+    B-dot (spatial) gets ``/control``, ``/state`` and ``/scene`` (as in ``simulate``; need ``sat``) and ``/tf``; the
     planar modes ``/control`` and ``/planar``. Log times are ``epoch_ns`` + t.
     """
     if mode == "bdot":

@@ -1,10 +1,17 @@
 """MCAP logs for Foxglove: JSON messages with ``jsonschema`` schemas in zstd-compressed chunks.
 
 :class:`McapLog` writes the file itself, chunk by chunk, after the MCAP specification
-(https://mcap.dev/spec: header, schemas and channels, chunks with their message indexes, data end,
-summary with schemas, channels, statistics and chunk indexes, summary offsets, footer); the
-non-message records are serialised by the ``mcap`` package's record classes, the message records of
-a block are packed with numpy, so a block of N messages costs no per-message Python beyond its JSON.
+(https://mcap.dev/spec: header, metadata and attachments, schemas and channels, chunks with their
+message indexes, data end, summary with schemas, channels, statistics, metadata, attachment and chunk
+indexes, summary offsets, footer); the non-message records are serialised by the ``mcap`` package's
+record classes, the message records of a block are packed with numpy, so a block of N messages costs
+no per-message Python beyond its JSON.
+
+Every CRC the specification defines is written (CRC-32, ``zlib.crc32``): each chunk's
+``uncompressed_crc``, each attachment's ``crc``, the data-section CRC in ``DataEnd`` (every byte from
+the start of the file up to that record) and the footer's ``summary_crc`` (from the start of the
+summary to the footer's ``summary_offset_start``). A schema name stands for one definition: adding a
+topic with a different schema under a name already used raises ``ValueError``.
 Messages must be added in log-time order (checked): the file is in time order, topics interleaved.
 The file is written under ``<name>.part`` and renamed by :meth:`McapLog.finish`; the context manager
 finishes it on a normal exit and on ``KeyboardInterrupt`` (a valid file with what was written) and
@@ -19,6 +26,8 @@ from __future__ import annotations
 import heapq
 import json
 import os
+import struct
+import zlib
 from concurrent.futures import Future, ThreadPoolExecutor
 from functools import lru_cache
 from importlib import resources
@@ -69,6 +78,29 @@ def foxglove_time(t_ns: int) -> dict[str, int]:
     return {"sec": int(t_ns // _NS), "nsec": int(t_ns % _NS)}
 
 
+def message_indexes(cid: np.ndarray, lt: np.ndarray, offsets: np.ndarray, start: int) -> tuple[list, dict]:
+    """The ``MessageIndex`` records of one chunk (one per channel, in channel order) and their file offsets.
+
+    Parameters
+    ----------
+    cid, lt, offsets : numpy.ndarray, shape (n,)
+        Channel id, log time [ns] and offset in the uncompressed chunk of each message, in chunk order.
+    start : int
+        File offset of the first record [bytes].
+    """
+    parts, where, pos = [], {}, int(start)
+    for c in np.unique(cid).tolist():
+        m = cid == c
+        entries = np.empty(int(np.count_nonzero(m)), dtype=_INDEX_ENTRY)
+        entries["log"], entries["offset"] = lt[m], offsets[m]
+        body = struct.pack("<HI", c, entries.nbytes) + entries.tobytes()
+        rec = b"\x07" + struct.pack("<Q", len(body)) + body  # opcode 0x07 MessageIndex
+        where[int(c)] = pos
+        pos += len(rec)
+        parts.append(rec)
+    return parts, where
+
+
 class McapLog:
     """An MCAP file being written, chunk by chunk, in log-time order.
 
@@ -80,10 +112,13 @@ class McapLog:
         Uncompressed size at which a chunk is closed.
     """
 
-    def __init__(self, path, *, profile: str = "", library: str = "cubesat-res", chunk_bytes: int = _CHUNK_BYTES):
+    def __init__(self, path, *, profile: str = "", library: Optional[str] = None, chunk_bytes: Optional[int] = None,
+                 metadata: Iterable[tuple[str, dict]] = (), attachments: Iterable[tuple[str, str, bytes, int]] = ()):
         import zstandard
         from mcap.data_stream import RecordBuilder
         from mcap.records import Header
+
+        from cubesat_res import __version__
 
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -94,7 +129,7 @@ class McapLog:
         # GIL, so it overlaps with the integration)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mcap")
         self._last_job: Optional[Future] = None
-        self._chunk_bytes = int(chunk_bytes)
+        self._chunk_bytes = int(_CHUNK_BYTES if chunk_bytes is None else chunk_bytes)
         self._schemas: dict[str, Any] = {}
         self._channels: dict[str, Any] = {}
         self._seq: dict[int, int] = {}
@@ -102,13 +137,57 @@ class McapLog:
         self._pending: list[tuple[np.ndarray, np.ndarray, list]] = []  # (channel ids, log times, payloads)
         self._pending_bytes = 0
         self._chunk_indexes: list = []
+        self._metadata_indexes: list = []
+        self._attachment_indexes: list = []
+        self._crc = 0  # running CRC-32 of every byte written so far (the data section, until DataEnd)
+        self._data_crc = 0
         self._t_first: Optional[int] = None
         self._t_last = -1
         self._data_end: Optional[int] = None  # file position after the last chunk, once finishing started
         self._finished = False
         rb = RecordBuilder()
-        Header(profile=profile, library=library).write(rb)
-        self._fh.write(_MAGIC + rb.end())
+        Header(profile=profile, library=library if library is not None else f"cubesat-res {__version__}").write(rb)
+        self._out(_MAGIC + rb.end())
+        for name, values in metadata:
+            self.add_metadata(name, values)
+        for name, media_type, data, log_time_ns in attachments:
+            self.add_attachment(name, media_type, data, log_time_ns)
+
+    def _out(self, data: bytes) -> None:
+        """(writer thread) Write ``data`` at the end of the data section and extend its CRC."""
+        self._crc = zlib.crc32(data, self._crc)
+        self._fh.write(data)
+
+    # -- metadata and attachments (data section, outside chunks) ---------------------------
+    def add_metadata(self, name: str, values: dict) -> None:
+        """A ``Metadata`` record ``name`` of string keys and values (indexed in the summary)."""
+        from mcap.data_stream import RecordBuilder
+        from mcap.records import Metadata, MetadataIndex
+
+        rb = RecordBuilder()
+        Metadata(name=name, metadata={str(k): str(v) for k, v in values.items()}).write(rb)
+        self._flush_chunk()
+        self._submit(self._write_indexed, rb.end(),
+                     lambda offset, length: self._metadata_indexes.append(MetadataIndex(offset, length, name)))
+
+    def add_attachment(self, name: str, media_type: str, data: bytes, log_time_ns: int = 0) -> None:
+        """An ``Attachment`` record (with its CRC; indexed in the summary); created at ``log_time_ns``."""
+        from mcap.data_stream import RecordBuilder
+        from mcap.records import Attachment, AttachmentIndex
+
+        rb = RecordBuilder()
+        Attachment(create_time=int(log_time_ns), log_time=int(log_time_ns), name=name, media_type=media_type,
+                   data=bytes(data)).write(rb)  # the record class appends the CRC-32 of its fields
+        self._flush_chunk()
+        self._submit(self._write_indexed, rb.end(), lambda offset, length: self._attachment_indexes.append(
+            AttachmentIndex(offset=offset, length=length, log_time=int(log_time_ns), create_time=int(log_time_ns),
+                            data_size=len(data), name=name, media_type=media_type)))
+
+    def _write_indexed(self, record: bytes, index) -> None:
+        """(writer thread) Write one record and pass its offset and length to ``index``."""
+        offset = self._fh.tell()
+        self._out(record)
+        index(offset, len(record))
 
     # -- registration ---------------------------------------------------------------------
     def add_topic(self, topic: str, schema_name: str, json_schema: dict) -> int:
@@ -120,11 +199,13 @@ class McapLog:
             return self._channels[topic].id
         rb = RecordBuilder()
         schema = self._schemas.get(schema_name)
+        data = json.dumps(json_schema, ensure_ascii=False).encode()
         if schema is None:
-            schema = Schema(id=len(self._schemas) + 1, name=schema_name, encoding="jsonschema",
-                            data=json.dumps(json_schema, ensure_ascii=False).encode())
+            schema = Schema(id=len(self._schemas) + 1, name=schema_name, encoding="jsonschema", data=data)
             self._schemas[schema_name] = schema
             schema.write(rb)
+        elif schema.data != data:
+            raise ValueError(f"MCAP schema {schema_name!r} given two different definitions (topic {topic})")
         channel = Channel(id=len(self._channels) + 1, topic=topic, message_encoding="json", metadata={},
                           schema_id=schema.id)
         self._channels[topic] = channel
@@ -132,7 +213,7 @@ class McapLog:
         self._counts[channel.id] = 0
         channel.write(rb)
         self._flush_chunk()
-        self._submit(self._fh.write, rb.end())
+        self._submit(self._out, rb.end())
         return channel.id
 
     def _submit(self, fn, *args) -> None:
@@ -202,29 +283,17 @@ class McapLog:
         t0, t1 = int(lt.min()), int(lt.max())
         rb = RecordBuilder()
         Chunk(compression="zstd", data=compressed, message_start_time=t0, message_end_time=t1,
-              uncompressed_crc=0, uncompressed_size=len(records)).write(rb)
+              uncompressed_crc=zlib.crc32(records), uncompressed_size=len(records)).write(rb)
         chunk_bytes = rb.end()
         chunk_start = self._fh.tell()
-        self._fh.write(chunk_bytes)
+        self._out(chunk_bytes)
         index_start = self._fh.tell()
-        index_offsets = {}
-        parts = []
-        pos = index_start
-        for c in sorted(set(int(x) for x in np.unique(cid))):
-            m = cid == c
-            entries = np.empty(int(np.count_nonzero(m)), dtype=_INDEX_ENTRY)
-            entries["log"], entries["offset"] = lt[m], offsets[m]
-            body = np.array([c], dtype="<u2").tobytes() + np.array([entries.nbytes], dtype="<u4").tobytes() \
-                + entries.tobytes()
-            rec = b"\x07" + np.array([len(body)], dtype="<u8").tobytes() + body  # MessageIndex record
-            index_offsets[c] = pos
-            pos += len(rec)
-            parts.append(rec)
-        self._fh.write(b"".join(parts))
+        parts, index_offsets = message_indexes(cid, lt, offsets, index_start)
+        self._out(b"".join(parts))
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=t0, message_end_time=t1, chunk_start_offset=chunk_start,
             chunk_length=len(chunk_bytes), message_index_offsets=index_offsets,
-            message_index_length=pos - index_start, compression="zstd", compressed_size=len(compressed),
+            message_index_length=sum(map(len, parts)), compression="zstd", compressed_size=len(compressed),
             uncompressed_size=len(records)))
 
     # -- end ------------------------------------------------------------------------------
@@ -236,7 +305,7 @@ class McapLog:
         """
         from mcap.data_stream import RecordBuilder
         from mcap.opcode import Opcode
-        from mcap.records import DataEnd, Footer, Statistics, SummaryOffset
+        from mcap.records import DataEnd, Statistics, SummaryOffset
 
         if self._finished:
             return self.path
@@ -245,35 +314,42 @@ class McapLog:
             self._pool.shutdown(wait=True)
             if self._last_job is not None:
                 self._last_job.result()
-            self._data_end = self._fh.tell()
+            self._data_end, self._data_crc = self._fh.tell(), self._crc
         else:  # an interrupted earlier call
             self._pool.shutdown(wait=True)
             self._fh.seek(self._data_end)
             self._fh.truncate()
         rb = RecordBuilder()
-        DataEnd(data_section_crc=0).write(rb)
+        DataEnd(data_section_crc=self._data_crc).write(rb)
         self._fh.write(rb.end())
         summary_start = self._fh.tell()
-        groups = []
         stats = Statistics(message_count=sum(self._counts.values()), schema_count=len(self._schemas),
-                           channel_count=len(self._channels), attachment_count=0, metadata_count=0,
-                           chunk_count=len(self._chunk_indexes), message_start_time=self._t_first or 0,
-                           message_end_time=max(self._t_last, 0), channel_message_counts=dict(self._counts))
+                           channel_count=len(self._channels), attachment_count=len(self._attachment_indexes),
+                           metadata_count=len(self._metadata_indexes), chunk_count=len(self._chunk_indexes),
+                           message_start_time=self._t_first or 0, message_end_time=max(self._t_last, 0),
+                           channel_message_counts=dict(self._counts))
+        summary, groups = b"", []
         for opcode, records in ((Opcode.SCHEMA, list(self._schemas.values())),
                                 (Opcode.CHANNEL, list(self._channels.values())),
-                                (Opcode.STATISTICS, [stats]), (Opcode.CHUNK_INDEX, self._chunk_indexes)):
+                                (Opcode.STATISTICS, [stats]), (Opcode.METADATA_INDEX, self._metadata_indexes),
+                                (Opcode.ATTACHMENT_INDEX, self._attachment_indexes),
+                                (Opcode.CHUNK_INDEX, self._chunk_indexes)):
             if not records:
                 continue
-            start = self._fh.tell()
             for r in records:
                 r.write(rb)
-            self._fh.write(rb.end())
-            groups.append(SummaryOffset(group_opcode=opcode, group_start=start, group_length=self._fh.tell() - start))
-        offset_start = self._fh.tell()
+            group = rb.end()
+            groups.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + len(summary),
+                                        group_length=len(group)))
+            summary += group
+        offset_start = summary_start + len(summary)
         for g in groups:
             g.write(rb)
-        Footer(summary_start=summary_start, summary_offset_start=offset_start, summary_crc=0).write(rb)
-        self._fh.write(rb.end() + _MAGIC)
+        summary += rb.end()
+        # Footer: summary_start, summary_offset_start, then the CRC of the summary up to and with those fields
+        footer_head = bytes([Opcode.FOOTER]) + struct.pack("<QQQ", 20, summary_start, offset_start)
+        crc = zlib.crc32(footer_head, zlib.crc32(summary))
+        self._fh.write(summary + footer_head + struct.pack("<I", crc) + _MAGIC)
         self._fh.close()
         os.replace(self._tmp, self.path)
         self._finished = True
@@ -300,18 +376,26 @@ class McapLog:
             self.abort()
 
 
-def write_topics(path, topics: Iterable[tuple[str, str, dict, Iterable[tuple[int, dict]]]]) -> Path:
+def write_topics(path, topics: Iterable[tuple[str, str, dict, Iterable[tuple[int, dict]]]], *,
+                 provenance=None) -> Path:
     """Write an MCAP file from ``(topic, schema_name, json_schema, messages)`` entries.
 
     Messages are ``(log_time_ns, dict)`` pairs, in time order within each topic; the topics are
     merged so that the file is in log-time order. A Ctrl-C while writing still leaves a valid file
-    with what was written (see :class:`McapLog`).
+    with what was written (see :class:`McapLog`). ``provenance`` (a
+    :class:`~cubesat_res.outputs.mcap_provenance.McapProvenance`) adds its metadata and attachments;
+    the units of the topics' fields are recorded in any case.
     """
     import orjson
 
+    from cubesat_res.outputs.mcap_provenance import UNITS_METADATA, topic_units
+
     topics = list(topics)
-    with McapLog(path) as log:
+    with McapLog(path, metadata=getattr(provenance, "metadata", ()),
+                 attachments=getattr(provenance, "attachments", ())) as log:
         ids = [log.add_topic(topic, schema_name, schema) for topic, schema_name, schema, _ in topics]
+        log.add_metadata(UNITS_METADATA, topic_units([entry[:3] for entry in topics]))
+
         def tagged(k, messages):
             for t, msg in messages:
                 yield t, k, msg
@@ -351,20 +435,3 @@ def tf_payloads(log_times_ns: np.ndarray, quaternion: np.ndarray, parent: str = 
     ints = orjson.dumps(cols, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
     floats = orjson.dumps(np.ascontiguousarray(q[:, [1, 2, 3, 0]]), option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
     return [template % (*a.split(b","), *b.split(b",")) for a, b in zip(ints, floats)]
-
-
-def tf_messages(t_s, quaternion, parent: str = "trajectory", child: str = "body", epoch_ns: int = 0):
-    """``/tf`` ``foxglove.FrameTransform`` messages as ``(log_time_ns, dict)`` (for :func:`write_topics`).
-
-    Parameters
-    ----------
-    t_s : array_like, shape (n,)
-        Sample times [s] after the epoch.
-    quaternion : array_like, shape (n, 4)
-        Unit quaternions (w, x, y, z) of the body relative to the trajectory frame.
-    epoch_ns : int
-        Log time of t = 0 [ns since the Unix epoch].
-    """
-    t = times_ns(np.atleast_1d(t_s), epoch_ns)
-    for ns, body in zip(t.tolist(), tf_payloads(t, np.atleast_2d(quaternion), parent, child)):
-        yield ns, json.loads(body)

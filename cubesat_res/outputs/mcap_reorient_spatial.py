@@ -1,19 +1,24 @@
 """MCAP topics of a reorientation flown on the spatial model (``reorient --fly spatial``).
 
 One file per flown method, topics ``/state`` (``cubesat_res.State``, as ``simulate``), ``/tf``
-(``foxglove.FrameTransform``, trajectory → body) and ``/control`` (``cubesat_res.Control``, the pitch
-torque in body axes), log time = epoch + t. Built with
+(``foxglove.FrameTransform``, trajectory → body), ``/scene`` (``foxglove.SceneUpdate``, as ``simulate``)
+and ``/control`` (``cubesat_res.PitchControl``, the pitch torque in body axes), log time = epoch + t. Built with
 :func:`cubesat_res.outputs.mcap_control.spatial_run_topics` (the same builders as ``damp``'s B-dot run);
 written with :func:`cubesat_res.outputs.mcap_log.write_topics`.
 """
 
 from __future__ import annotations
 
-from cubesat_res.outputs.mcap_control import CONTROL_SCHEMA, CONTROL_SCHEMA_NAME, spatial_run_topics
+from cubesat_res.outputs.mcap_control import CONTROL_SCHEMA, spatial_run_topics
 from cubesat_res.outputs.mcap_log import time_ns
 
-_CONTROL_SCHEMA = dict(CONTROL_SCHEMA, properties=dict(CONTROL_SCHEMA["properties"],
-                                                       mode={"type": "string", "enum": ["pitch-table", "pitch-bang-bang"]}))
+#: ``/control`` of a flown reorientation: the fields of ``cubesat_res.Control``, its own modes, its own name
+#: (one schema name, one definition).
+PITCH_CONTROL_SCHEMA_NAME = "cubesat_res.PitchControl"
+PITCH_CONTROL_SCHEMA = dict(
+    CONTROL_SCHEMA, title=PITCH_CONTROL_SCHEMA_NAME,
+    description="Pitch torque of a reorientation flown on the spatial model (Belokonov & Kramlikh 2022, §3.3–3.4)",
+    properties=dict(CONTROL_SCHEMA["properties"], mode={"type": "string", "enum": ["pitch-table", "pitch-bang-bang"]}))
 
 
 def _control(flight, epoch_ns):
@@ -26,4 +31,4 @@ def spatial_flight_topics(flight, sat, epoch_ns: int = 0):
     """``(topic, schema_name, schema, messages)`` entries of one
     :class:`~cubesat_res.analysis.reorient_spatial.SpatialFlight` (``sat``: its SatelliteParams)."""
     return spatial_run_topics(flight.t_s, flight.y, sat, epoch_ns) + [
-        ("/control", CONTROL_SCHEMA_NAME, _CONTROL_SCHEMA, _control(flight, epoch_ns))]
+        ("/control", PITCH_CONTROL_SCHEMA_NAME, PITCH_CONTROL_SCHEMA, _control(flight, epoch_ns))]

@@ -3,17 +3,19 @@
 - ``/state`` (``cubesat_res.State``): attitude, rates, altitude, R, G, precession;
 - ``/tf`` (``foxglove.FrameTransform``): parent ``trajectory``, child ``body``;
 - ``/scene`` (``foxglove.SceneUpdate``): the satellite as a box of its dimensions with the front (+x)
-  face marked, attached to ``body``, and the incoming flow as an arrow along −X_k in ``trajectory``
-  (the angle between the long axis and the arrow's reverse is the angle of attack α);
+  face marked, attached to ``body`` (whose origin is the centre of mass: the box is centred on the
+  geometric centre, at −Δ = −``com_offset_m``), and the incoming flow as an arrow along −X_k in
+  ``trajectory`` (the angle between the long axis and the arrow's reverse is the angle of attack α);
 - ``/resonance`` (``cubesat_res.ResonanceWindow``): one message per analysis window at its end.
 
-Units are converted here, at the edge: degrees, km, °/s. Log times are ``epoch + t``.
+Units are converted here, at the edge: degrees, km, °/s. Log times are ``epoch + t``. The file also
+carries its provenance and the scenario it ran (:mod:`cubesat_res.outputs.mcap_provenance`).
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any, Optional
+from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
@@ -141,10 +143,28 @@ def resonance_message(w, flag: bool) -> dict:
     return msg
 
 
-def satellite_box_m(sat) -> tuple[float, float, float]:
-    """Box dimensions (x, y, z) [m] of a satellite: l along x, the side face l·w = k_s·S, the front face w·h = S."""
+#: Scene lengths are rounded to this many decimals of a metre (1 nm): no float noise in the sizes.
+_SCENE_DECIMALS = 9
+
+
+class SatelliteBox(NamedTuple):
+    """The satellite drawn as a box: edge lengths (x, y, z) [m] and the geometric centre in the body
+    frame (origin at the centre of mass) [m]."""
+
+    size_m: tuple[float, float, float]
+    centre_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+def satellite_box(sat) -> SatelliteBox:
+    """The box of a satellite: l along x, the side face l·w = k_s·S, the front face w·h = S, centred on the
+    geometric centre −Δ (``com_offset_m`` is the centre of mass relative to it, body axes)."""
     w = sat.side_area_ratio * sat.reference_area_m2 / sat.length_m
-    return float(sat.length_m), float(w), float(sat.reference_area_m2 / w)
+    size = (float(sat.length_m), float(w), float(sat.reference_area_m2 / w))
+    return SatelliteBox(tuple(_len(v) for v in size), tuple(_len(-float(c)) for c in sat.com_offset_m))
+
+
+def _len(x: float) -> float:
+    return round(float(x), _SCENE_DECIMALS) + 0.0  # + 0.0: no -0.0
 
 
 def _pose(x=0.0, y=0.0, z=0.0, q=(1.0, 0.0, 0.0, 0.0)) -> dict:
@@ -163,26 +183,33 @@ def _entity(stamp: dict, frame: str, ident: str, **prims) -> dict:
     return e
 
 
-def scene_message(log_time_ns: int, box_m: tuple[float, float, float]) -> dict:
+def scene_message(log_time_ns: int, box: SatelliteBox) -> dict:
     """``foxglove.SceneUpdate``: the satellite box (front face red) in ``body``, the flow arrow in ``trajectory``.
 
     The flow arrow points along −X_k (the air meets the satellite from ahead) and ends just ahead of
-    the box; its length is the box length.
+    the box; its length is the box length. Lengths in metres, rounded to 1 nm.
     """
-    lx, ly, lz = box_m
+    (lx, ly, lz), (cx, cy, cz) = box
     stamp = foxglove_time(log_time_ns)
-    plate = 0.04 * lx
+    plate = _len(0.04 * lx)
     body = _entity(stamp, "body", "satellite", cubes=[
-        {"pose": _pose(), "size": {"x": lx, "y": ly, "z": lz}, "color": _color(0.75, 0.75, 0.8, 0.85)},
-        {"pose": _pose(x=0.5 * lx + 0.5 * plate), "size": {"x": plate, "y": 0.9 * ly, "z": 0.9 * lz},
-         "color": _color(0.85, 0.1, 0.1, 1.0)},
+        {"pose": _pose(cx, cy, cz), "size": {"x": lx, "y": ly, "z": lz}, "color": _color(0.75, 0.75, 0.8, 0.85)},
+        {"pose": _pose(_len(cx + 0.5 * lx + 0.5 * plate), cy, cz),
+         "size": {"x": plate, "y": _len(0.9 * ly), "z": _len(0.9 * lz)}, "color": _color(0.85, 0.1, 0.1, 1.0)},
     ], metadata=[{"key": "front_face", "value": "+x (red)"}])
     tip = 0.6 * lx + 0.5 * max(ly, lz)
     flow = _entity(stamp, "trajectory", "flow", arrows=[
-        {"pose": _pose(x=tip + 1.3 * lx, q=(0.0, 0.0, 0.0, 1.0)), "shaft_length": lx, "shaft_diameter": 0.06 * lx,
-         "head_length": 0.3 * lx, "head_diameter": 0.15 * lx, "color": _color(0.1, 0.4, 0.95, 1.0)},
+        {"pose": _pose(x=_len(tip + 1.3 * lx), q=(0.0, 0.0, 0.0, 1.0)), "shaft_length": lx,
+         "shaft_diameter": _len(0.06 * lx), "head_length": _len(0.3 * lx), "head_diameter": _len(0.15 * lx),
+         "color": _color(0.1, 0.4, 0.95, 1.0)},
     ], metadata=[{"key": "direction", "value": "-X_k: incoming flow relative to the body"}])
     return {"deletions": [], "entities": [body, flow]}
+
+
+def scene_times_ns(t0_ns: int, t1_ns: int) -> list[int]:
+    """Log times of ``/scene`` over ``[t0, t1]`` [ns]: the start, then every :data:`SCENE_INTERVAL_S`."""
+    step = int(SCENE_INTERVAL_S * 1e9)
+    return list(range(int(t0_ns), int(t1_ns) + 1, step))
 
 
 class SimulationLog:
@@ -197,18 +224,26 @@ class SimulationLog:
         Log time of t = 0 [ns since the Unix epoch].
     log_every : int
         Log every ``log_every``-th output sample (``--log-step`` / ``output_step_s``).
-    box_m : tuple of float, optional
-        Satellite box (x, y, z) [m] for ``/scene``; no ``/scene`` without it.
+    box : SatelliteBox, optional
+        The satellite for ``/scene`` (:func:`satellite_box`); no ``/scene`` without it.
+    provenance : McapProvenance, optional
+        Metadata and attachments (:func:`cubesat_res.outputs.mcap_provenance.mcap_provenance`).
     """
 
-    def __init__(self, path, *, epoch_ns: int, log_every: int = 1, box_m=None):
-        self.log = McapLog(path)
-        self.epoch_ns, self.every, self.box = int(epoch_ns), max(1, int(log_every)), box_m
-        self.c_state = self.log.add_topic("/state", STATE_SCHEMA_NAME, STATE_SCHEMA)
-        self.c_tf = self.log.add_topic("/tf", FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema("FrameTransform"))
-        self.c_scene = (self.log.add_topic("/scene", SCENE_UPDATE_SCHEMA_NAME, foxglove_schema("SceneUpdate"))
-                        if box_m is not None else None)
-        self.c_res = self.log.add_topic("/resonance", RESONANCE_SCHEMA_NAME, RESONANCE_SCHEMA)
+    def __init__(self, path, *, epoch_ns: int, log_every: int = 1, box: Optional[SatelliteBox] = None,
+                 provenance=None):
+        from cubesat_res.outputs.mcap_provenance import UNITS_METADATA, topic_units
+
+        self.log = McapLog(path, metadata=getattr(provenance, "metadata", ()),
+                           attachments=getattr(provenance, "attachments", ()))
+        self.epoch_ns, self.every, self.box = int(epoch_ns), max(1, int(log_every)), box
+        topics = [("/state", STATE_SCHEMA_NAME, STATE_SCHEMA),
+                  ("/tf", FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema("FrameTransform")),
+                  *([("/scene", SCENE_UPDATE_SCHEMA_NAME, foxglove_schema("SceneUpdate"))] if box is not None else []),
+                  ("/resonance", RESONANCE_SCHEMA_NAME, RESONANCE_SCHEMA)]
+        ids = {topic: self.log.add_topic(topic, name, schema) for topic, name, schema in topics}
+        self.log.add_metadata(UNITS_METADATA, topic_units(topics))
+        self.c_state, self.c_tf, self.c_res, self.c_scene = ids["/state"], ids["/tf"], ids["/resonance"], ids.get("/scene")
         self._k = 0  # global index of the next output sample
         self._next_scene_ns = self.epoch_ns
         self.messages = 0

@@ -43,6 +43,9 @@ class SimulateOptions:
         (:mod:`cubesat_res.pipelines.mcap_process`) and draw the charts in another, forked at the start so
         that it imports matplotlib meanwhile (:mod:`cubesat_res.pipelines.chart_worker`); False: all in
         this process. The files are the same.
+    mcap_provenance : McapProvenance or None
+        Provenance records and the scenario attachment of the MCAP
+        (:func:`cubesat_res.outputs.mcap_provenance.mcap_provenance`).
     """
 
     out_dir: Path
@@ -54,6 +57,7 @@ class SimulateOptions:
     plots: bool = True
     alpha_limit_deg: Optional[float] = None
     worker_processes: bool = True
+    mcap_provenance: object = None
 
 
 @dataclass
@@ -95,7 +99,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
     from cubesat_res.analysis.simulate import run_setup
     from cubesat_res.outputs.files import write_json_atomic
     from cubesat_res.pipelines.mcap_process import forked_sink
-    from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box_m
+    from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box
     from cubesat_res.outputs.summary_simulate import simulation_summary
 
     every = log_every(setup, opts.log_step_s)
@@ -122,10 +126,11 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
 
             charter = chart_worker()  # forked first: it holds no pipe of the log's process
         if not opts.summary_only:
-            path, box = out / f"{opts.name}.mcap", satellite_box_m(setup.sat)
+            path, box = out / f"{opts.name}.mcap", satellite_box(setup.sat)
 
             def make_log():
-                return SimulationLog(path, epoch_ns=opts.epoch_ns, log_every=every, box_m=box)
+                return SimulationLog(path, epoch_ns=opts.epoch_ns, log_every=every, box=box,
+                                     provenance=opts.mcap_provenance)
 
             # the log is encoded in a child process beside the integration (same file, byte for byte)
             log = forked_sink(make_log) if workers else make_log()
