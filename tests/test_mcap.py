@@ -72,25 +72,17 @@ def test_foxglove_schemas_are_the_official_ones(logged):
             assert json.loads(s.data) == official
 
 
-def _types(schema):
-    """Every "type" value in a JSON schema (recursively)."""
-    if isinstance(schema, dict):
-        for k, v in schema.items():
-            if k == "type":
-                yield v
-            yield from _types(v)
-    elif isinstance(schema, list):
-        for v in schema:
-            yield from _types(v)
+def test_every_schema_parses_in_foxglove():
+    # Foxglove's message-definition parser rejects type unions such as ["number", "null"], fields without a
+    # type, $ref; objects without properties show nothing (tests/mcap_checks.py: schema_problems)
+    from mcap_checks import schema_problems
 
-
-def test_one_type_per_field():
-    # Foxglove's message-definition parser rejects union types such as ["number", "null"]
-    from cubesat_res.outputs import mcap_control, mcap_simulate
+    from cubesat_res.outputs import mcap_control, mcap_reorient_spatial, mcap_simulate
 
     for schema in (mcap_simulate.STATE_SCHEMA, mcap_simulate.RESONANCE_SCHEMA, mcap_control.CONTROL_SCHEMA,
-                   mcap_control.BDOT_CONTROL_SCHEMA, mcap_control.PLANAR_SCHEMA, mcap_control.REORIENT_SCHEMA):
-        assert all(isinstance(t, str) for t in _types(schema)), schema["title"]
+                   mcap_control.BDOT_CONTROL_SCHEMA, mcap_control.PLANAR_SCHEMA, mcap_control.REORIENT_SCHEMA,
+                   mcap_reorient_spatial.PITCH_CONTROL_SCHEMA):
+        assert schema_problems(schema) == [], schema["title"]
 
 
 def test_resonance_messages_omit_undefined_values():

@@ -13,25 +13,13 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from mcap_doctor import CHUNK, doctor, library_problems, records, schema_problems
+from mcap_checks import assert_sound, library_problems, schema_problems
+from mcap_doctor import CHUNK, doctor, records
 
 from cubesat_res.outputs import mcap_log
 
 ROOT = Path(__file__).resolve().parents[1]
 SCEN = ROOT / "scenarios"
-
-
-def assert_sound(path: Path) -> None:
-    """The checks every written MCAP must pass (used by the MCAP tests of every command)."""
-    problems = doctor(path) + library_problems(path)
-    with open(path, "rb") as fh:
-        summary = make_reader(fh).get_summary()
-        header = make_reader(fh).get_header()
-    problems += [f"schema {s.name}: {p}" for s in summary.schemas.values() for p in schema_problems(json.loads(s.data))]
-    assert not problems, "\n".join(problems)
-    from cubesat_res import __version__
-
-    assert header.library == f"cubesat-res {__version__}"
 
 
 def _cli(*args):
@@ -179,7 +167,10 @@ def test_injected_writer_bug_is_caught(small_chunks, tmp_path, monkeypatch, inje
 
 
 def test_bit_flips_inside_a_chunk_are_detected(tmp_path, simulate_file):
+    # 40 single-bit flips at random places in the compressed records of the chunks: each one is found by the
+    # CRCs (or the decoder), by this checker and by the mcap reader with validate_crcs=True
     buf = simulate_file.read_bytes()
+    assert not doctor(simulate_file)
     chunks = [(off, len(content)) for off, op, content in records(buf, 8, len(buf) - 37) if op == CHUNK]
     rng = random.Random(20261217)
     undetected = []
@@ -191,7 +182,7 @@ def test_bit_flips_inside_a_chunk_are_detected(tmp_path, simulate_file):
         flipped[pos] ^= 1 << rng.randrange(8)
         path = tmp_path / f"flip{k}.mcap"
         path.write_bytes(bytes(flipped))
-        if not doctor(path) or not library_problems(path):
+        if not doctor(path, require_crcs=False) or not library_problems(path):
             undetected.append(pos)
         path.unlink()
     assert not undetected

@@ -125,7 +125,7 @@ def test_spin_makes_the_open_loop_plan_miss():
 
 @pytest.mark.slow  # > 2 s (a subprocess, a Dask cluster or a long run); CI runs it
 def test_cli_fly_spatial_writes_mcap_chart_summary(tmp_path):
-    """reorient --fly spatial on the shipped time-optimal scenario: exit 0, /state /tf /control, summary."""
+    """reorient --fly spatial on the shipped time-optimal scenario: exit 0, /state /tf /scene /control, summary."""
     import json
     import subprocess
     import sys
@@ -143,7 +143,7 @@ def test_cli_fly_spatial_writes_mcap_chart_summary(tmp_path):
     assert (out / "reorient-appendix-b-time-optimal-spatial-alpha.png").stat().st_size > 0
     with open(out / "reorient-appendix-b-time-optimal-spatial-time-optimal.mcap", "rb") as fh:
         topics = {ch.topic for ch in make_reader(fh).get_summary().channels.values()}
-    assert topics == {"/state", "/tf", "/control"}
+    assert topics == {"/state", "/tf", "/scene", "/control"}
     bad = subprocess.run(cmd[:-2] + ["--fly", "orbit", "--out", str(tmp_path / "bad")], capture_output=True,
                          text=True, cwd=ROOT)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1

@@ -137,9 +137,9 @@ def spatial_run_topics(t_s, y, sat=None, epoch_ns: int = 0) -> list:
         Log time of t = 0 [ns since the Unix epoch].
     """
     from cubesat_res.analysis.simulate import continuous_quaternions, state_chunk
-    from cubesat_res.outputs.mcap_log import SCENE_UPDATE_SCHEMA_NAME, tf_payloads, times_ns
+    from cubesat_res.outputs.mcap_log import SCENE_UPDATE_SCHEMA_NAME, times_ns
     from cubesat_res.outputs.mcap_simulate import (LOG_DECIMALS, STATE_SCHEMA, STATE_SCHEMA_NAME, satellite_box,
-                                                   scene_message, scene_times_ns, state_payloads)
+                                                   scene_message, scene_times_ns, state_payloads, tf_payloads)
 
     t_ns = times_ns(np.asarray(t_s, dtype=float), epoch_ns)
     topics = []

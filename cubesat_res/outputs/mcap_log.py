@@ -411,27 +411,3 @@ def write_topics(path, topics: Iterable[tuple[str, str, dict, Iterable[tuple[int
                 block_c, block_t, block_p = [], [], []
         log.write_block(np.array(block_c), np.array(block_t, dtype=np.int64), block_p)
     return Path(path)
-
-
-def tf_payloads(log_times_ns: np.ndarray, quaternion: np.ndarray, parent: str = "trajectory",
-                child: str = "body") -> list:
-    """JSON payloads of ``foxglove.FrameTransform`` messages: the body's orientation in the trajectory frame.
-
-    Parameters
-    ----------
-    log_times_ns : numpy.ndarray of int, shape (n,)
-        Log times [ns since the Unix epoch] (also the messages' timestamps).
-    quaternion : numpy.ndarray, shape (n, 4)
-        Unit quaternions (w, x, y, z) of the body relative to the trajectory frame, sign-continuous.
-    """
-    import orjson
-
-    t = np.asarray(log_times_ns, dtype=np.int64)
-    q = np.asarray(quaternion, dtype=float)  # already unit and sign-continuous (the caller's)
-    cols = np.column_stack([t // _NS, t % _NS])
-    template = (f'{{"timestamp":{{"sec":%s,"nsec":%s}},"parent_frame_id":{json.dumps(parent)},'
-                f'"child_frame_id":{json.dumps(child)},"translation":{{"x":0.0,"y":0.0,"z":0.0}},'
-                '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}').encode()
-    ints = orjson.dumps(cols, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
-    floats = orjson.dumps(np.ascontiguousarray(q[:, [1, 2, 3, 0]]), option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
-    return [template % (*a.split(b","), *b.split(b",")) for a, b in zip(ints, floats)]

@@ -14,13 +14,14 @@ carries its provenance and the scenario it ran (:mod:`cubesat_res.outputs.mcap_p
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
-from cubesat_res.outputs.mcap_log import (FRAME_TRANSFORM_SCHEMA_NAME, SCENE_UPDATE_SCHEMA_NAME, McapLog,
-                                          foxglove_schema, foxglove_time, tf_payloads, times_ns)
+from cubesat_res.outputs.mcap_log import (_NS, FRAME_TRANSFORM_SCHEMA_NAME, SCENE_UPDATE_SCHEMA_NAME, McapLog,
+                                          foxglove_schema, foxglove_time, times_ns)
 
 _DEG = 180.0 / math.pi
 #: ``/scene`` is repeated at this log-time interval so that a player that seeks still shows it [s].
@@ -121,6 +122,30 @@ def state_payloads(chunk, index: Optional[np.ndarray] = None) -> list:
                         option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
     prec = [b"direct" if p == "direct" else b"reverse" for p in np.asarray(chunk.precession)[s].tolist()]
     return [_STATE_TEMPLATE % (*r.split(b","), p, *q.split(b",")) for r, p, q in zip(rows, prec, quat)]
+
+
+def tf_payloads(log_times_ns: np.ndarray, quaternion: np.ndarray, parent: str = "trajectory",
+                child: str = "body") -> list:
+    """JSON payloads of ``foxglove.FrameTransform`` messages: the body's orientation in the trajectory frame.
+
+    Parameters
+    ----------
+    log_times_ns : numpy.ndarray of int, shape (n,)
+        Log times [ns since the Unix epoch] (also the messages' timestamps).
+    quaternion : numpy.ndarray, shape (n, 4)
+        Unit quaternions (w, x, y, z) of the body relative to the trajectory frame, sign-continuous.
+    """
+    import orjson
+
+    t = np.asarray(log_times_ns, dtype=np.int64)
+    q = np.asarray(quaternion, dtype=float)  # already unit and sign-continuous (the caller's)
+    cols = np.column_stack([t // _NS, t % _NS])
+    template = (f'{{"timestamp":{{"sec":%s,"nsec":%s}},"parent_frame_id":{json.dumps(parent)},'
+                f'"child_frame_id":{json.dumps(child)},"translation":{{"x":0.0,"y":0.0,"z":0.0}},'
+                '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}').encode()
+    ints = orjson.dumps(cols, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
+    floats = orjson.dumps(np.ascontiguousarray(q[:, [1, 2, 3, 0]]), option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
+    return [template % (*a.split(b","), *b.split(b",")) for a, b in zip(ints, floats)]
 
 
 def resonance_message(w, flag: bool) -> dict:
