@@ -254,9 +254,12 @@ class _Doctor:
                              f"channel {got[0]}, time {got[1]}")
                     break
             offsets = [off for _, off in entries]
-            if len(set(offsets)) != len(offsets) or set(offsets) != per_channel.get(cid, set()):
-                self.bad(f"{place}: MessageIndex of channel {cid} lists {len(offsets)} messages, the chunk has "
-                         f"{len(per_channel.get(cid, ()))} on it")
+            mine = per_channel.get(cid, set())
+            if len(set(offsets)) != len(offsets):
+                self.bad(f"{place}: MessageIndex of channel {cid} lists a message twice")
+            elif set(offsets) != mine:
+                self.bad(f"{place}: MessageIndex of channel {cid} lists {len(offsets)} offsets, of which "
+                         f"{len(set(offsets) & mine)} are the chunk's {len(mine)} messages on that channel")
         for cid in sorted(set(per_channel) - set(seen)):
             self.bad(f"{place}: no MessageIndex record for channel {cid} (spec: one per channel in the chunk)")
         index_length = sum(9 + len(self.buf_record(o)) for o, _ in following)

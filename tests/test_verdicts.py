@@ -182,7 +182,7 @@ def test_interrupt_while_writing_the_log_keeps_the_summary_and_exits_143(tmp_pat
     from cubesat_res.errors import Terminated
     from cubesat_res.outputs import mcap_log
 
-    def stopped(path, topics):
+    def stopped(path, topics, **kwargs):
         raise Terminated()
 
     monkeypatch.setattr(mcap_log, "write_topics", stopped)
