@@ -200,6 +200,9 @@ def test_generic_writer_other_topics_and_interruption(tmp_path):
     # finished cleanly on Ctrl-C: a valid file with the 10 messages, no temporary left
     _, msgs = _read(path)
     assert len(msgs) == 10 and not list(tmp_path.glob("*.part"))
+    from mcap_doctor import doctor
+
+    assert doctor(path) == []
     # any other error removes the partial file
     bad = tmp_path / "bad.mcap"
     with pytest.raises(RuntimeError):
@@ -239,3 +242,6 @@ def test_finish_again_after_an_interrupt_inside_it(tmp_path, monkeypatch):
     log.finish()
     summary, msgs = _read(tmp_path / "f.mcap")
     assert len(msgs) == 5000 and summary.statistics.message_count == 5000
+    from mcap_doctor import doctor
+
+    assert doctor(tmp_path / "f.mcap") == []  # the CRCs too: the data section's is the one before the interrupt

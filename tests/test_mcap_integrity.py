@@ -221,6 +221,7 @@ def test_schema_check_accepts_foxglove_official_schemas():
         assert schema_problems(mcap_log.foxglove_schema(name)) == []
 
 
+@pytest.mark.slow  # > 2 s (a long run); CI runs it
 def test_reorient_fly_spatial_files_are_sound_with_scene(tmp_path):
     _cli("reorient", SCEN / "reorient-appendix-b-time-optimal.yaml", "--method", "time-optimal", "--fly", "spatial",
          "--out", tmp_path)
