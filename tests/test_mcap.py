@@ -13,7 +13,7 @@ from mcap.reader import make_reader
 from cubesat_res.analysis.simulate import run_setup, build_setup
 from cubesat_res.config import load_scenario
 from cubesat_res.outputs import mcap_log
-from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box_m
+from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box
 
 ROOT = Path(__file__).resolve().parents[1]
 SCEN = ROOT / "scenarios"
@@ -23,7 +23,7 @@ EPOCH_NS = 1767225600 * 10**9  # 2026-01-01T00:00:00Z
 
 def _log_run(path, scenario="fig07-reverse-3-4-fixed.yaml", duration=7000.0, every=1):
     setup = build_setup(load_scenario(SCEN / scenario), duration_s=duration)
-    log = SimulationLog(path, epoch_ns=EPOCH_NS, log_every=every, box_m=satellite_box_m(setup.sat))
+    log = SimulationLog(path, epoch_ns=EPOCH_NS, log_every=every, box=satellite_box(setup.sat))
     result = run_setup(setup, on_block=log, keep_history=True)
     log.finish()
     return result
@@ -72,25 +72,17 @@ def test_foxglove_schemas_are_the_official_ones(logged):
             assert json.loads(s.data) == official
 
 
-def _types(schema):
-    """Every "type" value in a JSON schema (recursively)."""
-    if isinstance(schema, dict):
-        for k, v in schema.items():
-            if k == "type":
-                yield v
-            yield from _types(v)
-    elif isinstance(schema, list):
-        for v in schema:
-            yield from _types(v)
+def test_every_schema_parses_in_foxglove():
+    # Foxglove's message-definition parser rejects type unions such as ["number", "null"], fields without a
+    # type, $ref; objects without properties show nothing (tests/mcap_checks.py: schema_problems)
+    from mcap_checks import schema_problems
 
-
-def test_one_type_per_field():
-    # Foxglove's message-definition parser rejects union types such as ["number", "null"]
-    from cubesat_res.outputs import mcap_control, mcap_simulate
+    from cubesat_res.outputs import mcap_control, mcap_reorient_spatial, mcap_simulate
 
     for schema in (mcap_simulate.STATE_SCHEMA, mcap_simulate.RESONANCE_SCHEMA, mcap_control.CONTROL_SCHEMA,
-                   mcap_control.BDOT_CONTROL_SCHEMA, mcap_control.PLANAR_SCHEMA, mcap_control.REORIENT_SCHEMA):
-        assert all(isinstance(t, str) for t in _types(schema)), schema["title"]
+                   mcap_control.BDOT_CONTROL_SCHEMA, mcap_control.PLANAR_SCHEMA, mcap_control.REORIENT_SCHEMA,
+                   mcap_reorient_spatial.PITCH_CONTROL_SCHEMA):
+        assert schema_problems(schema) == [], schema["title"]
 
 
 def test_resonance_messages_omit_undefined_values():
@@ -177,7 +169,11 @@ def test_scene_box_and_flow_arrow(logged):
     assert box["size"]["x"] == pytest.approx(sat.length_m)
     assert box["size"]["y"] * box["size"]["z"] == pytest.approx(sat.reference_area_m2)
     assert box["size"]["x"] * box["size"]["y"] == pytest.approx(sat.side_area_ratio * sat.reference_area_m2)
-    assert front["pose"]["position"]["x"] > box["size"]["x"] / 2  # the marker sits on the +x face
+    # centred on the geometric centre, -Δ in the body frame (origin: the centre of mass), and the sizes are
+    # the decimal dimensions of configs/samsat-218d.yaml without float noise (0.1, not 0.09999999999999999)
+    assert box["pose"]["position"] == {"x": -0.05, "y": 0.0, "z": 0.0} == dict(zip("xyz", -sat.com_offset_m + 0.0))
+    assert box["size"] == {"x": 0.328, "y": 0.1, "z": 0.1}
+    assert front["pose"]["position"]["x"] > box["pose"]["position"]["x"] + box["size"]["x"] / 2  # on the +x face
     # the arrow (drawn along its pose's +x) points along -X_k: rotation by pi about z
     o = flow["arrows"][0]["pose"]["orientation"]
     assert (o["x"], o["y"], o["z"], o["w"]) == (0.0, 0.0, 1.0, 0.0)
@@ -204,6 +200,9 @@ def test_generic_writer_other_topics_and_interruption(tmp_path):
     # finished cleanly on Ctrl-C: a valid file with the 10 messages, no temporary left
     _, msgs = _read(path)
     assert len(msgs) == 10 and not list(tmp_path.glob("*.part"))
+    from mcap_doctor import doctor
+
+    assert doctor(path) == []
     # any other error removes the partial file
     bad = tmp_path / "bad.mcap"
     with pytest.raises(RuntimeError):
@@ -221,14 +220,14 @@ def test_generic_writer_other_topics_and_interruption(tmp_path):
 
 def test_finish_again_after_an_interrupt_inside_it(tmp_path, monkeypatch):
     # a Ctrl-C while the summary section is written: a second finish() still gives a valid file
-    from mcap.records import Footer
+    from mcap.records import Statistics
 
     schema = {"type": "object", "properties": {"u": {"type": "number"}}, "required": ["u"]}
     log = mcap_log.McapLog(tmp_path / "f.mcap")
     log.add_topic("/x", "t", schema)
     for k in range(5000):
         log.write("/x", k, {"u": float(k)})
-    real = Footer.write
+    real = Statistics.write
     calls = {"n": 0}
 
     def flaky(self, rb):
@@ -237,9 +236,12 @@ def test_finish_again_after_an_interrupt_inside_it(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real(self, rb)
 
-    monkeypatch.setattr(Footer, "write", flaky)
+    monkeypatch.setattr(Statistics, "write", flaky)
     with pytest.raises(KeyboardInterrupt):
         log.finish()
     log.finish()
     summary, msgs = _read(tmp_path / "f.mcap")
     assert len(msgs) == 5000 and summary.statistics.message_count == 5000
+    from mcap_doctor import doctor
+
+    assert doctor(tmp_path / "f.mcap") == []  # the CRCs too: the data section's is the one before the interrupt
