@@ -5,18 +5,26 @@ Python API (each name is loaded on first use, so ``import cubesat_res`` stays li
 >>> import cubesat_res as cr
 >>> sc = cr.load_scenario("scenarios/fig07-reverse-3-4-fixed.yaml")
 >>> curves = cr.critical_rates(sc, (300, 320))        # CriticalResult, rad/s and m
->>> run = cr.simulate(sc, duration_s=3000)            # SimulationResult
+>>> run = cr.simulate(sc, duration_s=3000)            # SimulationResult; run.to_xarray()
 
-``load_scenario``, ``critical_rates``, ``check``, ``simulate``, ``planar``, ``damp``, ``reorient``:
-see :mod:`cubesat_res.api`.
+One function per command (``critical_rates``, ``check``, ``simulate``, ``montecarlo``, ``atlas``, ``monitor``,
+``inspect``, ``planar``, ``damp``, ``reorient``) and ``load_scenario``: see :mod:`cubesat_res.api`.
 """
+
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
 
-__all__ = ["load_scenario", "critical_rates", "check", "simulate", "planar", "damp", "reorient"]
+if TYPE_CHECKING:  # type checkers see the functions; at run time they load on first use (__getattr__)
+    from cubesat_res.api import (
+        atlas, check, critical_rates, damp, inspect, load_scenario, monitor, montecarlo, planar, reorient, simulate,
+    )
+
+__all__ = ["load_scenario", "critical_rates", "check", "simulate", "montecarlo", "atlas", "monitor", "inspect",
+           "planar", "damp", "reorient"]
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> object:
     if name in __all__:
         from cubesat_res import api
 
@@ -26,5 +34,5 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'cubesat_res' has no attribute {name!r}")
 
 
-def __dir__():
+def __dir__() -> list[str]:
     return sorted(list(globals()) + __all__)

@@ -1,27 +1,64 @@
 """The Python API: one function per command, scenario in, result object out (no files written).
 
 Imported lazily by :mod:`cubesat_res` (``cubesat_res.simulate(...)`` etc.); heavy libraries load on
-first use. Inputs in SI unless a name says otherwise (``*_km``, ``*_deg_s``: the units of the files).
+first use. Every function takes a validated scenario (:func:`load_scenario`) or the path of its file.
+Inputs in SI unless a name says otherwise (``*_km``, ``*_deg_s``, ``*_pct``, ``*_days``: the units of
+the files). Every result is a frozen dataclass with a short ``repr``; bad input raises
+:class:`cubesat_res.errors.ScenarioError` (a :class:`~cubesat_res.errors.ParameterError` when it is
+one of the keyword arguments, named as here).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING, Callable, Literal, Optional, Union
+
+if TYPE_CHECKING:
+    from cubesat_res.analysis.atlas import AtlasResult
+    from cubesat_res.analysis.bdot import BdotResult
+    from cubesat_res.analysis.check import CheckResult
+    from cubesat_res.analysis.critical import CriticalResult
+    from cubesat_res.analysis.inspect import Inspection
+    from cubesat_res.analysis.monitor import MonitorResult
+    from cubesat_res.analysis.montecarlo import MonteCarloResult
+    from cubesat_res.analysis.passive import PassiveResult
+    from cubesat_res.analysis.planar import PlanarResult
+    from cubesat_res.analysis.relay import RelayResult
+    from cubesat_res.analysis.reorient import ReorientResult
+    from cubesat_res.analysis.simulate import SimulationResult
+    from cubesat_res.config import Scenario
+
+#: A scenario, or the path of a scenario (or satellite) file.
+ScenarioLike = Union["Scenario", str, Path]
+
+__all__ = ["ScenarioLike", "atlas", "check", "critical_rates", "damp", "inspect", "load_scenario", "monitor",
+           "montecarlo", "planar", "reorient", "simulate"]
 
 
-def load_scenario(path: str | Path, *, allow_satellite: bool = True):
+def load_scenario(path: str | Path, *, allow_satellite: bool = True) -> Scenario:
     """Load and validate a scenario or satellite config (:func:`cubesat_res.config.load_scenario`)."""
     from cubesat_res.config import load_scenario as _load
 
     return _load(path, allow_satellite=allow_satellite)
 
 
-def critical_rates(scenario, altitudes_km=None, *, altitude_step_km: float = 1.0):
+def _scenario(scenario: Optional[ScenarioLike], *, allow_satellite: bool = True) -> Scenario:
+    """The scenario itself, the file loaded, or (None) the embedded default satellite."""
+    from cubesat_res.config import Scenario, default_satellite_path
+
+    if isinstance(scenario, Scenario):
+        return scenario
+    return load_scenario(scenario if scenario is not None else default_satellite_path(), allow_satellite=allow_satellite)
+
+
+def critical_rates(scenario: Optional[ScenarioLike] = None, altitudes_km: Optional[tuple[float, float]] = None, *,
+                   altitude_step_km: float = 1.0) -> CriticalResult:
     """Critical longitudinal spin rates ω_x,kr(H) of every resonant ratio (Barinova et al. 2021, eq. (29)).
 
     Parameters
     ----------
-    scenario : cubesat_res.config.Scenario
+    scenario : Scenario, path or None
+        None: the embedded default satellite.
     altitudes_km : (float, float) or None
         [lo, hi] altitude range [km]; default the scenario's ``requirements.altitude_km`` or 200–400 km.
     altitude_step_km : float
@@ -29,79 +66,199 @@ def critical_rates(scenario, altitudes_km=None, *, altitude_step_km: float = 1.0
 
     Returns
     -------
-    cubesat_res.analysis.critical.CriticalResult
+    CriticalResult
         Rates in rad/s, altitudes in m.
     """
     from cubesat_res.analysis.critical import altitude_grid_m
     from cubesat_res.analysis.critical import critical_rates as _rates
 
+    sc = _scenario(scenario)
     if altitudes_km is None:
-        req = scenario.requirements
-        altitudes_km = tuple(req.altitude_km) if req is not None else (200.0, 400.0)
+        req = sc.requirements
+        altitudes_km = (float(req.altitude_km[0]), float(req.altitude_km[1])) if req is not None else (200.0, 400.0)
     lo, hi = (float(x) for x in altitudes_km)
-    return _rates(scenario, altitude_grid_m(scenario, lo, hi, altitude_step_km))
+    result: CriticalResult = _rates(sc, altitude_grid_m(sc, lo, hi, altitude_step_km))
+    return result
 
 
-def check(scenario, *, spin_deg_s=None, altitude_km=None, margin_pct=None, precession=None):
-    """The ``check`` CI gate: the scenario's ``requirements`` overridden by the keywords given.
+def check(scenario: ScenarioLike, *, spin_deg_s: Optional[tuple[float, float]] = None,
+          altitude_km: Optional[tuple[float, float]] = None, margin_pct: Optional[float] = None,
+          precession: Optional[Literal["direct", "reverse", "both"]] = None) -> CheckResult:
+    """The ``check`` gate (eq. (29) margins): the scenario's ``requirements`` overridden by the keywords given.
 
     Returns
     -------
-    cubesat_res.analysis.check.CheckResult
+    CheckResult
         ``passed``, ``violations``, ``findings``.
     """
     from cubesat_res.analysis.check import check_scenario, merge_requirements
 
-    settings = merge_requirements(scenario.requirements, scenario.name, spin_deg_s=spin_deg_s,
-                                  altitude_km=altitude_km, margin_pct=margin_pct, precession=precession)
-    return check_scenario(scenario, settings)[1]
+    sc = _scenario(scenario)
+    settings = merge_requirements(sc.requirements, sc.name, spin_deg_s=spin_deg_s, altitude_km=altitude_km,
+                                  margin_pct=margin_pct, precession=precession)
+    result: CheckResult = check_scenario(sc, settings)[1]
+    return result
 
 
-def simulate(scenario, *, duration_s=None, integrator=None, progress=None):
-    """Spatial attitude motion with orbital decay (the ``simulate`` command without its files).
+def simulate(scenario: ScenarioLike, *, duration_s: Optional[float] = None,
+             integrator: Optional[Literal["dopri853", "scipy"]] = None,
+             progress: Optional[Callable[[float], None]] = None) -> SimulationResult:
+    """Spatial attitude motion with orbital decay (the ``simulate`` command without its files), history kept.
 
     Returns
     -------
-    cubesat_res.analysis.simulate.SimulationResult
+    SimulationResult
+        ``to_xarray()`` gives the history as an ``xarray.Dataset`` over time.
     """
     from cubesat_res.analysis.simulate import simulate as _simulate
 
-    return _simulate(scenario, duration_s=duration_s, integrator=integrator, progress=progress)
+    return _simulate(_scenario(scenario, allow_satellite=False), duration_s=duration_s, integrator=integrator,
+                     progress=progress)
 
 
-def planar(scenario):
+def montecarlo(scenario: ScenarioLike, *, samples: Optional[int] = None, seed: Optional[int] = None,
+               workers: Optional[int] = None, scheduler: Optional[str] = None) -> MonteCarloResult:
+    """Probability of resonance over the scenario's ``dispersions`` (``montecarlo`` without its files).
+
+    Parameters
+    ----------
+    samples, seed : int or None
+        Override ``monte_carlo.samples`` and ``monte_carlo.seed``.
+    workers : int or None
+        Local worker processes (default: all cores); 1 runs in this process.
+    scheduler : str or None
+        ``"local"`` (a dask LocalCluster) or a dask scheduler address ``tcp://HOST:PORT``.
+
+    Returns
+    -------
+    MonteCarloResult
+        ``summary``, ``outcomes``; ``to_pandas()`` gives the samples as a ``pandas.DataFrame``.
+    """
+    from cubesat_res.analysis.montecarlo import MonteCarloResult, plan_montecarlo, run_montecarlo, summarise
+
+    sc = _scenario(scenario, allow_satellite=False)
+    plan = plan_montecarlo(sc, sc.name, samples=samples, seed=seed)
+    outcomes = run_montecarlo(plan, workers=workers, scheduler=scheduler)
+    return MonteCarloResult(summary=summarise(plan, outcomes), outcomes=tuple(outcomes), paths=plan.paths)
+
+
+def atlas(scenario: ScenarioLike, *, altitude_km: Optional[tuple[float, float, float]] = None,
+          spin_deg_s: Optional[tuple[float, float, float]] = None, duration_s: Optional[float] = None,
+          growth_deg: Optional[float] = None, workers: Optional[int] = None,
+          scheduler: Optional[str] = None) -> AtlasResult:
+    """The full model's resonance map over altitude × spin (``atlas`` without its files).
+
+    Parameters
+    ----------
+    altitude_km, spin_deg_s : (lo, hi, step) or None
+        The grid [km], [deg/s]; default the ``atlas`` section, else the ``requirements``.
+    duration_s : float or None
+        Simulated time per cell [s].
+    growth_deg : float or None
+        Resonant when α max grows more than this above the first period's [deg].
+
+    Returns
+    -------
+    AtlasResult
+        ``bands``, ``clear_windows_rad_s``; ``to_xarray()`` gives an ``xarray.Dataset`` over (altitude, spin).
+    """
+    import time
+
+    from cubesat_res.analysis.atlas import assemble, plan_atlas, run_atlas
+
+    sc = _scenario(scenario, allow_satellite=False)
+    plan = plan_atlas(sc, sc.name, altitude_km=altitude_km, spin_deg_s=spin_deg_s, duration_s=duration_s,
+                      growth_deg=growth_deg)
+    wall0 = time.perf_counter()
+    outcomes = run_atlas(plan, workers=workers, scheduler=scheduler)
+    return assemble(plan, outcomes, sc, partial=False, wall_s=time.perf_counter() - wall0)
+
+
+def monitor(telemetry: str | Path, satellite: Optional[ScenarioLike] = None, *, margin_pct: float = 10.0,
+            window_days: float = 1.0, horizon_days: float = 30.0) -> MonitorResult:
+    """A telemetry track (CSV or a ``simulate`` MCAP) against the satellite's excitable critical curves.
+
+    Parameters
+    ----------
+    telemetry : path
+        Telemetry file.
+    satellite : Scenario, path or None
+        None: the embedded default satellite.
+    margin_pct : float
+        Warning margin [%], the distance of ``check``.
+    window_days, horizon_days : float
+        Trend window over the latest samples and how far ahead it is extrapolated [days].
+
+    Returns
+    -------
+    MonitorResult
+        ``warning``, ``within_margin``, ``crossings``.
+    """
+    from cubesat_res.analysis.monitor import DAY_S, check_monitor_parameters, monitor_track
+    from cubesat_res.telemetry import read_telemetry
+
+    check_monitor_parameters(margin_pct, window_days, horizon_days)
+    sc = _scenario(satellite)
+    atm = sc.environment.atmosphere
+    tel = read_telemetry(telemetry, atm.altitude_range_m())
+    return monitor_track(tel, sc.satellite.derived(), atm.density_function(), atm.altitude_range_m(),
+                         margin_pct / 100.0, window_days * DAY_S, horizon_days * DAY_S)
+
+
+def inspect(scenario: Optional[ScenarioLike] = None) -> Inspection:
+    """Derived properties: mass, centre of mass, principal moments, Īx, Δi, k_s, m_nk, ω_a(H), R, G, precession.
+
+    Returns
+    -------
+    Inspection
+    """
+    from cubesat_res.analysis.inspect import inspect_scenario
+
+    return inspect_scenario(_scenario(scenario))
+
+
+def planar(scenario: ScenarioLike) -> PlanarResult:
     """Planar model: k_a, |k_g|, equilibria, phase portrait data (Belokonov & Kramlikh 2022, ch. 2).
 
     Returns
     -------
-    cubesat_res.analysis.planar.PlanarResult
+    PlanarResult
     """
     from cubesat_res.analysis.planar import analyse_planar
 
-    return analyse_planar(scenario)
+    result: PlanarResult = analyse_planar(_scenario(scenario, allow_satellite=False))
+    return result
 
 
-def damp(scenario, *, design: bool = False):
+def damp(scenario: ScenarioLike, *, design: bool = False) -> Union[PassiveResult, RelayResult, BdotResult]:
     """Passive damping, relay stabilisation or B-dot detumbling, by ``control.mode``.
+
+    Parameters
+    ----------
+    design : bool
+        Design the damping coefficient (passive) or the gain (bdot) for ``control.target``.
 
     Returns
     -------
     PassiveResult, RelayResult or BdotResult
-        Of :mod:`cubesat_res.analysis.passive`, ``.relay``, ``.bdot``.
     """
     from cubesat_res.analysis.damping import analyse_damp
 
-    return analyse_damp(scenario, design=design)
+    result: Union[PassiveResult, RelayResult, BdotResult] = analyse_damp(_scenario(scenario, allow_satellite=False),
+                                                                        design=design)
+    return result
 
 
-def reorient(scenario, method: str = "all"):
+def reorient(scenario: ScenarioLike,
+             method: Literal["inverse", "time-optimal", "min-energy", "all"] = "all") -> ReorientResult:
     """Planned reorientation: ``inverse``, ``time-optimal``, ``min-energy`` or ``all`` (T §3.3–3.4).
 
     Returns
     -------
-    cubesat_res.analysis.reorient.ReorientResult
+    ReorientResult
     """
     from cubesat_res.analysis.reorient import analyse, problem_from_scenario
 
-    scenario.require("orbit")
-    return analyse(problem_from_scenario(scenario), method)
+    sc = _scenario(scenario, allow_satellite=False)
+    sc.require("orbit")
+    return analyse(problem_from_scenario(sc), method)

@@ -16,6 +16,36 @@ class ScenarioError(CubesatResError):
     exit_code = 2
 
 
+#: Marks a parameter name inside a :class:`ParameterError` message (see :func:`param`).
+_MARK = "\x1f"
+
+
+def param(name: str) -> str:
+    """A parameter name inside a :class:`ParameterError` message: shown as ``name`` from the Python API,
+    as the command-line flag that sets it by the CLI (``param("samples")`` -> ``samples`` or ``--samples``)."""
+    return f"{_MARK}{name}{_MARK}"
+
+
+class ParameterError(ScenarioError):
+    """Bad input in an analysis parameter (a keyword argument of the Python API, a flag of the CLI; exit code 2).
+
+    The message names parameters with :func:`param`; ``str(exc)`` shows their Python names, ``render(names)``
+    another spelling (the CLI maps them to its flags). ``parameters`` lists the names in the order they appear.
+    """
+
+    exit_code = 2
+
+    def __init__(self, template: str):
+        self.template = template
+        self.parameters = tuple(template.split(_MARK)[1::2])
+        super().__init__(self.render({}))
+
+    def render(self, names) -> str:
+        """The message with every parameter ``p`` spelled ``names.get(p, p)``."""
+        parts = self.template.split(_MARK)
+        return "".join(names.get(x, x) if i % 2 else x for i, x in enumerate(parts))
+
+
 class AnalysisError(CubesatResError):
     """An analysis could not be carried out with valid input (exit code 1)."""
 

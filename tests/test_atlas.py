@@ -69,9 +69,9 @@ def test_plan_forces_fixed_altitude_and_rejects_a_grid_outside_the_atmosphere(tm
     plan = plan_atlas(sc, "d.yaml", altitude_km=(300, 310, 10), spin_deg_s=(0.3, 0.4, 0.1), duration_s=100)
     assert plan.context.base["environment"]["orbital_decay"] is False
     assert plan.n_cells == 4 and plan.task(3).altitude_km == 310 and plan.task(3).spin_deg_s == 0.4
-    with pytest.raises(ScenarioError, match=r"^d\.yaml: --alt/--spin: .*1200 km"):
+    with pytest.raises(ScenarioError, match=r"^d\.yaml: altitude_km/spin_deg_s: .*1200 km"):
         plan_atlas(sc, "d.yaml", altitude_km=(300, 1200, 100), spin_deg_s=(0.3, 0.4, 0.1))
-    with pytest.raises(ScenarioError, match="--duration"):
+    with pytest.raises(ScenarioError, match="duration_s: must be > 0"):
         plan_atlas(sc, "d.yaml", duration_s=-1.0)
 
 

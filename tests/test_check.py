@@ -212,5 +212,5 @@ def test_merge_requirements_flags_override_the_file():
                                                                           ("direct", "reverse"))
     with pytest.raises(ScenarioError, match="requirements: section missing"):
         merge_requirements(None, "f.yaml", spin_deg_s=(1.0, 2.0))
-    with pytest.raises(ScenarioError, match=r"--margin: must be in \[0, 100\)"):
+    with pytest.raises(ScenarioError, match=r"^margin_pct: must be in \[0, 100\)"):
         merge_requirements(req, "f.yaml", margin_pct=100.0)

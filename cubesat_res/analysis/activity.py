@@ -23,7 +23,7 @@ def activity_atmosphere(atmosphere, level: str):
     return NrlmsisAtmosphere(model="nrlmsis", activity=level)
 
 
-def parse_activity_range(text: str, flag: str = "--activity") -> tuple[str, ...]:
+def parse_activity_range(text: str, flag: str = "activity") -> tuple[str, ...]:
     """``LO:HI`` (or one level) -> the levels from LO to HI in increasing order.
 
     Raises
@@ -31,15 +31,15 @@ def parse_activity_range(text: str, flag: str = "--activity") -> tuple[str, ...]
     ScenarioError
         Unknown level, or LO above HI.
     """
-    from cubesat_res.errors import ScenarioError
+    from cubesat_res.errors import ParameterError, param
 
     parts = text.split(":")
     allowed = " | ".join(SOLAR_ACTIVITY_LEVELS)
     if len(parts) not in (1, 2) or any(p not in SOLAR_ACTIVITY_LEVELS for p in parts):
-        raise ScenarioError(f"{flag}: {text!r}: give LO:HI with LO, HI in {allowed} (e.g. low:high)")
+        raise ParameterError(f"{param(flag)}: {text!r}: give LO:HI with LO, HI in {allowed} (e.g. low:high)")
     i, j = SOLAR_ACTIVITY_LEVELS.index(parts[0]), SOLAR_ACTIVITY_LEVELS.index(parts[-1])
     if i > j:
-        raise ScenarioError(f"{flag}: {text!r}: LO must not be above HI ({allowed}, in increasing order)")
+        raise ParameterError(f"{param(flag)}: {text!r}: LO must not be above HI ({allowed}, in increasing order)")
     return SOLAR_ACTIVITY_LEVELS[i:j + 1]
 
 
@@ -82,7 +82,7 @@ def critical_band(sat, atmosphere, altitudes_m) -> ActivityBand:
     return ActivityBand(out["low"], out["moderate"], out["high"])
 
 
-def check_over_activity(scenario, settings, levels, flag: str = "--alt"):
+def check_over_activity(scenario, settings, levels, flag: str = "altitude_km"):
     """``check`` at every activity level of ``levels``: a design passes only when it is clear at all of them.
 
     Returns

@@ -19,12 +19,13 @@ import math
 import time
 from collections import Counter
 from dataclasses import dataclass
-from typing import Iterable, Optional, Sequence
+from typing import Any, Iterable, Optional, Sequence
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.units import deg_to_rad
-from cubesat_res.errors import CubesatResError, ScenarioError
+from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
 
 #: Defaults when neither the flags, the ``atlas`` section nor ``requirements`` give the grid: (lo, hi, step).
 DEFAULT_ALTITUDE_KM = (200.0, 400.0, 10.0)
@@ -169,17 +170,17 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
     alt_d, spin_d = default_grid(scenario)
     alt = tuple(altitude_km) if altitude_km is not None else alt_d
     spin = tuple(spin_deg_s) if spin_deg_s is not None else spin_d
-    for name, (lo, hi, step) in (("--alt", alt), ("--spin", spin)):
+    for name, (lo, hi, step) in (("altitude_km", alt), ("spin_deg_s", spin)):
         if not (lo <= hi and step > 0 and lo >= 0):
-            raise ScenarioError(f"{source}: {name}: need 0 <= LO <= HI and STEP > 0, got {lo:g}:{hi:g}:{step:g}")
+            raise ParameterError(f"{source}: {param(name)}: need 0 <= LO <= HI and STEP > 0, got {lo:g}:{hi:g}:{step:g}")
         if (hi - lo) / step > 100_000:
-            raise ScenarioError(f"{source}: {name}: STEP {step:g} gives more than 100001 points")
+            raise ParameterError(f"{source}: {param(name)}: STEP {step:g} gives more than 100001 points")
     dur = float(duration_s if duration_s is not None else at.duration_s)
     if not (dur > 0 and math.isfinite(dur)):
-        raise ScenarioError(f"{source}: --duration: must be > 0 s, got {dur:g}")
+        raise ParameterError(f"{source}: {param('duration_s')}: must be > 0 s, got {dur:g}")
     growth = float(growth_deg if growth_deg is not None else at.growth_deg)
     if not (growth > 0 and math.isfinite(growth)):
-        raise ScenarioError(f"{source}: --growth-deg: must be > 0, got {growth:g}")
+        raise ParameterError(f"{source}: {param('growth_deg')}: must be > 0, got {growth:g}")
     base = scenario_mapping(scenario)
     for key in ("atlas", "monte_carlo", "dispersions"):
         base.pop(key, None)
@@ -193,7 +194,7 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
             except ScenarioError as exc:
                 text = str(exc)
                 text = text[len(source) + 2:] if text.startswith(f"{source}: ") else text
-                raise ScenarioError(f"{source}: --alt/--spin: the cell ({h:g} km, {w:g} deg/s) is invalid "
+                raise ParameterError(f"{source}: {param('altitude_km')}/{param('spin_deg_s')}: the cell ({h:g} km, {w:g} deg/s) is invalid "
                                     f"({text})") from None
     ctx = AtlasContext(base=base, duration_s=dur, growth_rad=deg_to_rad(growth))
     ident = dict(base=base, altitudes_km=alts, spins_deg_s=spins, duration_s=dur, growth_deg=growth)
@@ -383,6 +384,7 @@ def clear_windows(plan: AtlasPlan, outcomes: Sequence[CellOutcome],
     return out
 
 
+@compact_repr
 @dataclass(frozen=True)
 class AtlasResult:
     """The map: the plan, the cells run, the bands, whether it is complete."""
@@ -396,9 +398,18 @@ class AtlasResult:
     excitable_curves: tuple  # ((label, precession, rate_rad_s over plan.altitudes), ...) of the start precession types
     extra: dict
 
+    _repr_properties = ("resonant_cells",)
+
     @property
     def resonant_cells(self) -> int:
         return sum(o.valid and o.resonant for o in self.outcomes)
+
+    def to_xarray(self) -> Any:
+        """The map as an ``xarray.Dataset`` over (altitude, spin): α max, growth, λ/ω, the locked ratio, the
+        verdict per cell (:func:`cubesat_res.analysis.labelled.atlas_dataset`; needs the ``notebook`` extra)."""
+        from cubesat_res.analysis.labelled import atlas_dataset
+
+        return atlas_dataset(self)
 
     def grid(self, attr: str) -> np.ndarray:
         """A (n_alt, n_spin) array of an outcome attribute (NaN where a cell was not run or is invalid)."""

@@ -12,9 +12,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import planar_coefficients
 from cubesat_res.constants import R_EARTH_M
-from cubesat_res.errors import InfeasibleError, IntegrationError, ScenarioError
+from cubesat_res.errors import InfeasibleError, IntegrationError, ParameterError, ScenarioError, param
 from cubesat_res.models import planar
 from cubesat_res.units import deg_to_rad, rad_to_deg
 
@@ -306,6 +307,7 @@ BDOT_INCLINATIONS_RAD = tuple(deg_to_rad(x) for x in (30.0, 51.6, 70.0, 90.0, 97
 BDOT_MILESTONES_RAD_S = tuple(deg_to_rad(x) for x in (1.0, 0.5, 0.1))
 
 
+@compact_repr
 @dataclass(frozen=True)
 class BdotResult:
     """Result of ``damp`` with ``control.mode: bdot``.
@@ -476,11 +478,11 @@ def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATI
     if design:
         phase("design")
         if tg is None:
-            raise ScenarioError(f"{scenario.name}: --design needs control.target (rate_deg_s, time_s)")
+            raise ParameterError(f"{scenario.name}: {param('design')} needs control.target (rate_deg_s, time_s)")
         if scenario.simulation.duration_s < tg.time_s:
-            raise ScenarioError(
+            raise ParameterError(
                 f"{scenario.name}: simulation.duration_s: must be >= control.target.time_s = {tg.time_s:g} s for "
-                f"--design (the design is verified on the run that reports it), got {scenario.simulation.duration_s:g}")
+                f"{param('design')} (the design is verified on the run that reports it), got {scenario.simulation.duration_s:g}")
         gain, trials, verified_run = design_bdot_gain(scenario)
         if gain is None:
             best = min(trials, key=lambda x: x[2])
@@ -493,7 +495,7 @@ def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATI
                 "gravity-gradient and aerodynamic torques keep the body oscillating")
     else:
         if ctl.gain is None:
-            raise ScenarioError(f"{scenario.name}: control.gain is missing (or run with --design)")
+            raise ParameterError(f"{scenario.name}: control.gain is missing (or run with {param('design')})")
         gain = float(ctl.gain)
     duration = scenario.simulation.duration_s
     target = tg.rate_rad_s if tg is not None else 0.0

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.critical import CriticalCurve, CriticalResult
 
 
@@ -45,6 +46,7 @@ class MarginFinding:
     inside_band: bool
 
 
+@compact_repr
 @dataclass(frozen=True)
 class CheckResult:
     """All excitable curves' findings; ``passed`` when none violates the margin."""
@@ -56,6 +58,8 @@ class CheckResult:
     precessions: tuple[str, ...]
     margin: float
     findings: tuple[MarginFinding, ...]
+
+    _repr_properties = ("passed",)
 
     @property
     def violations(self) -> tuple[MarginFinding, ...]:
@@ -162,19 +166,20 @@ def merge_requirements(requirements, where: str, *, spin_deg_s=None, altitude_km
 
     Raises
     ------
-    ScenarioError
+    ParameterError
         No requirements and no spin band or altitudes given; a margin outside [0, 100) %.
     """
-    from cubesat_res.errors import ScenarioError
+    from cubesat_res.errors import ParameterError, param
 
     req = requirements
     if req is None and (spin_deg_s is None or altitude_km is None):
-        raise ScenarioError(f"{where}: requirements: section missing (or give --spin and --alt)")
+        raise ParameterError(f"{where}: requirements: section missing (or give {param('spin_deg_s')} and "
+                             f"{param('altitude_km')})")
     spin = tuple(spin_deg_s) if spin_deg_s is not None else tuple(req.spin_deg_s)
     alt = tuple(altitude_km) if altitude_km is not None else (float(req.altitude_km[0]), float(req.altitude_km[1]))
     margin = margin_pct if margin_pct is not None else (req.margin_pct if req is not None else 10.0)
     if not 0.0 <= margin < 100.0:
-        raise ScenarioError(f"--margin: must be in [0, 100) %, got {margin:g}")
+        raise ParameterError(f"{param('margin_pct')}: must be in [0, 100) %, got {margin:g}")
     prec = precession if precession is not None else (req.precession if req is not None else "both")
     precs = ("direct", "reverse") if prec == "both" else (prec,)
     return CheckSettings(spin, alt, margin, precs)

@@ -7,6 +7,7 @@ from typing import Callable, Iterator
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.models import resonance
 from cubesat_res.models.resonance import PRECESSIONS, ResonantRatio
 from cubesat_res.models.satellite import SatelliteParams
@@ -37,6 +38,7 @@ class CriticalCurve:
         return bool(np.isfinite(self.rate_rad_s).any())
 
 
+@compact_repr
 @dataclass(frozen=True)
 class CriticalResult:
     """Critical curves of a satellite over an altitude grid."""
@@ -98,23 +100,23 @@ def altitude_grid_m(scenario, lo_km: float, hi_km: float, step_km: float, flag: 
     lo_km, hi_km, step_km : float
         Range and step [km] (edge units, as given by the user).
     flag : str
-        Name of the input, for the error message.
+        Name of the parameter, for the error message (the CLI shows its flag).
 
     Raises
     ------
-    ScenarioError
+    ParameterError
         Outside the model's range, or more than 200001 altitudes.
     """
-    from cubesat_res.errors import ScenarioError
+    from cubesat_res.errors import ParameterError, param
 
     lo, hi, step = lo_km, hi_km, step_km
     a, b = scenario.environment.atmosphere.altitude_range_m()
     if lo * 1e3 < a or hi * 1e3 > b:
-        raise ScenarioError(f"{flag}: {lo:g}:{hi:g} km is outside the {scenario.environment.atmosphere.model} "
+        raise ParameterError(f"{param(flag)}: {lo:g}:{hi:g} km is outside the {scenario.environment.atmosphere.model} "
                             f"range {a / 1e3:g}..{b / 1e3:g} km")
     count = (hi - lo) / step
     if not np.isfinite(count) or count > 200_000:
-        raise ScenarioError(f"{flag}: STEP {step:g} km gives too many altitudes (at most 200001); use a larger STEP")
+        raise ParameterError(f"{param(flag)}: STEP {step:g} km gives too many altitudes (at most 200001); use a larger STEP")
     n = int(np.floor(count + 1e-9)) + 1
     grid = lo + step * np.arange(n)
     if grid[-1] < hi - 1e-9:

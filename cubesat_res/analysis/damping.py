@@ -10,7 +10,7 @@ from __future__ import annotations
 from cubesat_res.analysis.bdot import analyse_bdot
 from cubesat_res.analysis.passive import analyse_passive
 from cubesat_res.analysis.relay import analyse_relay
-from cubesat_res.errors import ScenarioError
+from cubesat_res.errors import ParameterError, ScenarioError, param
 from cubesat_res.units import rad_to_deg
 
 #: The damp modes: control.mode -> analysis function (scenario, design) -> result.
@@ -28,7 +28,7 @@ def analyse_damp(scenario, design: bool = False, on_phase=None):
     if mode not in DAMP_MODES:
         raise ScenarioError(f"{scenario.name}: control.mode: damp needs one of {sorted(DAMP_MODES)}, got {mode!r}")
     if design and mode == "relay":
-        raise ScenarioError(f"{scenario.name}: --design is for passive and bdot; relay takes its gains from the file")
+        raise ParameterError(f"{scenario.name}: {param('design')} is for passive and bdot; relay takes its gains from the file")
     return DAMP_MODES[mode](scenario, design=design, on_phase=on_phase)
 
 

@@ -203,9 +203,9 @@ def _dask(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
     try:
         from distributed import Client, LocalCluster, as_completed
     except ImportError:
-        from cubesat_res.errors import ScenarioError
+        from cubesat_res.errors import ParameterError, param
 
-        raise ScenarioError("--scheduler: needs dask.distributed (pip install 'cubesat-res[distributed]')") from None
+        raise ParameterError(f"{param('scheduler')}: needs dask.distributed (pip install 'cubesat-res[distributed]')") from None
 
     cluster = None
     if scheduler == "local":

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.models import resonance
 
 
@@ -19,6 +20,7 @@ class InitialMotion:
     precession: str
 
 
+@compact_repr
 @dataclass(frozen=True)
 class Inspection:
     """Derived properties of a design."""

@@ -19,6 +19,7 @@ from typing import Callable
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.check import band_distance
 from cubesat_res.models import resonance
 from cubesat_res.models.resonance import PRECESSIONS
@@ -78,6 +79,7 @@ class Crossing:
     omega_x_rad_s: float
 
 
+@compact_repr
 @dataclass(frozen=True)
 class MonitorResult:
     """Everything ``monitor`` reports; ``warning`` when inside the margin now or a crossing is predicted."""
@@ -240,6 +242,23 @@ def predict_crossings(sat: SatelliteParams, density_function: Callable[[np.ndarr
                             float(abs(trend.omega_x_rad_s + trend.omega_x_rate_rad_s2 * tc))))
     out.sort(key=lambda c: c.t_from_last_s)
     return tuple(out), t, h, w, stop
+
+
+def check_monitor_parameters(margin_pct: float, window_days: float, horizon_days: float) -> None:
+    """Reject a warning margin outside [0, 100) % and a trend window or horizon outside (0, 3650] days.
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameter (the CLI shows its flag).
+    """
+    from cubesat_res.errors import ParameterError, param
+
+    if not 0.0 <= margin_pct < 100.0:
+        raise ParameterError(f"{param('margin_pct')}: must be in [0, 100) %, got {margin_pct:g}")
+    for name, value in (("window_days", window_days), ("horizon_days", horizon_days)):
+        if not value > 0.0 or value > 3650.0:
+            raise ParameterError(f"{param(name)}: must be in (0, 3650] days, got {value:g}")
 
 
 def monitor_track(tel: Telemetry, sat: SatelliteParams, density_function: Callable[[np.ndarray], np.ndarray],

@@ -18,13 +18,14 @@ import math
 import time
 from dataclasses import dataclass, field
 from collections.abc import Sequence
-from typing import Iterable, Optional
+from typing import Any, Iterable, Optional
 
 import numpy as np
 
 from cubesat_res.analysis import sampling
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.statistics import quartile_rates, spearman_rho, wilson_interval
-from cubesat_res.errors import CubesatResError, ScenarioError
+from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
 
 #: Simulated time per block of a sample [s]: the step sequence does not depend on it (the integrator
 #: never shortens a step to a block's end), only the per-block overhead of the derived angles does.
@@ -164,10 +165,10 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
     mc = scenario.monte_carlo or MonteCarlo()
     n = int(samples if samples is not None else mc.samples)
     if n < 1:
-        raise ScenarioError(f"{source}: --samples: must be >= 1, got {n}")
+        raise ParameterError(f"{source}: {param('samples')}: must be >= 1, got {n}")
     s = int(seed if seed is not None else mc.seed)
     if s < 0:
-        raise ScenarioError(f"{source}: --seed: must be >= 0, got {s}")
+        raise ParameterError(f"{source}: {param('seed')}: must be >= 0, got {s}")
     try:
         setup = build_setup(scenario, duration_s=mc.duration_s)
     except ScenarioError as exc:
@@ -254,6 +255,7 @@ class Sensitivity:
     quartiles: list
 
 
+@compact_repr
 @dataclass(frozen=True)
 class MonteCarloSummary:
     """Reduced ensemble (SI units, radians)."""
@@ -285,6 +287,32 @@ class MonteCarloSummary:
         """The three fields with the largest |Spearman ρ| with α_max."""
         ok = [s for s in self.sensitivity if math.isfinite(s.spearman_alpha_max)]
         return tuple(sorted(ok, key=lambda s: -abs(s.spearman_alpha_max))[:3])
+
+
+@compact_repr
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index."""
+
+    summary: MonteCarloSummary
+    outcomes: tuple[SampleOutcome, ...]
+    paths: tuple[str, ...]  # the dispersed fields, in file order
+
+    _repr_properties = ("p_violation",)
+
+    @property
+    def p_violation(self) -> float:
+        """Fraction of valid samples whose α exceeded the limit [-]."""
+        return self.summary.p_violation
+
+    def to_pandas(self) -> Any:
+        """The samples as a ``pandas.DataFrame`` (index ``sample``; the dispersed fields in file units, then the
+        outcome in SI), the summary's scalars in ``frame.attrs["summary"]`` (needs the ``notebook`` extra)."""
+        from cubesat_res.analysis.labelled import montecarlo_frame, summary_series
+
+        frame = montecarlo_frame(self.outcomes, self.paths)
+        frame.attrs["summary"] = summary_series(self.summary).to_dict()
+        return frame
 
 
 def summarise(plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partial: bool = False,

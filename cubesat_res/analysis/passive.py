@@ -11,9 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.analysis.planar import Well, oscillation_amplitudes, well_of, wrap_angle_rad
-from cubesat_res.errors import InfeasibleError, IntegrationError, ScenarioError
+from cubesat_res.errors import InfeasibleError, IntegrationError, ParameterError, ScenarioError, param
 from cubesat_res.models import damping as damping_model
 from cubesat_res.models import planar
 
@@ -58,6 +59,7 @@ class PassiveRun:
     final_rate_amplitude_rad_s: float
 
 
+@compact_repr
 @dataclass(frozen=True)
 class PassiveResult:
     """Result of ``damp`` with ``control.mode: passive``.
@@ -224,7 +226,7 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     a0 = eq.alpha_rad + d0
     tgt = ctl.target
     if design and tgt is None:
-        raise ScenarioError(f"{scenario.name}: --design needs control.target (angle_deg, rate_deg_s, orbits or time_s)")
+        raise ParameterError(f"{scenario.name}: {param('design')} needs control.target (angle_deg, rate_deg_s, orbits or time_s)")
     if tgt is not None:
         duration = tgt.duration_s(c.orbital_period_s)
     elif scenario.simulation is not None:
@@ -253,7 +255,7 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
                 f"after {duration:.0f} s on the nonlinear planar model")
     else:
         if ctl.damping_per_s is None:
-            raise ScenarioError(f"{scenario.name}: control.damping_per_s is missing (or run with --design)")
+            raise ParameterError(f"{scenario.name}: control.damping_per_s is missing (or run with {param('design')})")
         kd = float(ctl.damping_per_s)
     try:
         la, lr = damping_model.damped_linear_envelopes(duration, d0, r0, eq.stiffness_per_s2, kd)

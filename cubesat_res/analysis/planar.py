@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.errors import AnalysisError
 from cubesat_res.models import planar
@@ -162,6 +163,7 @@ class PhasePortrait:
     initial_track_rate_rad_s: np.ndarray
 
 
+@compact_repr
 @dataclass(frozen=True)
 class PlanarResult:
     """Result of the `planar` analysis.

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.analysis.planar import well_of
 from cubesat_res.analysis.switched import OutputGrid, Plant, integrate_switched
@@ -150,6 +151,7 @@ def _target_box_entries(run, target_alpha_rad, target_rate_rad_s, tolerance_rad,
     return first, entry
 
 
+@compact_repr
 @dataclass(frozen=True)
 class RelayResult:
     """Result of ``damp`` with ``control.mode: relay``.

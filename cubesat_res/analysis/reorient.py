@@ -24,9 +24,10 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.switched import Plant, PerArcSamples, Target, integrate_switched
 from cubesat_res.analysis.switching_laws import TimeOptimalSwitchingCurve
-from cubesat_res.errors import InfeasibleError, ScenarioError
+from cubesat_res.errors import InfeasibleError, ParameterError, ScenarioError, param
 from cubesat_res.models import reorient as rm
 from cubesat_res.models.planar import planar_rhs, restoring_acceleration
 from cubesat_res.units import rad_to_deg
@@ -137,6 +138,7 @@ class MethodResult:
     details: Mapping[str, object] = field(default_factory=dict)
 
 
+@compact_repr
 @dataclass(frozen=True, eq=False)
 class ReorientResult:
     """All methods run for one problem, in run order."""
@@ -175,7 +177,7 @@ def problem_from_scenario(scenario) -> ReorientProblem:
 
 def _required_duration(p: ReorientProblem, method: str) -> float:
     if p.duration_s is None:
-        raise ScenarioError(f"{p.name}: control.duration_s is required for --method {method}")
+        raise ParameterError(f"{p.name}: control.duration_s is required for {param('method')} {method}")
     return p.duration_s
 
 
@@ -538,7 +540,7 @@ def analyse(p: ReorientProblem, method: str) -> ReorientResult:
         Unknown method, or a missing ``control.duration_s``.
     """
     if method not in METHODS:
-        raise ScenarioError(f"--method: unknown method {method!r}; choose one of {', '.join(METHODS)}")
+        raise ParameterError(f"{param('method')}: unknown method {method!r}; choose one of {', '.join(METHODS)}")
     return ReorientResult(p, method, METHODS[method](p))
 
 

@@ -14,14 +14,15 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
-from typing import Callable, Optional
+from dataclasses import dataclass, field
+from typing import Any, Callable, Optional
 
 import numpy as np
 
 from cubesat_res.analysis.detect import Detection, default_window_s
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.stream_detect import StreamingDetector
-from cubesat_res.errors import ScenarioError
+from cubesat_res.errors import ParameterError, ScenarioError, param
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
 from cubesat_res.models import resonance as res
@@ -107,13 +108,33 @@ class RunStatistics:
     t_exceed_s: float = math.nan  # first output time with α above ``run_setup``'s ``alpha_limit_rad``; NaN: never
 
 
+class _History:
+    """A field of the kept history of a :class:`SimulationResult` (an explicit, typed attribute; raises
+    ``AttributeError`` for a run made without ``keep_history``)."""
+
+    def __init__(self, doc: str):
+        self.__doc__ = doc
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj: Optional["SimulationResult"], owner: Optional[type] = None) -> np.ndarray:
+        if obj is None:
+            return self  # type: ignore[return-value]  # the descriptor itself, for documentation tools
+        if obj.history is None:
+            raise AttributeError(f"{self.name}: the run was made without keep_history")
+        return obj.history[self.name]
+
+
+@compact_repr
 @dataclass(frozen=True)
 class SimulationResult:
     """A simulated run: counters, statistics, resonance windows, the critical curves over its altitudes,
     and (when kept) the whole sampled history.
 
-    The history arrays (``t_s``, ``alpha_rad``, …, SI units, radians, body axes) exist only for runs
-    made with ``keep_history=True``; the CLI streams them to the MCAP log instead.
+    The history arrays (``t_s``, ``alpha_rad``, …, SI units, radians, body axes; one value per output
+    time) exist only for runs made with ``keep_history=True``; the CLI streams them to the MCAP log
+    instead. :meth:`to_xarray` gives them as an ``xarray.Dataset`` over time.
     """
 
     name: str
@@ -132,16 +153,29 @@ class SimulationResult:
     critical: object  # cubesat_res.analysis.critical.CriticalResult over the run's altitudes (values)
     sat: SatelliteParams
     density_fn: Callable  # ρ(H) [kg/m^3] of the run's atmosphere
-    history: Optional[dict] = None
+    history: Optional[dict] = field(default=None, repr=False)
     interrupt: Optional[BaseException] = None
 
-    def __getattr__(self, name):
-        if name in _HISTORY_FIELDS:
-            hist = self.__dict__.get("history")
-            if hist is None:
-                raise AttributeError(f"{name}: the run was made without keep_history")
-            return hist[name]
-        raise AttributeError(name)
+    _repr_properties = ("alpha_max_rad", "precession_start")
+
+    t_s = _History("Output times [s] from the epoch.")
+    altitude_m = _History("Altitude above the reference sphere [m].")
+    u_rad = _History("Argument of latitude [rad].")
+    quaternion = _History("Quaternion of the body in the trajectory frame (w, x, y, z), shape (n, 4) [-].")
+    omega_body_rad_s = _History("Absolute angular velocity in body axes, shape (n, 3) [rad/s].")
+    omega_rel_rad_s = _History("Angular velocity relative to the trajectory frame, body axes, shape (n, 3) [rad/s].")
+    alpha_rad = _History("Angle of attack α, Barinova et al. 2021 eq. (1) [rad].")
+    psi_rad = _History("Precession angle ψ, eq. (1) [rad].")
+    phi_rad = _History("Proper rotation angle φ, eq. (1) [rad].")
+    r_rad_s = _History("R of the precession criterion, eq. (6) [rad/s].")
+    g_rad_s = _History("G of the precession criterion, eq. (6) [rad/s].")
+    precession = _History("Precession type per sample (eq. (6)): 'direct' or 'reverse'.")
+
+    def to_xarray(self) -> Any:
+        """The kept history as an ``xarray.Dataset`` over ``time_s`` (needs the ``notebook`` extra)."""
+        from cubesat_res.analysis.labelled import simulation_dataset
+
+        return simulation_dataset(self)
 
     @property
     def precession_start(self) -> str:
@@ -172,10 +206,10 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     scenario.require("orbit", "initial_state")
     sim = scenario.simulation
     if sim is None and duration_s is None:
-        raise ScenarioError(f"{scenario.name}: simulate needs the 'simulation' section (or --duration)")
+        raise ParameterError(f"{scenario.name}: simulate needs the 'simulation' section (or {param('duration_s')})")
     dur = float(duration_s if duration_s is not None else sim.duration_s)
     if not (dur > 0 and math.isfinite(dur)):
-        raise ScenarioError(f"{scenario.name}: duration must be > 0 s, got {dur:g}")
+        raise ParameterError(f"{scenario.name}: {param('duration_s')}: must be > 0 s, got {dur:g}")
     out_step = float(sim.output_step_s) if sim is not None else 5.0
     if out_step > dur:
         raise ScenarioError(f"{scenario.name}: simulation.output_step_s ({out_step:g} s) must not exceed the "

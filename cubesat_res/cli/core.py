@@ -62,6 +62,22 @@ def _with_file(message: str) -> str:
     return message
 
 
+#: The flag that sets each analysis parameter (:class:`~cubesat_res.errors.ParameterError` names parameters).
+PARAMETER_FLAGS = {
+    "samples": "--samples", "seed": "--seed", "duration_s": "--duration", "altitude_km": "--alt",
+    "spin_deg_s": "--spin", "method": "--method", "design": "--design", "margin_pct": "--margin",
+    "growth_deg": "--growth-deg", "scheduler": "--scheduler", "activity": "--activity", "window_days": "--window",
+    "horizon_days": "--horizon-days",
+}
+
+
+def _message(exc) -> str:
+    """A domain error's message as the CLI shows it: parameters named by their flags."""
+    from cubesat_res.errors import ParameterError
+
+    return exc.render(PARAMETER_FLAGS) if isinstance(exc, ParameterError) else str(exc)
+
+
 def _domain_errors(fn):
     """Turn domain errors into one-line messages and exit codes (no traceback)."""
 
@@ -73,7 +89,7 @@ def _domain_errors(fn):
         try:
             return fn(*args, **kwargs)
         except CubesatResError as exc:
-            _fail(_with_file(str(exc)), exc.exit_code)
+            _fail(_with_file(_message(exc)), exc.exit_code)
         except OSError as exc:  # e.g. an output path that cannot be written
             where = f"{exc.filename}: " if exc.filename else ""
             _fail(f"{where}{exc.strerror or exc}", 2)

@@ -16,7 +16,7 @@ def _altitude_grid_m(scenario, text: str, flag: str, default_step_km: float):
     from cubesat_res.cli.parsing import parse_range
 
     lo, hi, *rest = parse_range(text, flag, allow_step=True)
-    return altitude_grid_m(scenario, lo, hi, rest[0] if rest else default_step_km, flag)
+    return altitude_grid_m(scenario, lo, hi, rest[0] if rest else default_step_km)  # errors name --alt (cli.core)
 
 
 # --------------------------------------------------------------------------------------------
@@ -148,7 +148,7 @@ def check(
         _, curves, result = failing[0] if failing else per_level[-1]  # the report of the lowest failing level
         scenario = scenario_with_activity(scenario, levels[-1])
     else:
-        curves, result = check_scenario(scenario, settings, "--alt")
+        curves, result = check_scenario(scenario, settings)
     report = tables.check_json(result) if fmt.value == "json" else tables.check_text(result)
     if levels is not None:
         if fmt.value == "json":

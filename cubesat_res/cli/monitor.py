@@ -24,16 +24,11 @@ def monitor_cmd(
     plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this PNG"),
 ) -> None:
     """Operations: telemetry against the excitable critical curves; exit 1 when inside the margin or a crossing is near."""
-    from cubesat_res.analysis.monitor import DAY_S, monitor_track
-    from cubesat_res.errors import ScenarioError
+    from cubesat_res.analysis.monitor import DAY_S, check_monitor_parameters, monitor_track
     from cubesat_res.outputs.monitor_report import monitor_json, monitor_text
     from cubesat_res.telemetry import read_telemetry
 
-    if not 0.0 <= margin < 100.0:
-        raise ScenarioError(f"--margin: must be in [0, 100) %, got {margin:g}")
-    for flag, value in (("--window", window), ("--horizon-days", horizon)):
-        if not value > 0.0 or value > 3650.0:
-            raise ScenarioError(f"{flag}: must be in (0, 3650] days, got {value:g}")
+    check_monitor_parameters(margin, window, horizon)
     scenario = _load(satellite)
     atm = scenario.environment.atmosphere
     tel = read_telemetry(telemetry, atm.altitude_range_m())

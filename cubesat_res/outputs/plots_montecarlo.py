@@ -20,12 +20,9 @@ _DEG = 180.0 / math.pi
 
 
 def _figure(figsize=(8.0, 4.5)):
-    import matplotlib
+    from cubesat_res.outputs.figures import pyplot
 
-    matplotlib.use("Agg", force=True)
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=figsize, dpi=100)
+    fig = pyplot().figure(figsize=figsize, dpi=100)
     fig.subplots_adjust(left=0.10, right=0.88, bottom=0.13, top=0.90)
     return fig
 
