@@ -39,7 +39,8 @@ def summary(value: Any, depth: int = 1) -> str:
         shown = ", ".join(summary(v, depth - 1) for v in items[:_ITEMS])
         more = f", … {len(items) - _ITEMS} more" if len(items) > _ITEMS else ""
         open_, close = {list: ("[", "]"), tuple: ("(", ")")}.get(type(value), ("{", "}"))
-        return f"{open_}{shown}{more}{close}"
+        trail = "," if isinstance(value, tuple) and len(items) == 1 else ""
+        return f"{open_}{shown}{more}{trail}{close}"
     if callable(value):
         return f"<{getattr(value, '__name__', type(value).__name__)}>"
     text = repr(value)

@@ -102,6 +102,12 @@ class CheckMethod(str, Enum):
     atlas = "atlas"
 
 
+class CheckFormat(str, Enum):
+    text = "text"
+    json = "json"
+    github = "github"
+
+
 @app.command("check")
 @_domain_errors
 def check(
@@ -113,7 +119,10 @@ def check(
     margin: Optional[float] = typer.Option(None, "--margin", metavar="PCT",
                                            help="override requirements.margin_pct [%]"),
     precession: Optional[PrecessionChoice] = typer.Option(None, "--precession", help="override requirements.precession"),
-    fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="output format"),
+    fmt: CheckFormat = typer.Option(CheckFormat.text, "--format", "-f", help="output format; github: the text "
+                                    "report after GitHub Actions ::error annotations at the requirement's line"),
+    junit_xml: Optional[Path] = typer.Option(None, "--junit-xml", metavar="PATH", help="also write the verdict as "
+                                             "JUnit XML (a test case per requirement, a failure per violation)"),
     plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the curves and the spin band to this PNG"),
     activity: Optional[str] = typer.Option(None, "--activity", metavar="LO:HI", help="LO:HI solar-activity levels (low | moderate | "
                                            "high, NRLMSIS presets of ECSS-E-ST-10-04C); passes only when clear at "
@@ -126,9 +135,9 @@ def check(
     from cubesat_res.cli.ensemble import _check_atlas, _check_monte_carlo  # here: the ensemble commands follow in --help
 
     if method is CheckMethod.monte_carlo:
-        return _check_monte_carlo(design, fmt.value)
+        return _check_monte_carlo(design, fmt.value, junit_xml)
     if method is CheckMethod.atlas:
-        return _check_atlas(design, fmt.value, spin, alt, margin)
+        return _check_atlas(design, fmt.value, spin, alt, margin, junit_xml)
     from cubesat_res.analysis.check import check_scenario, merge_requirements
     from cubesat_res.cli.parsing import parse_range
     from cubesat_res.outputs import tables
@@ -173,6 +182,13 @@ def check(
             report = json.dumps(dict(json.loads(report), would_pass=advice_dict(advice)), indent=1, ensure_ascii=False)
         else:
             report += advice_text(result, advice)
+    from cubesat_res.cli.ci_report import ci_outputs
+    from cubesat_res.outputs.check_ci import formula_cases
+
+    cases = ([c for lv, _, r in per_level for c in formula_cases(r, lv)] if levels is not None
+             else formula_cases(result))
+    report = ci_outputs(design, fmt.value, junit_xml, f"check formula: {scenario.name}", cases, report,
+                        properties=[("margin_pct", f"{settings.margin_pct:g}")])
     _emit(report, None)
     if plot is not None:
         from cubesat_res.outputs.figures import save_figure

@@ -115,7 +115,7 @@ def montecarlo_cmd(
         raise run.interrupt
 
 
-def _check_monte_carlo(design: Path, fmt: str) -> None:
+def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> None:
     """``check --method monte-carlo``: exit 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
     import json
 
@@ -134,17 +134,23 @@ def _check_monte_carlo(design: Path, fmt: str) -> None:
         outcomes = run_montecarlo(plan, on_batch=update)
     finally:
         stop()
-    verdict = check_probability(summarise(plan, outcomes), req.max_violation_probability)
+    summary = summarise(plan, outcomes)
+    verdict = check_probability(summary, req.max_violation_probability)
     lo, hi = verdict.ci95
     if fmt == "json":
-        _emit(json.dumps(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
-                              p_violation_ci95=[lo, hi], max_violation_probability=verdict.max_probability,
-                              counts=dict(samples=verdict.samples, valid=verdict.valid, violated=verdict.violated))),
-              None)
+        report = json.dumps(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
+                                 p_violation_ci95=[lo, hi], max_violation_probability=verdict.max_probability,
+                                 counts=dict(samples=verdict.samples, valid=verdict.valid, violated=verdict.violated)))
     else:
-        _emit(f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = {verdict.p_violation:.4f}, "
-              f"95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, {verdict.violated}/{verdict.valid} valid samples); "
-              f"required upper bound <= {verdict.max_probability:g}", None)
+        report = (f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = {verdict.p_violation:.4f}, "
+                  f"95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, {verdict.violated}/{verdict.valid} valid samples); "
+                  f"required upper bound <= {verdict.max_probability:g}")
+    from cubesat_res.cli.ci_report import ci_outputs
+    from cubesat_res.outputs.check_ci import probability_case
+
+    _emit(ci_outputs(design, fmt, junit, f"check monte-carlo: {sc.name}", [probability_case(verdict, sc.name)],
+                     report, time_s=summary.wall_s, properties=[("samples", str(plan.samples)),
+                                                                ("seed", str(plan.seed))]), None)
     raise typer.Exit(0 if verdict.passed else 1)
 
 
@@ -225,7 +231,8 @@ def atlas_cmd(
         raise run.interrupt
 
 
-def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str], margin: Optional[float]) -> None:
+def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str], margin: Optional[float],
+                 junit: Optional[Path] = None) -> None:
     """``check --method atlas``: exit 1 when any cell over the altitudes x the widened spin band is resonant."""
     import json
     import time
@@ -259,15 +266,21 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
         from cubesat_res.outputs.files import json_safe
 
         deg = 180.0 / 3.141592653589793
-        _emit(json.dumps(json_safe(dict(
+        report = (json.dumps(json_safe(dict(
             passed=passed, method="atlas", cells=plan.n_cells, resonant_cells=result.resonant_cells,
             altitude_km=[a_lo, a_hi], spin_deg_s=[plan.spins_deg_s[0], plan.spins_deg_s[-1]],
             margin_pct=m * 100, duration_s=plan.duration_s, growth_deg=plan.growth_rad * deg,
             bands=[band_row(b) for b in result.bands],
-            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s]))), None)
+            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s]))))
     else:
-        _emit(f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas cells "
-              f"resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "
-              f"({plan.spins_deg_s[0]:g}–{plan.spins_deg_s[-1]:g} °/s); {result.wall_s:.0f} s\n"
-              + bands_text(result), None)
+        report = (f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas "
+                  f"cells resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "
+                  f"({plan.spins_deg_s[0]:g}–{plan.spins_deg_s[-1]:g} °/s); {result.wall_s:.0f} s\n"
+                  + bands_text(result))
+    from cubesat_res.cli.ci_report import ci_outputs
+    from cubesat_res.outputs.check_ci import atlas_cases
+
+    _emit(ci_outputs(design, fmt, junit, f"check atlas: {sc.name}", atlas_cases(result), report,
+                     time_s=result.wall_s, properties=[("margin_pct", f"{m * 100:g}"),
+                                                       ("duration_s", f"{plan.duration_s:g}")]), None)
     raise typer.Exit(0 if passed else 1)

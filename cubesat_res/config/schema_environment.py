@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import functools
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Callable, Literal, Union
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -20,7 +20,7 @@ class _Atmosphere(_Model):
         """Keyword arguments (SI) of the model function in ``models.atmosphere.ATMOSPHERE_MODELS``."""
         return {}
 
-    def density_function(self):
+    def density_function(self) -> Callable[[Any], Any]:
         """callable(altitude_m) -> density [kg/m^3], looked up in the one model table."""
         from cubesat_res.models.atmosphere import scaled_density
 

@@ -1,0 +1,11 @@
+# .pre-commit-config.yaml — refuse a commit whose changed designs (designs/*.yaml, each with
+# `requirements:`) break their resonance margins; runs the cubesat-res installed in your environment.
+# (The repository also ships .pre-commit-hooks.yaml with the same hook, id cubesat-res-check.)
+repos:
+  - repo: local
+    hooks:
+      - id: cubesat-res-check
+        name: resonance margins (cubesat-res check)
+        entry: bash -c 'status=0; for f in "$@"; do cubesat-res check "$f" || code=$?; if [ "${code:-0}" -gt "$status" ]; then status=$code; fi; code=0; done; exit "$status"' --
+        language: system
+        files: ^designs/.*\.ya?ml$
