@@ -12,7 +12,8 @@ jobs:
         with:
           python-version: "3.12"
       - name: install cubesat-res
-        run: pip install cubesat-res  # pin the version your designs were reviewed with
+        # not on PyPI: install from the git remote your runners reach, pinned to a tag or commit
+        run: pip install "cubesat-res @ git+https://<host>/<path>/cubesat-res.git@<tag>"
       - name: check the designs
         run: |
           mkdir -p reports

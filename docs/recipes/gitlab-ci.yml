@@ -3,7 +3,7 @@
 resonance-margins:
   image: python:3.12
   script:
-    - pip install cubesat-res  # pin the version your designs were reviewed with
+    - pip install "cubesat-res @ git+https://<host>/<path>/cubesat-res.git@<tag>"  # not on PyPI: your remote, pinned
     - mkdir -p reports
     - status=0; for f in designs/*.yaml; do cubesat-res check "$f" --junit-xml "reports/$(basename "$f" .yaml).xml" || code=$?; if [ "${code:-0}" -gt "$status" ]; then status=$code; fi; code=0; done; exit "$status"
   artifacts:

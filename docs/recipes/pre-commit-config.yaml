@@ -1,6 +1,10 @@
 # .pre-commit-config.yaml — refuse a commit whose changed designs (designs/*.yaml, each with
 # `requirements:`) break their resonance margins; runs the cubesat-res installed in your environment.
-# (The repository also ships .pre-commit-hooks.yaml with the same hook, id cubesat-res-check.)
+# The repository also ships .pre-commit-hooks.yaml with the same hook: instead of `repo: local`,
+#   - repo: https://<host>/<path>/cubesat-res.git   # the remote you reach
+#     rev: <tag>
+#     hooks: [{id: cubesat-res-check}]
+# installs cubesat-res into pre-commit's own environment.
 repos:
   - repo: local
     hooks:
