@@ -5,7 +5,9 @@ Python API (each name is loaded on first use, so ``import cubesat_res`` stays li
 >>> import cubesat_res as cr
 >>> sc = cr.load_scenario("scenarios/fig07-reverse-3-4-fixed.yaml")
 >>> curves = cr.critical_rates(sc, (300, 320))        # CriticalResult, rad/s and m
->>> run = cr.simulate(sc, duration_s=3000)            # SimulationResult; run.to_xarray()
+>>> run = cr.simulate(sc, duration_s=3000)            # SimulationResult; run.to_xarray(): over time
+>>> amap = cr.atlas(sc, altitude_km=(300, 320, 10), spin_deg_s=(0.3, 0.4, 0.01), duration_s=3000)
+>>> amap.to_xarray().alpha_max_rad.plot()             # xarray.Dataset over (altitude, spin)
 
 One function per command (``critical_rates``, ``check``, ``simulate``, ``montecarlo``, ``atlas``, ``monitor``,
 ``inspect``, ``planar``, ``damp``, ``reorient``) and ``load_scenario``: see :mod:`cubesat_res.api`.

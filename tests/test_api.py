@@ -180,7 +180,7 @@ def test_py_typed_is_shipped():
 
 @pytest.mark.slow  # ~30 s; CI runs it
 def test_the_public_api_module_is_mypy_strict_clean():
-    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", "cubesat_res/api.py"], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", "cubesat_res/__init__.py", "cubesat_res/api.py"], capture_output=True,
                        text=True, cwd=ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
 

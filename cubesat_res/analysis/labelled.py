@@ -43,6 +43,7 @@ def simulation_dataset(result: Any) -> Any:
         data[name] = (("time_s", "axis"), np.asarray(h[name]))
     ds = xr.Dataset(data, coords=dict(time_s=np.asarray(h["t_s"]), component=["w", "x", "y", "z"],
                                       axis=["x", "y", "z"]))
+    ds["time_s"].attrs["units"] = "s"
     ds.attrs.update(name=result.name, integrator=result.integrator, stop_reason=result.stop_reason)
     return ds
 
@@ -76,8 +77,9 @@ def atlas_dataset(result: Any) -> Any:
     ds = xr.Dataset(data, coords=dict(altitude=plan.altitudes_m, spin=plan.spins_rad_s,
                                       altitude_km=("altitude", np.array(plan.altitudes_km)),
                                       spin_deg_s=("spin", np.array(plan.spins_deg_s))))
-    ds["altitude"].attrs["units"] = "m"
-    ds["spin"].attrs["units"] = "rad/s"
+    for name, units in (("altitude", "m"), ("spin", "rad/s"), ("altitude_km", "km"), ("spin_deg_s", "deg/s"),
+                        ("alpha_max_rad", "rad"), ("alpha_growth_rad", "rad")):
+        ds[name].attrs["units"] = units
     ds.attrs.update(name=plan.name, duration_s=plan.duration_s, growth_deg=float(rad_to_deg(plan.growth_rad)),
                     partial=int(result.partial), resonant_cells=result.resonant_cells)
     return ds
