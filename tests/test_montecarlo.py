@@ -506,7 +506,8 @@ def test_report_plots_and_json(runner, tmp_path):
     for suffix in ("alpha-max", "omega-x", "convergence", "sensitivity"):
         png = out / f"mc-report-{suffix}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
-    r = runner.invoke(app, ["mc", str(path), "-j", "1", "--out", str(out), "-q", "--no-plots", "--format", "json"])
+    r = runner.invoke(app, ["mc", str(path), "-j", "1", "--out", str(out), "-q", "--no-plots", "--format", "json",
+                            "--overwrite"])  # an earlier run in --out is replaced only on request
     doc = json.loads(r.stdout)
     assert doc["counts"]["samples"] == 4 and doc["partial"] is False
     assert doc == json.loads((out / "summary.json").read_text()) | {"wall_s": doc["wall_s"]}

@@ -215,7 +215,7 @@ def test_alpha_gate(tmp_path):
 def test_summary_only_and_log_step(tmp_path):
     out = tmp_path / "a"
     assert _run([_scenario(tmp_path), "--out", out, "-q", "--summary-only"]).exit_code == 0
-    assert sorted(x.name for x in out.iterdir()) == ["summary.json"]
+    assert sorted(x.name for x in out.iterdir() if x.name != ".cubesat-res-run.json") == ["summary.json"]
     assert _summary(out)["log_step_s"] is None
     out = tmp_path / "b"
     assert _run([_scenario(tmp_path), "--out", out, "-q", "--no-plots", "--log-step", "30"]).exit_code == 0

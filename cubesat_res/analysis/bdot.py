@@ -149,7 +149,7 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
         try:
             coefs = igrf_coefficients(epoch)
         except ValueError as exc:
-            raise ScenarioError(f"epoch: {exc}") from None
+            raise ScenarioError(f"epoch: {exc} (control.field.model igrf needs an epoch the IGRF covers)") from None
         earth_angle0 = gmst_rad(julian_date(epoch))
     cp = bdot_params(gain, max_dipole_Am2, incl, raan, tilt_rad, ideal=ideal, field_model=field_model,
                      earth_angle0_rad=earth_angle0)
@@ -165,6 +165,9 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
     if not use_compiled:
         p = p.copy()
         p[dynamics.P_CONTROL_LAW] = dynamics.CONTROL_LAWS["none"]
+    from cubesat_res.analysis.simulate import check_spatial_alpha
+
+    check_spatial_alpha(initial_state)
     y0 = dynamics.initial_state(initial_state.psi_rad, initial_state.alpha_rad, initial_state.phi_rad,
                                 initial_state.rates_rad_s, orbit.altitude_m, rates_frame=initial_state.rates_frame,
                                 u0_rad=orbit.argument_of_latitude_rad)
@@ -376,10 +379,14 @@ def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
     ctl = scenario.control
     sim = scenario.simulation
     incl = scenario.orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
-    sp = run_bdot_spatial(scenario.satellite.derived(), scenario.environment, scenario.orbit, scenario.initial_state,
-                          gain, ctl.max_dipole_Am2, ctl.field.tilt_rad, duration_s, target_rate_rad_s=target_rate,
-                          output_step_s=sim.output_step_s, rtol=sim.rtol, atol=sim.atol, inclination_rad=incl,
-                          field_model=ctl.field.model, epoch=scenario.epoch)
+    try:
+        sp = run_bdot_spatial(scenario.satellite.derived(), scenario.environment, scenario.orbit,
+                              scenario.initial_state, gain, ctl.max_dipole_Am2, ctl.field.tilt_rad, duration_s,
+                              target_rate_rad_s=target_rate, output_step_s=sim.output_step_s, rtol=sim.rtol,
+                              atol=sim.atol, inclination_rad=incl, field_model=ctl.field.model, epoch=scenario.epoch)
+    except ScenarioError as exc:  # name the scenario (the CLI shows its file) in a field error
+        text = str(exc)
+        raise ScenarioError(text if text.startswith(f"{scenario.name}: ") else f"{scenario.name}: {text}") from None
     return sp, incl
 
 

@@ -66,6 +66,40 @@ def executor_name(workers: int, scheduler: Optional[str]) -> str:
     return "serial" if workers <= 1 else "processes"
 
 
+def check_scheduler(address: Optional[str], timeout_s: float = 3.0) -> None:
+    """Fail fast when nothing listens at a TCP scheduler address (before any output is made).
+
+    ``"local"``, None and transports other than tcp/tls are left to the Dask client.
+
+    Raises
+    ------
+    ScenarioError
+        One line naming ``--scheduler``, the address and the reason.
+    """
+    if address is None or address == "local":
+        return
+    import socket
+    from urllib.parse import urlsplit
+
+    from cubesat_res.errors import ScenarioError
+
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme not in ("tcp", "tls"):
+        return
+    try:
+        host, port = parts.hostname, parts.port
+    except ValueError:
+        host, port = None, None
+    if not host or port is None:
+        raise ScenarioError(f"--scheduler: expected 'local' or tcp://HOST:PORT, got {address!r}")
+    try:
+        socket.create_connection((host, port), timeout=timeout_s).close()
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ScenarioError(f"--scheduler: no Dask scheduler answers at {address} ({reason}); start one "
+                            "(`dask scheduler`) or use --scheduler local") from None
+
+
 def run_batch(evaluate: Callable, context: Any, start: int, tasks: Sequence) -> Batch:
     """Evaluate one batch (runs on a worker)."""
     return Batch(start=start, outcomes=tuple(evaluate(context, t) for t in tasks))
@@ -215,7 +249,13 @@ def _dask(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
                                silence_logs=logging.ERROR)
         client = Client(cluster)
     else:
-        client = Client(scheduler, timeout="10s")
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            from cubesat_res.errors import ScenarioError
+
+            raise ScenarioError(f"--scheduler: cannot connect to the Dask scheduler at {scheduler} "
+                                f"({' '.join(str(exc).split()) or type(exc).__name__})") from None
     live: set = set()  # in-flight futures only: a finished batch's result is released once yielded
     try:
         ctx = client.scatter(context, broadcast=True)

@@ -159,6 +159,19 @@ class SimulationResult:
         return self.stats.quaternion_norm_drift
 
 
+#: [deg] The spatial model's range of the Euler angle α (the angle between the long axis and the velocity).
+SPATIAL_ALPHA_RANGE_DEG = (0.0, 180.0)
+
+
+def check_spatial_alpha(state, name: str | None = None) -> None:
+    """Refuse an initial α outside 0..180° for the spatial model (the schema's wider [-180, 360] is for the
+    planar analyses, whose α is an angle in the orbit plane). Raises ScenarioError naming the field."""
+    lo, hi = SPATIAL_ALPHA_RANGE_DEG
+    if not lo <= state.alpha_deg <= hi:
+        raise ScenarioError(f"{name + ': ' if name else ''}initial_state.alpha_deg: the spatial model takes {lo:g}..{hi:g} deg "
+                            f"(the Euler angle between the long axis and the velocity), got {state.alpha_deg:g}")
+
+
 def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Optional[str] = None) -> SimulationSetup:
     """Check a :class:`cubesat_res.config.Scenario` for ``simulate`` and build the run's inputs.
 
@@ -198,6 +211,7 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     if st.alpha_rate_rad_s != 0.0:
         # α' given separately adds its share of ω_rel (P eq. (4) with ψ' = φ' = 0)
         rates = rates + frames.euler_rates_to_omega_rel(0.0, st.alpha_rate_rad_s, 0.0, st.alpha_rad, st.phi_rad)
+    check_spatial_alpha(st, scenario.name)
     y0 = dyn.initial_state(st.psi_rad, st.alpha_rad, st.phi_rad, rates, h0, rates_frame=st.rates_frame,
                            u0_rad=float(scenario.orbit.argument_of_latitude_rad))
     return SimulationSetup(

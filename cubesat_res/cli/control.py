@@ -29,8 +29,13 @@ def damp_cmd(
     from cubesat_res.outputs.mcap_log import write_topics
     from cubesat_res.outputs.summaries_control import summary as damp_summary
 
+    from cubesat_res.cli.parsing import output_folder
+    from cubesat_res.pipelines.run_set import check_out_folder
+
+    out = output_folder(out)
     scenario = _load(scenario_file, allow_satellite=False)
     folder = out if out is not None else Path("runs") / scenario.name
+    check_out_folder(folder, "damp")
     staged = _staged_outputs(folder, {"command": "damp", "scenario": scenario.name, "mode": scenario.control.mode})
     with _stop_cleanly(staged):
         staged.enter("analysis")
@@ -85,6 +90,7 @@ def reorient_cmd(
 ) -> None:
     """Planned reorientation in the orbit plane: inverse dynamics, time-optimal, minimum energy (textbook §3.3–3.4)."""
     import json
+    import math
 
     from cubesat_res.analysis.reorient import analyse, problem_from_scenario, verdict
     from cubesat_res.errors import InfeasibleError
@@ -94,11 +100,21 @@ def reorient_cmd(
     from cubesat_res.outputs import tables
     from cubesat_res.outputs.summaries_control import reorient_summary
 
+    from cubesat_res.cli.parsing import output_folder
+    from cubesat_res.errors import ScenarioError
+    from cubesat_res.pipelines.run_set import check_out_folder
+
+    out = output_folder(out)  # every flag is checked before any work
+    if spin_scan is not None and not (spin_scan > 0 and math.isfinite(spin_scan)):
+        raise ScenarioError(f"--spin-scan: must be > 0 deg/s, got {spin_scan:g}")
+    if spin is not None and not math.isfinite(spin):
+        raise ScenarioError(f"--spin: must be a finite rate [deg/s], got {spin:g}")
     sc = _load(scenario, allow_satellite=False)
     sc.require("orbit")
     problem = problem_from_scenario(sc)
     base_dir = out if out is not None else Path("runs") / sc.name
     out_dir = base_dir / method.value  # one folder per method: no method overwrites another's outputs
+    check_out_folder(out_dir, "reorient")
     staged = _staged_outputs(out_dir, {"command": "reorient", "scenario": sc.name, "method": method.value})
     with _stop_cleanly(staged):
         staged.enter("analysis")
@@ -116,13 +132,13 @@ def reorient_cmd(
             lines.append(f"wrote {json_path}, {mcap_path}, " + ", ".join(str(p) for p in pngs if p is not None))
             _emit("\n".join(lines), None)
     if (fly.value if fly is not None else sc.control.verify) == "spatial":
-        _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text")
+        _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text", staged.files)
     message = verdict(result)
     if message is not None:
         raise InfeasibleError(message)
 
 
-def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool) -> None:
+def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool, files=None) -> None:
     """reorient --fly spatial: fly every method on the spatial model; MCAP per method, chart, spatial-summary.json."""
     import math
 
@@ -148,5 +164,7 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
              for key, f in spatial.flights.items()]
     paths.append(write_spatial_plot(spatial, out_dir, sc.name))
     paths.append(write_json_atomic(out_dir / "spatial-summary.json", spatial_summary(spatial, scans)))
+    for p in paths if files is not None else ():
+        files.commit(p)  # part of this run's set (a later run without --fly spatial removes them)
     if echo:
         _emit("\n".join(spatial_lines(spatial, scans) + ["wrote " + ", ".join(str(p) for p in paths)]), None)

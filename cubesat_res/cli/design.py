@@ -24,8 +24,10 @@ def _altitude_grid_m(scenario, text: str, flag: str, default_step_km: float):
 # --------------------------------------------------------------------------------------------
 def _critical(file, alt, fmt, plot, spin, output, activity_band=False):
     from cubesat_res.analysis.critical import critical_curves
+    from cubesat_res.cli.parsing import output_file
     from cubesat_res.outputs import tables
 
+    plot, output = output_file(plot, "--plot", figure=True), output_file(output, "--output")
     scenario = _load(file)
     sat = scenario.satellite.derived()
     if activity_band:
@@ -80,7 +82,7 @@ def critical(
     alt: Optional[str] = typer.Option(None, "--alt", metavar="LO:HI[:STEP]",
                                       help=_ALT_HELP + "; default 200:400 or the file's requirements"),
     fmt: TableFormat = typer.Option(TableFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the critical curves to this PNG"),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the critical curves to this file (.png, .pdf or .svg)"),
     spin: Optional[str] = typer.Option(None, "--spin", metavar="LO:HI",
                                        help="spin band LO:HI [°/s]: shaded on the plot; in the text table rates "
                                        "inside the band are marked '!', in csv/json the rows get in_spin_band"),
@@ -114,7 +116,7 @@ def check(
                                            help="override requirements.margin_pct [%]"),
     precession: Optional[PrecessionChoice] = typer.Option(None, "--precession", help="override requirements.precession"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the curves and the spin band to this PNG"),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the curves and the spin band to this file (.png, .pdf or .svg)"),
     activity: Optional[str] = typer.Option(None, "--activity", metavar="LO:HI", help="LO:HI solar-activity levels (low | moderate | "
                                            "high, NRLMSIS presets of ECSS-E-ST-10-04C); passes only when clear at "
                                            "every level in the range"),
@@ -124,7 +126,9 @@ def check(
 ) -> None:
     """CI gate: exit 0 when no excitable critical curve comes within the margin of the spin band, 1 when one does."""
     from cubesat_res.cli.ensemble import _check_atlas, _check_monte_carlo  # here: the ensemble commands follow in --help
+    from cubesat_res.cli.parsing import output_file
 
+    plot = output_file(plot, "--plot", figure=True)
     if method is CheckMethod.monte_carlo:
         return _check_monte_carlo(design, fmt.value)
     if method is CheckMethod.atlas:
@@ -216,6 +220,9 @@ def schema(output: Optional[Path] = typer.Option(None, "--output", "-o", help="w
     """Print the JSON Schema of the scenario file (for editor completion with yaml-language-server)."""
     import json
 
+    from cubesat_res.cli.parsing import output_file
     from cubesat_res.config import scenario_json_schema
+
+    output = output_file(output, "--output")
 
     _emit(json.dumps(scenario_json_schema(), indent=1, ensure_ascii=False), output)

@@ -46,16 +46,21 @@ def _mc_progress(total: int, quiet: bool):
     return _ensemble_progress("montecarlo", total, quiet, "violations", lambda outs: sum(o.violated for o in outs))
 
 
-def _check_engine_flags(workers, batch_size, scheduler) -> None:
-    """The ensemble engine's flags, shared by montecarlo and atlas: one-line errors (exit 2)."""
+def _check_engine_flags(workers, batch_size, scheduler, out=None) -> None:
+    """The ensemble engine's flags and ``--out``, shared by montecarlo and atlas: one-line errors (exit 2)."""
+    from cubesat_res.cli.parsing import output_folder
     from cubesat_res.errors import ScenarioError
 
+    output_folder(out)
     if workers is not None and workers < 1:
         raise ScenarioError(f"--workers: must be >= 1, got {workers}")
     if batch_size is not None and batch_size < 1:
         raise ScenarioError(f"--batch-size: must be >= 1, got {batch_size}")
     if scheduler is not None and scheduler != "local" and ":" not in scheduler:
         raise ScenarioError(f"--scheduler: 'local' or a dask scheduler address such as tcp://HOST:8786, got {scheduler!r}")
+    from cubesat_res.analysis.ensemble import check_scheduler
+
+    check_scheduler(scheduler)
 
 
 @app.command("montecarlo")
@@ -70,7 +75,10 @@ def montecarlo_cmd(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="dask.distributed: 'local' (a LocalCluster) "
                                             "or a scheduler address tcp://HOST:PORT"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<name>-mc/)"),
-    resume: bool = typer.Option(False, "--resume", help="continue the run in --out (same scenario and seed)"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run in --out (same scenario and seed; "
+                                "keeps every finished sample, extends to --samples or the run's count)"),
+    overwrite: bool = typer.Option(False, "--overwrite", help="replace an earlier run in --out (without it, "
+                                   "an earlier run there is refused)"),
     no_plots: bool = typer.Option(False, "--no-plots", help="do not draw the PNG charts"),
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="samples per task (default: automatic)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
@@ -80,15 +88,19 @@ def montecarlo_cmd(
     import json
 
     from cubesat_res.analysis.montecarlo import critical_rates_at_start, plan_montecarlo
-    from cubesat_res.pipelines.montecarlo import execute
+    from cubesat_res.pipelines.montecarlo import execute, resumed_plan
+    from cubesat_res.pipelines.run_set import check_out_folder
     from cubesat_res.errors import ScenarioError
     from cubesat_res.outputs.files import json_safe
     from cubesat_res.outputs.montecarlo_files import summary_dict, summary_text
 
-    _check_engine_flags(workers, batch_size, scheduler)
+    _check_engine_flags(workers, batch_size, scheduler, out)
     sc = _load(scenario, allow_satellite=False)
     plan = plan_montecarlo(sc, str(scenario), samples=samples, seed=seed)
     folder = out if out is not None else Path("runs") / f"{sc.name}-mc"
+    check_out_folder(folder, "montecarlo", resume=resume, overwrite=overwrite)
+    if resume:
+        plan = resumed_plan(plan, folder, samples_given=samples is not None)
     update, stop = _mc_progress(plan.samples, quiet)
     try:
         run = execute(plan, folder, workers=workers, scheduler=scheduler, resume=resume, batch_size=batch_size,
@@ -102,7 +114,8 @@ def montecarlo_cmd(
         path = "initial_state.rates_deg_s.x"
         base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
         wx = [o.values.get(path, base_wx) for o in run.outcomes]
-        pngs = write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))
+        pngs = [run.files.commit(p) for p in
+                write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))]
     if fmt.value == "json":
         _emit(json.dumps(json_safe(summary_dict(run.summary)), indent=1, ensure_ascii=False), None)
     else:
@@ -183,6 +196,8 @@ def atlas_cmd(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="dask.distributed: 'local' or tcp://HOST:PORT"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<name>-atlas/)"),
     resume: bool = typer.Option(False, "--resume", help="continue the atlas in --out (same scenario and grid)"),
+    overwrite: bool = typer.Option(False, "--overwrite", help="replace an earlier atlas in --out (without it, "
+                                   "an earlier run there is refused)"),
     no_plots: bool = typer.Option(False, "--no-plots", help="do not draw atlas.png"),
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="cells per task (default: automatic)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
@@ -193,15 +208,17 @@ def atlas_cmd(
 
     from cubesat_res.analysis.atlas import plan_atlas
     from cubesat_res.pipelines.atlas import execute_atlas
+    from cubesat_res.pipelines.run_set import check_out_folder
     from cubesat_res.errors import ScenarioError
     from cubesat_res.outputs.atlas_files import atlas_dict, bands_text
     from cubesat_res.outputs.files import json_safe
 
-    _check_engine_flags(workers, batch_size, scheduler)
+    _check_engine_flags(workers, batch_size, scheduler, out)
     sc = _load(scenario, allow_satellite=False)
     plan = plan_atlas(sc, str(scenario), altitude_km=_grid_flag(alt, "--alt", 10.0),
                       spin_deg_s=_grid_flag(spin, "--spin", 0.01), duration_s=duration, growth_deg=growth_deg)
     folder = out if out is not None else Path("runs") / f"{sc.name}-atlas"
+    check_out_folder(folder, "atlas", resume=resume, overwrite=overwrite)
     update, stop = _atlas_progress(plan.n_cells, quiet)
     try:
         run = execute_atlas(plan, sc, folder, workers=workers, scheduler=scheduler, resume=resume,
@@ -212,7 +229,7 @@ def atlas_cmd(
     if not no_plots and run.result.outcomes:
         from cubesat_res.outputs.plots_atlas import write_atlas_plot
 
-        png = write_atlas_plot(run.result, folder)
+        png = run.files.commit(write_atlas_plot(run.result, folder))
     if fmt.value == "json":
         _emit(json.dumps(json_safe(atlas_dict(run.result)), indent=1, ensure_ascii=False), None)
     else:

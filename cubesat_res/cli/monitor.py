@@ -21,7 +21,7 @@ def monitor_cmd(
     window: float = typer.Option(1.0, "--window", help="trend window over the latest samples [days]"),
     horizon: float = typer.Option(30.0, "--horizon-days", help="how far ahead the trend is extrapolated [days]"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this PNG"),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this file (.png, .pdf or .svg)"),
 ) -> None:
     """Operations: telemetry against the excitable critical curves; exit 1 when inside the margin or a crossing is near."""
     from cubesat_res.analysis.monitor import DAY_S, monitor_track
@@ -29,6 +29,9 @@ def monitor_cmd(
     from cubesat_res.outputs.monitor_report import monitor_json, monitor_text
     from cubesat_res.telemetry import read_telemetry
 
+    from cubesat_res.cli.parsing import output_file
+
+    plot = output_file(plot, "--plot", figure=True)
     if not 0.0 <= margin < 100.0:
         raise ScenarioError(f"--margin: must be in [0, 100) %, got {margin:g}")
     for flag, value in (("--window", window), ("--horizon-days", horizon)):

@@ -23,3 +23,31 @@ def parse_range(text: str, flag: str, *, allow_step: bool = False) -> tuple[floa
     if len(vals) == 3 and vals[2] <= 0:
         raise ScenarioError(f"{flag}: STEP must be > 0, got {vals[2]:g}")
     return vals
+
+
+def output_file(path, flag: str, *, figure: bool = False):
+    """Check an output file flag (``--plot``, ``--output``) before any work: not a directory, and for a figure
+    a name ending in .png, .pdf or .svg. Returns ``path``. Raises ScenarioError."""
+    if path is None:
+        return None
+    from pathlib import Path
+
+    path = Path(path)
+    kinds = ".png, .pdf or .svg"
+    if path.is_dir():
+        raise ScenarioError(f"{flag}: {path} is a directory; give a file name" + (f" ({kinds})" if figure else ""))
+    if figure:
+        from cubesat_res.outputs.figures import FIGURE_FORMATS
+
+        if path.suffix.lower() not in FIGURE_FORMATS:
+            raise ScenarioError(f"{flag}: {path}: the figure format is taken from the name; allowed endings "
+                                f"{kinds}, got {path.suffix or 'none'!r}")
+    return path
+
+
+def output_folder(path, flag: str = "--out"):
+    """Check an output folder flag before any work: an existing file there is refused. Returns ``path``."""
+    if path is not None and path.exists() and not path.is_dir():
+        raise ScenarioError(f"{flag}: {path} is an existing file, not a directory (the run's files go into a "
+                            "folder: give a new or existing directory)")
+    return path

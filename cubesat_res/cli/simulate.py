@@ -43,6 +43,9 @@ def simulate_cmd(
     from cubesat_res.errors import AnalysisError, ScenarioError, interrupt_exit_code
     from cubesat_res.pipelines.simulate import SimulateOptions, log_every, run_simulation
 
+    from cubesat_res.cli.parsing import output_folder
+
+    out = output_folder(out)
     sc = _load(scenario, allow_satellite=False)
     setup = build_setup(sc, duration_s=duration, integrator=integrator.value if integrator else None)
     if fail_above_alpha is not None and not (fail_above_alpha > 0 and math.isfinite(fail_above_alpha)):
@@ -54,6 +57,9 @@ def simulate_cmd(
     except ScenarioError as exc:
         raise ScenarioError(f"{scenario}: {str(exc).split(': ', 1)[1]}") from None
     out_dir = out if out is not None else Path("runs") / sc.name
+    from cubesat_res.pipelines.run_set import check_out_folder
+
+    check_out_folder(out_dir, "simulate")
     opts = SimulateOptions(out_dir=out_dir, name=sc.name, epoch_ns=sc.epoch_ns,
                            epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
                            log_step_s=log_step, summary_only=summary_only, plots=not no_plots,
@@ -130,8 +136,14 @@ def planar_cmd(
     from cubesat_res.outputs import tables
     from cubesat_res.outputs.summaries_control import planar_summary
 
+    from cubesat_res.cli.parsing import output_folder
+
+    out = output_folder(out)
     scenario = _load(scenario_file, allow_satellite=False)
     folder = out if out is not None else Path("runs") / scenario.name
+    from cubesat_res.pipelines.run_set import check_out_folder
+
+    check_out_folder(folder, "planar")
     staged = _staged_outputs(folder, {"command": "planar", "scenario": scenario.name})
     with _stop_cleanly(staged):
         staged.enter("analysis")

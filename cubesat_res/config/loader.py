@@ -19,17 +19,61 @@ from cubesat_res.config.schema_scenario import Scenario
 from cubesat_res.errors import ScenarioError
 
 
+class _DuplicateKey(Exception):
+    """A mapping key given twice (PyYAML's SafeLoader keeps the last one silently)."""
+
+    def __init__(self, key: Any, first_line: int, second_line: int):
+        super().__init__(key, first_line, second_line)
+        self.key, self.first_line, self.second_line = key, first_line, second_line
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a key repeated in one mapping (``mass_kg: 4`` then ``mass_kg: 5``)."""
+
+
+def _construct_mapping_once(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        line = key_node.start_mark.line + 1
+        try:
+            if key in seen:
+                raise _DuplicateKey(key, seen[key], line)
+            seen[key] = line
+        except TypeError:  # an unhashable key: the base constructor reports it
+            break
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping_once)
+
+
 def _read_yaml(path: Path, what: str = "file") -> Any:
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except ValueError:
-        raise ScenarioError(f"invalid path {str(path)!r}") from None
+        raise ScenarioError(f"{path!s}: cannot open {what}: the path is not valid (e.g. it holds a NUL byte)") from None
     except FileNotFoundError:
         raise ScenarioError(f"{path}: {what} not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"{path}: cannot read {what}: {exc}") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"{path}: is a directory, expected a YAML {what}") from None
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
+    if b"\0" in data:
+        raise ScenarioError(f"{path}: not a YAML text file (binary data: it holds NUL bytes); "
+                            f"expected a UTF-8 YAML {what}")
     try:
-        return yaml.safe_load(text)
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(f"{path}: not a UTF-8 text file (byte {exc.start} cannot be decoded); "
+                            f"expected a UTF-8 YAML {what}") from None
+    try:
+        return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
+    except _DuplicateKey as exc:
+        where = (f"on line {exc.first_line}" if exc.first_line == exc.second_line
+                 else f"at lines {exc.first_line} and {exc.second_line}")
+        raise ScenarioError(f"{path}: key {exc.key!r} given twice, {where} (a key may appear once per "
+                            "mapping)") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]

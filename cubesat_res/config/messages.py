@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -125,6 +126,8 @@ def _format_validation_error(path: Path, exc: ValidationError, data: Any = None)
             and not isinstance(value, bool) and len(repr(value)) < 80:
         shown = f" (got {value!r})"
     more = f" [and {len(errors) - 1} more error(s)]" if len(errors) > 1 else ""
+    if not loc and re.match(r"[A-Za-z_][\w\[\]]*(\.[\w\[\]]+)+( =|:) ", msg):
+        return _one_line(f"{path}: {msg}{shown}{more}")  # a cross-field check names its own field path
     return _one_line(f"{path}: {loc or '(top level)'}: {msg}{shown}{more}")
 
 

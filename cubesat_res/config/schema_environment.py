@@ -111,7 +111,8 @@ class TableAtmosphere(_Atmosphere):
     model: Literal["table"]
     file: str | None = Field(None, description="CSV path with header altitude_km,density_kg_m3")
     altitude_km: tuple[Number, ...] = Field(description="altitudes, strictly increasing [km]")
-    density_kg_m3: tuple[PositiveFloat, ...] = Field(description="densities [kg/m^3]")
+    density_kg_m3: tuple[PositiveFloat, ...] = Field(description="densities, strictly decreasing with altitude "
+                                                     "[kg/m^3]")
 
     @model_validator(mode="after")
     def _check(self) -> "TableAtmosphere":
@@ -119,6 +120,13 @@ class TableAtmosphere(_Atmosphere):
             raise ValueError("altitude_km and density_kg_m3 need the same length, at least 2")
         if any(b <= a for a, b in zip(self.altitude_km, self.altitude_km[1:])):
             raise ValueError("altitude_km must be strictly increasing")
+        rising = next((i for i in range(1, len(self.density_kg_m3))
+                       if self.density_kg_m3[i] >= self.density_kg_m3[i - 1]), None)
+        if rising is not None:
+            raise ValueError(
+                f"density_kg_m3 must decrease strictly with altitude, but it rises from "
+                f"{self.density_kg_m3[rising - 1]:g} at {self.altitude_km[rising - 1]:g} km to "
+                f"{self.density_kg_m3[rising]:g} at {self.altitude_km[rising]:g} km (row {rising + 1})")
         return self
 
     def model_kwargs(self) -> dict[str, Any]:

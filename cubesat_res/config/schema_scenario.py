@@ -46,7 +46,9 @@ class Orbit(_Model):
 class InitialState(_Model):
     """Initial attitude: Euler angles ψ, α, φ (docs/model.md#frames-and-angles) and body rates, or α, α' for planar analyses."""
 
-    alpha_deg: Number = Field(0.0, ge=-180.0, le=360.0, description="angle of attack α [deg] (spatial: 0..180)")
+    alpha_deg: Number = Field(0.0, ge=-180.0, le=360.0, description="angle of attack α [deg], in [-180, 360] "
+                              "(an angle in the orbit plane for planar analyses); the spatial model (simulate, "
+                              "montecarlo, atlas, B-dot damping) refuses a value outside 0..180")
     psi_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="precession angle ψ [deg]")
     phi_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="proper-rotation angle φ [deg]")
     rates_deg_s: Vector3 = Field(Vector3(), description="body rates ω_x, ω_y, ω_z [deg/s], body axes")

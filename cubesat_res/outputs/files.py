@@ -5,6 +5,7 @@ A reader never sees a half-written file, and an interrupted run leaves no partia
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -29,12 +30,19 @@ def write_bytes_atomic(path: str | Path, data: bytes) -> Path:
         os.fchmod(fd, _default_mode())
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
-        os.replace(tmp, path)
+        replace_into(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
     return path
+
+
+def replace_into(tmp: str | Path, path: str | Path) -> None:
+    """``os.replace(tmp, path)``; a ``path`` that is a directory is reported by its own name, not the temporary's."""
+    if Path(path).is_dir():
+        raise IsADirectoryError(errno.EISDIR, "is a directory, expected a file name", str(path))
+    os.replace(tmp, path)
 
 
 def write_text_atomic(path: str | Path, text: str) -> Path:

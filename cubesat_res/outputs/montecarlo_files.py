@@ -70,10 +70,10 @@ class SamplesCsv(OutcomeCsv):
 
 
 def write_manifest(folder: Path, plan) -> Path:
-    """``manifest.json``: what ``--resume`` must find unchanged."""
+    """``manifest.json``: what ``--resume`` must find unchanged, and the sample count it extends to."""
     return write_json_atomic(Path(folder) / "manifest.json", dict(
         scenario=plan.name, fingerprint=plan.fingerprint, seed=plan.seed, sampling=plan.sampling,
-        dispersions=list(plan.paths)))
+        dispersions=list(plan.paths), samples=plan.samples))
 
 
 def read_manifest(folder: Path) -> dict | None:

@@ -45,6 +45,8 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
                 else:
                     style["alpha"] = 0.35
             style.setdefault("color", cmap(i % 20))
+            if h_km.size == 1:  # one altitude: a line of one point is invisible, draw a marker
+                style.update(marker="o", ms=7 if c.excitable else 5)
             (line,) = ax.plot(h_km, y, label=label, **style)
             if band is not None and c.excitable:
                 lo_e, hi_e = band.edges_rad_s(next(k for k, cc in enumerate(result.curves) if cc is c))
@@ -75,7 +77,11 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
         key = ("wide: excitable and within the margin of the spin band; faded: clear" if violations
                else "bold: excitable ratios; dashed: not excited by this design")
         ax.set_title(f"{prec} precession — {result.satellite}\n({key}){note}", fontsize=10)
-        ax.set_xlim(h_km[0], h_km[-1] + 0.06 * (h_km[-1] - h_km[0] + 1e-9))
+        if h_km.size == 1 or h_km[-1] <= h_km[0]:  # one altitude: a ±5 km window around it, no offset ticks
+            ax.set_xlim(h_km[0] - 5.0, h_km[0] + 5.0)
+            ax.ticklabel_format(axis="x", useOffset=False)
+        else:
+            ax.set_xlim(h_km[0], h_km[-1] + 0.06 * (h_km[-1] - h_km[0]))
         ax.set_yscale("log")
         if spin_deg_s is not None:  # keep the band (and its margin) in view even when no curve comes near it
             m = margin or 0.0

@@ -19,6 +19,7 @@ from cubesat_res.outputs import atlas_files as af
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
 from cubesat_res.outputs.montecarlo_files import read_manifest
 from cubesat_res.pipelines.resumable import open_table, run_appending
+from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX, RunSet
 
 
 @dataclass(frozen=True)
@@ -29,6 +30,7 @@ class AtlasRun:
     folder: Path
     resumed_cells: int
     interrupt: Optional[BaseException]
+    files: Optional[RunSet] = None  # the run's files in ``folder`` (the caller commits the map it adds)
 
 
 def previous_cells(plan: AtlasPlan, folder: Path) -> list:
@@ -62,15 +64,19 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
     caller to turn into its exit code.
     """
     folder = Path(folder)
+    created = not folder.exists()
+    files = RunSet(folder, "atlas", resume=resume)
     csv_file = af.AtlasCsv(folder / "atlas.csv")
     old = open_table(folder, csv_file, resume=resume, previous=lambda: previous_cells(plan, folder),
-                     write_manifest=lambda: af.write_manifest(folder, plan))
+                     write_manifest=lambda: files.commit(af.write_manifest(folder, plan)))
+    files.commit(csv_file.path)
     wall0 = time.perf_counter()
     interrupt = run_appending(
         lambda done, on_batch: run_atlas(plan, workers=workers, scheduler=scheduler, batch_size=batch_size,
                                          done=done, on_batch=on_batch),
         csv_file, old, progress=progress,
-        fresh_files=() if resume else (folder / "atlas.csv", folder / "manifest.json"))
+        fresh_files=() if resume else (folder / "atlas.csv", folder / "manifest.json", folder / RUN_INDEX),
+        fresh_folder=folder if created else None)
     outcomes = csv_file.read(plan)
     partial = interrupt is not None or len(outcomes) < plan.n_cells
     from cubesat_res.analysis.ensemble import default_workers, executor_name
@@ -84,6 +90,6 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
     result = assemble(plan, outcomes, scenario, partial=partial, wall_s=wall, extra=extra)
     if not partial:
         csv_file.rewrite(outcomes)
-    write_text_atomic(folder / "bands.csv", af.bands_csv(result))
-    write_json_atomic(folder / "atlas.json", af.atlas_dict(result))
-    return AtlasRun(result=result, folder=folder, resumed_cells=len(old), interrupt=interrupt)
+    files.commit(write_text_atomic(folder / "bands.csv", af.bands_csv(result)))
+    files.commit(write_json_atomic(folder / "atlas.json", af.atlas_dict(result)))
+    return AtlasRun(result=result, folder=folder, resumed_cells=len(old), interrupt=interrupt, files=files)

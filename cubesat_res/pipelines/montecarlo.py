@@ -3,6 +3,9 @@
 ``samples.csv`` grows batch by batch; an interrupt (Ctrl-C, SIGTERM) keeps every finished sample
 and writes a summary marked partial; ``resume=True`` checks ``manifest.json`` (same fingerprint:
 same scenario, dispersions, seed, sampling, limit and duration) and runs only the missing samples.
+A resume never drops a finished sample: it extends the run to the requested count (by default the
+count the run was started or last resumed with, ``manifest.json``'s ``samples``) and refuses a
+count below the samples already finished.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from cubesat_res.errors import ScenarioError
 from cubesat_res.outputs import montecarlo_files as mcf
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.pipelines.resumable import open_table, run_appending
+from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX, RunSet
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,7 @@ class MonteCarloRun:
     folder: Path
     resumed_from: int
     interrupt: Optional[BaseException]
+    files: Optional[RunSet] = None  # the run's files in ``folder`` (the caller commits the charts it adds)
 
 
 def previous_samples(plan: MonteCarloPlan, folder: Path) -> list:
@@ -52,25 +57,58 @@ def previous_samples(plan: MonteCarloPlan, folder: Path) -> list:
         raise ScenarioError(f"--resume: {exc}") from None
 
 
+def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> MonteCarloPlan:
+    """The plan of a ``--resume`` in ``folder``: every finished sample kept, extended to the requested count.
+
+    ``samples_given``: ``plan.samples`` was asked for (``--samples``); otherwise the run keeps the count
+    it was started (or last resumed) with, and never fewer than the samples it has finished.
+
+    Raises
+    ------
+    ScenarioError
+        A requested count below the finished samples (a resume never drops one), or no matching run.
+    """
+    old = previous_samples(plan, folder)
+    finished = max((o.index for o in old), default=-1) + 1
+    if samples_given:
+        if plan.samples < finished:
+            raise ScenarioError(f"--samples: {plan.samples} is fewer than the {finished} samples {folder} has "
+                                f"finished; --resume keeps every finished sample (give --samples >= {finished}, "
+                                "or leave it out)")
+        return plan
+    recorded = (mcf.read_manifest(folder) or {}).get("samples")
+    target = max(finished, recorded if isinstance(recorded, int) and recorded > 0 else plan.samples)
+    return replace(plan, samples=target)
+
+
 def execute(plan: MonteCarloPlan, folder: Path, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
             resume: bool = False, batch_size: Optional[int] = None,
-            progress: Optional[Callable[[list], None]] = None) -> MonteCarloRun:
+            progress: Optional[Callable[[list], None]] = None, samples_given: bool = True) -> MonteCarloRun:
     """Run the plan's missing samples into ``folder`` and write ``summary.json``.
 
     ``progress(outcomes)`` is called with each finished batch (after it is on disk). An interrupt
     is caught, the partial summary written, and returned in :attr:`MonteCarloRun.interrupt` for
-    the caller to turn into its exit code.
+    the caller to turn into its exit code. With ``resume``, the count is that of :func:`resumed_plan`
+    (``samples_given``: ``plan.samples`` was asked for explicitly).
     """
     folder = Path(folder)
+    created = not folder.exists()
+    if resume:
+        plan = resumed_plan(plan, folder, samples_given=samples_given)
+    files = RunSet(folder, "montecarlo", resume=resume)
     csv_file = mcf.SamplesCsv(folder / "samples.csv", plan.paths)
     old = open_table(folder, csv_file, resume=resume, previous=lambda: previous_samples(plan, folder),
-                     write_manifest=lambda: mcf.write_manifest(folder, plan))
+                     write_manifest=lambda: files.commit(mcf.write_manifest(folder, plan)))
+    if resume:
+        mcf.write_manifest(folder, plan)  # the count this run extends to
+    files.commit(csv_file.path)
     wall0 = time.perf_counter()
     interrupt = run_appending(
         lambda done, on_batch: run_montecarlo(plan, workers=workers, scheduler=scheduler, batch_size=batch_size,
                                               done=done, on_batch=on_batch),
         csv_file, old, progress=progress,
-        fresh_files=() if resume else (folder / "samples.csv", folder / "manifest.json"))
+        fresh_files=() if resume else (folder / "samples.csv", folder / "manifest.json", folder / RUN_INDEX),
+        fresh_folder=folder if created else None)
     outcomes = [o for o in csv_file.read() if o.index < plan.samples]
     partial = interrupt is not None or len(outcomes) < plan.samples
     summary = summarise(plan, outcomes, partial=partial, wall_s=time.perf_counter() - wall0)
@@ -80,6 +118,6 @@ def execute(plan: MonteCarloPlan, folder: Path, *, workers: Optional[int] = None
                                           resumed_samples=len([o for o in old if o.index < plan.samples])))
     if not partial:
         csv_file.rewrite(outcomes)
-    write_json_atomic(folder / "summary.json", mcf.summary_dict(summary))
+    files.commit(write_json_atomic(folder / "summary.json", mcf.summary_dict(summary)))
     return MonteCarloRun(summary=summary, outcomes=outcomes, folder=folder, resumed_from=len(old),
-                         interrupt=interrupt)
+                         interrupt=interrupt, files=files)

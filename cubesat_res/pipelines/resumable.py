@@ -23,12 +23,14 @@ def open_table(folder: Path, csv_file, *, resume: bool, previous: Callable[[], l
 
 
 def run_appending(run: Callable[[set, Callable[[list], None]], None], csv_file, old: list, *, fresh_files=(),
-                  progress: Optional[Callable[[list], None]] = None) -> Optional[BaseException]:
+                  progress: Optional[Callable[[list], None]] = None,
+                  fresh_folder: Optional[Path] = None) -> Optional[BaseException]:
     """``run(done, on_batch)`` with every finished batch appended to ``csv_file`` (then ``progress``).
 
     Returns the interrupt (Ctrl-C, SIGTERM) that stopped the run, or None. Any other error is raised; if it
-    came before the first batch of a fresh run, ``fresh_files`` are removed (no half-made run is left,
-    e.g. when there is no Dask scheduler at the address).
+    came before the first batch of a fresh run, ``fresh_files`` are removed, and ``fresh_folder`` (the
+    folder this run created) when it is left empty: no half-made run is left, e.g. when a Dask scheduler
+    fails after connecting.
     """
     written = []
 
@@ -46,5 +48,7 @@ def run_appending(run: Callable[[set, Callable[[list], None]], None], csv_file, 
         if not written:
             for f in fresh_files:
                 Path(f).unlink(missing_ok=True)
+            if fresh_folder is not None and Path(fresh_folder).is_dir() and not any(Path(fresh_folder).iterdir()):
+                Path(fresh_folder).rmdir()
         raise
     return None

@@ -97,21 +97,25 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
     from cubesat_res.pipelines.mcap_process import forked_sink
     from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box_m
     from cubesat_res.outputs.summary_simulate import simulation_summary
+    from cubesat_res.pipelines.run_set import RunSet
 
     every = log_every(setup, opts.log_step_s)
     rep = SimulateReport()
     log = None
     out = Path(opts.out_dir)
+    files = RunSet(out, "simulate")  # the previous run's files go when this run's first file is complete
 
     def summary() -> None:
         if rep.result is None:
             return
+        for chart in rep.charts:
+            files.commit(chart)
         doc = simulation_summary(
             rep.result, scenario_name=opts.name, interrupted_phase=rep.interrupted_phase,
             outputs={"mcap": rep.mcap_path.name if rep.mcap_path else None, "charts": [p.name for p in rep.charts]},
             charts_failed=rep.charts_failed, log_step_s=None if opts.summary_only else setup.output_step_s * every,
             epoch=opts.epoch_iso, gate=rep.gate)
-        rep.summary_path = write_json_atomic(out / "summary.json", doc)
+        rep.summary_path = files.commit(write_json_atomic(out / "summary.json", doc))
 
     phase = "integration"
     workers = opts.worker_processes
@@ -135,7 +139,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
         rep.gate = _gate(rep.result, opts.alpha_limit_deg)
         phase = "mcap"
         if log is not None:
-            rep.mcap_path = log.finish()
+            rep.mcap_path = files.commit(log.finish())
         phase = "summary"
         summary()
         if opts.plots and not opts.summary_only and rep.interrupt is None and rep.result.stats.n_samples:
@@ -157,7 +161,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
         rep.interrupt, rep.interrupted_phase = exc, phase
         if log is not None and rep.mcap_path is None:
             try:
-                rep.mcap_path = log.finish()  # a valid file with what was logged
+                rep.mcap_path = files.commit(log.finish())  # a valid file with what was logged
             except Exception:  # noqa: BLE001 - the interrupt is what the user sees; the .part is removed
                 log.abort()
         summary()

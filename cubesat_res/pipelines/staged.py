@@ -6,6 +6,9 @@ a file either is complete or is not there. The summary is rewritten at the end w
 the charts that failed, and — when the run is interrupted (Ctrl-C, SIGTERM) — with ``interrupted: true`` and
 ``interrupted_phase``, the stage that was running.
 
+The folder's previous run is replaced as one set (:class:`~cubesat_res.pipelines.run_set.RunSet`): its files
+are removed when this run's summary is first written, so the two runs' files are never mixed.
+
 Summary keys added here: ``interrupted`` (bool), ``interrupted_phase`` (str or null), ``outputs`` (the
 files completed in this run), ``chart_errors`` (``{"chart", "error"}`` per failed chart).
 """
@@ -16,6 +19,7 @@ from pathlib import Path
 from typing import Callable
 
 from cubesat_res.outputs.files import write_json_atomic
+from cubesat_res.pipelines.run_set import RunSet
 
 
 class StagedOutputs:
@@ -39,6 +43,7 @@ class StagedOutputs:
         self.outputs: list[Path] = []
         self.chart_errors: list[dict] = []
         self.warn = warn
+        self.files = RunSet(self.summary_path.parent, str(self.header.get("command", "run")))
 
     def enter(self, phase: str) -> None:
         """The command now runs ``phase`` (reported as ``interrupted_phase`` if it stops here)."""
@@ -58,14 +63,14 @@ class StagedOutputs:
         self.enter("summary")
         self.summary = dict(summary)
         write_json_atomic(self.summary_path, self._content(False))
-        return self.summary_path
+        return self.files.commit(self.summary_path)
 
     def output(self, phase: str, write: Callable[[], Path]) -> Path:
         """Run ``write`` (returns the path it completed) as ``phase`` and record the file."""
         self.enter(phase)
         path = Path(write())
         self.outputs.append(path)
-        return path
+        return self.files.commit(path)
 
     def chart(self, name: str, make_figure: Callable[[], object], path) -> Path | None:
         """Draw and save one chart; a failure (not an interrupt) is recorded and reported, the others go on."""
@@ -81,16 +86,16 @@ class StagedOutputs:
                 self.warn(f"chart {path} failed ({message}); the other outputs are complete")
             return None
         self.outputs.append(done)
-        return done
+        return self.files.commit(done)
 
     def finish(self) -> Path:
         """Rewrite the summary with every completed output and the chart errors."""
         self.enter("summary")
         write_json_atomic(self.summary_path, self._content(False))
         self.phase = "done"
-        return self.summary_path
+        return self.files.commit(self.summary_path)
 
     def interrupted(self) -> Path:
         """Write the summary of a stopped run: what is complete, ``interrupted: true`` and the phase it stopped in."""
         write_json_atomic(self.summary_path, self._content(True))
-        return self.summary_path
+        return self.files.commit(self.summary_path)
