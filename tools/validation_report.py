@@ -5,8 +5,9 @@
 
 Sections: ``critical`` (P eq. (29) against the paper), ``figs`` (the paper's simulated cases, onset
 of the growth of α), ``density`` (how the Fig. 7 critical rate and onset move with the density),
-``reorient`` (T appendix B). The damping and B-dot numbers come from the ``damp`` command itself
-(its summary.json); docs/validation.md gives those commands.
+``reorient`` (T appendix B), ``planar``, ``damp`` (passive design, B-dot, relay: the summaries of the
+``damp`` command, computed in-process by :func:`damp_summary`). ``tests/test_validation_numbers.py``
+compares every number these print with docs/validation.md.
 
 "Onset" here: the first output time at which α exceeds by more than 3° its largest value over the
 first attack-angle period (2π/ω of the first analysis window). This is the definition behind the
@@ -112,6 +113,40 @@ def onset_s(result) -> tuple[float, float]:
     return (float(result.t_s[above[0]]) if above.size else math.nan), ref
 
 
+def alpha_max_by_deg(result, t_s: float) -> float:
+    """α max over the output times t <= ``t_s`` [deg]."""
+    return float(rad_to_deg(np.max(result.alpha_rad[result.t_s <= t_s])))
+
+
+#: (scenario, --design) of the damping rows of docs/validation.md, in the order printed there.
+PASSIVE_SCENARIOS = ("damp-passive-high-16orbits", "damp-passive-high-8orbits", "damp-passive-450km-16orbits",
+                     "damp-passive-450km-8orbits")
+BDOT_SCENARIO = "damp-bdot-10deg-s"
+BDOT_DESIGN_SCENARIO = "damp-bdot-design-0p5deg-s"
+RELAY_SCENARIO = "damp-relay"
+PLANAR_SCENARIO = "planar-appendix-a-450km"
+
+
+def damp_summary(name: str, design: bool = False) -> dict:
+    """The ``summary.json`` content of ``cubesat-res damp scenarios/<name>.yaml [--design]``, computed in-process."""
+    from cubesat_res.analysis.damping import analyse_damp
+    from cubesat_res.config import load_scenario
+    from cubesat_res.outputs.files import json_safe
+    from cubesat_res.outputs.summaries_control import summary
+
+    return json_safe(summary(analyse_damp(load_scenario(ROOT / "scenarios" / f"{name}.yaml"), design=design)))
+
+
+def planar_summary() -> dict:
+    """The summary of ``cubesat-res planar scenarios/planar-appendix-a-450km.yaml``."""
+    from cubesat_res.analysis.planar import analyse_planar
+    from cubesat_res.config import load_scenario
+    from cubesat_res.outputs.files import json_safe
+    from cubesat_res.outputs.summaries_control import planar_summary as make
+
+    return json_safe(make(analyse_planar(load_scenario(ROOT / "scenarios" / f"{PLANAR_SCENARIO}.yaml"))))
+
+
 def fmt_s(t: float) -> str:
     return "none" if math.isnan(t) else f"{t:.0f}"
 
@@ -134,6 +169,9 @@ def section_figs() -> None:
                        for e in r.detection.events) or "—"
         print(f"| {name} | {r.t_end_s:.0f} | {r.altitude_m[-1] / 1e3:.2f} | {ref:.1f} | {fmt_s(t_on)} |"
               f" {rad_to_deg(r.alpha_max_rad):.1f} | {ev} |")
+        if name == "fig07-reverse-3-4":
+            by = ", ".join(f"{alpha_max_by_deg(r, t):.1f} deg by {t / 1e3:g} ks" for t in (2000.0, 5000.0, 10000.0))
+    print(f"fig07-reverse-3-4: alpha max {by}")
 
 
 def section_density() -> None:
@@ -162,8 +200,53 @@ def section_reorient() -> None:
               f" {'yes' if m.feasible else 'no'} |")
 
 
+def _ms(milestones: dict, key: str) -> str:
+    v = milestones.get(key)
+    return "—" if v is None else f"{v:.0f}"
+
+
+def section_planar() -> None:
+    s = planar_summary()
+    well = next(e for e in s["equilibria"] if e["kind"] == "balancing")
+    print("## planar model, T appendix A")
+    print(f"balancing angle {s['balancing_angle_deg']:.3f} deg, stiffness {well['stiffness_per_s2']:.4e} 1/s^2, "
+          f"frequency {well['frequency_rad_s']:.6f} rad/s")
+
+
+def section_damp() -> None:
+    print("## passive damping design (damp --design)")
+    print("| scenario | equilibrium [deg], stiffness [1/s^2] | T [s] | k_d [1/s] | amplitude at T | target met |"
+          " 0.9 k_d: amplitude |")
+    for name in PASSIVE_SCENARIOS:
+        s = damp_summary(name, design=True)
+        over = 100.0 * (s["angle_ratio_to_target"] - 1.0)
+        print(f"| {name} | {s['equilibrium_deg']:.3f}, {s['stiffness_per_s2']:.4e} | {s['duration_s']:.0f} |"
+              f" {s['damping_per_s']:.4e} | {s['final_angle_amplitude_deg']:.4f} deg,"
+              f" {s['final_rate_amplitude_deg_s']:.5f} deg/s | {'yes' if s['target_met'] else f'no ({over:.2f} % over)'} |"
+              f" {s['reduced_check']['final_angle_amplitude_deg']:.3f} deg |")
+    b = damp_summary(BDOT_SCENARIO)
+    print("## B-dot detumbling (damp)")
+    print("| model | inclination [deg] | to 1 deg/s | to 0.5 | to 0.1 | to target | final rate [deg/s] |")
+    for row in b["inclinations"]:
+        m, t = row["spatial_milestones_s"], row["spatial_time_to_target_s"]
+        print(f"| spatial | {row['inclination_deg']:g} | {_ms(m, '1')} | {_ms(m, '0.5')} | {_ms(m, '0.1')} |"
+              f" {'not reached' if t is None else f'{t:.0f}'} | {row['spatial_final_rate_deg_s']:.3f} |")
+    for row in b["inclinations"]:
+        t = row["planar_time_to_target_s"]
+        print(f"| planar | {row['inclination_deg']:g} | | | | {'not reached' if t is None else f'{t:.0f}'} |"
+              f" {row['planar_final_rate_deg_s']:.2g} |")
+    m = b["planar_textbook_model"]["milestones_s"]
+    print(f"planar at {b['inclination_deg']:g} deg: {_ms(m, '1')} / {_ms(m, '0.5')} / {_ms(m, '0.1')} s")
+    d = damp_summary(BDOT_DESIGN_SCENARIO, design=True)
+    print(f"B-dot design: k = {d['gain']:.0f}, reached {d['target']['rate_deg_s']:g} deg/s at "
+          f"{d['time_to_target_s']:.0f} s (target {d['target']['time_s']:.0f} s)")
+    r = damp_summary(RELAY_SCENARIO)
+    print(f"## relay: M = {r['max_torque_Nm']:.4g} N m, {r['switches']} switches, sliding mode "
+          f"{r['sliding_mode']}, target box entered after {r['time_to_target_s']:.1f} s")
+
+
 SECTIONS = {"critical": section_critical, "figs": section_figs, "density": section_density,
-            "reorient": section_reorient}
+            "reorient": section_reorient, "planar": section_planar, "damp": section_damp}
 
 
 def main(argv: list[str]) -> int:
