@@ -406,3 +406,15 @@ def test_cross_field_error_reads_as_its_field_path(tmp_path):
     assert "altitude_km: 2000" in path.read_text()
     line = one_error_line(cli("inspect", path))
     assert line.startswith(f"cubesat-res: error: {path}: orbit.altitude_km") and "(top level)" not in line
+
+
+def test_a_run_without_an_index_is_replaced_by_its_summarys_outputs(tmp_path):
+    # a folder written before the run index existed: its summary.json lists the outputs
+    out = tmp_path / "old"
+    out.mkdir()
+    (out / "old.mcap").write_bytes(b"x")
+    (out / "old-alpha.png").write_bytes(b"x")
+    (out / "summary.json").write_text(json.dumps({"outputs": {"mcap": "old.mcap", "charts": ["old-alpha.png"]}}))
+    assert cli("simulate", SCEN / "fig09-no-dz-fixed.yaml", "--out", out, "--duration", "300", "--summary-only",
+               "-q").exit_code == 0
+    assert sorted(p.name for p in out.iterdir() if not p.name.startswith(".")) == ["summary.json"]

@@ -51,6 +51,20 @@ def _finished_rows(folder: Path, table: str) -> int:
         return 0
 
 
+def _listed_in_summary(folder: Path) -> list[str]:
+    """The files a run without an index (an older version) lists in its ``summary.json`` ``outputs``."""
+    try:
+        doc = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+        listed = doc.get("outputs") if isinstance(doc, dict) else None
+    except (OSError, ValueError):
+        return []
+    if isinstance(listed, dict):  # simulate: {"mcap": name, "charts": [names]}
+        listed = [listed.get("mcap"), *(listed.get("charts") or [])]
+    if not isinstance(listed, list):
+        return []
+    return ["summary.json", *(Path(x).name for x in listed if isinstance(x, str) and x)]
+
+
 def check_out_folder(folder, command: str, *, resume: bool = False, overwrite: bool = False) -> None:
     """Refuse (ScenarioError, exit 2) to start ``command`` in ``folder`` when that would replace an ensemble
     run without ``overwrite``; called before any work."""
@@ -88,7 +102,7 @@ class RunSet:
         self.folder = Path(folder)
         self.command = command
         doc = _read_index(self.folder)
-        self.previous = [str(n) for n in doc["files"]] if doc is not None else []
+        self.previous = [str(n) for n in doc["files"]] if doc is not None else _listed_in_summary(self.folder)
         self.files: list[str] = list(self.previous) if resume else []
         self.started = resume
 
