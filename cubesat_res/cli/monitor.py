@@ -22,13 +22,16 @@ def monitor_cmd(
     window: float = typer.Option(1.0, "--window", help="trend window over the latest samples [days]"),
     horizon: float = typer.Option(30.0, "--horizon-days", help="how far ahead the trend is extrapolated [days]"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this PNG"),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this file (.png, .pdf or .svg)"),
 ) -> None:
     """Operations: telemetry against the excitable critical curves; exit 1 when inside the margin or a crossing is near."""
     from cubesat_res.analysis.monitor import DAY_S, check_monitor_parameters, monitor_track
     from cubesat_res.outputs.monitor_report import monitor_json, monitor_text
     from cubesat_res.telemetry import read_telemetry
 
+    from cubesat_res.cli.parsing import output_file
+
+    plot = output_file(plot, "--plot", figure=True)
     check_monitor_parameters(margin, window, horizon)
     scenario = _monitor_scenario(telemetry, satellite)
     atm = scenario.environment.atmosphere

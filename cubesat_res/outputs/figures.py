@@ -1,4 +1,4 @@
-"""Shared figure plumbing: figures made with matplotlib's object-oriented API, and atomic PNG saving.
+"""Shared figure plumbing: figures made with matplotlib's object-oriented API, and atomic saving as PNG, PDF or SVG.
 
 The charts never touch pyplot's global state or the backend: each figure is a
 :class:`matplotlib.figure.Figure` with its own Agg canvas, so drawing them from a notebook or a script
@@ -66,17 +66,40 @@ def close_figure(fig: Any) -> None:
         plt.close(fig)
 
 
-def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
-    """Save ``fig`` as PNG under a temporary name in the target folder, rename when complete, close it."""
-    import os
+#: File name endings of the figure formats, and matplotlib's format name for each.
+FIGURE_FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 
-    from cubesat_res.outputs.files import temporary_sibling
+
+def figure_format(path: str | Path) -> str:
+    """The format of a figure file from its name ending (``.png``, ``.pdf``, ``.svg``, any case).
+
+    Raises
+    ------
+    ValueError
+        Any other ending (no figure is written under a name that says another format).
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in FIGURE_FORMATS:
+        raise ValueError(f"{path}: a figure is written as {', '.join(FIGURE_FORMATS)} "
+                         f"(the name ends in {suffix or 'no extension'!r})")
+    return FIGURE_FORMATS[suffix]
+
+
+def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
+    """Save ``fig`` under a temporary name in the target folder in the format its name says (PNG, PDF or SVG),
+    rename when complete, close it."""
+    from cubesat_res.outputs.files import replace_into, temporary_sibling
 
     path = Path(path)
+    try:
+        fmt = figure_format(path)
+    except ValueError:
+        close_figure(fig)
+        raise
     tmp = temporary_sibling(path)
     try:
-        fig.savefig(tmp, dpi=dpi, format="png")
-        os.replace(tmp, path)
+        fig.savefig(tmp, dpi=dpi, format=fmt)
+        replace_into(tmp, path)
     finally:
         close_figure(fig)
         if tmp.exists():
