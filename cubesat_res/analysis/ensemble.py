@@ -73,7 +73,7 @@ def check_scheduler(address: Optional[str], timeout_s: float = 3.0) -> None:
 
     Raises
     ------
-    ScenarioError
+    ParameterError
         One line naming ``--scheduler``, the address and the reason.
     """
     if address is None or address == "local":
@@ -81,7 +81,7 @@ def check_scheduler(address: Optional[str], timeout_s: float = 3.0) -> None:
     import socket
     from urllib.parse import urlsplit
 
-    from cubesat_res.errors import ScenarioError
+    from cubesat_res.errors import ParameterError, param
 
     parts = urlsplit(address if "://" in address else f"tcp://{address}")
     if parts.scheme not in ("tcp", "tls"):
@@ -91,13 +91,13 @@ def check_scheduler(address: Optional[str], timeout_s: float = 3.0) -> None:
     except ValueError:
         host, port = None, None
     if not host or port is None:
-        raise ScenarioError(f"--scheduler: expected 'local' or tcp://HOST:PORT, got {address!r}")
+        raise ParameterError(f"{param('scheduler')}: expected 'local' or tcp://HOST:PORT, got {address!r}")
     try:
         socket.create_connection((host, port), timeout=timeout_s).close()
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
-        raise ScenarioError(f"--scheduler: no Dask scheduler answers at {address} ({reason}); start one "
-                            "(`dask scheduler`) or use --scheduler local") from None
+        raise ParameterError(f"{param('scheduler')}: no Dask scheduler answers at {address} ({reason}); start one "
+                             f"(`dask scheduler`) or use {param('scheduler')} local") from None
 
 
 def run_batch(evaluate: Callable, context: Any, start: int, tasks: Sequence) -> Batch:
@@ -252,10 +252,10 @@ def _dask(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
         try:
             client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError) as exc:
-            from cubesat_res.errors import ScenarioError
+            from cubesat_res.errors import ParameterError, param
 
-            raise ScenarioError(f"--scheduler: cannot connect to the Dask scheduler at {scheduler} "
-                                f"({' '.join(str(exc).split()) or type(exc).__name__})") from None
+            raise ParameterError(f"{param('scheduler')}: cannot connect to the Dask scheduler at {scheduler} "
+                                 f"({' '.join(str(exc).split()) or type(exc).__name__})") from None
     live: set = set()  # in-flight futures only: a finished batch's result is released once yielded
     try:
         ctx = client.scatter(context, broadcast=True)
