@@ -154,9 +154,11 @@ def check(
         if fmt.value == "json":
             import json
 
-            report = json.dumps(dict(json.loads(report), passed=not failing, activity_levels=[
-                {"activity": lv, "passed": r.passed, "violations": [f"{f.ratio_label} {f.precession}" for f in r.violations]}
-                for lv, _, r in per_level]), indent=1, ensure_ascii=False)
+            from cubesat_res.outputs.files import dumps_json
+
+            report = dumps_json(dict(json.loads(report), passed=not failing, activity_levels=[
+                {"activity": lv, "passed": r.passed, "violations": tables.findings_list(r.violations)}
+                for lv, _, r in per_level]))
         else:
             report = "\n".join([f"solar activity {activity} (NRLMSIS, ECSS-E-ST-10-04C presets): "
                                  + ", ".join(f"{lv} {'clear' if r.passed else f'FAIL ({len(r.violations)})'}"
@@ -170,7 +172,9 @@ def check(
         if fmt.value == "json":
             import json
 
-            report = json.dumps(dict(json.loads(report), would_pass=advice_dict(advice)), indent=1, ensure_ascii=False)
+            from cubesat_res.outputs.files import dumps_json
+
+            report = dumps_json(dict(json.loads(report), would_pass=advice_dict(advice)))
         else:
             report += advice_text(result, advice)
     _emit(report, None)

@@ -136,14 +136,21 @@ def _check_monte_carlo(design: Path, fmt: str) -> None:
         stop()
     verdict = check_probability(summarise(plan, outcomes), req.max_violation_probability)
     lo, hi = verdict.ci95
+    invalid = verdict.samples - verdict.valid
     if fmt == "json":
-        _emit(json.dumps(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
+        from cubesat_res.outputs.files import dumps_json
+
+        _emit(dumps_json(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
                               p_violation_ci95=[lo, hi], max_violation_probability=verdict.max_probability,
-                              counts=dict(samples=verdict.samples, valid=verdict.valid, violated=verdict.violated))),
+                              counts=dict(samples=verdict.samples, valid=verdict.valid, invalid=invalid,
+                                          violated=verdict.violated))),
               None)
     else:
-        _emit(f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = {verdict.p_violation:.4f}, "
-              f"95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, {verdict.violated}/{verdict.valid} valid samples); "
+        from cubesat_res.outputs.chart_style import format_probability
+
+        _emit(f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = "
+              f"{format_probability(verdict.p_violation, 4)}, 95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, "
+              f"{verdict.violated}/{verdict.valid} valid samples, {invalid} invalid); "
               f"required upper bound <= {verdict.max_probability:g}", None)
     raise typer.Exit(0 if verdict.passed else 1)
 

@@ -48,8 +48,15 @@ def nan_to_none(x: Any) -> float | None:
     return x if math.isfinite(x) else None
 
 
+def clean_float(x: float) -> float:
+    """``x`` rounded to 15 significant digits: the binary noise of decimal arithmetic goes
+    (``100 * 0.023`` = 2.3000000000000003 is written 2.3), a computed value changes by < 1e-15 relative."""
+    return float(f"{x:.15g}")
+
+
 def json_safe(obj: Any) -> Any:
-    """JSON-safe copy: NaN/inf -> None, numpy scalars and arrays -> Python, tuples -> lists, paths -> str."""
+    """JSON-safe copy: NaN/inf -> None, floats without binary noise (:func:`clean_float`), numpy scalars and
+    arrays -> Python, tuples -> lists, paths -> str."""
     if isinstance(obj, dict):
         return {str(k): json_safe(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -57,10 +64,17 @@ def json_safe(obj: Any) -> Any:
     if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy arrays and scalars
         return json_safe(obj.tolist())
     if isinstance(obj, float):
-        return nan_to_none(obj)
+        x = nan_to_none(obj)
+        return None if x is None else clean_float(x)
     if isinstance(obj, Path):
         return str(obj)
     return obj
+
+
+def dumps_json(obj: Any, *, indent: int = 1) -> str:
+    """``obj`` as JSON text for the console or a file: :func:`json_safe` first, so every JSON output shares its
+    rules (null for NaN, no float noise)."""
+    return json.dumps(json_safe(obj), indent=indent, ensure_ascii=False, allow_nan=False)
 
 
 def write_json_atomic(path: str | Path, obj: Any, *, indent: int = 2) -> Path:

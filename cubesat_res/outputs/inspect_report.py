@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 
 import numpy as np
 
 from cubesat_res.analysis.inspect import Inspection
 from cubesat_res.outputs.atmosphere_label import atmosphere_label
-from cubesat_res.outputs.files import nan_to_none
+from cubesat_res.outputs.files import dumps_json, nan_to_none
 from cubesat_res.units import rad_to_deg
 
 
@@ -44,7 +43,7 @@ def inspection_dict(r: Inspection) -> dict:
 
 
 def inspection_json(r: Inspection) -> str:
-    return json.dumps(inspection_dict(r), indent=1, ensure_ascii=False)
+    return dumps_json(inspection_dict(r))
 
 
 def inspection_text(r: Inspection) -> str:

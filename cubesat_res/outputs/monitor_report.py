@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import json
+from cubesat_res.outputs.files import dumps_json
 from typing import Any
 
 from cubesat_res.analysis.monitor import DAY_S, MonitorResult
@@ -41,7 +41,7 @@ def monitor_dict(r: MonitorResult) -> dict[str, Any]:
 
 
 def monitor_json(r: MonitorResult) -> str:
-    return json.dumps(monitor_dict(r), indent=1, ensure_ascii=False)
+    return dumps_json(monitor_dict(r))
 
 
 def monitor_text(r: MonitorResult) -> str:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 from typing import Any
 
 from cubesat_res.analysis.check import CheckResult
@@ -12,7 +11,7 @@ from cubesat_res.analysis.critical import CriticalResult
 import numpy as np
 
 from cubesat_res.outputs.atmosphere_label import atmosphere_label
-from cubesat_res.outputs.files import nan_to_none
+from cubesat_res.outputs.files import dumps_json, nan_to_none
 from cubesat_res.outputs.inspect_report import UNSTABLE_NOTE
 from cubesat_res.units import rad_to_deg
 from cubesat_res.models.resonance import PRECESSIONS
@@ -73,7 +72,7 @@ def critical_json(result: CriticalResult, band_deg_s: tuple[float, float] | None
     if band is not None:
         doc["activity_band"] = {"low": band.low.atmosphere, "moderate": band.moderate.atmosphere,
                                 "high": band.high.atmosphere}
-    return json.dumps(doc, indent=1, ensure_ascii=False)
+    return dumps_json(doc)
 
 
 def critical_csv(result: CriticalResult, band_deg_s: tuple[float, float] | None = None, band=None) -> str:
@@ -87,8 +86,13 @@ def critical_csv(result: CriticalResult, band_deg_s: tuple[float, float] | None 
     w.writeheader()
     for r in critical_records(result, band_deg_s, band):
         r = dict(r, causes=";".join(r["causes"]), **{k: "" for k in fields if k.startswith("omega") and r[k] is None})
-        w.writerow(r)
+        w.writerow({k: csv_bool(v) if isinstance(v, bool) else v for k, v in r.items()})
     return buf.getvalue()
+
+
+def csv_bool(value: bool) -> str:
+    """A boolean as every CSV of the tool writes it: ``true`` / ``false`` (as JSON and ``samples.csv``)."""
+    return "true" if value else "false"
 
 
 def critical_text(result: CriticalResult, band_deg_s: tuple[float, float] | None = None) -> str:
@@ -138,6 +142,11 @@ def _finding_dict(f) -> dict[str, Any]:
     }
 
 
+def findings_list(findings) -> list[dict[str, Any]]:
+    """Findings of ``check`` (e.g. its violations) as the JSON records every ``check`` report uses."""
+    return [_finding_dict(f) for f in findings]
+
+
 def check_json(result: CheckResult) -> str:
     doc = {
         "satellite": result.satellite,
@@ -147,10 +156,10 @@ def check_json(result: CheckResult) -> str:
         "altitude_km": [result.altitude_m[0] / 1000.0, result.altitude_m[1] / 1000.0],
         "precession": list(result.precessions),
         "margin_pct": 100.0 * result.margin,
-        "violations": [_finding_dict(f) for f in result.violations],
-        "excitable": [_finding_dict(f) for f in result.findings],
+        "violations": findings_list(result.violations),
+        "excitable": findings_list(result.findings),
     }
-    return json.dumps(doc, indent=1, ensure_ascii=False)
+    return dumps_json(doc)
 
 
 def check_text(result: CheckResult) -> str:
