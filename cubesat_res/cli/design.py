@@ -187,8 +187,9 @@ def check(
             from cubesat_res.analysis.activity import critical_band
 
             act = critical_band(scenario.satellite.derived(), scenario.environment.atmosphere, curves.altitudes_m)
-            save_figure(critical_figure(act.moderate, settings.spin_deg_s, band=act, margin=result.margin,
-                                        violations=violating), plot)
+            level = failing[0][0] if failing else per_level[-1][0]  # the curves of the report: the failing level
+            save_figure(critical_figure(curves, settings.spin_deg_s, band=act, margin=result.margin,
+                                        violations=violating, line_level=level), plot)
         else:
             save_figure(critical_figure(curves, settings.spin_deg_s, margin=result.margin, violations=violating),
                         plot)

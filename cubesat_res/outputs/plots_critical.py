@@ -16,13 +16,15 @@ LABEL_ROOM = 0.10
 
 def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | None = None,
                     omega_x_track: tuple[np.ndarray, np.ndarray] | None = None, band=None,
-                    margin: float | None = None, violations: frozenset | set | None = None):
+                    margin: float | None = None, violations: frozenset | set | None = None,
+                    line_level: str = "moderate"):
     """A figure with one panel per precession type: critical rate [°/s] against altitude [km].
 
     Excitable ratios are drawn bold and solid, the others thin and dashed, no two curves of a panel in the same
     colour and line style; each curve is labelled at its end, the labels spread so that none overlaps;
     ``spin_deg_s`` outlines the spin band; ``omega_x_track`` = (altitude_m, omega_x_rad_s) overlays a trajectory; ``band``
-    (:class:`~cubesat_res.analysis.activity.ActivityBand`, ``result`` its moderate curves) shades each excitable
+    (:class:`~cubesat_res.analysis.activity.ActivityBand`, ``result`` its curves at ``line_level``, by default the
+    moderate ones) shades each excitable
     curve between its low- and high-activity edges (light fill, outlined in the curve's colour and style).
     ``margin`` (a fraction, with ``spin_deg_s``) shades the margin band [lo (1 − m), hi (1 + m)] around the
     spin band (``check``'s distance, lightly hatched); ``violations`` = {(ratio label, precession)} draws
@@ -82,7 +84,7 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
                     label="ω_x relative to the trajectory frame (simulation)")
         ax.set_xlabel("altitude H [km]")
         ax.set_ylabel("critical longitudinal rate ω_x,kr [°/s] (log scale)")
-        note = ("\nband: low–high solar activity (ECSS-E-ST-10-04C), outlined in the curve's colour; line: moderate"
+        note = (f"\nband: low–high solar activity (ECSS-E-ST-10-04C), outlined; line: {line_level} activity"
                 if band is not None else "")
         key = ("wide: excitable and within the margin of the spin band; faded: clear" if violations
                else "solid, bold: excitable ratios; dashed: not excited by this design")
