@@ -96,11 +96,12 @@ def format_probability(p: float, digits: int = 3) -> str:
     return f"{mantissa}e{int(exponent)}"
 
 
-def end_labels(ax, ends, x_frac: float, fontsize: float = 7, ha: str = "left") -> list:
+def end_labels(ax, ends, x_frac: float, fontsize: float = 7, ha: str = "left", max_leader: float = 0.2) -> list:
     """Label curves in a column at ``x_frac`` (axes fraction), each joined to its curve's end by a thin line,
     the labels spread vertically so that none overlaps (call once the axes' limits and layout are fixed).
 
-    ``ends``: (text, colour, x, y, bold) per curve, ``x, y`` the curve's end in data coordinates.
+    ``ends``: (text, colour, x, y, bold) per curve, ``x, y`` the curve's end in data coordinates; a curve
+    whose end is more than ``max_leader`` (axes fraction) left of the column gets no leader line.
     Returns the annotations.
     """
     if not ends:
@@ -110,8 +111,12 @@ def end_labels(ax, ends, x_frac: float, fontsize: float = 7, ha: str = "left") -
     placed = spread([f[1] for f in xy_frac], label_gap(ax, fontsize), 0.0, 1.0)
     out = []
     for (text, colour, x, y, bold), f_xy, f_lab in zip(ends, xy_frac, placed):
+        # a leader to the curve's end when it is near the column; a curve that leaves the view far from it
+        # is named at the height where it leaves, in its colour, without a line across the chart
+        near = abs(x_frac - f_xy[0]) < max_leader
         out.append(ax.annotate(text, xy=tuple(f_xy), xytext=(x_frac, f_lab), xycoords="axes fraction",
                                textcoords="axes fraction", fontsize=fontsize, color=colour, va="center", ha=ha,
                                fontweight="bold" if bold else "normal", annotation_clip=False,
-                               arrowprops=dict(arrowstyle="-", lw=0.4, color=colour, shrinkA=0, shrinkB=0)))
+                               arrowprops=dict(arrowstyle="-", lw=0.4, color=colour, shrinkA=0, shrinkB=0)
+                               if near else None))
     return out
