@@ -23,7 +23,7 @@ from typing import Iterable, Optional
 import numpy as np
 
 from cubesat_res.analysis import sampling
-from cubesat_res.analysis.statistics import quartile_rates, spearman_rho, wilson_interval
+from cubesat_res.analysis.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
 from cubesat_res.errors import CubesatResError, ScenarioError
 
 #: Simulated time per block of a sample [s]: the step sequence does not depend on it (the integrator
@@ -197,6 +197,27 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
                           start_altitude_m=float(scenario.orbit.altitude_m), fingerprint=fingerprint)
 
 
+def sample_scenario(plan: MonteCarloPlan, index: int) -> tuple[dict, dict]:
+    """The scenario (a mapping in file units) that sample ``index`` of ``plan`` runs, and its dispersed values.
+
+    The base scenario with the sample's values set, the sample's duration in ``simulation.duration_s``, named
+    ``<name>-sample-<index>``, without ``monte_carlo`` and ``dispersions``: ``simulate`` of it reruns the sample.
+
+    Raises
+    ------
+    ScenarioError
+        ``index`` outside the plan's samples.
+    """
+    if not 0 <= index < plan.samples:
+        raise ScenarioError(f"{plan.name}: sample index: must be in [0, {plan.samples - 1}] (the plan's samples), "
+                            f"got {index}")
+    task = plan.tasks(index, index + 1)[0]
+    mapping = sampling.apply_overrides(plan.context.base, task.values)
+    mapping["name"] = f"{plan.name}-sample-{index}"
+    mapping.setdefault("simulation", {})["duration_s"] = plan.duration_s
+    return mapping, dict(task.values)
+
+
 def _reason(exc: Exception, source: str) -> str:
     text = str(exc)
     return text[len(source) + 2:] if text.startswith(f"{source}: ") else text
@@ -247,11 +268,13 @@ def reduce_result(result, task: SampleTask, alpha_limit_rad: float, wall_s: floa
 # --------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Sensitivity:
-    """Rank correlation of one dispersed field with α_max and P(violation) per quartile of the field."""
+    """Rank correlation of one dispersed field with α_max and P(violation) per quartile of the field (per value
+    when the field is drawn from a list, ``by_value``)."""
 
     path: str
     spearman_alpha_max: float
     quartiles: list
+    by_value: bool = False
 
 
 @dataclass(frozen=True)
@@ -306,10 +329,11 @@ def summarise(plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partia
         if not o.valid:
             reasons[o.reason] = reasons.get(o.reason, 0) + 1
     sens = []
-    for path in plan.paths:
+    for path, disp in plan.dispersions:
         x = np.array([o.values[path] for o in valid], dtype=float)
+        by_value = getattr(disp, "kind", None) == "choice"  # a list of values: a bin per value, not quartiles
         sens.append(Sensitivity(path=path, spearman_alpha_max=spearman_rho(x, amax) if n_valid else math.nan,
-                                quartiles=quartile_rates(x, viol)))
+                                quartiles=(value_rates if by_value else quartile_rates)(x, viol), by_value=by_value))
     return MonteCarloSummary(
         name=plan.name, samples_planned=plan.samples, samples=len(outcomes), valid=n_valid,
         invalid=len(outcomes) - n_valid, violated=int(k), p_violation=(k / n_valid if n_valid else math.nan),

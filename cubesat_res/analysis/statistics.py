@@ -6,7 +6,8 @@
   approximation p ± z sqrt(p(1 − p)/n) collapses to a zero-width interval.
 - :func:`spearman_rho`: Spearman's rank correlation (Pearson correlation of the ranks, ties
   given their mean rank).
-- :func:`quartile_rates`: the rate of a 0/1 outcome in each quartile of a parameter.
+- :func:`quartile_rates`: the rate of a 0/1 outcome in each quartile of a parameter;
+- :func:`value_rates`: the same per distinct value (a parameter drawn from a list).
 - :func:`running_proportion`: the proportion and its Wilson band after each sample.
 """
 
@@ -119,6 +120,26 @@ def quartile_rates(x, outcome) -> list[dict]:
         m = (x > lo) & (x <= hi) if q > 0 else (x >= lo) & (x <= hi)
         n = int(np.count_nonzero(m))
         out.append(dict(lo=lo, hi=hi, n=n, rate=(float(np.count_nonzero(v[m])) / n if n else None)))
+    return out
+
+
+def value_rates(x, outcome) -> list[dict]:
+    """Rate of a 0/1 outcome per distinct value of a parameter (for a parameter drawn from a list of values,
+    whose quartiles would merge or leave empty bins).
+
+    Returns
+    -------
+    list of dict
+        ``{lo, hi, n, rate}`` per distinct value in increasing order, ``lo = hi`` = the value (the bins of
+        :func:`quartile_rates`, one per value).
+    """
+    x = np.asarray(x, dtype=float)
+    v = np.asarray(outcome, dtype=bool)
+    out = []
+    for value in np.unique(x):
+        m = x == value
+        n = int(np.count_nonzero(m))
+        out.append(dict(lo=float(value), hi=float(value), n=n, rate=float(np.count_nonzero(v[m])) / n))
     return out
 
 

@@ -75,6 +75,9 @@ def montecarlo_cmd(
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="samples per task (default: automatic)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+    export_sample: Optional[int] = typer.Option(None, "--export-sample", metavar="I", help="write sample I as a "
+                                                "scenario YAML (<out>/<name>-sample-I.yaml) for simulate, run "
+                                                "nothing"),
 ) -> None:
     """Probability of resonance over dispersed initial conditions and parameters: samples.csv, summary.json, PNGs."""
     import json
@@ -89,6 +92,8 @@ def montecarlo_cmd(
     sc = _load(scenario, allow_satellite=False)
     plan = plan_montecarlo(sc, str(scenario), samples=samples, seed=seed)
     folder = out if out is not None else Path("runs") / f"{sc.name}-mc"
+    if export_sample is not None:
+        return _export_sample(plan, export_sample, folder, scenario)
     update, stop = _mc_progress(plan.samples, quiet)
     try:
         run = execute(plan, folder, workers=workers, scheduler=scheduler, resume=resume, batch_size=batch_size,
@@ -113,6 +118,23 @@ def montecarlo_cmd(
         typer.echo("cubesat-res: interrupted; samples.csv keeps the finished samples, summary.json is partial "
                    "(continue with --resume)", err=True)
         raise run.interrupt
+
+
+def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
+    """``montecarlo --export-sample I``: sample I as a scenario YAML in ``folder``."""
+    from cubesat_res.analysis.montecarlo import sample_scenario
+    from cubesat_res.errors import ScenarioError
+    from cubesat_res.outputs.files import write_text_atomic
+    from cubesat_res.outputs.montecarlo_files import sample_yaml
+
+    try:
+        mapping, values = sample_scenario(plan, index)
+    except ScenarioError:
+        raise ScenarioError(f"{source}: --export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
+                            f"plan; see --samples), got {index}") from None
+    path = write_text_atomic(folder / f"{plan.name}-sample-{index}.yaml", sample_yaml(
+        mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index))
+    typer.echo(f"wrote {path}", err=True)
 
 
 def _check_monte_carlo(design: Path, fmt: str) -> None:

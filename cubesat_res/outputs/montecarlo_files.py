@@ -16,6 +16,7 @@ import json
 import math
 from pathlib import Path
 
+from cubesat_res.outputs.chart_style import format_probability
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.outcome_csv import OutcomeCsv, csv_float, csv_number
 
@@ -96,7 +97,8 @@ def summary_dict(s) -> dict:
         resonance_probability=s.resonance_probability,
         alpha_max_quantiles_deg={k: v * _DEG for k, v in s.alpha_max_quantiles_rad.items()},
         sensitivity=[dict(path=x.path, spearman_alpha_max=x.spearman_alpha_max,
-                          p_violation_by_quartile=x.quartiles) for x in s.sensitivity],
+                          **{"p_violation_by_value" if x.by_value else "p_violation_by_quartile": x.quartiles})
+                     for x in s.sensitivity],
         invalid_reasons=s.invalid_reasons, wall_s=s.wall_s, **s.extra)
 
 
@@ -110,11 +112,11 @@ def summary_text(s) -> str:
     if s.valid:
         lines.append("alpha max quantiles [deg]: " + ", ".join(f"{k} {v:.1f}" for k, v in q.items()))
     for r, p in list(s.resonance_probability.items())[:6]:
-        lines.append(f"resonance {r}: P = {p:.3f}")
+        lines.append(f"resonance {r}: P = {format_probability(p)}")
     for reason, c in list(s.invalid_reasons.items())[:3]:
         lines.append(f"invalid ({c}): {reason}")
     lo, hi = s.p_violation_ci95
-    p = "n/a" if not math.isfinite(s.p_violation) else f"{s.p_violation:.4f}"
+    p = format_probability(s.p_violation, 4)
     lines.append(f"P(violation: alpha > {s.alpha_limit_rad * _DEG:g} deg) = {p}, 95 % interval "
                  f"[{lo:.4f}, {hi:.4f}] (Wilson), {s.violated}/{s.valid}")
     drivers = s.top_drivers
@@ -122,3 +124,15 @@ def summary_text(s) -> str:
         lines.append("top drivers (Spearman rho with alpha max): "
                      + ", ".join(f"{d.path} {d.spearman_alpha_max:+.2f}" for d in drivers))
     return "\n".join(lines)
+
+
+def sample_yaml(mapping: dict, values: dict, *, source: str, seed: int, sampling: str, index: int) -> str:
+    """Sample ``index`` as a scenario YAML: a header naming the ensemble and the dispersed values, then the
+    scenario (``mapping``, file units), ready for ``simulate``."""
+    import yaml
+
+    head = [f"# Sample {index} of the Monte Carlo ensemble {source} ({sampling} sampling, seed {seed}),",
+            "# written as a scenario of its own: `cubesat-res simulate` of this file reruns the sample.",
+            "# Dispersed values:"]
+    head += [f"#   {path}: {value!r}" for path, value in values.items()]
+    return "\n".join(head) + "\n" + yaml.safe_dump(mapping, sort_keys=False, allow_unicode=True)
