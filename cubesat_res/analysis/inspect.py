@@ -38,6 +38,10 @@ class Inspection:
     density_kg_m3: np.ndarray
     initial: InitialMotion | None
     atmosphere: dict = field(default_factory=dict)  # the file's atmosphere section (for headers)
+    length_m: float = float("nan")  # l, the long (x) edge [m]
+    reference_area_m2: float = float("nan")  # S, the front (+x) face [m^2]
+    drag_coefficient: float = float("nan")  # c0 [-]
+    box_extent_m: np.ndarray | None = None  # edges (x, y, z) of the components' bounding box [m]; None if given
 
 
 def inspect_scenario(scenario, altitudes_m=(200e3, 250e3, 300e3, 350e3, 400e3, 450e3, 500e3)) -> Inspection:
@@ -74,4 +78,17 @@ def inspect_scenario(scenario, altitudes_m=(200e3, 250e3, 300e3, 350e3, 400e3, 4
         delta_i=float(sat.inertia_kg_m2[2, 2] - sat.inertia_kg_m2[1, 1]) / in_, side_area_ratio=sat.side_area_ratio,
         m_nk=resonance.m_nk(sat.side_area_ratio), causes_present=resonance.design_causes(sat), altitudes_m=h,
         omega_a_rad_s=wa, density_kg_m3=rho, initial=initial, atmosphere=atm.describe(),
+        length_m=sat.length_m, reference_area_m2=sat.reference_area_m2, drag_coefficient=sat.drag_coefficient,
+        box_extent_m=_box_extent_m(scenario.satellite),
     )
+
+
+def _box_extent_m(satellite) -> np.ndarray | None:
+    """Edge lengths (x, y, z) [m] of the bounding box of a satellite built from components (None otherwise)."""
+    if getattr(satellite, "components", None) is None:
+        return None
+    from cubesat_res.models.satellite import composite_box_properties
+
+    c = satellite.components
+    return composite_box_properties(np.array([x.mass_kg for x in c]), np.array([x.size_m.as_array() for x in c]),
+                                    np.array([x.position_m.as_array() for x in c]))[4]

@@ -32,6 +32,8 @@ def simulate_cmd(
                                                      "exceeds this angle [deg] (overrides requirements.alpha_max_deg)"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar, no console report"),
     integrator: Optional[IntegratorChoice] = typer.Option(None, "--integrator", help="override simulation.integrator"),
+    csv: bool = typer.Option(False, "--csv", help="also write the time history as <name>.csv beside the MCAP "
+                             "(the /state fields, at the --log-step)"),
 ) -> None:
     """Spatial attitude motion with orbital decay: MCAP log (Foxglove), PNG charts, summary.json, resonances."""
     import math
@@ -57,7 +59,7 @@ def simulate_cmd(
     opts = SimulateOptions(out_dir=out_dir, name=sc.name, epoch_ns=sc.epoch_ns,
                            epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
                            log_step_s=log_step, summary_only=summary_only, plots=not no_plots,
-                           alpha_limit_deg=limit)
+                           alpha_limit_deg=limit, csv=csv and not summary_only)
     progress_state: dict = {}
     wall0 = time.perf_counter()
 
@@ -102,7 +104,7 @@ def simulate_cmd(
                        + ("" if e.excitable is not False else " (ratio not excitable for this design)"))
         if not result.detection.events:
             typer.echo("resonance: none detected")
-        written = [str(p) for p in (rep.mcap_path, rep.summary_path) if p is not None]
+        written = [str(p) for p in (rep.mcap_path, rep.csv_path, rep.summary_path) if p is not None]
         typer.echo(f"wrote {', '.join(written)}" + (f" and {len(rep.charts)} PNGs" if rep.charts else ""))
     if rep.interrupt is not None:
         typer.echo(f"cubesat-res: interrupted during {rep.interrupted_phase}; the outputs written so far are "

@@ -14,8 +14,12 @@ def atmosphere_label(describe: dict) -> str:
     """
     model = str(describe.get("model", "?"))
     if model == "nrlmsis":
-        return (f"nrlmsis (F10.7 = {describe.get('f107'):g} sfu, F10.7a = {describe.get('f107a'):g} sfu, "
-                f"Ap = {describe.get('ap'):g}, {describe.get('date')} UTC, "
+        if describe.get("f107") is None:  # a solar-activity preset instead of the indices
+            indices = f"{describe.get('activity', 'moderate')} solar activity (ECSS-E-ST-10-04C preset)"
+        else:
+            indices = (f"F10.7 = {describe.get('f107'):g} sfu, F10.7a = {describe.get('f107a'):g} sfu, "
+                       f"Ap = {describe.get('ap'):g}")
+        return (f"nrlmsis ({indices}, {describe.get('date')} UTC, "
                 f"lat {describe.get('latitude_deg', 0.0):g}°, lon {describe.get('longitude_deg', 0.0):g}°)")
     if model == "table":
         alt = describe.get("altitude_km") or ()

@@ -25,6 +25,10 @@ def inspection_dict(r: Inspection) -> dict:
         "ix_bar": r.ix_bar,
         "delta_i": r.delta_i,
         "delta_x_m": float(r.com_offset_m[0]),
+        "length_m": r.length_m,
+        "reference_area_m2": r.reference_area_m2,
+        "side_area_m2": r.side_area_ratio * r.reference_area_m2,
+        "drag_coefficient": r.drag_coefficient,
         "side_area_ratio": r.side_area_ratio,
         "m_nk": r.m_nk,
         "causes_present": sorted(r.causes_present),
@@ -40,6 +44,22 @@ def inspection_dict(r: Inspection) -> dict:
             "precession": r.initial.precession,
         }
     return d
+
+
+def side_ratio_note(r: Inspection) -> list[str]:
+    """Lines explaining k_s for a box whose front face is not square: the model has one side-face area for both
+    pairs of side faces (Barinova et al. 2021, eq. (2)), and the larger is taken."""
+    e = r.box_extent_m
+    if e is None or np.isclose(e[1], e[2], rtol=1e-9):
+        return []
+    s = e[1] * e[2]
+    ky, kz = e[0] * e[2] / s, e[0] * e[1] / s
+    lines = [f"    the front face is {e[1]:.4g} × {e[2]:.4g} m, not square: the side faces normal to y have "
+             f"area / S = {ky:.4g}, those normal to z {kz:.4g};"]
+    if np.isclose(r.side_area_ratio, max(ky, kz), rtol=1e-9):
+        return lines + [f"    the model has one k_s for both pairs (eq. (2)): the larger side face is taken, "
+                        f"k_s = {max(ky, kz):.4g}", "    (give satellite.side_area_ratio to choose another value)"]
+    return lines + [f"    the model has one k_s for both pairs (eq. (2)): the file gives k_s = {r.side_area_ratio:.4g}"]
 
 
 def inspection_json(r: Inspection) -> str:
@@ -59,7 +79,12 @@ def inspection_text(r: Inspection) -> str:
         f"  Īx = Ix/In                {r.ix_bar:.6g}",
         f"  Δi = (Iz − Iy)/In         {r.delta_i:.6g}",
         f"  Δx                        {c[0]:.6g} m  ({'statically stable' if c[0] > 0 else 'NOT statically stable'})",
-        f"  k_s                       {r.side_area_ratio:.6g}",
+        f"  length l (x edge)         {r.length_m:.6g} m",
+        f"  front area S (+x face)    {r.reference_area_m2:.6g} m²",
+        f"  side-face area k_s S      {r.side_area_ratio * r.reference_area_m2:.6g} m²",
+        f"  c0 (drag coefficient)     {r.drag_coefficient:.6g}",
+        f"  k_s = side area / S       {r.side_area_ratio:.6g}",
+        *side_ratio_note(r),
         f"  m_nk = (4 + 8 k_s)/(3π)   {r.m_nk:.6g}",
         f"  resonance causes present  {', '.join(sorted(r.causes_present))}",
         f"  atmosphere                {atmosphere_label(r.atmosphere)}",

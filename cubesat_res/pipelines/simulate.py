@@ -1,4 +1,5 @@
-"""The ``simulate`` pipeline: integrate while streaming to the MCAP log, then the summary, then each chart.
+"""The ``simulate`` pipeline: integrate while streaming to the MCAP log (and the CSV history with ``csv``), then
+the summary, then each chart.
 
 Phases, in order: ``integration`` (the MCAP is written as the states arrive, by a child process
 where ``fork`` exists), ``mcap`` (closing the
@@ -38,6 +39,9 @@ class SimulateOptions:
         Draw the charts.
     alpha_limit_deg : float or None
         Gate: the run fails (exit 1) when α max exceeds this [deg].
+    csv : bool
+        Also write the time history as ``<name>.csv`` (:mod:`cubesat_res.outputs.history_csv`), at the MCAP's
+        sampling step.
     worker_processes : bool
         Write the MCAP in a forked child process beside the integration
         (:mod:`cubesat_res.pipelines.mcap_process`) and draw the charts in another, forked at the start so
@@ -54,6 +58,7 @@ class SimulateOptions:
     plots: bool = True
     alpha_limit_deg: Optional[float] = None
     worker_processes: bool = True
+    csv: bool = False
 
 
 @dataclass
@@ -63,6 +68,7 @@ class SimulateReport:
     result: object = None
     summary_path: Optional[Path] = None
     mcap_path: Optional[Path] = None
+    csv_path: Optional[Path] = None
     charts: list = field(default_factory=list)
     charts_failed: list = field(default_factory=list)
     interrupt: Optional[BaseException] = None
@@ -100,7 +106,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
 
     every = log_every(setup, opts.log_step_s)
     rep = SimulateReport()
-    log = None
+    log = table = None
     out = Path(opts.out_dir)
 
     def summary() -> None:
@@ -108,7 +114,8 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
             return
         doc = simulation_summary(
             rep.result, scenario_name=opts.name, interrupted_phase=rep.interrupted_phase,
-            outputs={"mcap": rep.mcap_path.name if rep.mcap_path else None, "charts": [p.name for p in rep.charts]},
+            outputs={"mcap": rep.mcap_path.name if rep.mcap_path else None, "charts": [p.name for p in rep.charts],
+                     **({"csv": rep.csv_path.name if rep.csv_path else None} if opts.csv else {})},
             charts_failed=rep.charts_failed, log_step_s=None if opts.summary_only else setup.output_step_s * every,
             epoch=opts.epoch_iso, gate=rep.gate)
         rep.summary_path = write_json_atomic(out / "summary.json", doc)
@@ -129,13 +136,20 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
 
             # the log is encoded in a child process beside the integration (same file, byte for byte)
             log = forked_sink(make_log) if workers else make_log()
-        rep.result = run_setup(setup, progress=progress, on_block=log, keep_history=False)
+            if opts.csv:
+                from cubesat_res.outputs.history_csv import HistoryCsv, Tee
+
+                table = HistoryCsv(out / f"{opts.name}.csv", log_every=every)
+        sink = log if table is None else Tee(log, table)
+        rep.result = run_setup(setup, progress=progress, on_block=sink, keep_history=False)
         if rep.result.interrupt is not None:
             rep.interrupt, rep.interrupted_phase = rep.result.interrupt, "integration"
         rep.gate = _gate(rep.result, opts.alpha_limit_deg)
         phase = "mcap"
         if log is not None:
             rep.mcap_path = log.finish()
+        if table is not None:
+            rep.csv_path = table.finish()
         phase = "summary"
         summary()
         if opts.plots and not opts.summary_only and rep.interrupt is None and rep.result.stats.n_samples:
@@ -160,10 +174,14 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
                 rep.mcap_path = log.finish()  # a valid file with what was logged
             except Exception:  # noqa: BLE001 - the interrupt is what the user sees; the .part is removed
                 log.abort()
+        if table is not None and rep.csv_path is None:
+            rep.csv_path = table.finish()  # the rows logged so far, each complete
         summary()
     except BaseException:
         if log is not None and rep.mcap_path is None:
             log.abort()
+        if table is not None and rep.csv_path is None:
+            table.abort()
         raise
     finally:
         if charter is not None:  # no charts after all
