@@ -41,11 +41,14 @@ def atlas_figure(result, quantity: str = "alpha_max_rad"):
     label = "α max" if quantity == "alpha_max_rad" else "α growth (α max − first-period α max)"
     fig.colorbar(mesh, ax=ax, label=f"{label} [deg]")
     segments = cell_outline(eh, ew, res == 1.0)
+    proxies = []
     if segments:
         from matplotlib.collections import LineCollection
+        from matplotlib.patches import Patch
 
         ax.add_collection(LineCollection(segments, colors="white", linewidths=1.4))
-        ax.plot([], [], color="white", lw=1.4, label=f"resonant cells (growth > {rad_to_deg(p.growth_rad):g}°), outlined")
+        proxies.append(Patch(facecolor=mesh.cmap(0.0), edgecolor="white", lw=1.4,
+                             label=f"resonant cells (growth > {rad_to_deg(p.growth_rad):g}°), outlined"))
     w_lo, w_hi = w[0] - dw / 2, w[-1] + dw / 2
     shown = []
     for lab, prec, rate in result.excitable_curves:
@@ -69,9 +72,10 @@ def atlas_figure(result, quantity: str = "alpha_max_rad"):
     ax.set_ylabel("longitudinal spin ω_x [°/s]")
     done = f"{len(result.outcomes)}/{p.n_cells} cells" + (" (partial)" if result.partial else "")
     ax.set_title(f"{p.name}: resonance atlas, {p.duration_s:g} s per cell at fixed altitude, {done}", fontsize=10)
-    if ax.get_legend_handles_labels()[0]:  # names in a legend below the map: no label over the cells
-        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.09), borderaxespad=0.0, ncol=2, fontsize=8,
-                  frameon=False)
+    handles = proxies + ax.get_legend_handles_labels()[0]
+    if handles:  # names in a legend below the map: no label over the cells
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, -0.09), borderaxespad=0.0, ncol=2,
+                  fontsize=8, frameon=False)
     return fig
 
 
