@@ -49,9 +49,11 @@ def nan_to_none(x: Any) -> float | None:
 
 
 def clean_float(x: float) -> float:
-    """``x`` rounded to 15 significant digits: the binary noise of decimal arithmetic goes
-    (``100 * 0.023`` = 2.3000000000000003 is written 2.3), a computed value changes by < 1e-15 relative."""
-    return float(f"{x:.15g}")
+    """``x`` without the binary noise of decimal arithmetic: the 15-significant-digit value when it lies within
+    two units in the last place of ``x`` (``100 * 0.023`` = 2.3000000000000003 is written 2.3), else ``x``
+    itself (1/3 keeps all its digits and reads back bit for bit)."""
+    c = float(f"{x:.15g}")
+    return c if abs(c - x) <= 2.0 * math.ulp(x) else x
 
 
 def json_safe(obj: Any) -> Any:

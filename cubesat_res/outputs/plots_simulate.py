@@ -237,7 +237,7 @@ def plot_omega_x(result):
             j = np.flatnonzero(np.isfinite(y))
             if j.size:  # altitude decreases to the right: a curve ends at its lowest altitude
                 ends.append((c.ratio.label, line.get_color(), h_km[j[0]], float(y[j[0]]), c.excitable))
-        ax.axvline(result.stats.start_altitude_m / 1e3, color="tab:green", lw=1.2, ls="-.",
+        ax.axvline(result.stats.start_altitude_m / 1e3, color="tab:gray", lw=1.2, ls="-.",
                    label=f"release {result.stats.start_altitude_m / 1e3:.1f} km")
         bottom = min([float(np.min(wx.min))] + [float(np.nanmin(v)) for v in vals])
         if bottom > 0:  # ω_x keeps its sign: a plain log axis
