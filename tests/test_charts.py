@@ -15,8 +15,6 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from cubesat_res.outputs.chart_style import QUALITATIVE, format_probability, spread, time_unit
-
 ROOT = Path(__file__).resolve().parents[1]
 SCEN = ROOT / "scenarios"
 
@@ -43,6 +41,8 @@ def _lines(ax):
 def assert_distinct_lines(ax):
     """No two lines share colour and line style, and no palette colour is used by two lines."""
     from matplotlib.colors import to_hex
+
+    from cubesat_res.outputs.chart_style import QUALITATIVE
 
     keys = [(to_hex(ln.get_color()), str(ln.get_linestyle())) for ln in _lines(ax)]
     assert len(keys) == len(set(keys)), f"repeated (colour, style) in {ax.get_title()!r}: {keys}"
@@ -84,12 +84,16 @@ def _labels(ax):
 # chart_style
 # ------------------------------------------------------------------------------------------
 def test_time_unit_by_span():
+    from cubesat_res.outputs.chart_style import time_unit
+
     assert time_unit(3000.0) == ("s", 1.0)
     assert time_unit(5 * 3600.0) == ("h", 3600.0)
     assert time_unit(25 * 86400.0) == ("days", 86400.0)
 
 
 def test_format_probability_small_values_keep_their_magnitude():
+    from cubesat_res.outputs.chart_style import format_probability
+
     assert format_probability(1 / 3000) == "3e-4"  # not "0.000"
     assert format_probability(0.0) == "0.000"
     assert format_probability(0.25) == "0.250"
@@ -97,6 +101,8 @@ def test_format_probability_small_values_keep_their_magnitude():
 
 
 def test_spread_keeps_the_gap():
+    from cubesat_res.outputs.chart_style import spread
+
     q = spread([0.5, 0.5, 0.51, 0.9], 0.05, 0.0, 1.0)
     assert np.all(np.diff(np.sort(q)) >= 0.05 - 1e-12)
     assert np.all(np.argsort(q, kind="stable") == np.argsort([0.5, 0.5, 0.51, 0.9], kind="stable"))

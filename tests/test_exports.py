@@ -27,8 +27,9 @@ def _run(*args):
 def test_clean_float_drops_noise_keeps_real_digits():
     from cubesat_res.outputs.files import clean_float
 
-    assert clean_float(100 * 0.023) == 2.3
+    assert clean_float(100 * 0.07) == 7.0
     assert clean_float(0.1 + 0.2) == 0.3
+    assert clean_float(0.22 - 0.2) == 0.02
     assert clean_float(1 / 3) == 1 / 3  # a real 16th digit is kept: reads back bit for bit
     assert clean_float(12345.678901234567) == 12345.678901234567
 
@@ -43,9 +44,9 @@ def test_critical_csv_booleans_lowercase():
 
 
 def test_json_reports_without_float_noise():
-    check = _run("check", SCEN / "check-samsat-218d.yaml", "--format", "json", "--margin", "2.3")
+    check = _run("check", SCEN / "check-samsat-218d.yaml", "--format", "json", "--margin", "7")
     assert check.exit_code == 1
-    assert json.loads(check.output)["margin_pct"] == 2.3
+    assert json.loads(check.output)["margin_pct"] == 7.0  # 100 * 0.07 = 7.000000000000001 in binary
     for text in (check.output, _run("inspect", "--format", "json").output,
                  _run("critical", "--alt", "300:310", "--format", "json").output):
         assert not NOISE.search(text), NOISE.search(text).group(0)

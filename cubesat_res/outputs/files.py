@@ -49,11 +49,11 @@ def nan_to_none(x: Any) -> float | None:
 
 
 def clean_float(x: float) -> float:
-    """``x`` without the binary noise of decimal arithmetic: the 15-significant-digit value when it lies within
-    two units in the last place of ``x`` (``100 * 0.023`` = 2.3000000000000003 is written 2.3), else ``x``
-    itself (1/3 keeps all its digits and reads back bit for bit)."""
-    c = float(f"{x:.15g}")
-    return c if abs(c - x) <= 2.0 * math.ulp(x) else x
+    """``x`` without the binary noise of decimal arithmetic: its 12-significant-digit value when that lies
+    within 1e-13 relative of ``x`` (``100 * 0.07`` = 7.000000000000001 is written 7.0, ``0.22 - 0.2`` =
+    0.02000000000000005 is written 0.02), else ``x`` itself (1/3 keeps all its digits, reads back bit for bit)."""
+    c = float(f"{x:.12g}")
+    return c if abs(c - x) <= 1e-13 * abs(x) else x
 
 
 def json_safe(obj: Any) -> Any:
