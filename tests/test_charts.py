@@ -363,3 +363,12 @@ def test_montecarlo_figures_leave_the_backend_alone():
         assert matplotlib.get_backend() == "pdf"
     finally:
         matplotlib.use(before)
+
+
+def test_montecarlo_alpha_max_and_convergence_legends_outside():
+    from cubesat_res.analysis.montecarlo import SampleOutcome
+    from cubesat_res.outputs.plots_montecarlo import alpha_max_figure, convergence_figure
+
+    outs = [SampleOutcome(index=i, values={}, valid=True, alpha_max_rad=0.02 * i, violated=i > 45) for i in range(50)]
+    for fig in (alpha_max_figure(outs, _mc_summary([])), convergence_figure(outs, _mc_summary([], p=1 / 3000))):
+        assert_legend_outside(fig.axes[0], _renderer(fig))

@@ -40,7 +40,8 @@ def _save(fig, path: Path) -> Path:
 def alpha_max_figure(outcomes, summary):
     """Histogram and CDF of α_max [deg] with the violation limit."""
     a = np.array([o.alpha_max_rad for o in outcomes if o.valid]) * _DEG
-    fig = _figure()
+    fig = _figure((9.5, 4.5))
+    fig.subplots_adjust(right=0.74)
     ax = fig.add_subplot(1, 1, 1)
     ax.hist(a, bins=min(60, max(10, int(math.sqrt(max(a.size, 1))))), color="tab:blue", alpha=0.7)
     ax.set_xlabel("α max over the run [deg]")
@@ -52,7 +53,9 @@ def alpha_max_figure(outcomes, summary):
     ax2.set_ylim(0.0, 1.02)
     lim = summary.alpha_limit_rad * _DEG
     ax.axvline(lim, color="tab:red", ls="--", lw=1.5, label=f"limit {lim:g}°")
-    ax.legend(loc="upper left", fontsize=8)
+    handles = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0.0, fontsize=8,
+              frameon=False)
     ax.set_title(f"{summary.name}: α max of {a.size} valid samples")
     return fig
 
@@ -101,7 +104,8 @@ def convergence_figure(outcomes, summary):
     """P(violation) after each valid sample (in sample order) with its 95 % Wilson band."""
     v = np.array([o.violated for o in outcomes if o.valid], dtype=bool)
     n, p, lo, hi = running_proportion(v)
-    fig = _figure()
+    fig = _figure((9.5, 4.5))
+    fig.subplots_adjust(right=0.76)
     ax = fig.add_subplot(1, 1, 1)
     ax.fill_between(n, lo, hi, color="tab:blue", alpha=0.25, label="95 % Wilson interval")
     ax.plot(n, p, color="tab:blue", lw=1.2, label="P(violation)")
@@ -109,7 +113,7 @@ def convergence_figure(outcomes, summary):
     ax.set_xlabel("valid samples [-]")
     ax.set_ylabel("P(violation) [-]")
     ax.set_ylim(0.0, min(1.0, max(0.05, float(hi[min(len(hi) - 1, 9):].max()) * 1.1 if hi.size else 1.0)))
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8, frameon=False)
     ax.set_title(f"{summary.name}: P(violation) = {format_probability(summary.p_violation, 4)} "
                  f"[{summary.p_violation_ci95[0]:.4f}, {summary.p_violation_ci95[1]:.4f}]")
     return fig
