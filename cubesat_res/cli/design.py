@@ -167,9 +167,11 @@ def check(
         if fmt.value == "json":
             import json
 
-            report = json.dumps(dict(json.loads(report), passed=not failing, activity_levels=[
-                {"activity": lv, "passed": r.passed, "violations": [f"{f.ratio_label} {f.precession}" for f in r.violations]}
-                for lv, _, r in per_level]), indent=1, ensure_ascii=False)
+            from cubesat_res.outputs.files import dumps_json
+
+            report = dumps_json(dict(json.loads(report), passed=not failing, activity_levels=[
+                {"activity": lv, "passed": r.passed, "violations": tables.findings_list(r.violations)}
+                for lv, _, r in per_level]))
         else:
             report = "\n".join([f"solar activity {activity} (NRLMSIS, ECSS-E-ST-10-04C presets): "
                                  + ", ".join(f"{lv} {'clear' if r.passed else f'FAIL ({len(r.violations)})'}"
@@ -183,7 +185,9 @@ def check(
         if fmt.value == "json":
             import json
 
-            report = json.dumps(dict(json.loads(report), would_pass=advice_dict(advice)), indent=1, ensure_ascii=False)
+            from cubesat_res.outputs.files import dumps_json
+
+            report = dumps_json(dict(json.loads(report), would_pass=advice_dict(advice)))
         else:
             report += advice_text(result, advice)
     from cubesat_res.cli.ci_report import ci_outputs
@@ -203,8 +207,9 @@ def check(
             from cubesat_res.analysis.activity import critical_band
 
             act = critical_band(scenario.satellite.derived(), scenario.environment.atmosphere, curves.altitudes_m)
-            save_figure(critical_figure(act.moderate, settings.spin_deg_s, band=act, margin=result.margin,
-                                        violations=violating), plot)
+            level = failing[0][0] if failing else per_level[-1][0]  # the curves of the report: the failing level
+            save_figure(critical_figure(curves, settings.spin_deg_s, band=act, margin=result.margin,
+                                        violations=violating, line_level=level), plot)
         else:
             save_figure(critical_figure(curves, settings.spin_deg_s, margin=result.margin, violations=violating),
                         plot)

@@ -83,6 +83,9 @@ def montecarlo_cmd(
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="samples per task (default: automatic)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+    export_sample: Optional[int] = typer.Option(None, "--export-sample", metavar="I", help="write sample I as a "
+                                                "scenario YAML (<out>/<name>-sample-I.yaml) for simulate, run "
+                                                "nothing"),
 ) -> None:
     """Probability of resonance over dispersed initial conditions and parameters: samples.csv, summary.json, PNGs."""
     import json
@@ -98,6 +101,8 @@ def montecarlo_cmd(
     sc = _load(scenario, allow_satellite=False)
     plan = plan_montecarlo(sc, str(scenario), samples=samples, seed=seed)
     folder = out if out is not None else Path("runs") / f"{sc.name}-mc"
+    if export_sample is not None:  # writes one scenario YAML and runs nothing: no run set to guard
+        return _export_sample(plan, export_sample, folder, scenario)
     check_out_folder(folder, "montecarlo", resume=resume, overwrite=overwrite)
     if resume:
         plan = resumed_plan(plan, folder, samples_given=samples is not None)
@@ -130,6 +135,23 @@ def montecarlo_cmd(
         raise run.interrupt
 
 
+def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
+    """``montecarlo --export-sample I``: sample I as a scenario YAML in ``folder``."""
+    from cubesat_res.analysis.montecarlo import sample_scenario
+    from cubesat_res.errors import ScenarioError
+    from cubesat_res.outputs.files import write_text_atomic
+    from cubesat_res.outputs.montecarlo_files import sample_yaml
+
+    try:
+        mapping, values = sample_scenario(plan, index)
+    except ScenarioError:
+        raise ScenarioError(f"{source}: --export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
+                            f"plan; see --samples), got {index}") from None
+    path = write_text_atomic(folder / f"{plan.name}-sample-{index}.yaml", sample_yaml(
+        mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index))
+    typer.echo(f"wrote {path}", err=True)
+
+
 def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> None:
     """``check --method monte-carlo``: exit 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
     import json
@@ -152,13 +174,20 @@ def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> 
     summary = summarise(plan, outcomes)
     verdict = check_probability(summary, req.max_violation_probability)
     lo, hi = verdict.ci95
+    invalid = verdict.samples - verdict.valid
     if fmt == "json":
-        report = json.dumps(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
+        from cubesat_res.outputs.files import dumps_json
+
+        report = dumps_json(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
                                  p_violation_ci95=[lo, hi], max_violation_probability=verdict.max_probability,
-                                 counts=dict(samples=verdict.samples, valid=verdict.valid, violated=verdict.violated)))
+                                 counts=dict(samples=verdict.samples, valid=verdict.valid, invalid=invalid,
+                                             violated=verdict.violated)))
     else:
-        report = (f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = {verdict.p_violation:.4f}, "
-                  f"95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, {verdict.violated}/{verdict.valid} valid samples); "
+        from cubesat_res.outputs.chart_style import format_probability
+
+        report = (f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = "
+                  f"{format_probability(verdict.p_violation, 4)}, 95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, "
+                  f"{verdict.violated}/{verdict.valid} valid samples, {invalid} invalid); "
                   f"required upper bound <= {verdict.max_probability:g}")
     from cubesat_res.cli.ci_report import ci_outputs
     from cubesat_res.outputs.check_ci import probability_case

@@ -56,8 +56,17 @@ def nan_to_none(x: Any) -> float | None:
     return x if math.isfinite(x) else None
 
 
+def clean_float(x: float) -> float:
+    """``x`` without the binary noise of decimal arithmetic: its 12-significant-digit value when that lies
+    within 1e-13 relative of ``x`` (``100 * 0.07`` = 7.000000000000001 is written 7.0, ``0.22 - 0.2`` =
+    0.02000000000000005 is written 0.02), else ``x`` itself (1/3 keeps all its digits, reads back bit for bit)."""
+    c = float(f"{x:.12g}")
+    return c if abs(c - x) <= 1e-13 * abs(x) else x
+
+
 def json_safe(obj: Any) -> Any:
-    """JSON-safe copy: NaN/inf -> None, numpy scalars and arrays -> Python, tuples -> lists, paths -> str."""
+    """JSON-safe copy: NaN/inf -> None, floats without binary noise (:func:`clean_float`), numpy scalars and
+    arrays -> Python, tuples -> lists, paths -> str."""
     if isinstance(obj, dict):
         return {str(k): json_safe(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -65,10 +74,17 @@ def json_safe(obj: Any) -> Any:
     if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy arrays and scalars
         return json_safe(obj.tolist())
     if isinstance(obj, float):
-        return nan_to_none(obj)
+        x = nan_to_none(obj)
+        return None if x is None else clean_float(x)
     if isinstance(obj, Path):
         return str(obj)
     return obj
+
+
+def dumps_json(obj: Any, *, indent: int = 1) -> str:
+    """``obj`` as JSON text for the console or a file: :func:`json_safe` first, so every JSON output shares its
+    rules (null for NaN, no float noise)."""
+    return json.dumps(json_safe(obj), indent=indent, ensure_ascii=False, allow_nan=False)
 
 
 def write_json_atomic(path: str | Path, obj: Any, *, indent: int = 2) -> Path:
