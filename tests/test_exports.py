@@ -125,9 +125,11 @@ def test_simulate_csv_history_and_relative_summary(tmp_path):
     assert {x[COLUMNS.index("precession")] for x in rows[1:]} <= {"direct", "reverse"}
     assert not NOISE.search(path.read_text(encoding="utf-8"))
     assert summary["outputs"]["csv"] == path.name
+    # relative paths only (the provenance block records the command line and scenario file as the user gave them)
+    assert summary.pop("provenance")["command"]
     text = json.dumps(summary)
-    assert str(tmp_path) not in text and '"/' not in text  # relative paths only
-    assert sorted(p.name for p in out_dir.iterdir()) == sorted(["fig07-reverse-3-4.csv", "fig07-reverse-3-4.mcap",
+    assert str(tmp_path) not in text and '"/' not in text
+    assert sorted(p.name for p in out_dir.iterdir() if p.name != ".cubesat-res-run.json") == sorted(["fig07-reverse-3-4.csv", "fig07-reverse-3-4.mcap",
                                                                  "summary.json"])  # no temporary left
 
 
