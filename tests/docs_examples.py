@@ -10,6 +10,7 @@ Kinds of block (the fence's language):
   code as output); when output is shown it must match: a line ``...`` stands for any number of
   lines, ``...`` inside a line for any text (timings, wall times).
 - ``bash``: every line that is not a comment runs in bash and must exit 0; the output is not shown.
+  With ``<!-- file: NAME -->`` the block is a script: written to NAME and checked by ``bash -n``.
 - ``yaml``: with ``<!-- file: NAME -->`` before it, written to NAME (a scenario or config the next
   commands use) and loaded with :func:`cubesat_res.config.load_scenario`; otherwise a fragment,
   deep-merged onto a small complete scenario and loaded the same way, so every field it shows
@@ -160,7 +161,7 @@ def output_matches(actual: str, expected: str) -> bool:
     def match(i: int, j: int) -> bool:
         if j == len(e):
             return i == len(a)
-        if e[j] == "...":
+        if e[j].strip() == "...":
             return any(match(k, j + 1) for k in range(i, len(a) + 1))
         return i < len(a) and _line_matches(a[i], e[j]) and match(i + 1, j + 1)
 
@@ -221,6 +222,12 @@ def _run_console(block: Block, work: Path, ns: dict) -> None:
 
 
 def _run_bash(block: Block, work: Path, ns: dict) -> None:
+    if "file" in block.directives:  # a script the next blocks run: written, and parsed by bash -n
+        path = work / block.directives["file"]
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(block.text, encoding="utf-8")
+        _sh(f"bash -n {path.name}", path.parent, block.where())
+        return
     lines = _bash_lines(block.text)
     assert lines, f"{block.where()}: bash block without a command"
     for cmd in lines:

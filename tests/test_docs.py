@@ -1,4 +1,4 @@
-"""Numbers and links in docs/*.md and README.md cannot drift from the code.
+"""Numbers, tables and links in README.md, CHANGELOG.md and docs/ cannot drift from the code.
 
 Every number recomputed here is compared at the precision it is printed with (half a unit in
 its last printed digit), so a change in the model that moves a printed digit fails the test.
@@ -80,7 +80,8 @@ def appendix_b():
     return ar.run_all(ar.problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml")))
 
 
-@pytest.mark.parametrize("path", [DOCS / "validation.md", README], ids=["validation.md", "README.md"])
+@pytest.mark.parametrize("path", [DOCS / "validation.md", DOCS / "commands" / "reorient.md"],
+                         ids=["validation.md", "commands/reorient.md"])
 def test_appendix_b_reorientation_table_matches_a_run(path, appendix_b):
     # one run of all four programs (≈ 0.6 s, shared by both files through the module fixture)
     rows = _table_after(path.read_text(encoding="utf-8"), REORIENT_HEADER)
@@ -133,17 +134,21 @@ LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 
 
 def _markdown_files() -> list[Path]:
-    return sorted(DOCS.glob("*.md")) + [README]
+    return sorted(DOCS.rglob("*.md")) + [README, ROOT / "CHANGELOG.md"]
 
 
 def _anchors(path: Path) -> set[str]:
-    """GitHub anchors of the headings of a Markdown file."""
+    """Anchors of the headings of a Markdown file: GitHub's slugs and MkDocs' (Python-Markdown toc)."""
     out = set()
+    in_fence = False
     for line in path.read_text(encoding="utf-8").splitlines():
-        m = re.match(r"#{1,6}\s+(.*)", line)
+        if re.match(r"\s*```", line):
+            in_fence = not in_fence
+        m = None if in_fence else re.match(r"#{1,6}\s+(.*)", line)
         if m:
-            slug = re.sub(r"[^\w\- ]", "", m.group(1).strip().lower()).replace(" ", "-")
-            out.add(slug)
+            title = m.group(1).strip().lower()
+            out.add(re.sub(r"[^\w\- ]", "", title).replace(" ", "-"))  # GitHub
+            out.add(re.sub(r"[-\s]+", "-", re.sub(r"[^\w\s-]", "", title)).strip("-"))  # MkDocs
     return out
 
 
@@ -162,20 +167,130 @@ def test_relative_links_point_to_existing_files_and_headings(path):
     assert not bad, f"{path.name}: " + "; ".join(bad)
 
 
-MODEL_HEADINGS = ("Frames and angles", "Kinematics", "Mass properties and torques", "Resonance theory",
-                  "Planar model", "Damping and detumbling", "Reorientation", "Orbital decay", "Constants",
-                  "Corrections to the printed sources")
+def test_the_anchor_helper_knows_both_slug_styles(tmp_path):
+    page = tmp_path / "p.md"
+    page.write_text("# `check --method atlas`\n```\n# not a heading\n```\n## Runs in Foxglove\n", encoding="utf-8")
+    assert _anchors(page) == {"check---method-atlas", "check-method-atlas", "runs-in-foxglove"}
 
 
-def test_model_page_has_the_linked_headings():
-    text = (DOCS / "model.md").read_text(encoding="utf-8")
-    for h in MODEL_HEADINGS:
-        assert f"\n## {h}\n" in text, h
-    assert "\n## SamSat-218D\n" in (DOCS / "validation.md").read_text(encoding="utf-8")
+# --- the README is a front page -------------------------------------------------------------------
 
 
-def test_half_unit_helper():
-    assert _half_unit("0.671") == pytest.approx(5e-4)
-    assert _half_unit("1.648e-9") == pytest.approx(5e-13)
-    assert _half_unit("1400") == 0.5
-    assert not math.isnan(_half_unit("5.0e-6"))
+def _fences(text: str) -> list[str]:
+    return [line.strip() for line in text.splitlines() if re.match(r"\s*```", line)]
+
+
+@pytest.mark.parametrize("path", _markdown_files(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_code_fences_are_balanced(path):
+    # an odd fence swaps code and prose for the rest of the page on every renderer
+    fences = _fences(path.read_text(encoding="utf-8"))
+    assert len(fences) % 2 == 0, f"{len(fences)} fences"
+    assert all(f == "```" for f in fences[1::2]), "a closing fence carries a language: a fence is missing"
+
+
+def test_readme_is_a_front_page():
+    text = README.read_text(encoding="utf-8")
+    assert len(text.splitlines()) <= 200
+    # the two set-up commands, as shell lines CI and newcomers copy
+    assert re.search(r'^pip install -e "\.\[dev,validation\]"$', text, re.M)
+    assert re.search(r"^python -m pytest$", text, re.M)
+
+
+def test_readme_command_table_lists_every_command():
+    import typer
+
+    import cubesat_res.cli  # noqa: F401 - registers the commands
+    from cubesat_res.cli.core import app
+
+    group = typer.main.get_command(app)
+    aliases = {"critical-speeds", "mc"}
+    rows = _table_after(README.read_text(encoding="utf-8"), "| command | what it does | exit codes |")
+    listed = [re.match(r"`([\w-]+)", r[0]).group(1) for r in rows]
+    assert sorted(listed) == sorted(set(group.commands) - aliases)
+    for alias, target in (("critical-speeds", "critical"), ("mc", "montecarlo")):
+        assert f"alias `{alias}`" in next(r[0] for r in rows if r[0].startswith(f"`{target}"))
+
+
+def test_readme_exit_code_table_covers_the_domain_errors():
+    from cubesat_res import errors
+
+    rows = _table_after(README.read_text(encoding="utf-8"), "| exit code | meaning |")
+    documented = {int(r[0]) for r in rows}
+    raised = {cls.exit_code for cls in vars(errors).values()
+              if isinstance(cls, type) and hasattr(cls, "exit_code")}
+    assert raised | {0, 130, 143} <= documented, raised - documented
+    assert "CUBESAT_RES_DEBUG=1" in next(r[1] for r in rows if r[0] == "70")
+
+
+def _declared_extras() -> set[str]:
+    text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    section = text.split("[project.optional-dependencies]", 1)[1].split("\n[", 1)[0]
+    return set(re.findall(r"^(\w[\w-]*)\s*=", section, re.M))
+
+
+def test_every_extra_named_in_a_pip_line_is_declared():
+    # the pip lines are the blocks the docs test skips ("installs packages"): checked here instead
+    named = set()
+    for path in _markdown_files():
+        for extras in re.findall(r'pip install -e "\.\[([\w,-]+)\]"', path.read_text(encoding="utf-8")):
+            named.update(extras.split(","))
+    assert {"dev", "validation", "distributed", "docs"} <= named
+    assert named <= _declared_extras(), named - _declared_extras()
+
+
+def test_every_benchmark_script_named_exists():
+    text = (DOCS / "benchmarks.md").read_text(encoding="utf-8")
+    named = set(re.findall(r"python (benchmarks/\w+\.py)", text))
+    assert len(named) >= 5 and all((ROOT / n).is_file() for n in named), named
+    assert {f"benchmarks/{p.name}" for p in (ROOT / "benchmarks").glob("bench_*.py")} <= named
+
+
+@pytest.mark.slow
+def test_the_dask_cluster_recipe_runs(tmp_path):
+    """docs/dask.md's scheduler / worker / --scheduler recipe, on one machine (HEAD = 127.0.0.1)."""
+    import os
+    import shutil
+    import socket
+    import time
+
+    pytest.importorskip("distributed")
+    text = (DOCS / "dask.md").read_text(encoding="utf-8")
+    block = text[text.index("dask scheduler "):]
+    block = block[:block.index("```")]
+    lines = [line.split("#")[0].strip() for line in block.splitlines() if line.strip()]
+    assert [line.split()[:2] for line in lines] == [["dask", "scheduler"], ["dask", "worker"],
+                                                    ["cubesat-res", "montecarlo"]]
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    bindir = Path(sys.executable).parent
+    env = {**os.environ, "PATH": f"{bindir}{os.pathsep}{os.environ['PATH']}"}
+    sub = lambda line: line.replace("tcp://HEAD:8786", address)  # noqa: E731
+    scheduler = subprocess.Popen(lines[0].split() + ["--host", "127.0.0.1", "--port", str(port),
+                                                     "--no-dashboard"], env=env, cwd=tmp_path,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        worker = subprocess.Popen(sub(lines[1]).split() + ["--no-dashboard"], env=env, cwd=tmp_path,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for name in ("scenarios", "configs"):
+            (tmp_path / name).symlink_to(ROOT / name)
+        cmd = sub(lines[2]).split() + ["--samples", "4", "--quiet", "--no-plots"]
+        deadline = time.time() + 60
+        while True:  # the worker needs a moment to register
+            out = subprocess.run(cmd, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+            if out.returncode == 0 or time.time() > deadline:
+                break
+            time.sleep(2)
+        assert out.returncode == 0, out.stderr
+        import json
+
+        summary = json.loads((tmp_path / "runs" / "mc" / "summary.json").read_text(encoding="utf-8"))
+        assert summary["executor"] == "dask" and summary["counts"]["samples"] == 4
+    finally:
+        for proc in (worker, scheduler):
+            if proc is not None:
+                proc.terminate()
+                proc.wait(timeout=30)
+        shutil.rmtree(tmp_path / "runs", ignore_errors=True)

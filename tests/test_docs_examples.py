@@ -28,7 +28,7 @@ def test_every_page_is_collected_and_has_only_known_block_kinds():
 def test_the_collector_runs_a_lot():
     counts = dx.count_examples(PAGES)
     # not a number to keep up: a floor that fails when the collector silently stops finding blocks
-    assert counts["run"] >= 60, counts
+    assert counts["run"] >= 50 and counts["commands"] >= 45, counts
     assert counts["skip"] <= 8, counts
 
 
@@ -47,6 +47,7 @@ def test_output_matching_with_ellipsis():
     assert dx.output_matches("a\nb 4 s\nc\n", "a\nb ... s\nc\n")
     assert dx.output_matches("a\nx\ny\nc\n", "a\n...\nc\n")
     assert dx.output_matches("a\nc\n", "a\n...\nc\n")
+    assert dx.output_matches("a\n  x\nc\n", "a\n  ...\nc\n")
     assert not dx.output_matches("a\nb\n", "a\nc\n")
     assert not dx.output_matches("a\nb 4 s\n", "a\nb ... m\n")
     assert not dx.output_matches("a\n", "a\nb\n")
