@@ -71,3 +71,44 @@ def test_a_yaml_fragment_that_does_not_validate_fails(tmp_path):
                     encoding="utf-8")
     with pytest.raises(AssertionError, match="spin_deg_s"):
         dx.run_page(page, tmp_path / "work", include_slow=False)
+
+
+def _inline_commands():
+    """``cubesat-res ...`` in inline code spans of the pages (the prose's own examples)."""
+    import re
+
+    out = []
+    for page in PAGES:
+        text = page.read_text(encoding="utf-8")
+        text = re.sub(r"```.*?```", "", text, flags=re.S)  # fenced blocks run in test_page_examples
+        out += [(page, m) for m in re.findall(r"`(cubesat-res [^`]+)`", text)]
+    return out
+
+
+def test_inline_commands_name_real_commands_and_options():
+    # the commands in the prose are not run (many need minutes), but their command and flags must exist
+    import shlex
+
+    import typer
+
+    import cubesat_res.cli  # noqa: F401 - registers the commands
+    from cubesat_res.cli.core import app
+
+    group = typer.main.get_command(app)
+    ctx = typer.Context(group, info_name="cubesat-res")
+    found = _inline_commands()
+    assert len(found) >= 20, len(found)
+    bad = []
+    for page, cmd in found:
+        words = shlex.split(cmd.replace("…", "").replace("<", "").replace(">", ""))[1:]
+        if not words or words[0].startswith("-") or words[0].isupper():  # `cubesat-res --help`, COMMAND
+            continue
+        sub = group.get_command(ctx, words[0])
+        if sub is None:
+            bad.append(f"{page.name}: {cmd}: no command {words[0]!r}")
+            continue
+        flags = {o for p in sub.params for o in getattr(p, "opts", []) + getattr(p, "secondary_opts", [])}
+        flags |= {"--help", "-h"}
+        bad += [f"{page.name}: {cmd}: no option {w}" for w in words[1:]
+                if w.startswith("-") and w.split("=")[0] not in flags]
+    assert not bad, "\n".join(bad)
