@@ -25,6 +25,10 @@ NAME = "fig07-reverse-3-4"
 CHARTS = ("alpha", "phi", "hodograph", "ratio", "omega-x")
 
 
+# the one-process run (the default) and the run with the helper processes (--worker-processes, Linux)
+BOTH = pytest.mark.parametrize("flags", [[], ["--worker-processes"]], ids=["one-process", "helpers"])
+
+
 def _scenario(tmp_path, *, altitude=None, duration=600, extra=""):
     text = (SCEN / f"{NAME}.yaml").read_text().replace("../configs/", f"{ROOT}/configs/")
     text = text.replace("duration_s: 86400", f"duration_s: {duration}")
@@ -74,7 +78,8 @@ def test_critical_curves_stay_in_the_atmosphere_range():
     assert r.critical.altitudes_m[0] == lo and np.all(np.isfinite(r.critical.density_kg_m3))
 
 
-def test_a_failing_chart_costs_nothing_else(tmp_path, monkeypatch):
+@BOTH
+def test_a_failing_chart_costs_nothing_else(tmp_path, monkeypatch, flags):
     from cubesat_res.outputs import plots_simulate
 
     def broken(result):
@@ -82,7 +87,7 @@ def test_a_failing_chart_costs_nothing_else(tmp_path, monkeypatch):
 
     monkeypatch.setitem(plots_simulate.CHARTS, "phi", broken)
     out = tmp_path / "o"
-    r = _run([_scenario(tmp_path), "--out", out, "-q"])
+    r = _run([_scenario(tmp_path), "--out", out, "-q", *flags])
     assert r.exit_code == 0
     warnings = [ln for ln in r.stderr.splitlines() if "phi" in ln]
     assert len(warnings) == 1 and "no data for this chart" in warnings[0]
@@ -94,8 +99,9 @@ def test_a_failing_chart_costs_nothing_else(tmp_path, monkeypatch):
     assert _mcap_count(out / f"{NAME}.mcap") == 121
 
 
+@BOTH
 @pytest.mark.parametrize("exc,code", [(KeyboardInterrupt, 130), ("Terminated", 143)])
-def test_interrupt_while_drawing_keeps_everything_complete(tmp_path, monkeypatch, exc, code):
+def test_interrupt_while_drawing_keeps_everything_complete(tmp_path, monkeypatch, exc, code, flags):
     # Ctrl-C after the integration used to leave no output at all
     from cubesat_res import errors
     from cubesat_res.outputs import plots_simulate
@@ -107,7 +113,7 @@ def test_interrupt_while_drawing_keeps_everything_complete(tmp_path, monkeypatch
 
     monkeypatch.setitem(plots_simulate.CHARTS, "ratio", stop)
     out = tmp_path / "o"
-    r = _run([_scenario(tmp_path), "--out", out, "-q"])
+    r = _run([_scenario(tmp_path), "--out", out, "-q", *flags])
     assert r.exit_code == code
     s = _summary(out)
     assert s["interrupted"] is True and s["interrupted_phase"] == "plots"
@@ -117,7 +123,8 @@ def test_interrupt_while_drawing_keeps_everything_complete(tmp_path, monkeypatch
     assert not list(out.glob(".*.tmp")) and not list(out.glob("*.part"))
 
 
-def test_interrupt_while_closing_the_mcap(tmp_path, monkeypatch):
+@BOTH
+def test_interrupt_while_closing_the_mcap(tmp_path, monkeypatch, flags):
     from cubesat_res.outputs import mcap_log
 
     real = mcap_log.McapLog.finish
@@ -131,7 +138,7 @@ def test_interrupt_while_closing_the_mcap(tmp_path, monkeypatch):
 
     monkeypatch.setattr(mcap_log.McapLog, "finish", once)
     out = tmp_path / "o"
-    r = _run([_scenario(tmp_path), "--out", out, "-q"])
+    r = _run([_scenario(tmp_path), "--out", out, "-q", *flags])
     assert r.exit_code == 130
     s = _summary(out)
     assert s["interrupted_phase"] == "mcap" and s["outputs"]["mcap"] == f"{NAME}.mcap"
@@ -139,7 +146,8 @@ def test_interrupt_while_closing_the_mcap(tmp_path, monkeypatch):
     assert not list(out.glob("*.png"))
 
 
-def test_interrupt_during_integration(tmp_path, monkeypatch):
+@BOTH
+def test_interrupt_during_integration(tmp_path, monkeypatch, flags):
     from cubesat_res.analysis import integrate as integ
 
     real = integ.INTEGRATORS["dopri853"]
@@ -156,7 +164,7 @@ def test_interrupt_during_integration(tmp_path, monkeypatch):
 
     monkeypatch.setitem(integ.INTEGRATORS, "dopri853", interrupted)
     out = tmp_path / "o"
-    r = _run([_scenario(tmp_path, duration=20000), "--out", out, "-q"])
+    r = _run([_scenario(tmp_path, duration=20000), "--out", out, "-q", *flags])
     assert r.exit_code == 130
     s = _summary(out)
     assert s["interrupted"] is True and s["interrupted_phase"] == "integration"
@@ -167,13 +175,14 @@ def test_interrupt_during_integration(tmp_path, monkeypatch):
     assert not list(out.glob("*.png"))
 
 
+@BOTH
 @pytest.mark.slow  # > 2 s (a subprocess, a Dask cluster or a long run); CI runs it
-def test_sigterm_mid_run_exits_143_with_outputs(tmp_path):
+def test_sigterm_mid_run_exits_143_with_outputs(tmp_path, flags):
     out = tmp_path / "o"
     scen = _scenario(tmp_path, duration=5_000_000)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "cubesat_res.cli", "simulate", str(scen), "--out", str(out), "-q"],
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen([sys.executable, "-m", "cubesat_res.cli", "simulate", str(scen), "--out", str(out), "-q", *flags],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     try:
         deadline = time.monotonic() + 120
         part = out / f"{NAME}.mcap.part"
@@ -181,7 +190,7 @@ def test_sigterm_mid_run_exits_143_with_outputs(tmp_path):
             assert proc.poll() is None, proc.communicate()
             assert time.monotonic() < deadline
             time.sleep(0.05)
-        proc.send_signal(signal.SIGTERM)
+        os.killpg(proc.pid, signal.SIGTERM)  # to the whole process group, as a CI job timeout does
         _, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:

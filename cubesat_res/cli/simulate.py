@@ -32,6 +32,9 @@ def simulate_cmd(
                                                      "exceeds this angle [deg] (overrides requirements.alpha_max_deg)"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar, no console report"),
     integrator: Optional[IntegratorChoice] = typer.Option(None, "--integrator", help="override simulation.integrator"),
+    worker_processes: bool = typer.Option(False, "--worker-processes", help="Linux only: write the MCAP and draw "
+                                          "the charts in two forked helper processes (same files; faster only "
+                                          "with a free core)"),
 ) -> None:
     """Spatial attitude motion with orbital decay: MCAP log (Foxglove), PNG charts, summary.json, resonances."""
     import math
@@ -58,7 +61,8 @@ def simulate_cmd(
     opts = SimulateOptions(out_dir=out_dir, name=sc.name, epoch_ns=sc.epoch_ns,
                            epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
                            log_step_s=log_step, summary_only=summary_only, plots=not no_plots,
-                           alpha_limit_deg=limit, mcap_provenance=mcap_provenance(sc, scenario))
+                           alpha_limit_deg=limit, mcap_provenance=mcap_provenance(sc, scenario),
+                           worker_processes=worker_processes)
     progress_state: dict = {}
     wall0 = time.perf_counter()
 
@@ -85,6 +89,8 @@ def simulate_cmd(
         if "bar" in progress_state:
             progress_state["bar"].stop()
     result = rep.result
+    if worker_processes and not rep.worker_processes:
+        typer.echo("cubesat-res: note: --worker-processes needs Linux (fork); ran in one process", err=True)
     for chart, message in rep.charts_failed:
         typer.echo(f"cubesat-res: warning: chart {chart!r} not drawn: {message}", err=True)
     if result is not None and not quiet:

@@ -1,5 +1,7 @@
 """``simulate``'s charts drawn by a forked child process that imports matplotlib while the run integrates.
 
+Used by ``simulate --worker-processes`` on Linux (:func:`cubesat_res.pipelines.forked.helpers_supported`).
+
 :class:`ChartWorker` is forked at the start of a run; the child imports matplotlib and
 :mod:`cubesat_res.outputs.plots_simulate` at once (about half a second that then overlaps the
 integration) and waits. :meth:`ChartWorker.draw` sends it the finished result; the child draws each
@@ -19,7 +21,7 @@ reports them one by one.
 
 from __future__ import annotations
 
-from cubesat_res.pipelines.forked import child_setup, fork_available, start_child
+from cubesat_res.pipelines.forked import Child, child_setup
 
 
 def _serve(conn, parent_end) -> None:
@@ -36,8 +38,11 @@ def _serve(conn, parent_end) -> None:
         return
     _, result, out_dir, name = msg
     for suffix in plots_simulate.CHARTS:
-        if conn.poll() and conn.recv()[0] == "stop":
-            conn.send(("stopped", None, None))
+        try:
+            if conn.poll() and conn.recv()[0] == "stop":
+                conn.send(("stopped", None, None))
+                return
+        except (EOFError, OSError):  # the parent is gone
             return
         try:
             path = plots_simulate.write_chart(suffix, result, out_dir, name)
@@ -55,7 +60,8 @@ class ChartWorker:
     """A forked child that draws the charts of one run (see the module docstring)."""
 
     def __init__(self):
-        self._conn, self._proc = start_child(_serve, name="charts")
+        self._child = Child(_serve, name="charts")
+        self._conn = self._child.conn
 
     def draw(self, result, out_dir, name: str, charts: list, failed: list) -> None:
         """Draw the charts of ``result``; append each PNG path to ``charts`` and each ``(suffix, reason)`` of a
@@ -89,13 +95,5 @@ class ChartWorker:
                 return
 
     def close(self) -> None:
-        """End the child (it draws nothing more)."""
-        self._conn.close()
-        self._proc.join()
-
-
-def chart_worker():
-    """A :class:`ChartWorker` where ``fork`` exists, else None (draw in this process)."""
-    if not fork_available():
-        return None
-    return ChartWorker()
+        """End the child (it draws nothing more; idempotent)."""
+        self._child.end()

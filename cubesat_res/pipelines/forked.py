@@ -1,47 +1,66 @@
-"""Forked helper processes of a run (the MCAP writer, the chart drawer): start, signals, clean exit.
+"""Forked helper processes of a run (the MCAP writer, the chart drawer): where, start, signals, clean exit.
+
+Opt-in (``simulate --worker-processes``) and Linux only (:func:`helpers_supported`): the parent has numpy,
+numba and a scenario loaded when it forks, which is safe with Linux's ``fork`` and not on macOS (where
+``fork`` of a process that has loaded system frameworks may crash; Python's default there is ``spawn``).
 
 A child is forked with a pipe to the parent. In the child, :func:`child_setup` closes the parent's end
 (so that the pipe reads EOF once the parent is gone) and ignores SIGINT and SIGTERM: a Ctrl-C, or a
 SIGTERM sent to the whole process group (a CI job timeout), reaches the children too, and it is the
 parent that decides what to keep (it finishes the MCAP with what was logged, stops the charts after
-the current one). At the parent's exit the pipes of children still running are closed first, so that
-they end (multiprocessing then joins them).
+the current one).
+
+Exit: the pipeline closes and joins its children before it returns or raises. Should a parent exit with
+a child still running (a caller that never finished a sink), the parent's end of the pipe is closed by a
+``multiprocessing.util.Finalize`` with an exit priority: multiprocessing runs those before it terminates
+and joins its children, whatever the order of the ``atexit`` handlers, so the child reads EOF and ends
+(a child ignores the SIGTERM of that termination).
 """
 
 from __future__ import annotations
 
-import atexit
 import multiprocessing
-import multiprocessing.util  # noqa: F401 - its exit handler registered before ours (ours runs first)
+import multiprocessing.util
 import signal
-import weakref
+import sys
 from typing import Callable
 
-_LIVE: "weakref.WeakSet" = weakref.WeakSet()
+#: ``multiprocessing.util.Finalize`` exit priority of closing a child's pipe: >= 0 runs before the
+#: children are terminated and joined at the interpreter's exit.
+_EXIT_PRIORITY = 10
 
 
-@atexit.register  # registered after multiprocessing's own exit handler, so it runs before it
-def _close_live() -> None:
-    for conn in list(_LIVE):
-        try:
-            conn.close()
-        except OSError:
-            pass
+def helpers_supported() -> bool:
+    """Whether helper processes may be forked here: Linux, where ``fork`` is available and safe."""
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def fork_available() -> bool:
-    return "fork" in multiprocessing.get_all_start_methods()
+def _close(conn) -> None:
+    try:
+        conn.close()
+    except OSError:
+        pass
 
 
-def start_child(target: Callable, *args, name: str):
-    """Fork ``target(conn, parent_end, *args)``; the parent's end of the pipe and the process."""
-    ctx = multiprocessing.get_context("fork")
-    conn, child = ctx.Pipe()
-    proc = ctx.Process(target=target, args=(child, conn, *args), daemon=True, name=name)
-    proc.start()
-    child.close()
-    _LIVE.add(conn)
-    return conn, proc
+class Child:
+    """``target(conn, parent_end, *args)`` forked; :attr:`conn` is the parent's end of the pipe."""
+
+    def __init__(self, target: Callable, *args, name: str):
+        ctx = multiprocessing.get_context("fork")
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=target, args=(child, self.conn, *args), daemon=True, name=name)
+        self.proc.start()
+        child.close()
+        # closes the pipe at the interpreter's exit, before multiprocessing joins the children
+        self._close_pipe = multiprocessing.util.Finalize(None, _close, args=(self.conn,), exitpriority=_EXIT_PRIORITY)
+
+    def end(self, timeout_s: float = 30.0) -> None:
+        """Close the pipe (the child reads EOF and ends) and join the child; kill it if it does not end."""
+        self._close_pipe()  # runs once, and leaves the exit registry
+        self.proc.join(timeout_s)
+        if self.proc.is_alive():
+            self.proc.kill()
+            self.proc.join()
 
 
 def child_setup(parent_end) -> None:

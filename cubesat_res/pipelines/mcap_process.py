@@ -14,14 +14,14 @@ blocks in the same order.
   parent that decides to finish the file (with what was logged) or to remove it. If the parent dies,
   the pipe closes and the child removes the partial file.
 
-Only where ``fork`` exists (:func:`forked_sink` falls back to the sink itself elsewhere).
+Used by ``simulate --worker-processes`` on Linux (:func:`cubesat_res.pipelines.forked.helpers_supported`).
 """
 
 from __future__ import annotations
 
 from typing import Callable
 
-from cubesat_res.pipelines.forked import child_setup, fork_available, start_child
+from cubesat_res.pipelines.forked import Child, child_setup
 
 
 def _serve(conn, parent_end, make: Callable) -> None:
@@ -70,13 +70,13 @@ class ForkedSink:
     """``make()`` (a :class:`~cubesat_res.outputs.mcap_simulate.SimulationLog`) run in a forked child."""
 
     def __init__(self, make: Callable):
-        self._conn, self._proc = start_child(_serve, make, name="mcap-log")
+        self._child = Child(_serve, make, name="mcap-log")
+        self._conn = self._child.conn
         self._closed = False
         try:
             self._reply()
         except BaseException:
-            self._closed = True
-            self._proc.join()
+            self.close()
             raise
 
     def _reply(self):
@@ -95,7 +95,7 @@ class ForkedSink:
         """Finish the file in the child; its path. Raises what went wrong in the child (it stays open)."""
         self._conn.send(("finish",))
         path = self._reply()
-        self._close()
+        self.close()
         return path
 
     def abort(self) -> None:
@@ -107,16 +107,9 @@ class ForkedSink:
             self._reply()
         except (OSError, RuntimeError):  # the child is gone already
             pass
-        self._close()
+        self.close()
 
-    def _close(self) -> None:
+    def close(self) -> None:
+        """End the child (idempotent); one that has not finished the file removes it (it reads EOF)."""
         self._closed = True
-        self._conn.close()
-        self._proc.join()
-
-
-def forked_sink(make: Callable):
-    """A :class:`ForkedSink` of ``make`` where ``fork`` exists, else ``make()`` itself."""
-    if not fork_available():
-        return make()
-    return ForkedSink(make)
+        self._child.end()

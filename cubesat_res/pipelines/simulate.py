@@ -1,12 +1,16 @@
 """The ``simulate`` pipeline: integrate while streaming to the MCAP log, then the summary, then each chart.
 
-Phases, in order: ``integration`` (the MCAP is written as the states arrive, by a child process
-where ``fork`` exists), ``mcap`` (closing the
+Phases, in order: ``integration`` (the MCAP is written as the states arrive), ``mcap`` (closing the
 file), ``summary``, ``plots``. A Ctrl-C or SIGTERM in any phase keeps every output that was
 complete, finishes the MCAP when it can, and leaves a ``summary.json`` that says
 ``"interrupted": true`` and the ``interrupted_phase``; the caller exits with
 :func:`cubesat_res.errors.interrupt_exit_code`. A chart that fails is reported (``charts_failed``)
 and costs no other output. An α max limit (``alpha_limit_deg``) is checked after the run.
+
+All in this process by default; with ``worker_processes`` (Linux only, else ignored and reported in
+:attr:`SimulateReport.worker_processes`) the MCAP is written and the charts drawn by forked helper
+processes (:mod:`cubesat_res.pipelines.forked`), with the same files; they are ended before
+:func:`run_simulation` returns or raises.
 """
 
 from __future__ import annotations
@@ -39,10 +43,11 @@ class SimulateOptions:
     alpha_limit_deg : float or None
         Gate: the run fails (exit 1) when α max exceeds this [deg].
     worker_processes : bool
-        Write the MCAP in a forked child process beside the integration
-        (:mod:`cubesat_res.pipelines.mcap_process`) and draw the charts in another, forked at the start so
-        that it imports matplotlib meanwhile (:mod:`cubesat_res.pipelines.chart_worker`); False: all in
-        this process. The files are the same.
+        Opt-in, Linux only (elsewhere the run is in one process): write the MCAP in a forked child
+        process beside the integration (:mod:`cubesat_res.pipelines.mcap_process`) and draw the charts in
+        another, forked at the start so that it imports matplotlib meanwhile
+        (:mod:`cubesat_res.pipelines.chart_worker`). The files are the same. Default False: all in this
+        process.
     mcap_provenance : McapProvenance or None
         Provenance records and the scenario attachment of the MCAP
         (:func:`cubesat_res.outputs.mcap_provenance.mcap_provenance`).
@@ -56,13 +61,14 @@ class SimulateOptions:
     summary_only: bool = False
     plots: bool = True
     alpha_limit_deg: Optional[float] = None
-    worker_processes: bool = True
+    worker_processes: bool = False
     mcap_provenance: object = None
 
 
 @dataclass
 class SimulateReport:
-    """What a run produced: the result, the files, failures, where an interrupt stopped it, the gate."""
+    """What a run produced: the result, the files, failures, where an interrupt stopped it, the gate, and
+    whether helper processes were used (``worker_processes``)."""
 
     result: object = None
     summary_path: Optional[Path] = None
@@ -72,6 +78,7 @@ class SimulateReport:
     interrupt: Optional[BaseException] = None
     interrupted_phase: Optional[str] = None
     gate: Optional[dict] = None
+    worker_processes: bool = False
 
 
 def log_every(setup, log_step_s: Optional[float]) -> int:
@@ -99,7 +106,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
     from cubesat_res.analysis.simulate import run_setup
     from cubesat_res.outputs.files import write_json_atomic
     from cubesat_res.provenance import with_provenance
-    from cubesat_res.pipelines.mcap_process import forked_sink
+    from cubesat_res.pipelines.forked import helpers_supported
     from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box
     from cubesat_res.outputs.summary_simulate import simulation_summary
 
@@ -119,13 +126,13 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
         rep.summary_path = write_json_atomic(out / "summary.json", with_provenance(doc))
 
     phase = "integration"
-    workers = opts.worker_processes
+    workers = rep.worker_processes = bool(opts.worker_processes) and helpers_supported()
     charter = None
     try:
         if opts.plots and not opts.summary_only and workers:
-            from cubesat_res.pipelines.chart_worker import chart_worker
+            from cubesat_res.pipelines.chart_worker import ChartWorker
 
-            charter = chart_worker()  # forked first: it holds no pipe of the log's process
+            charter = ChartWorker()  # forked first: it holds no pipe of the log's process
         if not opts.summary_only:
             path, box = out / f"{opts.name}.mcap", satellite_box(setup.sat)
 
@@ -133,8 +140,12 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
                 return SimulationLog(path, epoch_ns=opts.epoch_ns, log_every=every, box=box,
                                      provenance=opts.mcap_provenance)
 
-            # the log is encoded in a child process beside the integration (same file, byte for byte)
-            log = forked_sink(make_log) if workers else make_log()
+            if workers:  # the log is encoded in a child process beside the integration (same file, byte for byte)
+                from cubesat_res.pipelines.mcap_process import ForkedSink
+
+                log = ForkedSink(make_log)
+            else:
+                log = make_log()
         rep.result = run_setup(setup, progress=progress, on_block=log, keep_history=False)
         if rep.result.interrupt is not None:
             rep.interrupt, rep.interrupted_phase = rep.result.interrupt, "integration"
@@ -149,8 +160,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
 
             phase = "plots"
             if charter is not None:
-                charter, c = None, charter
-                c.draw(rep.result, out, opts.name, rep.charts, rep.charts_failed)
+                charter.draw(rep.result, out, opts.name, rep.charts, rep.charts_failed)
             else:
                 for suffix in CHARTS:
                     try:
@@ -171,7 +181,9 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
         if log is not None and rep.mcap_path is None:
             log.abort()
         raise
-    finally:
-        if charter is not None:  # no charts after all
+    finally:  # no helper process outlives the run, whatever happened
+        if charter is not None:
             charter.close()
+        if workers and log is not None:
+            log.close()
     return rep
