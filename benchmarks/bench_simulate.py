@@ -49,19 +49,19 @@ def _cli_rss(args, env=None):
     return time.perf_counter() - t, ru.ru_maxrss / 1024.0, ru.ru_utime + ru.ru_stime
 
 
-def end_to_end(skip_lifetime: bool) -> None:
-    """[6], [7]: the CLI at scale (the numbers the README's table quotes)."""
+def end_to_end(skip_lifetime: bool, extra=()) -> None:
+    """[6], [7]: the CLI at scale (the numbers the README's table quotes); ``extra`` CLI flags on every run."""
     with tempfile.TemporaryDirectory() as tmp:
         _cli(["simulate", str(FIG07), "--duration", "100", "--out", str(Path(tmp) / "warmup"), "--quiet"])
         for flags, label, target in (([], "MCAP + PNGs + summary", "<= 4 s"), (["--no-plots"], "--no-plots", ""),
                                      (["--summary-only"], "--summary-only", "")):
             runs = [_cli_rss(["simulate", str(FIG07), "--duration", "864000", "--out", str(Path(tmp) / "d10"),
-                              "--quiet", *flags]) for _ in range(2)]
+                              "--quiet", *flags, *extra]) for _ in range(2)]
             wall, rss, cpu = min(runs)
             print(f"[6] Fig. 7, 10 days (864 000 s), {label}: {wall:.2f} s wall (best of 2), CPU {cpu:.2f} s, "
                   f"peak RSS {rss:.0f} MB" + (f"   target {target}" if target else ""))
         if not skip_lifetime:
-            wall, rss, cpu = _cli_rss(["simulate", str(LIFETIME), "--out", str(Path(tmp) / "life"), "--quiet"])
+            wall, rss, cpu = _cli_rss(["simulate", str(LIFETIME), "--out", str(Path(tmp) / "life"), "--quiet", *extra])
             print(f"[7] lifetime 330 km -> 86 km floor (MCAP + PNGs + summary): {wall:.1f} s wall, CPU {cpu:.1f} s, "
                   f"peak RSS {rss:.0f} MB   target <= 30 s, <= 400 MB")
 
@@ -72,9 +72,11 @@ def main() -> None:
     ap.add_argument("--skip-scipy", action="store_true", help="skip the slow scipy path")
     ap.add_argument("--skip-lifetime", action="store_true", help="skip the lifetime end-to-end run")
     ap.add_argument("--only-end-to-end", action="store_true", help="only [6] and [7]")
+    ap.add_argument("--worker-processes", action="store_true", help="[6] and [7] with simulate --worker-processes")
     args = ap.parse_args()
+    extra = ["--worker-processes"] if args.worker_processes else []
     if args.only_end_to_end:
-        end_to_end(args.skip_lifetime)
+        end_to_end(args.skip_lifetime, extra)
         return
 
     import numpy as np
@@ -127,7 +129,7 @@ def main() -> None:
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"[5] 1e6 s run (output every {st.output_step_s:g} s, {r6.stats.n_samples} samples, streamed): peak RSS "
           f"of this process {peak_mb:.0f} MB")
-    end_to_end(args.skip_lifetime)
+    end_to_end(args.skip_lifetime, extra)
 
 
 if __name__ == "__main__":
