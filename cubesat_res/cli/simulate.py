@@ -34,6 +34,9 @@ def simulate_cmd(
     integrator: Optional[IntegratorChoice] = typer.Option(None, "--integrator", help="override simulation.integrator"),
     csv: bool = typer.Option(False, "--csv", help="also write the time history as <name>.csv beside the MCAP "
                              "(the /state fields, at the --log-step)"),
+    worker_processes: bool = typer.Option(False, "--worker-processes", help="Linux only: write the MCAP and draw "
+                                          "the charts in two forked helper processes (same files; about 5-8% "
+                                          "faster where measured)"),
 ) -> None:
     """Spatial attitude motion with orbital decay: MCAP log (Foxglove), PNG charts, summary.json, resonances."""
     import math
@@ -67,7 +70,7 @@ def simulate_cmd(
                            epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
                            log_step_s=log_step, summary_only=summary_only, plots=not no_plots,
                            alpha_limit_deg=limit, mcap_provenance=mcap_provenance(sc, scenario),
-                           csv=csv and not summary_only)
+                           csv=csv and not summary_only, worker_processes=worker_processes)
     progress_state: dict = {}
     wall0 = time.perf_counter()
 
@@ -94,6 +97,8 @@ def simulate_cmd(
         if "bar" in progress_state:
             progress_state["bar"].stop()
     result = rep.result
+    if worker_processes and not rep.worker_processes:
+        typer.echo("cubesat-res: note: --worker-processes needs Linux (fork); ran in one process", err=True)
     for chart, message in rep.charts_failed:
         typer.echo(f"cubesat-res: warning: chart {chart!r} not drawn: {message}", err=True)
     if result is not None and not quiet:
