@@ -94,6 +94,7 @@ class AtlasPlan:
     growth_rad: float
     spin_band_deg_s: Optional[tuple[float, float]]  # requirements' band, for the chart
     fingerprint: str  # identifies everything a cell depends on and the grid
+    unstable: Optional[str] = None  # why the design is statically unstable (None: it is stable)
 
     @property
     def n_cells(self) -> int:
@@ -198,10 +199,12 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
     ctx = AtlasContext(base=base, duration_s=dur, growth_rad=deg_to_rad(growth))
     ident = dict(base=base, altitudes_km=alts, spins_deg_s=spins, duration_s=dur, growth_deg=growth)
     fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()
+    from cubesat_res.models.resonance import static_instability
+
     req = scenario.requirements
     return AtlasPlan(name=scenario.name, context=ctx, altitudes_km=alts, spins_deg_s=spins, duration_s=dur,
                      growth_rad=deg_to_rad(growth), spin_band_deg_s=tuple(req.spin_deg_s) if req is not None else None,
-                     fingerprint=fingerprint)
+                     fingerprint=fingerprint, unstable=static_instability(scenario.satellite.derived()))
 
 
 def cell_scenario(context: AtlasContext, task: CellTask, source: str = "cell"):
@@ -425,5 +428,6 @@ def assemble(plan: AtlasPlan, outcomes: Sequence[CellOutcome], scenario, *, part
                    if c.excitable and c.precession in precs and c.has_solution)
     bands = tuple(find_bands(plan, outcomes, sat, density_fn))
     return AtlasResult(plan=plan, outcomes=outcomes, bands=bands,
-                       clear_windows_rad_s=tuple(clear_windows(plan, outcomes, bands)), partial=partial, wall_s=wall_s,
+                       clear_windows_rad_s=() if plan.unstable else tuple(clear_windows(plan, outcomes, bands)),
+                       partial=partial, wall_s=wall_s,
                        excitable_curves=curves, extra=dict(extra or {}))

@@ -47,7 +47,9 @@ class MarginFinding:
 
 @dataclass(frozen=True)
 class CheckResult:
-    """All excitable curves' findings; ``passed`` when none violates the margin."""
+    """All excitable curves' findings; ``passed`` when the design is statically stable and no curve
+    violates the margin (``unstable``: the reason it is not, from
+    :func:`cubesat_res.models.resonance.static_instability`)."""
 
     satellite: str
     atmosphere: dict
@@ -56,6 +58,7 @@ class CheckResult:
     precessions: tuple[str, ...]
     margin: float
     findings: tuple[MarginFinding, ...]
+    unstable: str | None = None
 
     @property
     def violations(self) -> tuple[MarginFinding, ...]:
@@ -63,7 +66,7 @@ class CheckResult:
 
     @property
     def passed(self) -> bool:
-        return not self.violations
+        return not self.violations and self.unstable is None
 
 
 def band_distance(rate_rad_s: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -107,7 +110,7 @@ def _finding(curve: CriticalCurve, h: np.ndarray, lo: float, hi: float, margin: 
 
 
 def check_margins(result: CriticalResult, spin_rad_s: tuple[float, float], precessions: tuple[str, ...],
-                  margin: float) -> CheckResult:
+                  margin: float, unstable: str | None = None) -> CheckResult:
     """Check every excitable curve of ``result`` against the spin band with a relative ``margin``.
 
     Parameters
@@ -120,6 +123,8 @@ def check_margins(result: CriticalResult, spin_rad_s: tuple[float, float], prece
         Precession types to check.
     margin : float
         Required relative margin (0.1 = 10 %).
+    unstable : str, optional
+        Why the design is statically unstable (fails whatever the curves).
     """
     lo, hi = spin_rad_s
     findings = []
@@ -131,7 +136,7 @@ def check_margins(result: CriticalResult, spin_rad_s: tuple[float, float], prece
     findings.sort(key=lambda f: (not f.violated, f.closest_distance))
     return CheckResult(result.satellite, result.atmosphere, (lo, hi),
                        (float(result.altitudes_m[0]), float(result.altitudes_m[-1])), tuple(precessions), margin,
-                       tuple(findings))
+                       tuple(findings), unstable)
 
 
 @dataclass(frozen=True)
@@ -189,13 +194,15 @@ def check_scenario(scenario, settings: CheckSettings, flag: str = "altitude_km")
         The curves on the check's grid and the verdict.
     """
     from cubesat_res.analysis.critical import altitude_grid_m, critical_rates
+    from cubesat_res.models.resonance import static_instability
     from cubesat_res.units import deg_to_rad
 
     lo, hi = settings.altitude_km
     step_km = min(0.1, (hi - lo) / 1000.0) if hi > lo else 1.0
     curves = critical_rates(scenario, altitude_grid_m(scenario, lo, hi, step_km, flag))
     spin = (deg_to_rad(settings.spin_deg_s[0]), deg_to_rad(settings.spin_deg_s[1]))
-    return curves, check_margins(curves, spin, settings.precessions, settings.margin_pct / 100.0)
+    return curves, check_margins(curves, spin, settings.precessions, settings.margin_pct / 100.0,
+                                 static_instability(scenario.satellite.derived()))
 
 
 @dataclass(frozen=True)

@@ -97,6 +97,7 @@ class MonteCarloPlan:
     duration_s: float
     start_altitude_m: float
     fingerprint: str  # identifies everything a sample depends on (not the sample count)
+    unstable: Optional[str] = None  # why the nominal design is statically unstable (None: it is stable)
 
     @property
     def paths(self) -> tuple[str, ...]:
@@ -192,9 +193,12 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
     ident = dict(base=base, dispersions={p: d.model_dump(mode="json", exclude_none=True) for p, d in disp},
                  seed=s, sampling=mc.sampling, alpha_limit_deg=mc.alpha_limit_deg, duration_s=setup.duration_s)
     fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()
+    from cubesat_res.models.resonance import static_instability
+
     return MonteCarloPlan(name=scenario.name, context=ctx, dispersions=disp, samples=n, seed=s, sampling=mc.sampling,
                           alpha_limit_rad=mc.alpha_limit_rad, duration_s=setup.duration_s,
-                          start_altitude_m=float(scenario.orbit.altitude_m), fingerprint=fingerprint)
+                          start_altitude_m=float(scenario.orbit.altitude_m), fingerprint=fingerprint,
+                          unstable=static_instability(scenario.satellite.derived()))
 
 
 def _reason(exc: Exception, source: str) -> str:
@@ -206,10 +210,14 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
     """Run one sample through ``simulate``'s validation, setup, integrator and detector; reduce it.
 
     A sampled scenario that does not validate, or whose integration fails, gives an invalid
-    outcome with the reason; it never raises for bad samples.
+    outcome with the reason; it never raises for bad samples. A sample whose design is statically
+    unstable (Δx ≤ 0) is a violation whatever α did within the run: it has no restoring torque.
     """
+    from dataclasses import replace
+
     from cubesat_res.analysis.simulate import build_setup, run_setup
     from cubesat_res.config import validate_scenario
+    from cubesat_res.models.resonance import static_instability
 
     wall0 = time.perf_counter()
     try:
@@ -221,7 +229,8 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
                              wall_s=time.perf_counter() - wall0)
     if result.stop_reason == "interrupted":  # the integrator keeps what it has on Ctrl-C; a sample must not
         raise KeyboardInterrupt
-    return reduce_result(result, task, context.alpha_limit_rad, time.perf_counter() - wall0)
+    out = reduce_result(result, task, context.alpha_limit_rad, time.perf_counter() - wall0)
+    return replace(out, violated=True) if static_instability(sc.satellite.derived()) is not None else out
 
 
 def reduce_result(result, task: SampleTask, alpha_limit_rad: float, wall_s: float) -> SampleOutcome:
@@ -279,6 +288,7 @@ class MonteCarloSummary:
     start_altitude_m: float = math.nan  # the base scenario's (a dispersed altitude varies per sample)
     wall_s: float = 0.0
     extra: dict = field(default_factory=dict)
+    unstable: Optional[str] = None  # why the nominal design is statically unstable (None: it is stable)
 
     @property
     def top_drivers(self) -> tuple[Sensitivity, ...]:
@@ -318,7 +328,7 @@ def summarise(plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partia
         resonance_probability={r: c / n_valid for r, c in sorted(ratios.items(), key=lambda kv: -kv[1])},
         sensitivity=tuple(sens), invalid_reasons=reasons, seed=plan.seed, sampling=plan.sampling,
         fingerprint=plan.fingerprint, duration_s=plan.duration_s, start_altitude_m=plan.start_altitude_m,
-        wall_s=wall_s)
+        wall_s=wall_s, unstable=plan.unstable)
 
 
 def run_montecarlo(plan: MonteCarloPlan, *, workers: Optional[int] = None, scheduler: Optional[str] = None,

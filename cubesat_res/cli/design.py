@@ -162,7 +162,7 @@ def check(
                                  + ", ".join(f"{lv} {'clear' if r.passed else f'FAIL ({len(r.violations)})'}"
                                              for lv, _, r in per_level)
                                  + ("" if not failing else f"; report for {failing[0][0]} activity:"), report])
-    if not result.passed:  # say what would pass
+    if not result.passed and result.unstable is None:  # say what would pass
         from cubesat_res.analysis.check_advice import advise
         from cubesat_res.outputs.check_advice_report import advice_dict, advice_text
 

@@ -115,6 +115,17 @@ def montecarlo_cmd(
         raise run.interrupt
 
 
+def _fail_unstable(name: str, method: str, reason: str, fmt: str) -> None:
+    """The verdict of a ``check`` method on a statically unstable design: FAIL (exit 1) before any run."""
+    import json
+
+    if fmt == "json":
+        _emit(json.dumps(dict(passed=False, method=method, reason=reason), ensure_ascii=False), None)
+    else:
+        _emit(f"{name}: FAIL: {reason} (no {method} run needed: it tumbles whatever the spin)", None)
+    raise typer.Exit(1)
+
+
 def _check_monte_carlo(design: Path, fmt: str) -> None:
     """``check --method monte-carlo``: exit 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
     import json
@@ -129,6 +140,8 @@ def _check_monte_carlo(design: Path, fmt: str) -> None:
         raise ScenarioError(f"{design}: requirements.max_violation_probability: needed by --method monte-carlo "
                             "(a probability in [0, 1])")
     plan = plan_montecarlo(sc, str(design))
+    if plan.unstable is not None:
+        _fail_unstable(sc.name, "monte-carlo", plan.unstable, fmt)
     update, stop = _mc_progress(plan.samples, False)
     try:
         outcomes = run_montecarlo(plan, on_batch=update)
@@ -247,6 +260,8 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
         raise ScenarioError(f"--margin: must be in [0, 100) %, got {m * 100:g}")
     plan = plan_atlas(sc, str(design), altitude_km=(a_lo, a_hi, alt_step),
                       spin_deg_s=(s_lo * (1.0 - m), s_hi * (1.0 + m), spin_step))
+    if plan.unstable is not None:
+        _fail_unstable(sc.name, "atlas", plan.unstable, fmt)
     update, stop = _atlas_progress(plan.n_cells, False)
     wall0 = time.perf_counter()
     try:

@@ -192,6 +192,34 @@ def relative_axial_inertia(sat: SatelliteParams) -> float:
     return float(sat.inertia_kg_m2[0, 0]) / sat.transverse_inertia_kg_m2
 
 
+#: Why a design with Δx ≤ 0 has no resonance analysis: it is not stabilised at all.
+STATIC_INSTABILITY = "statically unstable: Δx ≤ 0, the aerodynamic torque does not restore"
+
+
+def static_instability(sat: SatelliteParams) -> str | None:
+    """Why the design is not aerodynamically stable, or None when it is (Barinova et al. 2021, eq. (10)).
+
+    The restoring coefficient m0 = −c0 q S Δx / I_n of eq. (10) is negative (restoring) only for
+    Δx > 0 (centre of mass ahead of the geometric centre, towards the front face); with m_nk > 0
+    (eq. (17)) ω_a exists exactly then. With Δx ≤ 0 there is no ω_a, hence no critical rate, and
+    the satellite tumbles whatever its spin.
+
+    Parameters
+    ----------
+    sat : SatelliteParams
+        Uses Δx [m] (body x, from the geometric centre to the centre of mass).
+
+    Returns
+    -------
+    str or None
+        ``"statically unstable: Δx ≤ 0, …"`` with the value of Δx [m], or None.
+    """
+    dx = float(sat.com_offset_m[0])
+    if dx > 0.0:
+        return None
+    return f"{STATIC_INSTABILITY} (Δx = {dx * 100:+.3g} cm)"
+
+
 def omega_a_rad_s(altitude_m, density_kg_m3, sat: SatelliteParams):
     """Aerodynamic frequency ω_a = sqrt(−m0 m_nk) [rad/s] (Barinova et al. 2021, eqs (10), (17), (27)).
 

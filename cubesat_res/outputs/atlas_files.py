@@ -99,7 +99,7 @@ def atlas_dict(result) -> dict:
                     resonant=result.resonant_cells),
         bands=[band_row(b) for b in result.bands],
         clear_spin_windows_deg_s=[[lo * _DEG, hi * _DEG] for lo, hi in result.clear_windows_rad_s],
-        wall_s=result.wall_s, **result.extra)
+        statically_unstable=p.unstable, wall_s=result.wall_s, **result.extra)
 
 
 def bands_text(result) -> str:
@@ -111,6 +111,8 @@ def bands_text(result) -> str:
             f"at fixed altitude; {done}/{p.n_cells} cells" + (" (PARTIAL: interrupted)" if result.partial else "")
             + f", {result.resonant_cells} resonant (growth > {p.growth_rad * _DEG:g}°)")
     lines = [head]
+    if p.unstable is not None:
+        lines.append(f"design {p.unstable}: no spin is safe (it tumbles whatever the spin)")
     if not result.bands:
         lines.append("no resonant band")
     else:

@@ -97,7 +97,7 @@ def summary_dict(s) -> dict:
         alpha_max_quantiles_deg={k: v * _DEG for k, v in s.alpha_max_quantiles_rad.items()},
         sensitivity=[dict(path=x.path, spearman_alpha_max=x.spearman_alpha_max,
                           p_violation_by_quartile=x.quartiles) for x in s.sensitivity],
-        invalid_reasons=s.invalid_reasons, wall_s=s.wall_s, **s.extra)
+        invalid_reasons=s.invalid_reasons, statically_unstable=s.unstable, wall_s=s.wall_s, **s.extra)
 
 
 def summary_text(s) -> str:
@@ -107,6 +107,9 @@ def summary_text(s) -> str:
              + (" (PARTIAL: interrupted)" if s.partial else "")
              + f", {s.valid} valid, {s.invalid} invalid; {s.sampling} sampling, seed {s.seed}, "
              f"{s.duration_s:g} s each, alpha limit {s.alpha_limit_rad * _DEG:g} deg"]
+    if s.unstable is not None:
+        lines.append(f"nominal design {s.unstable}: it tumbles whatever the dispersions "
+                     "(a sample with Δx ≤ 0 counts as a violation)")
     if s.valid:
         lines.append("alpha max quantiles [deg]: " + ", ".join(f"{k} {v:.1f}" for k, v in q.items()))
     for r, p in list(s.resonance_probability.items())[:6]:

@@ -143,6 +143,7 @@ def check_json(result: CheckResult) -> str:
         "satellite": result.satellite,
         "atmosphere": result.atmosphere,
         "passed": result.passed,
+        "reason": result.unstable,
         "spin_deg_s": [round(rad_to_deg(result.spin_rad_s[0]), 9), round(rad_to_deg(result.spin_rad_s[1]), 9)],
         "altitude_km": [result.altitude_m[0] / 1000.0, result.altitude_m[1] / 1000.0],
         "precession": list(result.precessions),
@@ -158,6 +159,9 @@ def check_text(result: CheckResult) -> str:
     a, b = (x / 1000.0 for x in result.altitude_m)
     lines = [f"{result.satellite}: spin {lo:g}–{hi:g} °/s, altitude {a:g}–{b:g} km, "
              f"precession {'+'.join(result.precessions)}, margin {100 * result.margin:g} %"]
+    if result.unstable is not None:
+        lines.append(f"FAIL: {result.unstable}; no critical rate exists (there is no ω_a)")
+        return "\n".join(lines) + "\n"
     if result.passed:
         lines.append("PASS: no excitable critical curve comes within the margin of the spin band")
     else:
