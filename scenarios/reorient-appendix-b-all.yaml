@@ -15,3 +15,4 @@ control:
   from: {alpha_deg: 180, rate_deg_s: 2}
   to:   {alpha_deg: 0, rate_deg_s: 0}
   duration_s: 1400          # inverse and min-energy; time-optimal finds its own
+  target_turns: as_written  # the book goes to exactly 0° (360° would be reached first: 158 s, not 434 s)

@@ -74,6 +74,7 @@ class ReorientProblem:
     duration_s: float | None = None
     name: str = "reorient"
     altitude_m: float | None = None
+    target_turns: int = 0  # k of the planned target α^T + 2πk against the one written (information only)
 
     def __post_init__(self):
         if not self.max_torque_Nm > 0.0:
@@ -164,13 +165,41 @@ def problem_from_scenario(scenario) -> ReorientProblem:
         raise ScenarioError(f"{scenario.name}: reorient needs control.mode: reorient "
                             f"(got control.mode: {getattr(ctl, 'mode', None)})")
     coeff = planar_coefficients(scenario)
-    return ReorientProblem(
+    p = ReorientProblem(
         alpha0_rad=ctl.from_.alpha_rad, rate0_rad_s=ctl.from_.rate_rad_s,
         alpha_target_rad=ctl.to.alpha_rad, rate_target_rad_s=ctl.to.rate_rad_s,
         max_torque_Nm=float(ctl.max_torque_Nm), transverse_inertia_kg_m2=float(coeff.transverse_inertia_kg_m2),
         k_a_per_s2=float(coeff.k_a_per_s2), k_g_per_s2=float(coeff.k_g_per_s2),
         duration_s=None if ctl.duration_s is None else float(ctl.duration_s),
         name=scenario.name, altitude_m=float(coeff.altitude_m))
+    return nearest_equivalent_target(p) if ctl.target_turns == "nearest" else p
+
+
+def nearest_equivalent_target(p: ReorientProblem) -> ReorientProblem:
+    """The problem with its target α^T replaced by the equivalent α^T + 2πk (α is an angle: modulo 2π) that
+    the time-optimal double-integrator program (T 3.17–3.28) reaches first.
+
+    The candidates are the k nearest to the start angle and to the stopping point α0 + α0'|α0'|/(2a),
+    a = u_max/J_n, each with its neighbours: a satellite that cannot stop before it has turned ten times
+    is planned to the equivalent it reaches, not unwound back. Every method then plans to the same target,
+    so their table compares one manoeuvre. Ties go to the smaller |k|.
+    """
+    two_pi = 2.0 * np.pi
+    a = p.control_accel_rad_s2
+    stop = p.alpha0_rad + p.rate0_rad_s * abs(p.rate0_rad_s) / (2.0 * a)
+    centres = {int(np.round((x - p.alpha_target_rad) / two_pi)) for x in (p.alpha0_rad, stop)}
+    ks = sorted({c + d for c in centres for d in (-1, 0, 1)}, key=abs)
+
+    def t_star(k: int) -> float:
+        return rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad + two_pi * k,
+                                       p.rate_target_rad_s, p.max_torque_Nm, p.transverse_inertia_kg_m2).duration_s
+
+    best = min(ks, key=lambda k: (t_star(k), abs(k)))
+    if best == 0:
+        return p
+    from dataclasses import replace
+
+    return replace(p, alpha_target_rad=p.alpha_target_rad + two_pi * best, target_turns=p.target_turns + best)
 
 
 def _required_duration(p: ReorientProblem, method: str) -> float:

@@ -266,7 +266,8 @@ def fly_method(setup: SpatialSetup, p: ReorientProblem, r: MethodResult, *, spin
     tilt = np.arcsin(np.clip(b[:, 0, 1], -1.0, 1.0))
     torque = _control_torque(dyn.CONTROL_LAWS[law], t, y, params)
     power = np.einsum("ij,ij->i", y[:, 4:7], torque)
-    ea, er, et = float(theta[-1] - p.alpha_target_rad), float(rate[-1] - p.rate_target_rad_s), float(tilt[-1])
+    ea = float(math.remainder(theta[-1] - p.alpha_target_rad, 2.0 * math.pi))  # α is modulo 2π: a turn more arrives too
+    er, et = float(rate[-1] - p.rate_target_rad_s), float(tilt[-1])
     box = setup.box
     reached = abs(ea) <= box.alpha_rad and abs(et) <= box.alpha_rad and abs(er) <= box.rate_rad_s
     tr = r.trajectory
@@ -286,6 +287,26 @@ def fly(setup: SpatialSetup, planar: ReorientResult) -> SpatialReorientResult:
     """Fly every method of ``planar`` on the spatial model."""
     flights = {key: fly_method(setup, planar.problem, r) for key, r in planar.methods.items()}
     return SpatialReorientResult(planar.problem, setup.box, flights)
+
+
+def missed_lines(result: SpatialReorientResult, method: str) -> list[str]:
+    """``MISSED:`` lines when the spatial flight fails its verdict (exit 1), else an empty list.
+
+    The rule of :func:`cubesat_res.analysis.reorient.verdict`: a single method fails when its flight misses the
+    target box; ``all`` fails when every flight of :data:`~cubesat_res.analysis.reorient.VERDICT_METHODS` misses
+    (``inverse-at-time-optimal`` breaks the torque limit by design and does not count).
+    """
+    from cubesat_res.analysis.reorient import VERDICT_METHODS
+
+    keys = [method] if method != "all" else [k for k in VERDICT_METHODS if k in result.flights]
+    missed = [result.flights[k] for k in keys if k in result.flights and not result.flights[k].reached]
+    if not missed or len(missed) < len(keys):
+        return []
+    deg = 180.0 / math.pi
+    return [f"MISSED: {result.problem.name}: {f.method} flown on the spatial model misses the target box "
+            f"(alpha error {f.final_alpha_error_rad * deg:+.4g} deg, rate error {f.final_rate_error_rad_s * deg:+.4g} "
+            f"deg/s, tilt {f.final_tilt_rad * deg:+.4g} deg; box {result.box.alpha_rad * deg:g} deg, "
+            f"{result.box.rate_rad_s * deg:g} deg/s)" for f in missed]
 
 
 def largest_spin(setup: SpatialSetup, p: ReorientProblem, r: MethodResult, *, max_spin_rad_s: float,

@@ -115,15 +115,20 @@ def reorient_cmd(
             lines = [tables.reorient_text(result, summary, method.value)]
             lines.append(f"wrote {json_path}, {mcap_path}, " + ", ".join(str(p) for p in pngs if p is not None))
             _emit("\n".join(lines), None)
+    missed: list[str] = []
     if (fly.value if fly is not None else sc.control.verify) == "spatial":
-        _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text")
+        missed = _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text", method.value)
     message = verdict(result)
     if message is not None:
         raise InfeasibleError(message)
+    if missed:
+        typer.echo("\n".join(missed), err=True)
+        raise typer.Exit(1)
 
 
-def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool) -> None:
-    """reorient --fly spatial: fly every method on the spatial model; MCAP per method, chart, spatial-summary.json."""
+def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool, method: str) -> list[str]:
+    """reorient --fly spatial: fly every method on the spatial model; MCAP per method, chart, spatial-summary.json.
+    Returns the ``MISSED:`` lines of a failed flight verdict (empty when it passes)."""
     import math
 
     from cubesat_res.analysis import reorient_spatial as rs
@@ -150,3 +155,4 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
     paths.append(write_json_atomic(out_dir / "spatial-summary.json", spatial_summary(spatial, scans)))
     if echo:
         _emit("\n".join(spatial_lines(spatial, scans) + ["wrote " + ", ".join(str(p) for p in paths)]), None)
+    return rs.missed_lines(spatial, method)

@@ -170,6 +170,9 @@ class ControlReorient(_Model):
     from_: BoundaryState = Field(alias="from", description="initial state")
     to: BoundaryState = Field(description="final state")
     duration_s: PositiveFloat | None = Field(None, description="manoeuvre time T [s] (inverse and min-energy)")
+    target_turns: Literal["nearest", "as_written"] = Field(
+        "nearest", description="nearest: α is modulo 360°, plan every method to the equivalent α^T + k·360° the "
+        "time-optimal program reaches first; as_written: exactly α^T as given (no wrapping)")
     verify: Literal["planar", "spatial"] = Field(
         "planar", description="spatial: also fly the programs on the spatial model of simulate (reorient --fly spatial)")
     target_box: ReorientTargetBox = Field(default_factory=ReorientTargetBox,

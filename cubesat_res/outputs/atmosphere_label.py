@@ -14,8 +14,17 @@ def atmosphere_label(describe: dict) -> str:
     """
     model = str(describe.get("model", "?"))
     if model == "nrlmsis":
-        return (f"nrlmsis (F10.7 = {describe.get('f107'):g} sfu, F10.7a = {describe.get('f107a'):g} sfu, "
-                f"Ap = {describe.get('ap'):g}, {describe.get('date')} UTC, "
+        level = describe.get("activity")
+        if level is not None:  # a preset: its indices (ECSS-E-ST-10-04C Table 6-3)
+            from cubesat_res.constants import SOLAR_ACTIVITY_PRESETS
+
+            f107, f107a, ap = SOLAR_ACTIVITY_PRESETS[level]
+            preset = f"{level} solar activity: "
+        else:
+            f107, f107a, ap = describe.get("f107"), describe.get("f107a"), describe.get("ap")
+            preset = ""
+        return (f"nrlmsis ({preset}F10.7 = {f107:g} sfu, F10.7a = {f107a:g} sfu, "
+                f"Ap = {ap:g}, {str(describe.get('date')).removesuffix('Z')} UTC, "
                 f"lat {describe.get('latitude_deg', 0.0):g}°, lon {describe.get('longitude_deg', 0.0):g}°)")
     if model == "table":
         alt = describe.get("altitude_km") or ()

@@ -221,6 +221,7 @@ def reorient_summary(result: ReorientResult) -> dict:
         "problem": {
             "from": {"alpha_deg": rad_to_deg(p.alpha0_rad), "rate_deg_s": rad_to_deg(p.rate0_rad_s)},
             "to": {"alpha_deg": rad_to_deg(p.alpha_target_rad), "rate_deg_s": rad_to_deg(p.rate_target_rad_s)},
+            "target_turns": p.target_turns,
             "duration_s": p.duration_s,
             "max_torque_Nm": p.max_torque_Nm,
             "transverse_inertia_kg_m2": p.transverse_inertia_kg_m2,
@@ -237,7 +238,7 @@ def reorient_summary(result: ReorientResult) -> dict:
             "duration_s": inv.duration_s,
             "bang_bang_energy_N2m2s": e_bb,
             "inverse_energy_N2m2s": inv.energy_N2m2s,
-            "inverse_energy_saving_percent": 100.0 * (e_bb - inv.energy_N2m2s) / e_bb,
+            "inverse_energy_saving_percent": 100.0 * (e_bb - inv.energy_N2m2s) / e_bb,  # < 0: it needs more
             "note": "inverse dynamics vs the analytic bang-bang at the same (time-optimal) duration; "
                     "the inverse program breaks the torque limit there (feasible: false)",
         }

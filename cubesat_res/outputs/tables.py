@@ -226,6 +226,11 @@ def reorient_text(result, summary: dict[str, Any], method: str) -> str:
     widths = [max(len(r[i]) for r in rows) for i in range(len(REORIENT_TABLE_COLUMNS))]
     lines = [f"{problem.name}: reorientation, --method {method} (k_a = {problem.k_a_per_s2:.4g} 1/s^2, "
              f"|k_g| = {problem.k_g_per_s2:.4g} 1/s^2, u_max = {problem.max_torque_Nm:.4g} N m)"]
+    if problem.target_turns:
+        k = problem.target_turns
+        lines.append(f"target alpha = {rad_to_deg(problem.alpha_target_rad) - 360.0 * k:g} deg planned as its equivalent "
+                     f"{rad_to_deg(problem.alpha_target_rad):g} deg ({k:+d} turn{'s' if abs(k) > 1 else ''}: the one "
+                     "the time-optimal program reaches first; control.target_turns: as_written keeps it)")
     lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
     for key, r in result.methods.items():
         d = r.details
@@ -242,7 +247,7 @@ def reorient_text(result, summary: dict[str, Any], method: str) -> str:
                          f"{'yes' if r.feasible else 'NO'}")
     cmp = summary.get("comparison")
     if cmp:
-        lines.append(f"at T = {cmp['duration_s']:.2f} s inverse dynamics needs "
-                     f"{cmp['inverse_energy_saving_percent']:.1f} % less energy than the bang-bang "
-                     f"(but breaks the torque limit)")
+        saving = cmp["inverse_energy_saving_percent"]
+        lines.append(f"at T = {cmp['duration_s']:.2f} s inverse dynamics needs {abs(saving):.1f} % "
+                     f"{'less' if saving >= 0 else 'more'} energy than the bang-bang (but breaks the torque limit)")
     return "\n".join(lines)
