@@ -4,7 +4,8 @@ The critical curves are those of Barinova et al. 2021, eq. (29) (see :mod:`cubes
 only the design's excitable ratios count. The distance of the latest sample's spin ω_x from a critical
 rate ω_c is the one ``check`` uses with the band [ω_x, ω_x]: |ω_c − ω_x| / ω_x. The trend is a
 least-squares straight line of altitude and of ω_x against time over the last ``window_s``; the track
-is extrapolated along it from the fitted values at the last sample, and a crossing is where
+is extrapolated with its slopes from the latest sample itself (not from the line's value there, which
+lags a curving track, e.g. an accelerating decay), and a crossing is where
 ω_x(t) − ω_c(H(t)) changes sign within the horizon. The spin is taken as |ω_x| (eq. (29) gives
 positive rates).
 
@@ -30,9 +31,42 @@ DAY_S = 86400.0
 _PREDICTION_POINTS = 4001
 
 
+#: A fit is poor when its line explains less than this share of the variance (R²) ...
+POOR_FIT_R2 = 0.9
+#: ... or the latest sample is more than this many RMS residuals off the line (the track curves away),
+#: in both cases only when the trend is resolved (the line's change over the window exceeds the RMS residual).
+POOR_FIT_LAST_RESIDUALS = 2.0
+
+
+@dataclass(frozen=True)
+class FitQuality:
+    """How well one straight line fits its samples: R² [-], RMS residual and the latest sample's residual
+    [the quantity's unit], the line's change over the window [same unit]; NaN with fewer than 3 samples."""
+
+    r2: float = float("nan")
+    rms_residual: float = float("nan")
+    last_residual: float = float("nan")
+    change: float = float("nan")
+
+    @property
+    def poor(self) -> bool:
+        if not np.isfinite(self.r2) or not abs(self.change) > self.rms_residual:
+            return False
+        return bool(self.r2 < POOR_FIT_R2 or abs(self.last_residual) > POOR_FIT_LAST_RESIDUALS * self.rms_residual)
+
+
+def _quality(tt: np.ndarray, y: np.ndarray, slope: float, intercept: float) -> FitQuality:
+    if tt.size < 3:
+        return FitQuality()
+    res = y - (intercept + slope * tt)
+    ss_tot = float(np.sum((y - y.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else 1.0
+    return FitQuality(r2, float(np.sqrt(np.mean(res**2))), float(res[-1]), float(slope * (tt[-1] - tt[0])))
+
+
 @dataclass(frozen=True)
 class Trend:
-    """Straight-line fit over the trend window, evaluated at the last sample.
+    """Straight-line fit over the trend window; the track starts from the latest sample with its slopes.
 
     Attributes
     ----------
@@ -43,9 +77,11 @@ class Trend:
     span_s : float
         Time covered by those samples [s].
     altitude_m, omega_x_rad_s : float
-        Fitted altitude [m] and |ω_x| [rad/s] at the last sample.
+        Latest sample's altitude [m] and |ω_x| [rad/s]: where the extrapolation starts.
     altitude_rate_m_s, omega_x_rate_rad_s2 : float
         Slopes [m/s], [rad/s^2].
+    altitude_fit, omega_x_fit : FitQuality
+        Quality of the two lines (:attr:`poor_fits` names the poor ones).
     """
 
     window_s: float
@@ -55,6 +91,13 @@ class Trend:
     omega_x_rad_s: float
     altitude_rate_m_s: float
     omega_x_rate_rad_s2: float
+    altitude_fit: FitQuality = FitQuality()
+    omega_x_fit: FitQuality = FitQuality()
+
+    @property
+    def poor_fits(self) -> tuple[str, ...]:
+        """"altitude" and/or "omega_x" when that line fits poorly (see :data:`POOR_FIT_R2`)."""
+        return tuple(n for n, q in (("altitude", self.altitude_fit), ("omega_x", self.omega_x_fit)) if q.poor)
 
 
 @dataclass(frozen=True)
@@ -113,7 +156,8 @@ class MonitorResult:
 
 
 def fit_trend(t_s: np.ndarray, altitude_m: np.ndarray, omega_x_rad_s: np.ndarray, window_s: float) -> Trend:
-    """Least-squares lines of altitude and ω_x over the samples with t ≥ t_last − window_s.
+    """Least-squares lines of altitude and ω_x over the samples with t ≥ t_last − window_s: their slopes and
+    quality, with the latest sample as the start of the extrapolation.
 
     Parameters
     ----------
@@ -133,7 +177,8 @@ def fit_trend(t_s: np.ndarray, altitude_m: np.ndarray, omega_x_rad_s: np.ndarray
         return Trend(window_s, int(tt.size), 0.0, float(hh[-1]), float(ww[-1]), 0.0, 0.0)
     a = np.vstack([tt, np.ones_like(tt)]).T
     (vh, h0), (vw, w0) = np.linalg.lstsq(a, np.vstack([hh, ww]).T, rcond=None)[0].T
-    return Trend(window_s, int(tt.size), float(-tt[0]), float(h0), float(w0), float(vh), float(vw))
+    return Trend(window_s, int(tt.size), float(-tt[0]), float(hh[-1]), float(ww[-1]), float(vh), float(vw),
+                 _quality(tt, hh, float(vh), float(h0)), _quality(tt, ww, float(vw), float(w0)))
 
 
 def sample_precession(omega_rel_rad_s: np.ndarray, alpha_rad: float, phi_rad: float, ix_bar: float) -> str | None:
@@ -201,7 +246,7 @@ def predict_crossings(sat: SatelliteParams, density_function: Callable[[np.ndarr
                       ) -> tuple[tuple[Crossing, ...], np.ndarray, np.ndarray, np.ndarray, str]:
     """First meeting of the extrapolated track with each excitable curve within ``horizon_s``.
 
-    The track is H(t) = H0 + H' t, ω_x(t) = |ω0 + ω' t| from the fit at the last sample (t = 0); it
+    The track is H(t) = H0 + H' t, ω_x(t) = |ω0 + ω' t| from the latest sample (t = 0) with the fit's slopes; it
     stops at the atmosphere model's range (``floor_m``, ``ceiling_m`` [m]). Returns the crossings
     (sorted by time), the predicted track (t [s], H [m], ω_x [rad/s]) and why it ends
     ("horizon" | "altitude range").

@@ -196,7 +196,8 @@ class SimulationLog:
     epoch_ns : int
         Log time of t = 0 [ns since the Unix epoch].
     log_every : int
-        Log every ``log_every``-th output sample (``--log-step`` / ``output_step_s``).
+        Log every ``log_every``-th output sample (``--log-step`` / ``output_step_s``); the run's last
+        sample is always logged (by :meth:`finish`), so the log ends at the final state.
     box_m : tuple of float, optional
         Satellite box (x, y, z) [m] for ``/scene``; no ``/scene`` without it.
     """
@@ -212,6 +213,7 @@ class SimulationLog:
         self._k = 0  # global index of the next output sample
         self._next_scene_ns = self.epoch_ns
         self.messages = 0
+        self._unlogged_last = None  # the latest block when its last sample was not logged
 
     def __call__(self, chunk, windows) -> None:
         import orjson
@@ -221,6 +223,7 @@ class SimulationLog:
             k = self._k + np.arange(chunk.size)
             self._k += chunk.size
             idx = np.flatnonzero(k % self.every == 0)
+            self._unlogged_last = chunk if k[-1] % self.every else None
             if idx.size:
                 t = times_ns(chunk.t_s[idx], self.epoch_ns)
                 n = idx.size
@@ -249,6 +252,15 @@ class SimulationLog:
         self.messages += len(p)
 
     def finish(self):
+        last = self._unlogged_last
+        if last is not None:  # the final state, also when the log step does not divide the run
+            idx = np.array([last.t_s.size - 1])
+            t = times_ns(last.t_s[idx], self.epoch_ns)
+            self.log.write_block(np.array([self.c_state, self.c_tf]), np.concatenate([t, t]),
+                                 [*state_payloads(last, idx),
+                                  *tf_payloads(t, np.round(last.quaternion[idx], LOG_DECIMALS["quaternion"]))])
+            self.messages += 2
+            self._unlogged_last = None
         return self.log.finish()
 
     def abort(self) -> None:

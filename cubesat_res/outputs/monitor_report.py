@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
 from cubesat_res.analysis.monitor import DAY_S, MonitorResult
@@ -29,7 +30,9 @@ def monitor_dict(r: MonitorResult) -> dict[str, Any]:
                            "distance_pct": round(100.0 * d.distance, 3)} for d in r.within_margin],
         "trend": {"window_days": tr.window_s / DAY_S, "samples": tr.n_samples, "span_days": tr.span_s / DAY_S,
                   "altitude_km_per_day": tr.altitude_rate_m_s * DAY_S / 1e3,
-                  "omega_x_deg_s_per_day": rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S)},
+                  "omega_x_deg_s_per_day": rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S),
+                  "altitude_r2": _finite(tr.altitude_fit.r2), "omega_x_r2": _finite(tr.omega_x_fit.r2),
+                  "poor_fit": list(tr.poor_fits)},
         "horizon_days": r.horizon_s / DAY_S,
         "prediction_days": r.prediction_end_s / DAY_S,
         "prediction_stop": r.prediction_stop,
@@ -38,6 +41,21 @@ def monitor_dict(r: MonitorResult) -> dict[str, Any]:
                        "omega_x_deg_s": round(rad_to_deg(c.omega_x_rad_s), 6)} for c in r.crossings],
         "bad_rows": [{"line": b.line, "reason": b.reason} for b in r.bad_rows],
     }
+
+
+def _finite(x: float):
+    return float(x) if math.isfinite(x) else None
+
+
+def _poor_fit_line(tr) -> str:
+    parts = []
+    for name in tr.poor_fits:
+        q = tr.altitude_fit if name == "altitude" else tr.omega_x_fit
+        scale, unit = (1e-3, "km") if name == "altitude" else (180.0 / math.pi, "°/s")
+        parts.append(f"{name} R² = {q.r2:.3f}, latest sample {q.last_residual * scale:+.4g} {unit} off the line "
+                     f"(RMS residual {q.rms_residual * scale:.3g} {unit})")
+    return ("  warning: the straight-line trend fits poorly (" + "; ".join(parts)
+            + "): the track curves, the predicted crossings are uncertain; try a shorter --window")
 
 
 def monitor_json(r: MonitorResult) -> str:
@@ -63,6 +81,8 @@ def monitor_text(r: MonitorResult) -> str:
     lines.append(f"trend over {tr.span_s / DAY_S:.3g} days ({tr.n_samples} samples, window {tr.window_s / DAY_S:g} days): "
                  f"altitude {tr.altitude_rate_m_s * DAY_S / 1e3:+.3f} km/day, "
                  f"omega_x {rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S):+.5f} °/s per day")
+    if tr.poor_fits:
+        lines.append(_poor_fit_line(tr))
     if r.crossings:
         for c in r.crossings:
             lines.append(f"  meets {c.ratio_label} {c.precession} in {c.t_from_last_s / DAY_S:.2f} days at "
