@@ -113,7 +113,7 @@ def test_bands_are_contiguous_runs_per_altitude_and_clear_windows_their_compleme
     crit = atlas.eq29_rate_rad_s("3/4", "reverse", 310e3, sat, sc.environment.atmosphere.density_function())
     assert bands[2].eq29_rate_rad_s == crit and 0.3 < crit / DEG < 0.4
     windows = [(round(a / DEG, 9), round(b / DEG, 9)) for a, b in clear_windows(plan, _synthetic(plan, resonant))]
-    assert windows == [(0.30, 0.32), (0.36, 0.37), (0.39, 0.39)]
+    assert windows == [(0.30, 0.32), (0.36, 0.37)]  # 0.39 alone (one cell) is no window
     # a missing cell breaks a band and is never "clear"
     partial = [o for o in _synthetic(plan, resonant) if o.index != 4]
     assert [b.cells for b in find_bands(plan, partial, sat, sc.environment.atmosphere.density_function())][:2] == [1, 1]
@@ -266,17 +266,18 @@ def test_fig04_lambda_zero_band_lies_below_eq29():
 
 
 def test_a_band_stepping_across_altitudes_blocks_the_spins_between_its_steps(tmp_path):
-    """The 3/4 band drops with altitude: at 300 km in 0.36–0.37, at 310 km in 0.33–0.34. On a 10 km grid the spin
-    0.35 is non-resonant at both, but the band crosses it in between, so it is not a clear window."""
+    """The 3/4 band drops with altitude: at 300 km in 0.36–0.37, at 310 km in 0.32–0.33. On a 10 km grid the
+    spins 0.34–0.35 are non-resonant at both, but the band crosses them in between, so they are no clear window
+    (two cells: a window of the minimum width if the bands were ignored)."""
     sc = load_scenario(write(tmp_path, "h"))
     plan = plan_atlas(sc, "h", altitude_km=(300, 310, 10), spin_deg_s=(0.30, 0.40, 0.01), duration_s=100)
     n = len(plan.spins_deg_s)
-    cells = _synthetic(plan, {6, 7, n + 3, n + 4})
+    cells = _synthetic(plan, {6, 7, n + 2, n + 3})
     rho = sc.environment.atmosphere.density_function()
     bands = find_bands(plan, cells, sc.satellite.derived(), rho)
     windows = [(round(a / DEG, 9), round(b / DEG, 9)) for a, b in clear_windows(plan, cells, bands)]
-    assert windows == [(0.30, 0.32), (0.38, 0.40)]
-    assert len(clear_windows(plan, cells)) == 3  # without the bands: 0.35 looks clear on the grid
+    assert windows == [(0.30, 0.31), (0.38, 0.40)]
+    assert len(clear_windows(plan, cells)) == 3  # without the bands: 0.34–0.35 looks clear on the grid
 
 
 @pytest.mark.slow  # > 2 s (a subprocess, a Dask cluster or a long run); CI runs it

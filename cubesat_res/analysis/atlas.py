@@ -64,7 +64,9 @@ class CellOutcome:
     attack-angle frequency); ``locked_ratio``/``locked_precession`` the resonance the detector
     flags that explains the cell ("" if none): of the flagged events, an excitable one (a ratio whose
     causes the design has — only those can drive a resonance) before a non-excitable one, and of
-    those the one with the largest α growth; ``precession`` the type at t = 0 (P eq. (6)).
+    those the one with the largest α growth; ``precession`` the type at t = 0 (P eq. (6));
+    ``late_growth_rad`` the robust growth of :func:`late_growth` (late windows' α amplitude against the
+    early ones'); ``resonant`` the rule of :func:`is_resonant`.
     """
 
     index: int
@@ -80,6 +82,8 @@ class CellOutcome:
     precession: str = ""
     resonant: bool = False
     wall_s: float = 0.0
+    late_growth_rad: float = math.nan
+    locked_excitable: bool = False
 
 
 @dataclass(frozen=True)
@@ -235,6 +239,44 @@ def evaluate_cell(context: AtlasContext, task: CellTask) -> CellOutcome:
     return reduce_cell(result, task, context.growth_rad, time.perf_counter() - wall0)
 
 
+#: Share of the run's windows that make the early baseline and the late amplitude of :func:`late_growth`.
+LATE_SHARE = 0.25
+#: The late growth must also exceed this many times the window-to-window scatter of the early α amplitudes.
+NOISE_FACTOR = 3.0
+
+
+def late_growth(windows) -> tuple[float, float]:
+    """Robust α growth of a run [rad] and its noise [rad].
+
+    The median α max of the last quarter of the detector's windows minus the median α max of the first
+    quarter (at least one window each): the amplitude the cell settles to against the one it started with,
+    not against the single first attack-angle period (which is low or high by the phase of the start).
+    The noise is the median absolute deviation of the early windows' α max. NaN, NaN with fewer than two windows.
+    """
+    a = np.array([w.alpha_max_rad for w in windows], dtype=float)
+    a = a[np.isfinite(a)]
+    if a.size < 2:
+        return math.nan, math.nan
+    n = max(1, int(round(LATE_SHARE * a.size)))
+    early, late = a[:n], a[-n:]
+    return float(np.median(late) - np.median(early)), float(np.median(np.abs(early - np.median(early))))
+
+
+def is_resonant(growth_rad: float, locked_excitable: bool, late_rad: float, noise_rad: float,
+                threshold_rad: float) -> bool:
+    """A cell is resonant when it has a physical signature (docs/model.md, atlas):
+
+    - it is locked to an excitable ratio (a detector event whose ratio the design can drive) and α max
+      grows more than the threshold above the first period's; or
+    - its robust growth (:func:`late_growth`) exceeds the threshold and ``NOISE_FACTOR`` times its noise.
+
+    Growth alone against the first period (no lock, no late growth) is not a resonance.
+    """
+    if locked_excitable and growth_rad > threshold_rad:
+        return True
+    return bool(np.isfinite(late_rad) and late_rad > threshold_rad and late_rad > NOISE_FACTOR * noise_rad)
+
+
 def reduce_cell(result, task: CellTask, growth_rad: float, wall_s: float) -> CellOutcome:
     """The :class:`CellOutcome` of a :class:`~cubesat_res.analysis.simulate.SimulationResult`."""
     from cubesat_res.analysis.detect import attack_angle_frequency, first_period_alpha_max, proper_rotation_rate
@@ -245,11 +287,15 @@ def reduce_cell(result, task: CellTask, growth_rad: float, wall_s: float) -> Cel
     om = attack_angle_frequency(result.t_s, result.alpha_rad)
     lam = proper_rotation_rate(result.t_s, result.phi_rad) if result.t_s.size >= 2 else math.nan
     first = max(det.events, key=lambda e: (e.excitable is True, e.growth_rad)) if det.events else None
+    locked = first is not None and first.excitable is True
+    late, noise = late_growth(det.windows)
     return CellOutcome(index=task.index, altitude_m=task.altitude_km * 1e3, spin_rad_s=deg_to_rad(task.spin_deg_s),
                        alpha_max_rad=amax, alpha_growth_rad=float(growth),
                        lambda_over_omega=lam / om if om > 0 else math.nan,
                        locked_ratio=first.label if first else "", locked_precession=first.precession if first else "",
-                       precession=result.precession_start, resonant=bool(growth > growth_rad), wall_s=wall_s)
+                       precession=result.precession_start,
+                       resonant=is_resonant(float(growth), locked, late, noise, growth_rad), wall_s=wall_s,
+                       late_growth_rad=late, locked_excitable=locked)
 
 
 def run_atlas(plan: AtlasPlan, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
@@ -351,11 +397,16 @@ def _band(run: list[CellOutcome], altitude_m: float, sat, density_fn) -> Band:
                 if label else math.nan)
 
 
+#: The narrowest clear window reported [cells].
+MIN_CLEAR_CELLS = 2
+
+
 def clear_windows(plan: AtlasPlan, outcomes: Sequence[CellOutcome],
                   bands: Sequence[Band] = ()) -> list[tuple[float, float]]:
     """Spin windows [lo, hi] [rad/s] clear of every band over the whole altitude range.
 
-    A spin is clear when its cell is run, valid and non-resonant at every altitude of the grid and
+    A window is at least :data:`MIN_CLEAR_CELLS` adjacent clear spins. A spin is clear when its cell is run,
+    valid and non-resonant at every altitude of the grid and
     no band sweeps across it between two adjacent grid altitudes: bands locked to the same ratio
     at adjacent altitudes are taken to move continuously from one to the other, so the spins
     between them are blocked too (a coarse altitude grid must not leave gaps between the steps
@@ -381,7 +432,8 @@ def clear_windows(plan: AtlasPlan, outcomes: Sequence[CellOutcome],
         if good and start is None:
             start = j
         elif not good and start is not None:
-            out.append((float(spins[start]), float(spins[j - 1])))
+            if j - start >= MIN_CLEAR_CELLS:  # one clear cell between resonant ones is no window to aim at
+                out.append((float(spins[start]), float(spins[j - 1])))
             start = None
     return out
 
@@ -415,7 +467,9 @@ class AtlasResult:
 
 def assemble(plan: AtlasPlan, outcomes: Sequence[CellOutcome], scenario, *, partial: bool, wall_s: float,
              extra: Optional[dict] = None) -> AtlasResult:
-    """Bands, clear windows and the eq. (29) curves of the excitable ratios of the start precession types."""
+    """Bands, clear windows and the eq. (29) curves of the excitable ratios of the start precession types.
+
+    A partial map has no clear windows (a spin not run at every altitude is undetermined)."""
     from cubesat_res.analysis.critical import critical_curves
 
     atm = scenario.environment.atmosphere
@@ -428,6 +482,6 @@ def assemble(plan: AtlasPlan, outcomes: Sequence[CellOutcome], scenario, *, part
                    if c.excitable and c.precession in precs and c.has_solution)
     bands = tuple(find_bands(plan, outcomes, sat, density_fn))
     return AtlasResult(plan=plan, outcomes=outcomes, bands=bands,
-                       clear_windows_rad_s=() if plan.unstable else tuple(clear_windows(plan, outcomes, bands)),
+                       clear_windows_rad_s=() if plan.unstable or partial else tuple(clear_windows(plan, outcomes, bands)),
                        partial=partial, wall_s=wall_s,
                        excitable_curves=curves, extra=dict(extra or {}))

@@ -35,7 +35,9 @@ the same ratio while α max rises at least ``growth_threshold_rad`` above the la
 before: the attack-angle amplitude grows while the frequencies stay locked (Barinova et al. 2021,
 §2). The first window is the baseline (its α max starts the record) and is never part of an event,
 so no resonance is reported before there is something to compare with. An unresolved window (below)
-neither breaks nor confirms a run; a lock measured in the baseline window carries into the
+neither breaks nor confirms a run, up to :data:`MAX_UNRESOLVED_WINDOWS` in a row: the next one ends the
+run at the last window before that stretch, and so does a window of the other precession type (the
+ratio of one type says nothing about the other's); a lock measured in the baseline window carries into the
 unresolved windows right after it (:class:`IncrementalFlagger`). A bounded beat of the
 amplitude is flagged once at most. Per window the trend of the per-period maxima
 (``alpha_growth_rad``) is reported as well.
@@ -322,6 +324,10 @@ def first_period_alpha_max(t_s, alpha_rad, windows, window_s: float) -> float:
     return float(np.max(np.asarray(alpha_rad)[first]))
 
 
+#: Consecutive unresolved windows an open run may span; one more ends it (at the window before them).
+MAX_UNRESOLVED_WINDOWS = 3
+
+
 @dataclass
 class _Run:
     """A run of consecutive windows locked to one ratio (the state of the flagging rule).
@@ -335,6 +341,8 @@ class _Run:
     last: WindowStats
     peak_rad: float
     tols: list
+    unresolved: int = 0  # unresolved windows since the last resolved one
+    kept: "tuple | None" = None  # (last, peak) before that unresolved stretch
 
 
 class IncrementalFlagger:
@@ -344,7 +352,9 @@ class IncrementalFlagger:
     A window is locked when it has a ``matched_label`` (λ/ω within its own tolerance of a ratio); it is
     *unresolved* when its λ/ω uncertainty is too large to tell the ratio (``ratio_tol`` NaN: φ slipped by
     about a revolution in some period, as when α passes near 0). An unresolved window carries no information
-    on the lock: it neither breaks nor confirms a run, and it extends an open one. The first
+    on the lock: it neither breaks nor confirms a run, and it extends an open one — at most
+    :data:`MAX_UNRESOLVED_WINDOWS` in a row, and only of the run's precession type; a longer stretch or a
+    change of type ends the run at its last window before the stretch. The first
     ``baseline_windows`` windows only set the record (with ``initial_alpha_max_rad``, the α max of the first
     attack-angle period): no event starts before a baseline exists. A lock measured in the baseline is
     remembered, so that when the amplitude grows in the unresolved windows right after it, the event is
@@ -393,13 +403,24 @@ class IncrementalFlagger:
             if run is None and self._seed is not None:
                 run = self._run = _Run(self._seed, w, w, w.alpha_max_rad, [self._seed.ratio_tol])
                 self._seed = None
+            if run is not None and (w.precession != run.lock.precession
+                                    or run.unresolved >= MAX_UNRESOLVED_WINDOWS):
+                if run.kept is not None:  # end the run before the unresolved stretch
+                    run.last, run.peak_rad = run.kept
+                self._close()
+                run = None
             if run is None:
                 self.record = max(self.record, w.alpha_max_rad)
                 return False
+            if run.unresolved == 0:
+                run.kept = (run.last, run.peak_rad)
+            run.unresolved += 1
             run.last = w
             run.peak_rad = max(run.peak_rad, w.alpha_max_rad)
             return self._flagged()
         self._seed = None
+        if run is not None:
+            run.unresolved, run.kept = 0, None
         if run is not None and w.matched_label == run.lock.matched_label and w.precession == run.lock.precession:
             run.last = w
             run.peak_rad = max(run.peak_rad, w.alpha_max_rad)

@@ -246,7 +246,7 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
     from cubesat_res.analysis.atlas import assemble, default_grid, plan_atlas, run_atlas
     from cubesat_res.cli.parsing import parse_range
     from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.atlas_files import band_row, bands_text
+    from cubesat_res.outputs.atlas_files import band_row, bands_text, window_row
 
     sc = _load(design, allow_satellite=False)
     req = sc.requirements
@@ -278,8 +278,9 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
             passed=passed, method="atlas", cells=plan.n_cells, resonant_cells=result.resonant_cells,
             altitude_km=[a_lo, a_hi], spin_deg_s=[plan.spins_deg_s[0], plan.spins_deg_s[-1]],
             margin_pct=m * 100, duration_s=plan.duration_s, growth_deg=plan.growth_rad * deg,
-            bands=[band_row(b) for b in result.bands],
-            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s]))), None)
+            bands=[band_row(b, json=True) for b in result.bands],
+            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s],
+            clear_windows=[window_row(plan, lo, hi) for lo, hi in result.clear_windows_rad_s]))), None)
     else:
         _emit(f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas cells "
               f"resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from typing import Optional
 
 from cubesat_res.outputs.files import nan_to_none
@@ -62,6 +64,8 @@ def simulation_summary(result, *, scenario_name: str, interrupted_phase: Optiona
         "windows": [{"t_start_s": w.t_start_s, "t_end_s": w.t_end_s, "altitude_km": w.altitude_m / 1e3,
                      "alpha_max_deg": rad_to_deg(w.alpha_max_rad), "alpha_min_deg": rad_to_deg(w.alpha_min_rad),
                      "lambda_over_omega": w.ratio, "nearest_ratio": w.matched_label, "excitable": w.excitable,
+                     "precession": w.precession, "ratio_sigma": nan_to_none(w.ratio_sigma),
+                     "resolved": not math.isnan(w.ratio_tol),
                      "ratio_tolerance": nan_to_none(w.ratio_tol)} for w in det.windows],
         "resonances": [{"t_s": e.t_s, "t_end_s": e.t_end_s, "altitude_km": e.altitude_m / 1e3, "ratio": e.label,
                         "precession": e.precession, "alpha_max_before_deg": rad_to_deg(e.alpha_max_start_rad),
