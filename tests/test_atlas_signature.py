@@ -14,8 +14,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from cubesat_res.analysis.atlas import (CellOutcome, assemble, clear_windows, is_resonant, late_growth, plan_atlas,
-                                        run_atlas)
+from cubesat_res.analysis.atlas import CellOutcome, assemble, clear_windows, plan_atlas, run_atlas
 from cubesat_res.config import load_scenario
 
 DATA = Path(__file__).parent / "data"
@@ -28,6 +27,8 @@ def _windows(amax_deg):
 
 
 def test_late_growth_is_late_amplitude_against_early():
+    from cubesat_res.analysis.atlas import late_growth
+
     g, noise = late_growth(_windows([40, 41, 40, 41, 50, 60, 70, 71]))
     assert g == pytest.approx((70.5 - 40.5) * DEG)
     assert noise == pytest.approx(0.5 * DEG)
@@ -35,6 +36,8 @@ def test_late_growth_is_late_amplitude_against_early():
 
 
 def test_growth_against_the_first_period_alone_is_not_resonant():
+    from cubesat_res.analysis.atlas import is_resonant
+
     thr = 20 * DEG
     assert not is_resonant(50 * DEG, False, 1 * DEG, 0.5 * DEG, thr)  # the old rule: 50° > 20° -> resonant
     assert is_resonant(50 * DEG, True, 1 * DEG, 0.5 * DEG, thr)       # locked to an excitable ratio
