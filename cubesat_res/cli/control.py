@@ -136,16 +136,22 @@ def reorient_cmd(
             lines = [tables.reorient_text(result, summary, method.value)]
             lines.append(f"wrote {json_path}, {mcap_path}, " + ", ".join(str(p) for p in pngs if p is not None))
             _emit("\n".join(lines), None)
+    missed: list[str] = []
     if (fly.value if fly is not None else sc.control.verify) == "spatial":
-        _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text", prov, staged.files)
+        missed = _reorient_fly_spatial(sc, result, out_dir, spin, spin_scan, fmt.value == "text", method.value,
+                                       prov, staged.files)
     message = verdict(result)
     if message is not None:
         raise InfeasibleError(message)
+    if missed:
+        typer.echo("\n".join(missed), err=True)
+        raise typer.Exit(1)
 
 
-def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool, prov=None,
-                          files=None) -> None:
-    """reorient --fly spatial: fly every method on the spatial model; MCAP per method, chart, spatial-summary.json."""
+def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s, echo: bool, method: str,
+                          prov=None, files=None) -> list[str]:
+    """reorient --fly spatial: fly every method on the spatial model; MCAP per method, chart, spatial-summary.json.
+    Returns the ``MISSED:`` lines of a failed flight verdict (empty when it passes)."""
     import math
 
     from cubesat_res.analysis import reorient_spatial as rs
@@ -176,3 +182,4 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
         files.commit(p)  # part of this run's set (a later run without --fly spatial removes them)
     if echo:
         _emit("\n".join(spatial_lines(spatial, scans) + ["wrote " + ", ".join(str(p) for p in paths)]), None)
+    return rs.missed_lines(spatial, method)

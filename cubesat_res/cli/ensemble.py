@@ -152,6 +152,17 @@ def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
     typer.echo(f"wrote {path}", err=True)
 
 
+def _fail_unstable(name: str, method: str, reason: str, fmt: str) -> None:
+    """The verdict of a ``check`` method on a statically unstable design: FAIL (exit 1) before any run."""
+    import json
+
+    if fmt == "json":
+        _emit(json.dumps(dict(passed=False, method=method, reason=reason), ensure_ascii=False), None)
+    else:
+        _emit(f"{name}: FAIL: {reason} (no {method} run needed: it tumbles whatever the spin)", None)
+    raise typer.Exit(1)
+
+
 def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> None:
     """``check --method monte-carlo``: exit 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
     import json
@@ -166,6 +177,8 @@ def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> 
         raise ScenarioError(f"{design}: requirements.max_violation_probability: needed by --method monte-carlo "
                             "(a probability in [0, 1])")
     plan = plan_montecarlo(sc, str(design))
+    if plan.unstable is not None:
+        _fail_unstable(sc.name, "monte-carlo", plan.unstable, fmt)
     update, stop = _mc_progress(plan.samples, False)
     try:
         outcomes = run_montecarlo(plan, on_batch=update)
@@ -290,7 +303,7 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
     from cubesat_res.analysis.atlas import assemble, default_grid, plan_atlas, run_atlas
     from cubesat_res.cli.parsing import parse_range
     from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.atlas_files import band_row, bands_text
+    from cubesat_res.outputs.atlas_files import band_row, bands_text, window_row
 
     sc = _load(design, allow_satellite=False)
     req = sc.requirements
@@ -304,6 +317,8 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
         raise ScenarioError(f"--margin: must be in [0, 100) %, got {m * 100:g}")
     plan = plan_atlas(sc, str(design), altitude_km=(a_lo, a_hi, alt_step),
                       spin_deg_s=(s_lo * (1.0 - m), s_hi * (1.0 + m), spin_step))
+    if plan.unstable is not None:
+        _fail_unstable(sc.name, "atlas", plan.unstable, fmt)
     update, stop = _atlas_progress(plan.n_cells, False)
     wall0 = time.perf_counter()
     try:
@@ -320,8 +335,9 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
             passed=passed, method="atlas", cells=plan.n_cells, resonant_cells=result.resonant_cells,
             altitude_km=[a_lo, a_hi], spin_deg_s=[plan.spins_deg_s[0], plan.spins_deg_s[-1]],
             margin_pct=m * 100, duration_s=plan.duration_s, growth_deg=plan.growth_rad * deg,
-            bands=[band_row(b) for b in result.bands],
-            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s]))))
+            bands=[band_row(b, json=True) for b in result.bands],
+            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s],
+            clear_windows=[window_row(plan, lo, hi) for lo, hi in result.clear_windows_rad_s]))))
     else:
         report = (f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas "
                   f"cells resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "
