@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from cubesat_res.analysis.bdot import run_bdot_spatial
+from cubesat_res.analysis.detumble import run_bdot_spatial
 from cubesat_res.config import load_scenario
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
-from cubesat_res.models import bdot
+from cubesat_res.models.control_laws import bdot
 from cubesat_res.models.frames import njit
 
 ROOT = Path(__file__).resolve().parents[1]

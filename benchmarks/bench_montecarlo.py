@@ -93,7 +93,7 @@ def cpu_timed_evaluate(context, task):
 def worker_cpu(n):
     """CPU per sample inside the pool's workers (start-up excluded) against in-process: the scaling a contended
     machine still lets one measure (wall-clock speed-up needs idle cores)."""
-    from cubesat_res.analysis.ensemble import run_ensemble
+    from cubesat_res.ensemble.engine import run_ensemble
 
     plan = _plan(n)
     res = {}
@@ -134,7 +134,7 @@ def threads(n):
 
     import numba
 
-    from cubesat_res.analysis import integrate
+    from cubesat_res.numerics import integrate
     from cubesat_res.analysis.montecarlo import evaluate_sample
 
     plan = _plan(n)

@@ -82,7 +82,7 @@ def main() -> None:
     import numpy as np
 
     from cubesat_res.analysis import simulate as sm
-    from cubesat_res.analysis.integrate import integrate_dopri853
+    from cubesat_res.numerics.integrate import integrate_dopri853
     from cubesat_res.config import load_scenario
     from cubesat_res.models.frames import euler_from_quat
 

@@ -15,16 +15,16 @@ from typing import TYPE_CHECKING, Callable, Literal, Optional, Union
 
 if TYPE_CHECKING:
     from cubesat_res.analysis.atlas import AtlasResult
-    from cubesat_res.analysis.bdot import BdotResult
+    from cubesat_res.analysis.detumble import BdotResult
     from cubesat_res.analysis.check import CheckResult
     from cubesat_res.analysis.critical import CriticalResult
     from cubesat_res.analysis.inspect import Inspection
     from cubesat_res.analysis.monitor import MonitorResult
     from cubesat_res.analysis.montecarlo import MonteCarloResult
-    from cubesat_res.analysis.passive import PassiveResult
+    from cubesat_res.analysis.passive_design import PassiveResult
     from cubesat_res.analysis.planar import PlanarResult
-    from cubesat_res.analysis.relay import RelayResult
-    from cubesat_res.analysis.reorient import ReorientResult
+    from cubesat_res.analysis.stabilise import RelayResult
+    from cubesat_res.analysis.reorient_plan import ReorientResult
     from cubesat_res.analysis.simulate import SimulationResult
     from cubesat_res.config import Scenario
 
@@ -242,7 +242,7 @@ def damp(scenario: ScenarioLike, *, design: bool = False) -> Union[PassiveResult
     -------
     PassiveResult, RelayResult or BdotResult
     """
-    from cubesat_res.analysis.damping import analyse_damp
+    from cubesat_res.analysis.damp import analyse_damp
 
     result: Union[PassiveResult, RelayResult, BdotResult] = analyse_damp(_scenario(scenario, allow_satellite=False),
                                                                         design=design)
@@ -257,7 +257,7 @@ def reorient(scenario: ScenarioLike,
     -------
     ReorientResult
     """
-    from cubesat_res.analysis.reorient import analyse, problem_from_scenario
+    from cubesat_res.analysis.reorient_plan import analyse, problem_from_scenario
 
     sc = _scenario(scenario, allow_satellite=False)
     sc.require("orbit")

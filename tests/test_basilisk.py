@@ -14,7 +14,7 @@ import pytest
 
 bsk = pytest.importorskip("Basilisk")
 
-from cubesat_res.analysis.integrate import integrate_dopri853  # noqa: E402
+from cubesat_res.numerics.integrate import integrate_dopri853  # noqa: E402
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M  # noqa: E402
 from cubesat_res.models import dynamics as dyn  # noqa: E402
 from cubesat_res.models import frames  # noqa: E402

@@ -74,7 +74,7 @@ REORIENT_KEYS = {"inverse": "inverse", "time-optimal (flown)": "time-optimal", "
 
 @pytest.fixture(scope="module")
 def appendix_b():
-    from cubesat_res.analysis import reorient as ar
+    from cubesat_res.analysis import reorient_plan as ar
     from cubesat_res.config import load_scenario
 
     return ar.run_all(ar.problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml")))

@@ -83,7 +83,10 @@ def _has_format(argv: list[str]) -> tuple[str, ...]:
 def _cases() -> list[tuple[str, str | None]]:
     cases = []
     for line in (*documented_commands(), *EXTRA):
-        argv = shlex.split(line)[1:]
+        try:
+            argv = shlex.split(line)[1:]
+        except ValueError:  # a line that continues in the Markdown (an open quote): not a command on its own
+            continue
         if any(long in line for long in _LONG):
             cases.append((line + " --help", None))
             continue

@@ -129,10 +129,10 @@ PLANAR_SCENARIO = "planar-appendix-a-450km"
 
 def damp_summary(name: str, design: bool = False) -> dict:
     """The ``summary.json`` content of ``cubesat-res damp scenarios/<name>.yaml [--design]``, computed in-process."""
-    from cubesat_res.analysis.damping import analyse_damp
+    from cubesat_res.analysis.damp import analyse_damp
     from cubesat_res.config import load_scenario
     from cubesat_res.outputs.files import json_safe
-    from cubesat_res.outputs.summaries_control import summary
+    from cubesat_res.outputs.reports.control import summary
 
     return json_safe(summary(analyse_damp(load_scenario(ROOT / "scenarios" / f"{name}.yaml"), design=design)))
 
@@ -142,7 +142,7 @@ def planar_summary() -> dict:
     from cubesat_res.analysis.planar import analyse_planar
     from cubesat_res.config import load_scenario
     from cubesat_res.outputs.files import json_safe
-    from cubesat_res.outputs.summaries_control import planar_summary as make
+    from cubesat_res.outputs.reports.control import planar_summary as make
 
     return json_safe(make(analyse_planar(load_scenario(ROOT / "scenarios" / f"{PLANAR_SCENARIO}.yaml"))))
 
@@ -189,7 +189,7 @@ def section_density() -> None:
 
 
 def section_reorient() -> None:
-    from cubesat_res.analysis import reorient as ar
+    from cubesat_res.analysis import reorient_plan as ar
     from cubesat_res.config import load_scenario
 
     p = ar.problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml"))

@@ -164,7 +164,7 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
         ``<source>: <field>: <what is allowed>``.
     """
     from cubesat_res.analysis.montecarlo import scenario_mapping
-    from cubesat_res.analysis.sampling import apply_overrides
+    from cubesat_res.ensemble.sampling import apply_overrides
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.config import Atlas, validate_scenario
 
@@ -214,7 +214,7 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
 
 def cell_scenario(context: AtlasContext, task: CellTask, source: str = "cell"):
     """The validated scenario of one cell (the template with the cell's altitude and spin, no decay)."""
-    from cubesat_res.analysis.sampling import apply_overrides
+    from cubesat_res.ensemble.sampling import apply_overrides
     from cubesat_res.config import validate_scenario
 
     return validate_scenario(apply_overrides(context.base, {_ALT_PATH: task.altitude_km,
@@ -303,7 +303,7 @@ def run_atlas(plan: AtlasPlan, *, workers: Optional[int] = None, scheduler: Opti
               batch_size: Optional[int] = None, done: Iterable[int] = (), on_batch=None) -> list[CellOutcome]:
     """Run the cells of ``plan`` not in ``done`` on the ensemble engine (same contract as
     :func:`~cubesat_res.analysis.montecarlo.run_montecarlo`); returns the new outcomes by index."""
-    from cubesat_res.analysis.ensemble import run_ensemble
+    from cubesat_res.ensemble.engine import run_ensemble
 
     out: list[CellOutcome] = []
     for batch in run_ensemble(plan.tasks(skip=done), evaluate_cell, plan.context, workers=workers,

@@ -360,7 +360,7 @@ class IncrementalFlagger:
     remembered, so that when the amplitude grows in the unresolved windows right after it, the event is
     dated after the baseline but attributed to the ratio actually measured. Comparing with the running
     record keeps a bounded beat of the amplitude, which repeats the same maxima, from being flagged again and
-    again. The batch detector (:func:`detect_resonances`) and the streaming one (``analysis/stream_detect.py``)
+    again. The batch detector (:func:`detect_resonances`) and the streaming one (``analysis/detect_stream.py``)
     both use this class, so their events are the same by construction.
 
     Parameters

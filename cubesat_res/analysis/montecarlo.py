@@ -2,7 +2,7 @@
 
 A scenario with ``monte_carlo`` and ``dispersions`` sections becomes a :class:`MonteCarloPlan`
 (:func:`plan_montecarlo`, which rejects what can never give a valid sample). Sample i — its
-dispersed values from :func:`cubesat_res.analysis.sampling.sample_values` — is run by
+dispersed values from :func:`cubesat_res.ensemble.sampling.sample_values` — is run by
 :func:`evaluate_sample` through the same scenario validation, :func:`~cubesat_res.analysis.simulate.build_setup`
 and :func:`~cubesat_res.analysis.simulate.run_setup` as ``simulate`` (same compiled right-hand side,
 integrator and resonance detector) and reduced to a :class:`SampleOutcome`; no time history leaves
@@ -22,9 +22,9 @@ from typing import Any, Iterable, Optional
 
 import numpy as np
 
-from cubesat_res.analysis import sampling
+from cubesat_res.ensemble import sampling
 from cubesat_res.analysis.results import compact_repr
-from cubesat_res.analysis.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
+from cubesat_res.ensemble.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
 from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
 
 #: Simulated time per block of a sample [s]: the step sequence does not depend on it (the integrator
@@ -392,7 +392,7 @@ def run_montecarlo(plan: MonteCarloPlan, *, workers: Optional[int] = None, sched
     sample index (one small record per sample). KeyboardInterrupt propagates after the workers
     are stopped; every batch passed to ``on_batch`` before it is complete.
     """
-    from cubesat_res.analysis.ensemble import run_ensemble
+    from cubesat_res.ensemble.engine import run_ensemble
 
     tasks = plan.tasks(0, plan.samples, skip=done)
     out: list[SampleOutcome] = []

@@ -2,10 +2,10 @@
 
 The scenario is turned into the right-hand-side parameters of
 :func:`cubesat_res.models.dynamics.build_params` and integrated by one of
-:data:`cubesat_res.analysis.integrate.INTEGRATORS`. The output states arrive in blocks and are
+:data:`cubesat_res.numerics.integrate.INTEGRATORS`. The output states arrive in blocks and are
 turned into α, ψ, φ, ω_rel (Barinova et al. 2021, eqs (1)–(4)), R, G and the precession type
 (eq. (6)); each block goes to the resonance detector window by window
-(:mod:`cubesat_res.analysis.stream_detect`), to the binned chart series
+(:mod:`cubesat_res.analysis.detect_stream`), to the binned chart series
 (:mod:`cubesat_res.analysis.run_series`), to a caller's ``on_block`` (the MCAP log) and, only when
 asked, to a kept history, so memory does not grow with the duration.
 """
@@ -21,7 +21,7 @@ import numpy as np
 
 from cubesat_res.analysis.detect import Detection, default_window_s
 from cubesat_res.analysis.results import compact_repr
-from cubesat_res.analysis.stream_detect import StreamingDetector
+from cubesat_res.analysis.detect_stream import StreamingDetector
 from cubesat_res.errors import ParameterError, ScenarioError, param
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
@@ -214,7 +214,7 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     ScenarioError
         A missing section, duration ≤ 0, an output step longer than the duration, an unknown integrator.
     """
-    from cubesat_res.analysis.integrate import INTEGRATORS
+    from cubesat_res.numerics.integrate import INTEGRATORS
 
     scenario.require("orbit", "initial_state")
     sim = scenario.simulation
@@ -503,7 +503,7 @@ def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], No
     Ctrl-C (or SIGTERM) ends the integration early; what was integrated is kept and
     ``stop_reason`` is "interrupted".
     """
-    from cubesat_res.analysis.integrate import INTEGRATORS
+    from cubesat_res.numerics.integrate import INTEGRATORS
 
     acc = _Accumulator(setup, on_block, keep_history, series=not reduced, alpha_limit_rad=alpha_limit_rad)
     out = INTEGRATORS[setup.integrator](

@@ -11,7 +11,7 @@ def ci_outputs(design: Path, fmt: str, junit: Optional[Path], suite: str, cases,
     """Write the JUnit XML of ``cases`` to ``junit`` (atomically) when given; return ``report`` with the
     GitHub annotations before it for ``fmt == "github"``."""
     from cubesat_res.config.lines import field_lines
-    from cubesat_res.outputs.check_ci import github_annotations, junit_xml
+    from cubesat_res.outputs.reports.check_ci import github_annotations, junit_xml
 
     lines = field_lines(design, *{c.requirement for c in cases})
     if junit is not None:

@@ -22,13 +22,13 @@ def damp_cmd(
     no_plots: bool = typer.Option(False, "--no-plots", help="skip the PNG charts"),
 ) -> None:
     """Damping and stabilisation: passive k_d design (T 2.8–2.14), B-dot detumbling (T 3.1–3.5), relay law (T 3.6–3.9)."""
-    from cubesat_res.analysis.damping import analyse_damp, damp_verdict
+    from cubesat_res.analysis.damp import analyse_damp, damp_verdict
     from cubesat_res.errors import InfeasibleError
-    from cubesat_res.outputs import tables
-    from cubesat_res.outputs.mcap_control import damp_topics
-    from cubesat_res.outputs.mcap_log import write_topics
-    from cubesat_res.outputs.mcap_provenance import mcap_provenance
-    from cubesat_res.outputs.summaries_control import summary as damp_summary
+    from cubesat_res.outputs.reports import tables
+    from cubesat_res.outputs.mcap.control import damp_topics
+    from cubesat_res.outputs.mcap.writer import write_topics
+    from cubesat_res.outputs.mcap.provenance import mcap_provenance
+    from cubesat_res.outputs.reports.control import summary as damp_summary
 
     from cubesat_res.cli.parsing import output_folder
     from cubesat_res.pipelines.run_set import check_out_folder
@@ -48,7 +48,7 @@ def damp_cmd(
                                                                                   epoch_ns=scenario.epoch_ns),
                                                    provenance=mcap_provenance(scenario, scenario_file)))
         if not no_plots:
-            from cubesat_res.outputs import plots_planar as pp
+            from cubesat_res.outputs.charts import planar as pp
 
             fig = {"passive": pp.passive_figure, "relay": pp.relay_figure, "bdot": pp.bdot_figure}[mode]
             staged.chart(mode, lambda: fig(result), folder / f"{scenario.name}-{mode}.png")
@@ -94,14 +94,14 @@ def reorient_cmd(
     import json
     import math
 
-    from cubesat_res.analysis.reorient import analyse, problem_from_scenario, verdict
+    from cubesat_res.analysis.reorient_plan import analyse, problem_from_scenario, verdict
     from cubesat_res.errors import InfeasibleError
-    from cubesat_res.outputs.mcap_log import write_topics
-    from cubesat_res.outputs.mcap_control import reorient_topics
-    from cubesat_res.outputs.mcap_provenance import mcap_provenance
-    from cubesat_res.outputs.plots_reorient import phase_portrait_figure, torque_figure
-    from cubesat_res.outputs import tables
-    from cubesat_res.outputs.summaries_control import reorient_summary
+    from cubesat_res.outputs.mcap.writer import write_topics
+    from cubesat_res.outputs.mcap.control import reorient_topics
+    from cubesat_res.outputs.mcap.provenance import mcap_provenance
+    from cubesat_res.outputs.charts.reorient_plan import phase_portrait_figure, torque_figure
+    from cubesat_res.outputs.reports import tables
+    from cubesat_res.outputs.reports.control import reorient_summary
 
     from cubesat_res.cli.parsing import output_folder
     from cubesat_res.errors import ScenarioError
@@ -154,13 +154,13 @@ def _reorient_fly_spatial(sc, result, out_dir: Path, spin_deg_s, scan_max_deg_s,
     Returns the ``MISSED:`` lines of a failed flight verdict (empty when it passes)."""
     import math
 
-    from cubesat_res.analysis import reorient_spatial as rs
+    from cubesat_res.analysis import reorient_flight as rs
     from cubesat_res.outputs.files import write_json_atomic
     from cubesat_res.provenance import with_provenance
-    from cubesat_res.outputs.mcap_log import write_topics
-    from cubesat_res.outputs.mcap_reorient_spatial import spatial_flight_topics
-    from cubesat_res.outputs.plots_reorient_spatial import write_spatial_plot
-    from cubesat_res.outputs.reorient_spatial_report import spatial_lines, spatial_summary
+    from cubesat_res.outputs.mcap.writer import write_topics
+    from cubesat_res.outputs.mcap.reorient_flight import spatial_flight_topics
+    from cubesat_res.outputs.charts.reorient_flight import write_spatial_plot
+    from cubesat_res.outputs.reports.reorient_flight import spatial_lines, spatial_summary
 
     from cubesat_res.errors import ScenarioError
 

@@ -25,7 +25,7 @@ def _altitude_grid_m(scenario, text: str, flag: str, default_step_km: float):
 def _critical(file, alt, fmt, plot, spin, output, activity_band=False):
     from cubesat_res.analysis.critical import critical_curves
     from cubesat_res.cli.parsing import output_file
-    from cubesat_res.outputs import tables
+    from cubesat_res.outputs.reports import tables
 
     plot, output = output_file(plot, "--plot", figure=True), output_file(output, "--output")
     scenario = _load(file)
@@ -55,8 +55,8 @@ def _critical(file, alt, fmt, plot, spin, output, activity_band=False):
     if plot is not None:
         import numpy as np
 
-        from cubesat_res.outputs.figures import save_figure
-        from cubesat_res.outputs.plots_critical import critical_figure
+        from cubesat_res.outputs.charts.figures import save_figure
+        from cubesat_res.outputs.charts.critical import critical_figure
 
         lo, hi = grid[0], grid[-1]
         fine = np.linspace(lo, hi, max(2, min(2001, int((hi - lo) / 250.0) + 1))) if hi > lo else grid
@@ -144,7 +144,7 @@ def check(
         return _check_atlas(design, fmt.value, spin, alt, margin, junit_xml)
     from cubesat_res.analysis.check import check_scenario, merge_requirements
     from cubesat_res.cli.parsing import parse_range
-    from cubesat_res.outputs import tables
+    from cubesat_res.outputs.reports import tables
 
     scenario = _load(design)
     settings = merge_requirements(
@@ -179,7 +179,7 @@ def check(
                                  + ("" if not failing else f"; report for {failing[0][0]} activity:"), report])
     if not result.passed and result.unstable is None:  # say what would pass
         from cubesat_res.analysis.check_advice import advise
-        from cubesat_res.outputs.check_advice_report import advice_dict, advice_text
+        from cubesat_res.outputs.reports.check_advice import advice_dict, advice_text
 
         advice = advise(curves, result.spin_rad_s, result.precessions, result.margin)
         if fmt.value == "json":
@@ -191,7 +191,7 @@ def check(
         else:
             report += advice_text(result, advice)
     from cubesat_res.cli.ci_report import ci_outputs
-    from cubesat_res.outputs.check_ci import formula_cases
+    from cubesat_res.outputs.reports.check_ci import formula_cases
 
     cases = ([c for lv, _, r in per_level for c in formula_cases(r, lv)] if levels is not None
              else formula_cases(result))
@@ -199,8 +199,8 @@ def check(
                         properties=[("margin_pct", f"{settings.margin_pct:g}")])
     _emit(report, None)
     if plot is not None:
-        from cubesat_res.outputs.figures import save_figure
-        from cubesat_res.outputs.plots_critical import critical_figure
+        from cubesat_res.outputs.charts.figures import save_figure
+        from cubesat_res.outputs.charts.critical import critical_figure
 
         violating = {(f.ratio_label, f.precession) for f in result.violations}
         if levels is not None:
@@ -229,7 +229,7 @@ def inspect(
 ) -> None:
     """Derived properties: mass, centre of mass, principal moments, Īx, Δi, k_s, m_nk, ω_a(H), R, G, precession."""
     from cubesat_res.analysis.inspect import inspect_scenario
-    from cubesat_res.outputs.inspect_report import inspection_json, inspection_text
+    from cubesat_res.outputs.reports.inspect import inspection_json, inspection_text
 
     result = inspect_scenario(_load(file))
     _emit(inspection_json(result) if fmt.value == "json" else inspection_text(result), None)

@@ -58,7 +58,7 @@ def _check_engine_flags(workers, batch_size, scheduler, out=None) -> None:
         raise ScenarioError(f"--batch-size: must be >= 1, got {batch_size}")
     if scheduler is not None and scheduler != "local" and ":" not in scheduler:
         raise ScenarioError(f"--scheduler: 'local' or a dask scheduler address such as tcp://HOST:8786, got {scheduler!r}")
-    from cubesat_res.analysis.ensemble import check_scheduler
+    from cubesat_res.ensemble.engine import check_scheduler
 
     check_scheduler(scheduler)
 
@@ -95,7 +95,7 @@ def montecarlo_cmd(
     from cubesat_res.pipelines.run_set import check_out_folder
     from cubesat_res.errors import ScenarioError
     from cubesat_res.outputs.files import json_safe
-    from cubesat_res.outputs.montecarlo_files import summary_dict, summary_text
+    from cubesat_res.outputs.reports.montecarlo import summary_dict, summary_text
 
     _check_engine_flags(workers, batch_size, scheduler, out)
     sc = _load(scenario, allow_satellite=False)
@@ -114,7 +114,7 @@ def montecarlo_cmd(
         stop()
     pngs = []
     if not no_plots and run.interrupt is None:
-        from cubesat_res.outputs.plots_montecarlo import write_montecarlo_plots
+        from cubesat_res.outputs.charts.montecarlo import write_montecarlo_plots
 
         path = "initial_state.rates_deg_s.x"
         base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
@@ -140,7 +140,7 @@ def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
     from cubesat_res.analysis.montecarlo import sample_scenario
     from cubesat_res.errors import ScenarioError
     from cubesat_res.outputs.files import write_text_atomic
-    from cubesat_res.outputs.montecarlo_files import sample_yaml
+    from cubesat_res.outputs.reports.montecarlo import sample_yaml
 
     try:
         mapping, values = sample_scenario(plan, index)
@@ -196,14 +196,14 @@ def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> 
                                  counts=dict(samples=verdict.samples, valid=verdict.valid, invalid=invalid,
                                              violated=verdict.violated)))
     else:
-        from cubesat_res.outputs.chart_style import format_probability
+        from cubesat_res.outputs.charts.style import format_probability
 
         report = (f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = "
                   f"{format_probability(verdict.p_violation, 4)}, 95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, "
                   f"{verdict.violated}/{verdict.valid} valid samples, {invalid} invalid); "
                   f"required upper bound <= {verdict.max_probability:g}")
     from cubesat_res.cli.ci_report import ci_outputs
-    from cubesat_res.outputs.check_ci import probability_case
+    from cubesat_res.outputs.reports.check_ci import probability_case
 
     _emit(ci_outputs(design, fmt, junit, f"check monte-carlo: {sc.name}", [probability_case(verdict, sc.name)],
                      report, time_s=summary.wall_s, properties=[("samples", str(plan.samples)),
@@ -260,7 +260,7 @@ def atlas_cmd(
     from cubesat_res.pipelines.atlas import execute_atlas
     from cubesat_res.pipelines.run_set import check_out_folder
     from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.atlas_files import atlas_dict, bands_text
+    from cubesat_res.outputs.reports.atlas import atlas_dict, bands_text
     from cubesat_res.outputs.files import json_safe
 
     _check_engine_flags(workers, batch_size, scheduler, out)
@@ -277,7 +277,7 @@ def atlas_cmd(
         stop()
     png = None
     if not no_plots and run.result.outcomes:
-        from cubesat_res.outputs.plots_atlas import write_atlas_plot
+        from cubesat_res.outputs.charts.atlas import write_atlas_plot
 
         png = run.files.commit(write_atlas_plot(run.result, folder))
     if fmt.value == "json":
@@ -303,7 +303,7 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
     from cubesat_res.analysis.atlas import assemble, default_grid, plan_atlas, run_atlas
     from cubesat_res.cli.parsing import parse_range
     from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.atlas_files import band_row, bands_text, window_row
+    from cubesat_res.outputs.reports.atlas import band_row, bands_text, window_row
 
     sc = _load(design, allow_satellite=False)
     req = sc.requirements
@@ -344,7 +344,7 @@ def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str]
                   f"({plan.spins_deg_s[0]:g}–{plan.spins_deg_s[-1]:g} °/s); {result.wall_s:.0f} s\n"
                   + bands_text(result))
     from cubesat_res.cli.ci_report import ci_outputs
-    from cubesat_res.outputs.check_ci import atlas_cases
+    from cubesat_res.outputs.reports.check_ci import atlas_cases
 
     _emit(ci_outputs(design, fmt, junit, f"check atlas: {sc.name}", atlas_cases(result), report,
                      time_s=result.wall_s, properties=[("margin_pct", f"{m * 100:g}"),

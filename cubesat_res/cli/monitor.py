@@ -26,7 +26,7 @@ def monitor_cmd(
 ) -> None:
     """Operations: telemetry against the excitable critical curves; exit 1 when inside the margin or a crossing is near."""
     from cubesat_res.analysis.monitor import DAY_S, check_monitor_parameters, monitor_track
-    from cubesat_res.outputs.monitor_report import monitor_json, monitor_text
+    from cubesat_res.outputs.reports.monitor import monitor_json, monitor_text
     from cubesat_res.telemetry import read_telemetry
 
     from cubesat_res.cli.parsing import output_file
@@ -40,8 +40,8 @@ def monitor_cmd(
                            margin / 100.0, window * DAY_S, horizon * DAY_S)
     _emit(monitor_json(result) if fmt.value == "json" else monitor_text(result), None)
     if plot is not None:
-        from cubesat_res.outputs.figures import save_figure
-        from cubesat_res.outputs.plots_monitor import monitor_figure
+        from cubesat_res.outputs.charts.figures import save_figure
+        from cubesat_res.outputs.charts.monitor import monitor_figure
 
         save_figure(monitor_figure(result, scenario.satellite.derived(), atm.density_function(),
                                    *atm.altitude_range_m()), plot)

@@ -37,7 +37,7 @@ def output_file(path, flag: str, *, figure: bool = False):
     if path.is_dir():
         raise ScenarioError(f"{flag}: {path} is a directory; give a file name" + (f" ({kinds})" if figure else ""))
     if figure:
-        from cubesat_res.outputs.figures import FIGURE_FORMATS
+        from cubesat_res.outputs.charts.figures import FIGURE_FORMATS
 
         if path.suffix.lower() not in FIGURE_FORMATS:
             raise ScenarioError(f"{flag}: {path}: the figure format is taken from the name; allowed endings "

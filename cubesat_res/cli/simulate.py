@@ -46,7 +46,7 @@ def simulate_cmd(
 
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.errors import AnalysisError, ScenarioError, interrupt_exit_code
-    from cubesat_res.outputs.mcap_provenance import mcap_provenance
+    from cubesat_res.outputs.mcap.provenance import mcap_provenance
     from cubesat_res.pipelines.simulate import SimulateOptions, log_every, run_simulation
 
     from cubesat_res.cli.parsing import output_folder
@@ -142,8 +142,8 @@ def planar_cmd(
     import json
 
     from cubesat_res.analysis.planar import analyse_planar
-    from cubesat_res.outputs import tables
-    from cubesat_res.outputs.summaries_control import planar_summary
+    from cubesat_res.outputs.reports import tables
+    from cubesat_res.outputs.reports.control import planar_summary
 
     from cubesat_res.cli.parsing import output_folder
 
@@ -164,7 +164,7 @@ def planar_cmd(
         else:
             _emit(tables.planar_text(summary), None)
         if not no_plots:
-            from cubesat_res.outputs.plots_planar import planar_portrait_figure
+            from cubesat_res.outputs.charts.planar import planar_portrait_figure
 
             path = staged.chart("phase portrait", lambda: planar_portrait_figure(result),
                                 folder / f"{scenario.name}-phase-portrait.png")

@@ -45,8 +45,8 @@ from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
 from cubesat_res.models.frames import body_to_traj_nb, dcm_from_euler, njit, quat_from_dcm
 from cubesat_res.models.satellite import SatelliteParams
 from cubesat_res.models.torques import aerodynamic_torque_nb, gravity_gradient_torque_nb
-from cubesat_res.models.bdot import bdot_torque_nb
-from cubesat_res.models.pitch_control import pitch_bang_bang_torque_nb, pitch_table_torque_nb
+from cubesat_res.models.control_laws.bdot import bdot_torque_nb
+from cubesat_res.models.control_laws.pitch import pitch_bang_bang_torque_nb, pitch_table_torque_nb
 
 N_STATE = 9
 IDX_Q = 0
@@ -75,8 +75,8 @@ P_RHO_TABLE = P_RHO_H0 + 3  # ln ρ [ln(kg/m^3)] at the nodes follow
 
 #: Control laws known to the right-hand side: name -> integer code in ``p[P_CONTROL_LAW]``.
 CONTROL_NONE = 0
-CONTROL_BDOT = 1  # B-dot magnetic detumbling, cubesat_res.models.bdot.bdot_torque_nb
-CONTROL_PITCH_TABLE = 2  # tabulated pitch torque u(t), cubesat_res.models.pitch_control.pitch_table_torque_nb
+CONTROL_BDOT = 1  # B-dot magnetic detumbling, cubesat_res.models.control_laws.bdot.bdot_torque_nb
+CONTROL_PITCH_TABLE = 2  # tabulated pitch torque u(t), cubesat_res.models.control_laws.pitch.pitch_table_torque_nb
 CONTROL_PITCH_BANG_BANG = 3  # closed-loop time-optimal pitch torque, pitch_control.pitch_bang_bang_torque_nb
 CONTROL_LAWS = {"none": CONTROL_NONE, "bdot": CONTROL_BDOT, "pitch-table": CONTROL_PITCH_TABLE,
                 "pitch-bang-bang": CONTROL_PITCH_BANG_BANG}

@@ -18,7 +18,7 @@ the southern hemisphere: d̂ = (sin θ_d cos λ_d, sin θ_d sin λ_d, −cos θ_
 B0 = ``constants.DIPOLE_B0_T``. Aligned dipole (θ_d = 0) in trajectory axes:
 B = B0 (R_E/r)³ (sin i cos u, cos i, −2 sin i sin u).
 
-The B-dot law that uses this field is :mod:`cubesat_res.models.bdot`.
+The B-dot law that uses this field is :mod:`cubesat_res.models.control_laws.bdot`.
 """
 
 from __future__ import annotations

@@ -15,11 +15,11 @@ from typing import Callable, Optional
 
 from cubesat_res.analysis.atlas import AtlasPlan, AtlasResult, assemble, run_atlas
 from cubesat_res.errors import ScenarioError
-from cubesat_res.outputs import atlas_files as af
+from cubesat_res.outputs.reports import atlas as af
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
 from cubesat_res.provenance import with_provenance
-from cubesat_res.outputs.montecarlo_files import read_manifest
-from cubesat_res.pipelines.resumable import open_table, run_appending
+from cubesat_res.outputs.reports.montecarlo import read_manifest
+from cubesat_res.pipelines.run_store import open_table, run_appending
 from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX, RunSet
 
 
@@ -80,7 +80,7 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
         fresh_folder=folder if created else None)
     outcomes = csv_file.read(plan)
     partial = interrupt is not None or len(outcomes) < plan.n_cells
-    from cubesat_res.analysis.ensemble import default_workers, executor_name
+    from cubesat_res.ensemble.engine import default_workers, executor_name
 
     n_workers = workers or default_workers()
     wall = time.perf_counter() - wall0

@@ -15,13 +15,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Optional
 
-from cubesat_res.analysis.ensemble import default_workers, executor_name
+from cubesat_res.ensemble.engine import default_workers, executor_name
 from cubesat_res.analysis.montecarlo import MonteCarloPlan, MonteCarloSummary, run_montecarlo, summarise
 from cubesat_res.errors import ScenarioError
-from cubesat_res.outputs import montecarlo_files as mcf
+from cubesat_res.outputs.reports import montecarlo as mcf
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.provenance import with_provenance
-from cubesat_res.pipelines.resumable import open_table, run_appending
+from cubesat_res.pipelines.run_store import open_table, run_appending
 from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX, RunSet
 
 

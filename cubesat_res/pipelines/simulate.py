@@ -10,7 +10,7 @@ and costs no other output. An α max limit (``alpha_limit_deg``) is checked afte
 
 All in this process by default; with ``worker_processes`` (Linux only, else ignored and reported in
 :attr:`SimulateReport.worker_processes`) the MCAP is written and the charts drawn by forked helper
-processes (:mod:`cubesat_res.pipelines.forked`), with the same files; they are ended before
+processes (:mod:`cubesat_res.pipelines.workers.forked`), with the same files; they are ended before
 :func:`run_simulation` returns or raises.
 """
 
@@ -44,17 +44,17 @@ class SimulateOptions:
     alpha_limit_deg : float or None
         Gate: the run fails (exit 1) when α max exceeds this [deg].
     csv : bool
-        Also write the time history as ``<name>.csv`` (:mod:`cubesat_res.outputs.history_csv`), at the MCAP's
+        Also write the time history as ``<name>.csv`` (:mod:`cubesat_res.outputs.reports.history_csv`), at the MCAP's
         sampling step.
     worker_processes : bool
         Opt-in, Linux only (elsewhere the run is in one process): write the MCAP in a forked child
-        process beside the integration (:mod:`cubesat_res.pipelines.mcap_process`) and draw the charts in
+        process beside the integration (:mod:`cubesat_res.pipelines.workers.mcap_process`) and draw the charts in
         another, forked at the start so that it imports matplotlib meanwhile
-        (:mod:`cubesat_res.pipelines.chart_worker`). The files are the same. Default False: all in this
+        (:mod:`cubesat_res.pipelines.workers.chart_worker`). The files are the same. Default False: all in this
         process.
     mcap_provenance : McapProvenance or None
         Provenance records and the scenario attachment of the MCAP
-        (:func:`cubesat_res.outputs.mcap_provenance.mcap_provenance`).
+        (:func:`cubesat_res.outputs.mcap.provenance.mcap_provenance`).
     """
 
     out_dir: Path
@@ -112,9 +112,9 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
     from cubesat_res.analysis.simulate import run_setup
     from cubesat_res.outputs.files import write_json_atomic
     from cubesat_res.provenance import with_provenance
-    from cubesat_res.pipelines.forked import helpers_supported
-    from cubesat_res.outputs.mcap_simulate import SimulationLog, satellite_box
-    from cubesat_res.outputs.summary_simulate import simulation_summary
+    from cubesat_res.pipelines.workers.forked import helpers_supported
+    from cubesat_res.outputs.mcap.simulate import SimulationLog, satellite_box
+    from cubesat_res.outputs.reports.simulate import simulation_summary
     from cubesat_res.pipelines.run_set import RunSet
 
     every = log_every(setup, opts.log_step_s)
@@ -141,7 +141,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
     charter = None
     try:
         if opts.plots and not opts.summary_only and workers:
-            from cubesat_res.pipelines.chart_worker import ChartWorker
+            from cubesat_res.pipelines.workers.chart_worker import ChartWorker
 
             charter = ChartWorker()  # forked first: it holds no pipe of the log's process
         if not opts.summary_only:
@@ -152,13 +152,13 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
                                      provenance=opts.mcap_provenance)
 
             if workers:  # the log is encoded in a child process beside the integration (same file, byte for byte)
-                from cubesat_res.pipelines.mcap_process import ForkedSink
+                from cubesat_res.pipelines.workers.mcap_process import ForkedSink
 
                 log = ForkedSink(make_log)
             else:
                 log = make_log()
             if opts.csv:
-                from cubesat_res.outputs.history_csv import HistoryCsv, Tee
+                from cubesat_res.outputs.reports.history_csv import HistoryCsv, Tee
 
                 table = HistoryCsv(out / f"{opts.name}.csv", log_every=every)
         sink = log if table is None else Tee(log, table)
@@ -174,7 +174,7 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
         phase = "summary"
         summary()
         if opts.plots and not opts.summary_only and rep.interrupt is None and rep.result.stats.n_samples:
-            from cubesat_res.outputs.plots_simulate import CHARTS, write_chart
+            from cubesat_res.outputs.charts.simulate import CHARTS, write_chart
 
             phase = "plots"
             if charter is not None:

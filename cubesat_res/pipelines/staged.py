@@ -75,7 +75,7 @@ class StagedOutputs:
 
     def chart(self, name: str, make_figure: Callable[[], object], path) -> Path | None:
         """Draw and save one chart; a failure (not an interrupt) is recorded and reported, the others go on."""
-        from cubesat_res.outputs.figures import save_figure
+        from cubesat_res.outputs.charts.figures import save_figure
 
         self.enter(f"chart {name}")
         try:

@@ -1,8 +1,8 @@
-"""Write cubesat_res/analysis/dop853_coefficients.py: the DOP853 tableau as exact float literals.
+"""Write cubesat_res/numerics/dop853_coefficients.py: the DOP853 tableau as exact float literals.
 
 The numbers are those of the DOP853 code (Hairer, Nørsett & Wanner, Solving ODEs I, 2nd ed.,
 §II.10), read from scipy's copy of them and printed with ``repr`` (shortest exact round trip).
-Run once; tests/test_dop853_coefficients.py checks the result against scipy bit for bit.
+Run once; tests/numerics/test_dop853_coefficients.py checks the result against scipy bit for bit.
 """
 
 from pathlib import Path
@@ -34,7 +34,7 @@ Differential Equations I*, 2nd ed., Springer 1993, §II.10, and the authors' For
 Stages, weights and error estimators of the order-8 method with 5th- and 3rd-order error estimates,
 and the extra stages and coefficients of its 7th-order dense output. Generated as exact float
 literals by ``tools/dop853/generate_dop853_coefficients.py``; equal bit for bit to the arrays of
-``scipy.integrate._ivp.dop853_coefficients`` (tests/test_dop853_coefficients.py).
+``scipy.integrate._ivp.dop853_coefficients`` (tests/numerics/test_dop853_coefficients.py).
 """
 
 import numpy as np

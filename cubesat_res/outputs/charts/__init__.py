@@ -1,0 +1,1 @@
+"""PNG/PDF/SVG charts, one module per command's figures."""

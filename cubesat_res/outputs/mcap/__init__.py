@@ -1,0 +1,1 @@
+"""MCAP logs for Foxglove: the writer and one topic builder per command."""

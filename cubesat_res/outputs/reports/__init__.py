@@ -1,0 +1,1 @@
+"""Text, CSV and JSON reports and summaries, one module per command."""

@@ -1,0 +1,1 @@
+"""Forked helper processes of a run (the MCAP encoder and the chart drawer)."""

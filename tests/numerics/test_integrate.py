@@ -1,0 +1,136 @@
+"""The integrator seam: compiled DOP853 against scipy's, chunking, events, interruption, convergence."""
+
+import math
+
+import numpy as np
+import pytest
+
+from cubesat_res.numerics import integrate as integ
+from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import frames
+from cubesat_res.models.satellite import SatelliteParams
+
+SAT = SatelliteParams("SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]),
+                      np.array([0.05, 0.0, 0.0]))
+
+
+def exp_density(h):
+    # exponential through the USSA76 value at 300 km (1.916e-11 kg/m^3), 45 km scale height
+    return 1.916e-11 * np.exp(-(np.asarray(h, dtype=float) - 3.0e5) / 4.5e4)
+
+
+def fig07_setup(**sw):
+    h0 = 3.125e5
+    p = dyn.build_params(SAT, exp_density, (2.0e5, h0) if sw.get("orbital_decay", True) else (h0, h0), **sw)
+    y0 = dyn.initial_state(0.0, math.radians(30), 0.0, np.radians([0.35, 0.0, 0.0]), h0)
+    return p, y0
+
+
+def test_step_for_step_against_scipy_dop853():
+    # Smooth right-hand side (gravity gradient only): the compiled loop must take scipy's steps
+    # (same tableau, error norm, controller). Step times agree to 1e-7 relative (9e-9 measured). The first step is
+    # given (50 s) and the tolerance moderate (rtol 1e-6): Hairer's initial-step rule picks 0.04 s
+    # here, where the local error (~1e-20) is below the rounding of the stage sums, so the step-size
+    # factors would be rounding noise that depends on the summation order (numpy's dot vs the loop);
+    # the initial-step rule itself is compared in the next test.
+    p, y0 = fig07_setup(aerodynamics=False, orbital_decay=False)
+    kw = dict(rtol=1e-6, atol=1e-9, output_step_s=10.0, record_steps=True, first_step_s=50.0)
+    a = integ.integrate_dopri853(p, y0, 0.0, 4000.0, **kw)
+    b = integ.integrate_scipy(p, y0, 0.0, 4000.0, **kw)
+    assert a.n_steps == b.n_steps
+    assert a.n_rhs == b.n_rhs or abs(a.n_rhs - b.n_rhs) <= 3 * a.n_steps  # scipy adds dense stages per step too
+    np.testing.assert_allclose(a.step_times_s, b.step_times_s, rtol=1e-7)  # measured 9e-9: summation order
+    np.testing.assert_allclose(a.y, b.y, rtol=0, atol=1e-11)
+
+
+def test_initial_step_rule_matches_scipy():
+    from scipy.integrate import DOP853
+
+    p, y0 = fig07_setup()
+    atol = integ.atol_vector(1e-12)
+    solver = DOP853(lambda t, y: dyn.rhs(t, y, p), 0.0, y0, 1e4, rtol=1e-9, atol=atol)
+    h = integ.initial_step(lambda t, y: dyn.rhs(t, y, p), 0.0, y0, dyn.rhs(0.0, y0, p), 1e4, 1e-9, atol, np.inf)
+    assert h == pytest.approx(solver.h_abs, rel=1e-12)
+
+
+def test_full_model_agrees_with_scipy_path():
+    # The full model (|·| kinks in S̃): both paths at rtol 1e-10 agree in α within 1e-5 rad over 3000 s.
+    p, y0 = fig07_setup()
+    a = integ.integrate_dopri853(p, y0, 0.0, 3000.0, rtol=1e-10, atol=1e-13, output_step_s=5.0)
+    b = integ.integrate_scipy(p, y0, 0.0, 3000.0, rtol=1e-10, atol=1e-13, output_step_s=5.0)
+    assert a.t_s.shape == b.t_s.shape
+    alpha_a = frames.euler_from_quat(a.y[:, :4])[1]
+    alpha_b = frames.euler_from_quat(b.y[:, :4])[1]
+    assert np.max(np.abs(alpha_a - alpha_b)) < 1e-5
+
+
+def test_chunking_does_not_change_the_solution():
+    # chunk boundaries do not clip steps, so results are bit-identical
+    p, y0 = fig07_setup()
+    a = integ.integrate_dopri853(p, y0, 0.0, 5000.0, chunk_s=37.0)
+    b = integ.integrate_dopri853(p, y0, 0.0, 5000.0, chunk_s=5000.0)
+    assert a.n_steps == b.n_steps
+    np.testing.assert_array_equal(a.y, b.y)
+    assert a.t_s[0] == 0.0 and a.t_s[-1] == 5000.0 and a.t_s.size == 1001
+
+
+def test_altitude_floor_event():
+    # 1000× denser air decays fast; the run must stop on the floor with H = floor (bisection, 1e-6 m)
+    p = dyn.build_params(SAT, lambda h: 1e3 * exp_density(h), (2.0e5, 3.0e5))
+    y0 = dyn.initial_state(0.0, 0.2, 0.0, np.zeros(3), 3.0e5)
+    floor = 2.99e5
+    for fn in (integ.integrate_dopri853, integ.integrate_scipy):
+        r = fn(p, y0, 0.0, 1.0e5, output_step_s=10.0, floor_altitude_m=floor)
+        assert r.stop_reason == integ.STOP_FLOOR
+        assert r.y[-1, dyn.IDX_ALT] == pytest.approx(floor, abs=1e-6)
+        assert r.t_s[-1] == pytest.approx(r.t_end_s) and r.t_end_s < 1.0e5
+        assert np.all(np.diff(r.t_s) > 0) and np.all(r.y[:-1, dyn.IDX_ALT] >= floor)
+
+
+def test_interruption_keeps_what_was_integrated():
+    p, y0 = fig07_setup()
+    calls = []
+
+    def progress(t):
+        calls.append(t)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+
+    for fn in (integ.integrate_dopri853, integ.integrate_scipy):
+        calls.clear()
+        r = fn(p, y0, 0.0, 20000.0, chunk_s=500.0, progress=progress)
+        assert r.stop_reason == integ.STOP_INTERRUPTED
+        assert 1000.0 <= r.t_s[-1] < 20000.0
+        assert np.all(np.isfinite(r.y))
+
+
+def test_convergence_with_tolerance():
+    # α(t) over 5000 s against an rtol = 1e-12 reference: the error shrinks with rtol, and the default
+    # accuracy (rtol 1e-9, atol 1e-12: the schema defaults) is within 0.05°.
+    p, y0 = fig07_setup()
+    ref = integ.integrate_dopri853(p, y0, 0.0, 5000.0, rtol=1e-12, atol=1e-15)
+    a_ref = frames.euler_from_quat(ref.y[:, :4])[1]
+    errs = []
+    for rtol in (1e-6, 1e-8, 1e-9):
+        r = integ.integrate_dopri853(p, y0, 0.0, 5000.0, rtol=rtol, atol=1e-12)
+        errs.append(float(np.max(np.abs(frames.euler_from_quat(r.y[:, :4])[1] - a_ref))))
+    assert errs[0] > errs[1] > errs[2]
+    assert math.degrees(errs[2]) < 0.05
+
+
+def test_bad_arguments_raise():
+    from cubesat_res.errors import IntegrationError
+
+    p, y0 = fig07_setup()
+    with pytest.raises(IntegrationError):
+        integ.integrate_dopri853(p, y0, 0.0, 0.0)
+    with pytest.raises(IntegrationError):
+        integ.integrate_dopri853(p, y0, 0.0, 10.0, output_step_s=0.0)
+    bad = y0.copy()
+    bad[4] = np.nan
+    with pytest.raises(IntegrationError, match="non-finite"):
+        integ.integrate_dopri853(p, bad, 0.0, 10.0)
+
+
+def test_integrator_table():
+    assert set(integ.INTEGRATORS) == {"dopri853", "scipy"}
