@@ -86,7 +86,7 @@ def test_montecarlo_text_prints_small_probabilities():
                         sampling="sobol", seed=1, duration_s=1.0, alpha_limit_rad=math.pi / 2,
                         alpha_max_quantiles_rad={}, resonance_probability={"3/4 reverse": 1 / 3000},
                         invalid_reasons={}, p_violation=1 / 3000, p_violation_ci95=(1e-5, 2e-3), violated=1,
-                        top_drivers=())
+                        top_drivers=(), unstable=None)
     text = summary_text(s)
     assert "P = 3e-4" in text and "= 3e-4, 95 %" in text
     assert "0.000," not in text and "P = 0.000" not in text
