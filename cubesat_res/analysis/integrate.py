@@ -6,9 +6,14 @@ Two integrators, chosen by name through :data:`INTEGRATORS`:
   Nørsett & Wanner, *Solving ODEs I*, §II.5 and II.6), with its 3rd/5th-order error estimate,
   scipy's step-size control (safety 0.9, factors 0.2…10, exponent −1/8) and its 7th-order dense
   output, compiled with numba. The whole step loop runs inside numba; output is sampled from
-  the dense output on the regular grid ``t0 + k·output_step_s``. The Butcher tableau is
+  the dense output on the regular grid ``t0 + k·output_step_s``. The right-hand side has kinks
+  (S̃ sums |·| of the flow direction's body components); the loop holds the branch of every |·|
+  within a step (:func:`~cubesat_res.models.dynamics.rhs_branch_nb`), locates the sign changes on
+  the dense output and restarts the step there, so every step integrates a smooth function and
+  the error control does not spend rejected steps on the kinks. The Butcher tableau is
   :mod:`cubesat_res.analysis.dop853_coefficients` (Hairer, Nørsett & Wanner, 2nd ed., §II.10; equal
-  bit for bit to scipy's copy, tested); the loop reproduces scipy's ``DOP853`` step for step (tested).
+  bit for bit to scipy's copy, tested); on a smooth right-hand side the loop reproduces scipy's
+  ``DOP853`` step for step (tested).
 - ``"scipy"``: scipy's ``DOP853`` solver (the solver behind ``solve_ivp(method="DOP853")``)
   stepped from Python on the same right-hand side, for cross-checks.
 
@@ -27,7 +32,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from cubesat_res.errors import IntegrationError
-from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs, rhs_nb
+from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs, rhs_branch_nb, rhs_nb, switching_nb
 from cubesat_res.models.frames import njit
 
 #: Stop reasons of :class:`IntegrationResult`.
@@ -44,7 +49,12 @@ ATOL_ARG_LATITUDE_RAD = 1e-9
 
 # kernel status codes (counters[C_STATUS])
 _RUNNING, _DONE, _FLOOR, _TOO_SMALL, _NONFINITE = 0, 1, 2, -1, -2
-C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS = 0, 1, 2, 3, 4
+C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS, C_KINKS, C_RETAKEN = 0, 1, 2, 3, 4, 5, 6
+
+#: Bisection steps that locate a kink or the floor on the dense output (fraction of the step to 2^-60)
+_N_BISECT = 60
+#: Points of a step (its end included) at which the switching functions are probed for a sign change
+_N_PROBES = 8
 
 
 @dataclass(frozen=True)
@@ -70,6 +80,8 @@ class IntegrationResult:
         Times of the accepted steps, when requested (tests).
     interrupt : BaseException or None
         The ``KeyboardInterrupt`` (or its SIGTERM subclass) that stopped the run, if any.
+    n_kinks : int
+        Steps ended at a located sign change of S̃'s |·| arguments (compiled loop with ``locate_kinks``).
     """
 
     t_s: np.ndarray
@@ -82,6 +94,7 @@ class IntegrationResult:
     wall_s: float
     step_times_s: Optional[np.ndarray] = None
     interrupt: Optional[BaseException] = None
+    n_kinks: int = 0
 
 
 def _tableau():
@@ -110,8 +123,56 @@ def _dense_eval(x, y_old, F, out):
 
 
 @njit(cache=True)
+def _dense_eval_q(x, y_old, F, out):
+    """:func:`_dense_eval` of the quaternion (the first four entries of the state) only."""
+    npow = F.shape[0]
+    for i in range(4):
+        acc = 0.0
+        for k in range(npow):
+            acc += F[npow - 1 - k, i]
+            if k % 2 == 0:
+                acc *= x
+            else:
+                acc *= 1.0 - x
+        out[i] = acc + y_old[i]
+
+
+@njit(cache=True)
+def _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp):
+    """The three extra stages of the dense output and its coefficients ``F`` for the step t → t + h."""
+    n = y.size
+    n_st = K.shape[0] - 4
+    for s in range(n_st + 1, A.shape[0]):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += A[s, j] * K[j, i]
+            ytmp[i] = y[i] + h * acc
+        _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
+    for i in range(n):
+        dy = y_new[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = h * f[i] - dy
+        F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
+        for r in range(D.shape[0]):
+            acc = 0.0
+            for j in range(D.shape[1]):
+                acc += D[r, j] * K[j, i]
+            F[3 + r, i] = h * acc
+
+
+@njit(cache=True)
+def _stage(t, y, p, signs, locate, out):
+    """One right-hand-side evaluation: on the step's branch (``locate``) or with S̃'s |·| as is."""
+    if locate:
+        rhs_branch_nb(t, y, p, signs, out)
+    else:
+        rhs_nb(t, y, p, out)
+
+
+@njit(cache=True)
 def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, dt_out, out_y, floor_alt,
-                  A, B, C, E3, E5, D, K, F, counters, step_log):
+                  A, B, C, E3, E5, D, K, F, counters, step_log, signs, locate):
     """Advance DOP853 until ``t ≥ t_stop`` (or the end, the floor, a failure); all results in place.
 
     ``state = [t, h_abs, t_event]``; ``y``, ``f`` the current state and derivative; ``counters``
@@ -119,7 +180,17 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
     samples ``t_grid0 + k_out·dt_out``; ``step_log`` (length ≥ 1) receives accepted step times while
     it has room. When ``out_y`` ends before the grid does (streaming), the loop also returns early
     once the next step might overflow it; the caller drains the rows and calls again.
+
+    Kinks (``locate`` True): every stage is evaluated on one smooth branch of the right-hand side,
+    the sign pattern ``signs`` of the switching functions (:func:`switching_nb`) held over the step.
+    When an accepted step ends with another pattern, the first sign change is located on the dense
+    output (bisection); the step ends there, just past it, the sign flips and the next step starts
+    on the new branch (counters[C_KINKS] counts these restarts). No step then integrates across a
+    kink, so the error control sees a smooth right-hand side.
     """
+    sw = np.empty(3)
+    sw2 = np.empty(3)
+    sw_end = np.empty(3)
     n = y.size
     n_st = B.size
     y_new = np.empty(n)
@@ -157,13 +228,13 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
                     for j in range(s):
                         acc += A[s, j] * K[j, i]
                     ytmp[i] = y[i] + h * acc
-                rhs_nb(t + C[s] * h, ytmp, p, K[s])
+                _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
             for i in range(n):
                 acc = 0.0
                 for j in range(n_st):
                     acc += B[j] * K[j, i]
                 y_new[i] = y[i] + h * acc
-            rhs_nb(t_new, y_new, p, f_new)
+            _stage(t_new, y_new, p, signs, locate, f_new)
             for i in range(n):
                 K[n_st, i] = f_new[i]
             counters[C_NFEV] += n_st
@@ -211,48 +282,92 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
             state[0] = t
             state[1] = h_abs
             return
-        ks = counters[C_STEPS]
-        if ks < step_log.size:
-            step_log[ks] = t_new
-        counters[C_STEPS] = ks + 1
+        # kinks: the step must not cross a sign change of a switching function
+        n_sw = switching_nb(y_new, p, sw_end) if locate else 0
+        fk = int(state[3])  # this step was retaken to end at fk's sign change
+        if fk >= 0 and not h >= 0.99 * (state[5] - t):
+            fk = -1  # shortened further by the error control: the change is still ahead, found again
+            state[3] = -1.0
         k_out = counters[C_KOUT]
-        below = y_new[IDX_ALT] < floor_alt
-        need_dense = below or (k_out < n_out_max and t_grid0 + k_out * dt_out <= t_new)
+        need_dense = n_sw > 0 or y_new[IDX_ALT] < floor_alt or (k_out < n_out_max and t_grid0 + k_out * dt_out <= t_new)
         if need_dense:
-            for s in range(n_st + 1, A.shape[0]):
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += A[s, j] * K[j, i]
-                    ytmp[i] = y[i] + h * acc
-                rhs_nb(t + C[s] * h, ytmp, p, K[s])
+            _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp)
             counters[C_NFEV] += A.shape[0] - n_st - 1
-            for i in range(n):
-                dy = y_new[i] - y[i]
-                F[0, i] = dy
-                F[1, i] = h * f[i] - dy
-                F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
-                for r in range(D.shape[0]):
-                    acc = 0.0
-                    for j in range(D.shape[1]):
-                        acc += D[r, j] * K[j, i]
-                    F[3 + r, i] = h * acc
-        t_lim = t_new
+        # the first sign change in the step: probed on the dense output at _N_PROBES points (a change and
+        # its return within one step, a graze, is caught when it spans a probe), then bisected
+        kink = -1
+        x_lo = 0.0
+        for j in range(1, _N_PROBES + 1 if n_sw > 0 else 0):
+            if j == _N_PROBES:
+                for k in range(n_sw):
+                    sw[k] = sw_end[k]
+            else:
+                _dense_eval_q(j / _N_PROBES, y, F, ytmp)
+                switching_nb(ytmp, p, sw)
+            for k in range(n_sw):
+                if k != fk and sw[k] * signs[k] < 0.0:
+                    kink = k
+            if kink >= 0:
+                break
+            x_lo = j / _N_PROBES
+        if kink >= 0:
+            x_end = (j / _N_PROBES)
+            for k in range(n_sw):
+                if k == fk or sw[k] * signs[k] >= 0.0:
+                    continue
+                if x_end < j / _N_PROBES:  # does k change sign before the earliest change found so far?
+                    _dense_eval_q(x_end, y, F, ytmp)
+                    switching_nb(ytmp, p, sw2)
+                    if sw2[k] * signs[k] >= 0.0:
+                        continue
+                lo = x_lo
+                hi = x_end
+                for _ in range(_N_BISECT):
+                    mid = 0.5 * (lo + hi)
+                    _dense_eval_q(mid, y, F, ytmp)
+                    switching_nb(ytmp, p, sw2)
+                    if sw2[k] * signs[k] < 0.0:
+                        hi = mid
+                    else:
+                        lo = mid
+                x_end = hi
+                kink = k
+            # retake the step to end just past the first change
+            state[3] = kink
+            state[4] = h_abs if fk < 0 else state[4]  # the step proposed after the full step
+            state[5] = t + x_end * h
+            h_abs = state[5] - t
+            counters[C_RETAKEN] += 1
+            continue
+        if fk >= 0:  # the retaken step reached the change: the next step starts on the new branch
+            signs[fk] = -signs[fk]
+            counters[C_KINKS] += 1
+            rhs_branch_nb(t_new, y_new, p, signs, f_new)
+            counters[C_NFEV] += 1
+            h_abs = state[4]
+            state[3] = -1.0
+        x_end = 1.0
+        below = y_new[IDX_ALT] < floor_alt
         if below:
             lo = 0.0
-            hi = 1.0
-            for _ in range(60):
+            hi = x_end
+            for _ in range(_N_BISECT):
                 mid = 0.5 * (lo + hi)
                 _dense_eval(mid, y, F, ytmp)
                 if ytmp[IDX_ALT] < floor_alt:
                     hi = mid
                 else:
                     lo = mid
-            t_lim = t + hi * h
-            state[2] = t_lim
-            _dense_eval(hi, y, F, y_new)
-            rhs_nb(t_lim, y_new, p, f_new)
+            x_end = hi
+            state[2] = t + x_end * h
+            _dense_eval(x_end, y, F, y_new)
+            _stage(t + x_end * h, y_new, p, signs, locate, f_new)
             counters[C_NFEV] += 1
+        t_lim = t_new if x_end == 1.0 else t + x_end * h
+        ks = counters[C_STEPS]
+        if ks < step_log.size:
+            step_log[ks] = t_lim
+        counters[C_STEPS] = ks + 1
         if need_dense:
             while k_out < n_out_max:
                 tk = t_grid0 + k_out * dt_out
@@ -327,7 +442,8 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
                        floor_altitude_m=-np.inf, max_step_s=np.inf, chunk_s=1000.0,
                        progress: Optional[Callable[[float], None]] = None, record_steps=False,
                        first_step_s: Optional[float] = None,
-                       on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None):
+                       on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None,
+                       locate_kinks: bool = True):
     """Integrate :func:`rhs_nb` with the compiled DOP853 loop.
 
     Parameters
@@ -360,6 +476,10 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
         Streaming: called as ``on_output(t_s, y)`` with each new block of output samples (times [s],
         states; the arrays are the caller's to keep), in time order, the event or interruption
         sample included; the result then holds only the last sample and memory stays flat.
+    locate_kinks : bool
+        Hold the branch of S̃'s |·| within each step and restart the step at each located sign change
+        (:func:`cubesat_res.models.dynamics.rhs_branch_nb`, :func:`~cubesat_res.models.dynamics.switching_nb`);
+        False integrates across the kinks (the error control then meets them by rejecting steps).
 
     Returns
     -------
@@ -386,9 +506,12 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     k_base = 0  # grid index of out_y[0] (streaming)
     K = np.empty((A.shape[0], N_STATE))
     F = np.empty((3 + D.shape[0], N_STATE))
-    counters = np.zeros(5, dtype=np.int64)
+    counters = np.zeros(7, dtype=np.int64)
+    sw0 = np.empty(3)
+    switching_nb(y, p, sw0)
+    signs = np.where(sw0 < 0.0, -1.0, 1.0)  # the branch at the start (+ on a zero)
     counters[C_NFEV] = 2
-    state = np.array([float(t0_s), h0, np.nan])
+    state = np.array([float(t0_s), h0, np.nan, -1.0, h0, np.nan])  # + pending kink, its step after, its time
     step_log = np.empty(2_000_000 if record_steps else 1)
     stop = STOP_COMPLETED
     interrupt = None
@@ -414,7 +537,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
                 out_y = np.empty((int(state[1] / output_step_s) + 64, N_STATE))  # a step longer than a chunk
             _dop853_chunk(state, y, f, t_stop, float(t_end_s), p, float(rtol), atol_v, float(max_step_s),
                           float(t0_s) + output_step_s * k_base, float(output_step_s), out_y, float(floor_altitude_m),
-                          A, B, C, E3, E5, D, K, F, counters, step_log)
+                          A, B, C, E3, E5, D, K, F, counters, step_log, signs, bool(locate_kinks))
             drain()
             if progress is not None:
                 progress(float(state[0]))
@@ -436,7 +559,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
         return IntegrationResult(t_s=np.array([t_last]), y=y[None, :].copy(), n_steps=steps,
                                  n_rejected=int(counters[C_REJECTED]), n_rhs=int(counters[C_NFEV]),
                                  stop_reason=STOP_FLOOR if status == _FLOOR else stop, t_end_s=float(state[0]),
-                                 wall_s=wall, interrupt=interrupt,
+                                 wall_s=wall, interrupt=interrupt, n_kinks=int(counters[C_KINKS]),
                                  step_times_s=step_log[:min(steps, step_log.size)].copy() if record_steps else None)
     k = int(counters[C_KOUT])
     t_out = t0_s + output_step_s * np.arange(k)
@@ -455,7 +578,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     steps = int(counters[C_STEPS])
     return IntegrationResult(t_s=t_out, y=y_out, n_steps=steps, n_rejected=int(counters[C_REJECTED]),
                              n_rhs=int(counters[C_NFEV]), stop_reason=stop, t_end_s=float(state[0]),
-                             wall_s=wall, interrupt=interrupt,
+                             wall_s=wall, interrupt=interrupt, n_kinks=int(counters[C_KINKS]),
                              step_times_s=step_log[:min(steps, step_log.size)].copy() if record_steps else None)
 
 

@@ -44,7 +44,7 @@ import numpy as np
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
 from cubesat_res.models.frames import body_to_traj_nb, dcm_from_euler, njit, quat_from_dcm
 from cubesat_res.models.satellite import SatelliteParams
-from cubesat_res.models.torques import aerodynamic_torque_nb, gravity_gradient_torque_nb
+from cubesat_res.models.torques import aerodynamic_torque_signed_nb, gravity_gradient_torque_nb
 from cubesat_res.models.bdot import bdot_torque_nb
 from cubesat_res.models.pitch_control import pitch_bang_bang_torque_nb, pitch_table_torque_nb
 
@@ -166,6 +166,65 @@ def rhs_nb(t, y, p, dydt):
     dydt : numpy.ndarray, shape (N_STATE,)
         Output: dy/dt in the units of y per second.
     """
+    _rhs_core(t, y, p, False, 1.0, 1.0, 1.0, dydt)
+
+
+@njit(cache=True)
+def rhs_branch_nb(t, y, p, signs, dydt):
+    """:func:`rhs_nb` on one smooth branch: S̃ with the signs of the flow direction's body components held fixed.
+
+    S̃ = |b11| + k_s (|b21| + |b31|) (Barinova et al. 2021, eq. (2)) has kinks where a component of
+    ``e_v`` = (b11, b21, b31) changes sign (:func:`switching_nb`). Here ``|b_i1|`` is replaced by
+    ``signs[i] · b_i1``: equal to :func:`rhs_nb` wherever ``signs`` are the signs of ``e_v``, and smooth
+    across the kinks, so that an integrator can hold the branch within a step and restart at a located
+    sign change.
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    y : numpy.ndarray, shape (N_STATE,)
+        State (module docstring).
+    p : numpy.ndarray
+        Parameters (:func:`build_params`).
+    signs : numpy.ndarray, shape (3,)
+        ±1 for b11, b21, b31 [-].
+    dydt : numpy.ndarray, shape (N_STATE,)
+        Output: dy/dt in the units of y per second.
+    """
+    _rhs_core(t, y, p, True, signs[0], signs[1], signs[2], dydt)
+
+
+@njit(cache=True)
+def switching_nb(y, p, out):
+    """The switching functions of the right-hand side: the flow direction's body components (b11, b21, b31).
+
+    Parameters
+    ----------
+    y : numpy.ndarray, shape (N_STATE,)
+        State (module docstring).
+    p : numpy.ndarray
+        Parameters (:func:`build_params`).
+    out : numpy.ndarray, shape (3,)
+        Output: ``e_v`` in body axes [-] (the arguments of the |·| in S̃, Barinova et al. 2021, eq. (2)).
+
+    Returns
+    -------
+    int
+        How many of them the right-hand side depends on: 3 with aerodynamics or decay on, else 0.
+    """
+    r = body_to_traj_nb(y[0], y[1], y[2], y[3])
+    out[0] = r[0]
+    out[1] = r[1]
+    out[2] = r[2]
+    if p[P_AERO_ON] != 0.0 or p[P_DECAY_ON] != 0.0:
+        return 3
+    return 0
+
+
+@njit(cache=True)
+def _rhs_core(t, y, p, frozen, sx, sy, sz, dydt):
+    """:func:`rhs_nb` (``frozen`` False: S̃ with |·|) or :func:`rhs_branch_nb` (True: the signs sx, sy, sz)."""
     qw, qx, qy, qz = y[0], y[1], y[2], y[3]
     wx, wy, wz = y[4], y[5], y[6]
     alt = y[7]
@@ -194,8 +253,12 @@ def rhs_nb(t, y, p, dydt):
         rho = density_nb(alt, p)
         v_sq = mu / rad
         qdyn = 0.5 * rho * v_sq
-        ax, ay, az, s_tilde = aerodynamic_torque_nb(r[0], r[1], r[2], qdyn, p[P_C0S], p[P_KS],
-                                                    p[P_DELTA], p[P_DELTA + 1], p[P_DELTA + 2])
+        if not frozen:
+            sx = math.copysign(1.0, r[0])
+            sy = math.copysign(1.0, r[1])
+            sz = math.copysign(1.0, r[2])
+        ax, ay, az, s_tilde = aerodynamic_torque_signed_nb(r[0], r[1], r[2], sx, sy, sz, qdyn, p[P_C0S], p[P_KS],
+                                                           p[P_DELTA], p[P_DELTA + 1], p[P_DELTA + 2])
         if aero:
             mx += ax
             my += ay

@@ -6,6 +6,8 @@ versions (``*_nb``) used by the right-hand side in :mod:`cubesat_res.models.dyna
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from cubesat_res.models.frames import njit
@@ -109,7 +111,41 @@ def aerodynamic_torque_nb(evx, evy, evz, dynamic_pressure_pa, c0_s_m2, side_area
     tuple
         (M_x, M_y, M_z) [N m], S̃ [-].
     """
-    s_tilde = abs(evx) + side_area_ratio * (abs(evy) + abs(evz))
+    return aerodynamic_torque_signed_nb(evx, evy, evz, math.copysign(1.0, evx), math.copysign(1.0, evy),
+                                        math.copysign(1.0, evz), dynamic_pressure_pa, c0_s_m2, side_area_ratio,
+                                        dx, dy, dz)
+
+
+@njit(cache=True)
+def aerodynamic_torque_signed_nb(evx, evy, evz, sx, sy, sz, dynamic_pressure_pa, c0_s_m2, side_area_ratio,
+                                 dx, dy, dz):
+    """:func:`aerodynamic_torque_nb` with the signs of the ``e_v`` components given (Barinova et al. 2021, eq. (2)).
+
+    ``S̃ = sx b11 + k_s (sy b21 + sz b31)``: with ``s = sign(e_v)`` this is eq. (2) exactly (``|x| = sign(x) x``);
+    with the signs held fixed it is the smooth branch of S̃ on one side of the kinks ``b_i1 = 0``, which an
+    integrator with event location uses within a step (:mod:`cubesat_res.analysis.integrate`).
+
+    Parameters
+    ----------
+    evx, evy, evz : float
+        ``e_v`` in body axes [-].
+    sx, sy, sz : float
+        ±1, the signs taken for ``evx``, ``evy``, ``evz`` [-].
+    dynamic_pressure_pa : float
+        q [Pa].
+    c0_s_m2 : float
+        c0 · S [m^2].
+    side_area_ratio : float
+        k_s [-].
+    dx, dy, dz : float
+        Δ, body axes [m].
+
+    Returns
+    -------
+    tuple
+        (M_x, M_y, M_z) [N m], S̃ [-].
+    """
+    s_tilde = sx * evx + side_area_ratio * (sy * evy + sz * evz)
     k = c0_s_m2 * dynamic_pressure_pa * s_tilde
     return k * (dy * evz - dz * evy), k * (dz * evx - dx * evz), k * (dx * evy - dy * evx), s_tilde
 

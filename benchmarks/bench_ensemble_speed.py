@@ -1,0 +1,353 @@
+"""Speed of a sample and of the ensemble, measured paired against a plain C loop in the same run.
+
+Run from the repository root:  python benchmarks/bench_ensemble_speed.py [--quick] [--samples-1e4]
+
+Timings on a shared machine are noisy, so every time is given against a reference measured in the
+same minutes: ``benchmarks/rk4_day.c``, a fixed-step (0.5 s) RK4 loop of the same spatial model,
+built here with gcc (or $CC). Counts (RHS evaluations, rejected steps) are deterministic.
+
+1. One Fig. 7 day (scenarios/fig07-reverse-3-4*.yaml) with the compiled DOP853 loop, kinks located
+   (the default) and integrated across (``locate_kinks=False``): RHS evaluations, accepted and
+   rejected steps, kink restarts, CPU time against the C day (interleaved, best of N each).
+2. Accuracy: α over the first 5 000 s against an rtol 1e-12 reference (both paths).
+3. Per-sample cost of the dispersed SamSat-218D case (scenarios/montecarlo-samsat-218d.yaml with a
+   transverse-rate dispersion on z as well), 1-day samples, decay on: CPU per sample-day against
+   the C day, split into integration and the rest (setup, derived angles, detection).
+4. Same answers: the same samples with kinks integrated across (the former path) and at rtol 1e-11;
+   α max differences against the spread of the tolerance, and P(α > limit) of each.
+5. Scaling: 2 workers against 1 (wall, start-up included and removed), against the two-process
+   scaling of the C loop measured in the same run.
+6. (--samples-1e4) 10⁴ one-day samples on 2 workers through the CLI: wall time, samples/s and peak
+   RSS of parent and workers, with a 10³ run for the linearity of the cost.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import math
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+FIG07 = sorted((ROOT / "scenarios").glob("fig07-reverse-3-4*.yaml"))
+MC = ROOT / "scenarios" / "montecarlo-samsat-218d.yaml"
+C_SRC = Path(__file__).with_name("rk4_day.c")
+DAY_S = 86400.0
+
+
+# ----------------------------------------------------------------------------------------------
+# the C reference
+# ----------------------------------------------------------------------------------------------
+class CDay:
+    """The C RK4 loop on one setup: build once, run as a subprocess, read its CPU time."""
+
+    def __init__(self, tmp: Path, params, y0):
+        cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
+        if cc is None:
+            raise SystemExit("no C compiler (gcc/cc or $CC): the C reference cannot be built")
+        self.exe = tmp / "rk4_day"
+        subprocess.run([cc, "-O2", "-o", str(self.exe), str(C_SRC), "-lm"], check=True)
+        self.p, self.y0 = tmp / "p.bin", tmp / "y0.bin"
+        np.ascontiguousarray(params, dtype=float).tofile(self.p)
+        np.ascontiguousarray(y0, dtype=float).tofile(self.y0)
+
+    def popen(self, duration_s=DAY_S, repeats=1):
+        return subprocess.Popen([str(self.exe), str(self.p), str(self.y0), repr(duration_s), "0.5", str(repeats)],
+                                stdout=subprocess.PIPE, text=True)
+
+    @staticmethod
+    def parse(proc):
+        out = proc.communicate()[0].split("\n")
+        y = np.array([float(v) for v in out[:9]])
+        cpu = float(next(ln for ln in out if ln.startswith("cpu_s_per_run")).split()[1])
+        return y, cpu
+
+    def run(self, duration_s=DAY_S, repeats=1):
+        """(final state, CPU seconds per run: the best of ``repeats``)."""
+        return self.parse(self.popen(duration_s, repeats))
+
+
+# ----------------------------------------------------------------------------------------------
+def _alpha(y):
+    from cubesat_res.models.frames import euler_from_quat
+
+    return euler_from_quat(y[:, :4])[1]
+
+
+def _cpu(fn):
+    c = time.process_time()
+    out = fn()
+    return time.process_time() - c, out
+
+
+def fig07_day(cday, setup, repeats):
+    """[1]: counts and CPU of one day, kinks located and not, interleaved with the C day."""
+    from cubesat_res.analysis.integrate import integrate_dopri853
+
+    kw = dict(rtol=setup.rtol, atol=setup.atol, output_step_s=setup.output_step_s,
+              floor_altitude_m=setup.floor_altitude_m, chunk_s=20000.0)
+    runs = {True: [], False: []}
+    c_cpu = []
+    res = {}
+    for _ in range(repeats):
+        c_cpu.append(cday.run()[1])
+        for loc in (True, False):
+            cpu, r = _cpu(lambda: integrate_dopri853(setup.params, setup.y0, 0.0, DAY_S, locate_kinks=loc, **kw))
+            runs[loc].append(cpu)
+            res[loc] = r
+    c_best = min(c_cpu)
+    print(f"[1] C RK4 day (0.5 s, {int(4 * DAY_S / 0.5)} RHS): CPU {c_best * 1e3:.1f} ms (best of {repeats}; "
+          f"median {statistics.median(c_cpu) * 1e3:.1f} ms)")
+    for loc in (True, False):
+        r = res[loc]
+        trial = r.n_steps + r.n_rejected
+        best = min(runs[loc])
+        print(f"    {setup.name} day, DOP853 rtol {setup.rtol:g}, kinks {'located' if loc else 'crossed'}: "
+              f"{r.n_rhs / 1e3:.1f} k RHS, {r.n_steps} steps, {r.n_rejected} rejected "
+              f"({r.n_rejected / trial:.1%} of trial steps), {r.n_kinks} kink restarts; CPU {best * 1e3:.1f} ms "
+              f"= {best / c_best:.2f}x the C day (median ratio "
+              f"{statistics.median(runs[loc]) / statistics.median(c_cpu):.2f})")
+    return res
+
+
+def fig07_counts_other(paths):
+    from cubesat_res.analysis.integrate import integrate_dopri853
+    from cubesat_res.analysis.simulate import build_setup
+    from cubesat_res.config import load_scenario
+
+    for path in paths:
+        st = build_setup(load_scenario(path), duration_s=DAY_S)
+        line = []
+        for loc in (True, False):
+            r = integrate_dopri853(st.params, st.y0, 0.0, DAY_S, rtol=st.rtol, atol=st.atol,
+                                   output_step_s=st.output_step_s, floor_altitude_m=st.floor_altitude_m,
+                                   locate_kinks=loc)
+            line.append(f"{'located' if loc else 'crossed'} {r.n_rhs / 1e3:.1f} k RHS, "
+                        f"{r.n_rejected / (r.n_steps + r.n_rejected):.1%} rejected")
+        print(f"    {path.name}: " + "; ".join(line))
+
+
+def accuracy(setup, cday):
+    """[2]: α over 0…5000 s against rtol 1e-12 references (both paths), and the C loop's α there."""
+    from cubesat_res.analysis.integrate import integrate_dopri853
+
+    kw = dict(output_step_s=setup.output_step_s)
+    refs = {loc: _alpha(integrate_dopri853(setup.params, setup.y0, 0.0, 5000.0, rtol=1e-12, atol=1e-15,
+                                           locate_kinks=loc, **kw).y) for loc in (True, False)}
+    print(f"[2] rtol 1e-12 references, located vs crossed: max |Δα| {math.degrees(np.max(np.abs(refs[True] - refs[False]))):.2e} deg")
+    for loc in (True, False):
+        a = _alpha(integrate_dopri853(setup.params, setup.y0, 0.0, 5000.0, rtol=setup.rtol, atol=setup.atol,
+                                      locate_kinks=loc, **kw).y)
+        errs = [math.degrees(float(np.max(np.abs(a - refs[k])))) for k in (True, False)]
+        print(f"    rtol {setup.rtol:g}, kinks {'located' if loc else 'crossed'}: max |α − α_ref| over 5000 s "
+              f"{errs[0]:.2e} deg (located ref), {errs[1]:.2e} deg (crossed ref)   target <= 1.4e-4 deg")
+    y_c, _ = cday.run(5000.0)
+    print(f"    C RK4 (0.5 s) α(5000 s) − reference: {math.degrees(float(_alpha(y_c[None, :])[0] - refs[True][-1])):.2e} deg "
+          "(the same model)")
+
+
+# ----------------------------------------------------------------------------------------------
+# the dispersed montecarlo case
+# ----------------------------------------------------------------------------------------------
+def dispersed_plan(tmp: Path, samples: int, duration_s: float = DAY_S, rtol=None):
+    """SamSat-218D with the deployer's dispersions, transverse rates on y and z (σ 0.1 °/s)."""
+    from cubesat_res.analysis.montecarlo import plan_montecarlo
+    from cubesat_res.config import load_scenario
+
+    text = MC.read_text().replace("../configs/", str(ROOT / "configs") + "/")
+    extra = "  initial_state.rates_deg_s.z: {normal: {mean: 0.0, sd: 0.1}}\n"
+    text = text.replace("dispersions:                  # dotted paths into this scenario -> distribution\n",
+                        "dispersions:\n" + extra)
+    text = text.replace("duration_s: 86400           # default", f"duration_s: {duration_s:g}  # default")
+    if rtol is not None:
+        text = text.replace("simulation: {duration_s: 86400, output_step_s: 5}",
+                            f"simulation: {{duration_s: 86400, output_step_s: 5, rtol: {rtol:g}}}")
+    path = tmp / f"mc-{samples}-{duration_s:g}-{rtol}.yaml"
+    path.write_text(text)
+    return plan_montecarlo(load_scenario(path), str(path), samples=samples), path
+
+
+class _Counting:
+    """The integrator wrapped to count RHS evaluations and to take ``locate_kinks``."""
+
+    def __init__(self, locate=True):
+        from cubesat_res.analysis import integrate
+
+        self.fn = functools.partial(integrate.integrate_dopri853, locate_kinks=locate)
+        self.n_rhs = self.n_rej = self.n_trial = 0
+        self.wall = 0.0
+
+    def __call__(self, *a, **kw):
+        r = self.fn(*a, **kw)
+        self.n_rhs += r.n_rhs
+        self.n_rej += r.n_rejected
+        self.n_trial += r.n_steps + r.n_rejected
+        self.wall += r.wall_s
+        return r
+
+    def __enter__(self):
+        from cubesat_res.analysis import integrate
+
+        self.saved = integrate.INTEGRATORS["dopri853"]
+        integrate.INTEGRATORS["dopri853"] = self
+        return self
+
+    def __exit__(self, *exc):
+        from cubesat_res.analysis import integrate
+
+        integrate.INTEGRATORS["dopri853"] = self.saved
+
+
+def per_sample(plan, cday, c_day_cpu, locate=True):
+    """[3]: CPU per sample-day in this process, interleaved C days."""
+    from cubesat_res.analysis.montecarlo import evaluate_sample
+
+    tasks = plan.tasks(0, plan.samples)
+    evaluate_sample(plan.context, tasks[0])  # JIT cache load
+    outs = []
+    c_cpu = [c_day_cpu]
+    with _Counting(locate) as cnt:
+        cpu = 0.0
+        for i, tk in enumerate(tasks):
+            c, o = _cpu(lambda: evaluate_sample(plan.context, tk))
+            cpu += c
+            outs.append(o)
+            if i % 10 == 9:
+                c_cpu.append(cday.run()[1])
+    days = plan.samples * plan.duration_s / DAY_S
+    c_ref = statistics.median(c_cpu)
+    per = cpu / days
+    print(f"[3] dispersed SamSat-218D, {plan.samples} one-day samples, kinks {'located' if locate else 'crossed'}: "
+          f"CPU {per * 1e3:.1f} ms per sample-day = {per / c_ref:.2f}x the C day (median of {len(c_cpu)} C days "
+          f"{c_ref * 1e3:.1f} ms) = {1 / per:.1f} sample-days/s/core; integration {cnt.wall / days * 1e3:.1f} ms "
+          f"(wall), rest {(per - cnt.wall / days) * 1e3:.1f} ms; {cnt.n_rhs / days / 1e3:.1f} k RHS per sample-day, "
+          f"{cnt.n_rej / max(cnt.n_trial, 1):.1%} rejected")
+    return outs
+
+
+def same_answers(tmp, n, limit_rad):
+    """[4]: α max of the same samples on the new path, the former path and at rtol 1e-11."""
+    from cubesat_res.analysis.montecarlo import evaluate_sample
+
+    def run(plan, locate):
+        with _Counting(locate):
+            return [evaluate_sample(plan.context, tk) for tk in plan.tasks(0, n)]
+
+    plan, _ = dispersed_plan(tmp, n)
+    tight, _ = dispersed_plan(tmp, n, rtol=1e-11)
+    new, old, ref = run(plan, True), run(plan, False), run(tight, True)
+    ok = [i for i in range(n) if new[i].valid and old[i].valid and ref[i].valid]
+    a_new, a_old, a_ref = (np.array([o[i].alpha_max_rad for i in ok]) for o in (new, old, ref))
+    d_new, d_old = np.degrees(np.abs(a_new - a_ref)), np.degrees(np.abs(a_old - a_ref))
+    p = [sum(o[i].violated for i in ok) for o in (new, old, ref)]
+    print(f"[4] same {len(ok)} samples: |α max − α max(rtol 1e-11)|: kinks located median {np.median(d_new):.1e} "
+          f"deg, max {d_new.max():.2e} deg; kinks crossed (former path) median {np.median(d_old):.1e} deg, "
+          f"max {d_old.max():.2e} deg; violations (α > {math.degrees(limit_rad):g} deg) located/crossed/ref "
+          f"{p[0]}/{p[1]}/{p[2]}")
+
+
+# ----------------------------------------------------------------------------------------------
+def scaling(cday, plan_small, plan_large, repeats):
+    """[5]: 2 workers against 1, against two C loops side by side."""
+    from cubesat_res.analysis.montecarlo import run_montecarlo
+
+    def wall(fn):
+        t = time.perf_counter()
+        out = fn()
+        return time.perf_counter() - t, out
+
+    def c_pair():
+        procs = [cday.popen(3 * DAY_S) for _ in range(2)]
+        return [cday.parse(pr) for pr in procs]
+
+    c1, c2, m1, m2s, m2l = [], [], [], [], []
+    same = True
+    for _ in range(repeats):
+        c1.append(wall(lambda: cday.run(3 * DAY_S))[0])
+        c2.append(wall(c_pair)[0])
+        w, a = wall(lambda: run_montecarlo(plan_small, workers=1))
+        m1.append(w)
+        w, b = wall(lambda: run_montecarlo(plan_small, workers=2))
+        m2s.append(w)
+        m2l.append(wall(lambda: run_montecarlo(plan_large, workers=2))[0])
+        same = same and all(x.alpha_max_rad == y.alpha_max_rad for x, y in zip(a, b))
+    c_scale = 2 * min(c1) / min(c2)
+    n = plan_small.samples
+    s_incl = min(m1) / min(m2s)
+    steady = min(m2l) - min(m2s)  # the extra n samples of a 2n run: start-up removed
+    s_steady = min(m1) / steady if steady > 0 else math.nan
+    startup = max(0.0, min(m2s) - steady)
+    print(f"[5] two C loops side by side: {c_scale:.2f}x one (best of {repeats}; the machine's own scaling)")
+    print(f"    montecarlo {n} samples: 1 worker {min(m1):.2f} s, 2 workers {min(m2s):.2f} s incl. start-up -> "
+          f"{s_incl:.2f}x ({s_incl / c_scale:.2f} of the machine's); extra {n} of a {2 * n}-sample run {steady:.2f} s "
+          f"-> {s_steady:.2f}x ({s_steady / c_scale:.2f} of the machine's); pool start-up ≈ {startup:.1f} s; "
+          f"identical α max on 1 and 2 workers: {same}")
+
+
+def big_run(tmp: Path, n: int):
+    """[6]: n one-day samples on 2 workers through the CLI, time and peak RSS."""
+    _, path = dispersed_plan(tmp, n)
+    code = ("import resource, sys; from cubesat_res.cli import main; sys.argv = ['cubesat-res'] + sys.argv[1:]\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "
+            "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)")
+    out = tmp / f"big-{n}"
+    t = time.perf_counter()
+    p = subprocess.run([sys.executable, "-c", code, "montecarlo", str(path), "-n", str(n), "-j", "2", "--out",
+                        str(out), "--no-plots", "-q"], capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    wall = time.perf_counter() - t
+    rss = [ln for ln in p.stderr.splitlines() if ln.startswith("RSS")]
+    parent, child = (int(x) / 1024 for x in rss[0].split()[1:]) if rss else (math.nan,) * 2
+    print(f"[6] {n} one-day samples on 2 workers (CLI, no plots): {wall:.0f} s wall = {n / wall:.2f} samples/s "
+          f"(-> 1e5 in {1e5 / (n / wall) / 3600:.2f} h); peak RSS parent {parent:.0f} MB, largest worker "
+          f"{child:.0f} MB; exit {p.returncode}")
+    return wall
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="fewer repeats and samples")
+    ap.add_argument("--samples-1e4", action="store_true", help="also [6]: 10^4 one-day samples (long)")
+    ap.add_argument("--same-answers", type=int, default=None, help="samples in [4] (default 40, quick 10)")
+    args = ap.parse_args()
+    q = args.quick
+    from cubesat_res.analysis.simulate import build_setup
+    from cubesat_res.config import load_scenario
+
+    print(f"machine: {os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f}")
+    setup = build_setup(load_scenario(FIG07[FIG07.index(ROOT / "scenarios" / "fig07-reverse-3-4.yaml")]))
+    with tempfile.TemporaryDirectory() as tmpd:
+        tmp = Path(tmpd)
+        cday = CDay(tmp, setup.params, setup.y0)
+        from cubesat_res.analysis.integrate import integrate_dopri853
+
+        integrate_dopri853(setup.params, setup.y0, 0.0, 100.0)  # JIT cache load
+        fig07_day(cday, setup, 3 if q else 5)
+        fig07_counts_other([p for p in FIG07 if p.name != "fig07-reverse-3-4.yaml"])
+        accuracy(setup, cday)
+        c_day = cday.run(repeats=3)[1]
+        plan, _ = dispersed_plan(tmp, 10 if q else 40)
+        per_sample(plan, cday, c_day, True)
+        per_sample(plan, cday, c_day, False)
+        same_answers(tmp, args.same_answers or (10 if q else 40), plan.alpha_limit_rad)
+        small, _ = dispersed_plan(tmp, 20 if q else 40)
+        large, _ = dispersed_plan(tmp, 40 if q else 80)
+        scaling(cday, small, large, 1 if q else 2)
+        if args.samples_1e4:
+            w3 = big_run(tmp, 1000)
+            w4 = big_run(tmp, 10_000)
+            print(f"    linearity: 10^4 / 10^3 wall = {w4 / w3:.2f} (10 = linear)")
+
+
+if __name__ == "__main__":
+    main()
