@@ -49,7 +49,7 @@ ATOL_ARG_LATITUDE_RAD = 1e-9
 
 # kernel status codes (counters[C_STATUS])
 _RUNNING, _DONE, _FLOOR, _TOO_SMALL, _NONFINITE = 0, 1, 2, -1, -2
-C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS, C_KINKS, C_RETAKEN = 0, 1, 2, 3, 4, 5, 6
+C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS, C_KINKS = 0, 1, 2, 3, 4, 5
 
 #: Bisection steps that locate a kink or the floor on the dense output (fraction of the step to 2^-60)
 _N_BISECT = 60
@@ -143,22 +143,32 @@ def _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, 
     n = y.size
     n_st = K.shape[0] - 4
     for s in range(n_st + 1, A.shape[0]):
+        _combine(A[s], s, K, F[0])  # F[0] as scratch, set below
         for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += A[s, j] * K[j, i]
-            ytmp[i] = y[i] + h * acc
+            ytmp[i] = y[i] + h * F[0, i]
         _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
+    for r in range(D.shape[0]):
+        _combine(D[r], D.shape[1], K, F[3 + r])
+        for i in range(n):
+            F[3 + r, i] *= h
     for i in range(n):
         dy = y_new[i] - y[i]
         F[0, i] = dy
         F[1, i] = h * f[i] - dy
         F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
-        for r in range(D.shape[0]):
-            acc = 0.0
-            for j in range(D.shape[1]):
-                acc += D[r, j] * K[j, i]
-            F[3 + r, i] = h * acc
+
+
+@njit(cache=True)
+def _combine(w, m, K, out):
+    """``out[i] = Σ_{j<m} w[j] K[j, i]``, summed in order of j (zero weights skipped: the same sums)."""
+    n = out.size
+    for i in range(n):
+        out[i] = 0.0
+    for j in range(m):
+        wj = w[j]
+        if wj != 0.0:
+            for i in range(n):
+                out[i] += wj * K[j, i]
 
 
 @njit(cache=True)
@@ -188,6 +198,8 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
     on the new branch (counters[C_KINKS] counts these restarts). No step then integrates across a
     kink, so the error control sees a smooth right-hand side.
     """
+    acc_v = np.empty(y.size)
+    acc3_v = np.empty(y.size)
     sw = np.empty(3)
     sw2 = np.empty(3)
     sw_end = np.empty(3)
@@ -222,33 +234,27 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
             h_abs = abs(h)
             for i in range(n):
                 K[0, i] = f[i]
+            # (sums over the stages j with i innermost, in the same order for each i; zero weights skipped)
             for s in range(1, n_st):
+                _combine(A[s], s, K, acc_v)
                 for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += A[s, j] * K[j, i]
-                    ytmp[i] = y[i] + h * acc
+                    ytmp[i] = y[i] + h * acc_v[i]
                 _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
+            _combine(B, n_st, K, acc_v)
             for i in range(n):
-                acc = 0.0
-                for j in range(n_st):
-                    acc += B[j] * K[j, i]
-                y_new[i] = y[i] + h * acc
+                y_new[i] = y[i] + h * acc_v[i]
             _stage(t_new, y_new, p, signs, locate, f_new)
             for i in range(n):
                 K[n_st, i] = f_new[i]
             counters[C_NFEV] += n_st
             e5 = 0.0
             e3 = 0.0
+            _combine(E5, n_st + 1, K, acc_v)
+            _combine(E3, n_st + 1, K, acc3_v)
             for i in range(n):
                 sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                a5 = 0.0
-                a3 = 0.0
-                for j in range(n_st + 1):
-                    a5 += K[j, i] * E5[j]
-                    a3 += K[j, i] * E3[j]
-                a5 /= sc
-                a3 /= sc
+                a5 = acc_v[i] / sc
+                a3 = acc3_v[i] / sc
                 e5 += a5 * a5
                 e3 += a3 * a3
             if e5 == 0.0 and e3 == 0.0:
@@ -282,40 +288,39 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
             state[0] = t
             state[1] = h_abs
             return
-        # kinks: the step must not cross a sign change of a switching function
+        # kinks: the first sign change of a switching function in the step, probed on the dense output
+        # at _N_PROBES points (a change and its return within one step is caught when it spans a
+        # probe), then bisected; the step ends just past it and the next starts on the new branch
         n_sw = switching_nb(y_new, p, sw_end) if locate else 0
-        fk = int(state[3])  # this step was retaken to end at fk's sign change
-        if fk >= 0 and not h >= 0.99 * (state[5] - t):
-            fk = -1  # shortened further by the error control: the change is still ahead, found again
-            state[3] = -1.0
         k_out = counters[C_KOUT]
         need_dense = n_sw > 0 or y_new[IDX_ALT] < floor_alt or (k_out < n_out_max and t_grid0 + k_out * dt_out <= t_new)
         if need_dense:
             _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp)
             counters[C_NFEV] += A.shape[0] - n_st - 1
-        # the first sign change in the step: probed on the dense output at _N_PROBES points (a change and
-        # its return within one step, a graze, is caught when it spans a probe), then bisected
         kink = -1
         x_lo = 0.0
+        x_hi = 1.0
         for j in range(1, _N_PROBES + 1 if n_sw > 0 else 0):
+            x_hi = j / _N_PROBES
             if j == _N_PROBES:
                 for k in range(n_sw):
                     sw[k] = sw_end[k]
             else:
-                _dense_eval_q(j / _N_PROBES, y, F, ytmp)
+                _dense_eval_q(x_hi, y, F, ytmp)
                 switching_nb(ytmp, p, sw)
             for k in range(n_sw):
-                if k != fk and sw[k] * signs[k] < 0.0:
+                if sw[k] * signs[k] < 0.0:
                     kink = k
             if kink >= 0:
                 break
-            x_lo = j / _N_PROBES
+            x_lo = x_hi
+        x_end = 1.0
         if kink >= 0:
-            x_end = (j / _N_PROBES)
+            x_end = x_hi
             for k in range(n_sw):
-                if k == fk or sw[k] * signs[k] >= 0.0:
+                if sw[k] * signs[k] >= 0.0:
                     continue
-                if x_end < j / _N_PROBES:  # does k change sign before the earliest change found so far?
+                if x_end < x_hi:  # does k change sign before the earliest change found so far?
                     _dense_eval_q(x_end, y, F, ytmp)
                     switching_nb(ytmp, p, sw2)
                     if sw2[k] * signs[k] >= 0.0:
@@ -332,21 +337,11 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
                         lo = mid
                 x_end = hi
                 kink = k
-            # retake the step to end just past the first change
-            state[3] = kink
-            state[4] = h_abs if fk < 0 else state[4]  # the step proposed after the full step
-            state[5] = t + x_end * h
-            h_abs = state[5] - t
-            counters[C_RETAKEN] += 1
-            continue
-        if fk >= 0:  # the retaken step reached the change: the next step starts on the new branch
-            signs[fk] = -signs[fk]
+            _dense_eval(x_end, y, F, y_new)
+            signs[kink] = -signs[kink]
             counters[C_KINKS] += 1
-            rhs_branch_nb(t_new, y_new, p, signs, f_new)
+            rhs_branch_nb(t + x_end * h, y_new, p, signs, f_new)
             counters[C_NFEV] += 1
-            h_abs = state[4]
-            state[3] = -1.0
-        x_end = 1.0
         below = y_new[IDX_ALT] < floor_alt
         if below:
             lo = 0.0
@@ -506,12 +501,12 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     k_base = 0  # grid index of out_y[0] (streaming)
     K = np.empty((A.shape[0], N_STATE))
     F = np.empty((3 + D.shape[0], N_STATE))
-    counters = np.zeros(7, dtype=np.int64)
+    counters = np.zeros(6, dtype=np.int64)
     sw0 = np.empty(3)
     switching_nb(y, p, sw0)
     signs = np.where(sw0 < 0.0, -1.0, 1.0)  # the branch at the start (+ on a zero)
     counters[C_NFEV] = 2
-    state = np.array([float(t0_s), h0, np.nan, -1.0, h0, np.nan])  # + pending kink, its step after, its time
+    state = np.array([float(t0_s), h0, np.nan])
     step_log = np.empty(2_000_000 if record_steps else 1)
     stop = STOP_COMPLETED
     interrupt = None
