@@ -109,32 +109,59 @@ def _tableau():
 @njit(cache=True)
 def _dense_eval(x, y_old, F, out):
     """Evaluate the DOP853 dense output at the fraction x of the step into ``out``."""
-    n = y_old.size
-    npow = F.shape[0]
-    for i in range(n):
-        acc = 0.0
-        for k in range(npow):
-            acc += F[npow - 1 - k, i]
-            if k % 2 == 0:
-                acc *= x
-            else:
-                acc *= 1.0 - x
+    _dense_eval_n(x, y_old, F, out, y_old.size)
+
+
+@njit(cache=True)
+def _dense_eval_n(x, y_old, F, out, m):
+    """:func:`_dense_eval` of the first ``m`` entries of the state (the quaternion: m = 4).
+
+    ``y_old + x (F0 + (1−x) (F1 + x (F2 + (1−x) (F3 + x (F4 + (1−x) (F5 + x F6))))))``, the 7 rows of
+    ``F`` (scipy's ``Dop853DenseOutput``), evaluated from the inside out.
+    """
+    u = 1.0 - x
+    for i in range(m):
+        acc = F[6, i] * x
+        acc = (acc + F[5, i]) * u
+        acc = (acc + F[4, i]) * x
+        acc = (acc + F[3, i]) * u
+        acc = (acc + F[2, i]) * x
+        acc = (acc + F[1, i]) * u
+        acc = (acc + F[0, i]) * x
         out[i] = acc + y_old[i]
 
 
 @njit(cache=True)
-def _dense_eval_q(x, y_old, F, out):
-    """:func:`_dense_eval` of the quaternion (the first four entries of the state) only."""
-    npow = F.shape[0]
-    for i in range(4):
-        acc = 0.0
-        for k in range(npow):
-            acc += F[npow - 1 - k, i]
-            if k % 2 == 0:
-                acc *= x
-            else:
-                acc *= 1.0 - x
-        out[i] = acc + y_old[i]
+def _switching_at(x, k, y, F, p, signs, ytmp, sw):
+    """``signs[k] · s_k`` at the fraction x of the step, s_k the k-th switching function on the dense output."""
+    _dense_eval_n(x, y, F, ytmp, 4)
+    switching_nb(ytmp, p, sw)
+    return signs[k] * sw[k]
+
+
+@njit(cache=True)
+def _locate_change(k, lo, hi, g_lo, g_hi, y, F, p, signs, ytmp, sw):
+    """The fraction just past the sign change of switching function k in [lo, hi] (``g_lo ≥ 0 > g_hi``, g =
+    signs[k] · s_k on the dense output): Illinois regula falsi, the bracket shrunk to 1e-13 of the step."""
+    side = 0
+    for _ in range(_N_BISECT):
+        if hi - lo <= 1e-13:
+            break
+        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        if not (lo < x < hi):
+            x = 0.5 * (lo + hi)
+        g = _switching_at(x, k, y, F, p, signs, ytmp, sw)
+        if g < 0.0:
+            hi, g_hi = x, g
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+        else:
+            lo, g_lo = x, g
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+    return hi
 
 
 @njit(cache=True)
@@ -202,6 +229,7 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
     acc3_v = np.empty(y.size)
     sw = np.empty(3)
     sw2 = np.empty(3)
+    sw_lo = np.empty(3)
     sw_end = np.empty(3)
     n = y.size
     n_st = B.size
@@ -306,7 +334,7 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
                 for k in range(n_sw):
                     sw[k] = sw_end[k]
             else:
-                _dense_eval_q(x_hi, y, F, ytmp)
+                _dense_eval_n(x_hi, y, F, ytmp, 4)
                 switching_nb(ytmp, p, sw)
             for k in range(n_sw):
                 if sw[k] * signs[k] < 0.0:
@@ -314,28 +342,25 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
             if kink >= 0:
                 break
             x_lo = x_hi
+            for k in range(n_sw):
+                sw_lo[k] = sw[k]
         x_end = 1.0
         if kink >= 0:
             x_end = x_hi
             for k in range(n_sw):
-                if sw[k] * signs[k] >= 0.0:
+                g_hi = sw[k] * signs[k]
+                if g_hi >= 0.0:
                     continue
                 if x_end < x_hi:  # does k change sign before the earliest change found so far?
-                    _dense_eval_q(x_end, y, F, ytmp)
-                    switching_nb(ytmp, p, sw2)
-                    if sw2[k] * signs[k] >= 0.0:
+                    g_hi = _switching_at(x_end, k, y, F, p, signs, ytmp, sw2)
+                    if g_hi >= 0.0:
                         continue
-                lo = x_lo
-                hi = x_end
-                for _ in range(_N_BISECT):
-                    mid = 0.5 * (lo + hi)
-                    _dense_eval_q(mid, y, F, ytmp)
-                    switching_nb(ytmp, p, sw2)
-                    if sw2[k] * signs[k] < 0.0:
-                        hi = mid
-                    else:
-                        lo = mid
-                x_end = hi
+                if x_lo > 0.0:
+                    g_lo = signs[k] * sw_lo[k]
+                else:
+                    switching_nb(y, p, sw2)
+                    g_lo = max(0.0, signs[k] * sw2[k])
+                x_end = _locate_change(k, x_lo, x_end, g_lo, g_hi, y, F, p, signs, ytmp, sw2)
                 kink = k
             _dense_eval(x_end, y, F, y_new)
             signs[kink] = -signs[kink]
