@@ -177,3 +177,31 @@ def test_initial_rates_frames():
     np.testing.assert_allclose(y_rel[4:7] - y_abs[4:7], [0.0, w0, 0.0], atol=1e-18)
     with pytest.raises(ValueError, match="trajectory"):
         dyn.initial_state(0.0, 0.1, 0.0, w, h, rates_frame="body")
+
+
+def test_branch_rhs_equals_rhs_on_its_branch_and_continues_it_smoothly():
+    # rhs_branch_nb replaces |b_i1| in S̃ (Barinova et al. 2021, eq. (2)) by signs[i]·b_i1: with the signs of
+    # e_v it is rhs_nb bit for bit (|x| = sign(x)·x exactly); with one sign flipped only S̃ changes, by
+    # −2 k_s |b21| in the decay rate (tolerance: rounding, 1e-12).
+    sat = samsat(com_offset_m=np.array([0.05, 0.004, -0.003]))
+    p = dyn.build_params(sat, const_density(1.9e-11), (2.0e5, 3.2e5))
+    rng = np.random.default_rng(7)
+    ev = np.empty(3)
+    for _ in range(50):
+        y = dyn.initial_state(*rng.uniform(-3, 3, 3), rng.normal(0, 0.02, 3), 3.0e5)
+        assert dyn.switching_nb(y, p, ev) == 3
+        np.testing.assert_allclose(ev, frames.dcm_from_quat(y[None, :4] / np.linalg.norm(y[:4]))[0][:, 0],
+                                   atol=1e-15)
+        signs = np.where(ev < 0, -1.0, 1.0)
+        out = np.empty(dyn.N_STATE)
+        dyn.rhs_branch_nb(0.0, y, p, signs, out)
+        np.testing.assert_array_equal(out, dyn.rhs(0.0, y, p))
+        flipped = signs.copy()
+        flipped[1] = -flipped[1]
+        dyn.rhs_branch_nb(0.0, y, p, flipped, out)
+        s_tilde = abs(ev[0]) + 3.28 * (abs(ev[1]) + abs(ev[2]))
+        d_ref = dyn.rhs(0.0, y, p)
+        assert out[7] == pytest.approx(d_ref[7] * (s_tilde - 2 * 3.28 * abs(ev[1])) / s_tilde, rel=1e-12)
+        np.testing.assert_array_equal(out[:4], d_ref[:4])
+    p_off = dyn.build_params(sat, const_density(1.9e-11), (3e5, 3e5), aerodynamics=False, orbital_decay=False)
+    assert dyn.switching_nb(y, p_off, ev) == 0  # no S̃ in the right-hand side: no kinks

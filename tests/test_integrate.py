@@ -134,3 +134,71 @@ def test_bad_arguments_raise():
 
 def test_integrator_table():
     assert set(integ.INTEGRATORS) == {"dopri853", "scipy"}
+
+
+def _switching(y, p):
+    ev = np.empty((y.shape[0], 3))
+    buf = np.empty(3)
+    for i, row in enumerate(y):
+        dyn.switching_nb(row, p, buf)
+        ev[i] = buf
+    return ev
+
+
+def test_kinks_located_steps_end_at_each_sign_change():
+    # S̃ sums |b11|, |b21|, |b31|: the compiled loop ends a step at each sign change of e_v's body components
+    # (every change seen on a 1 s grid has a step end within that second, and their counts agree)
+    p, y0 = fig07_setup()
+    r = integ.integrate_dopri853(p, y0, 0.0, 3000.0, output_step_s=1.0, record_steps=True)
+    ev = _switching(r.y, p)
+    changes = np.nonzero(np.diff(np.where(ev < 0.0, -1, 1), axis=0) != 0)  # a zero counts as + (as at the start)
+    assert changes[0].size >= 8  # Fig. 7 spins at 0.35 °/s: b21 and b31 change sign every ≈ 260 s
+    assert r.n_kinks == changes[0].size
+    for i in changes[0]:
+        assert np.any((r.step_times_s >= r.t_s[i]) & (r.step_times_s <= r.t_s[i + 1]))
+
+
+def test_kinks_located_cut_the_rejected_steps():
+    # across the kinks the error control rejects ≈ 40 % of the trial steps; on one branch per step ≈ 10 %,
+    # with under half the right-hand-side evaluations (Fig. 7, 10 000 s; measured 0.42, 10.7 % vs 41.7 %)
+    p, y0 = fig07_setup()
+    a = integ.integrate_dopri853(p, y0, 0.0, 10000.0)
+    b = integ.integrate_dopri853(p, y0, 0.0, 10000.0, locate_kinks=False)
+    assert a.n_rejected / (a.n_steps + a.n_rejected) < 0.2 < b.n_rejected / (b.n_steps + b.n_rejected)
+    assert a.n_rhs < 0.5 * b.n_rhs
+    assert a.n_kinks > 0 and b.n_kinks == 0
+
+
+def test_kinks_located_see_a_graze_within_one_step():
+    # A dispersed SamSat-218D sample whose b31 changes sign and back within one step near t ≈ 10 470 s:
+    # with the sign checked at the step ends only, two kinks are missed and α departs from an rtol 1e-11
+    # reference by 6.5e-4 rad by 12 000 s; probing the dense output finds them (measured 9e-9 rad)
+    from cubesat_res.analysis import sampling
+    from cubesat_res.analysis.montecarlo import scenario_mapping
+    from cubesat_res.analysis.simulate import build_setup
+    from cubesat_res.config import load_scenario, validate_scenario
+
+    base = scenario_mapping(load_scenario("scenarios/montecarlo-samsat-218d.yaml"))
+    base.pop("monte_carlo")
+    base.pop("dispersions")
+    vals = {"initial_state.rates_deg_s.x": 0.22657278776854375, "initial_state.rates_deg_s.y": 0.1490586056064412,
+            "initial_state.rates_deg_s.z": -0.029842035622835196, "initial_state.alpha_deg": 21.067273043794394,
+            "initial_state.psi_deg": 276.85688098320423, "satellite.com_offset_m.x": 0.04210314262330145,
+            "environment.atmosphere.density_scale": 1.0520558839446694, "orbit.altitude_km": 340.0}
+    st = build_setup(validate_scenario(sampling.apply_overrides(base, vals), "sample"))
+    ref = integ.integrate_dopri853(st.params, st.y0, 0.0, 12000.0, rtol=1e-11, atol=1e-14)
+    r = integ.integrate_dopri853(st.params, st.y0, 0.0, 12000.0, rtol=1e-9, atol=1e-12)
+    assert r.n_kinks == ref.n_kinks
+    alpha = frames.euler_from_quat(r.y[:, :4])[1]
+    alpha_ref = frames.euler_from_quat(ref.y[:, :4])[1]
+    assert np.max(np.abs(alpha - alpha_ref)) < 1e-6
+
+
+def test_default_accuracy_with_kinks_located():
+    # α over 5000 s of Fig. 7 within 1.4e-4° of an rtol 1e-12 reference at the default tolerance
+    # (measured 1.4e-6°, against 9.8e-6° with the kinks crossed)
+    p, y0 = fig07_setup()
+    ref = integ.integrate_dopri853(p, y0, 0.0, 5000.0, rtol=1e-12, atol=1e-15, locate_kinks=False)
+    r = integ.integrate_dopri853(p, y0, 0.0, 5000.0, rtol=1e-9, atol=1e-12)
+    err = np.max(np.abs(frames.euler_from_quat(r.y[:, :4])[1] - frames.euler_from_quat(ref.y[:, :4])[1]))
+    assert math.degrees(err) < 1.4e-4
