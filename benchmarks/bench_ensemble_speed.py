@@ -207,15 +207,45 @@ class _Counting:
         integrate.INTEGRATORS["dopri853"] = self.saved
 
 
+class _CpuSplit:
+    """CPU time spent in the compiled loop, the derived angles and the detector (functions wrapped)."""
+
+    def __enter__(self):
+        from cubesat_res.analysis import integrate, simulate, stream_detect
+
+        self.cpu = {"integration": 0.0, "derived angles": 0.0, "detection": 0.0}
+        self.saved = []
+        for owner, name, key in ((integrate, "_dop853_chunk", "integration"), (simulate, "derive_outputs", "derived angles"),
+                                 (stream_detect.StreamingDetector, "feed", "detection"),
+                                 (stream_detect.StreamingDetector, "finish", "detection")):
+            fn = getattr(owner, name)
+            self.saved.append((owner, name, fn))
+            setattr(owner, name, self._timed(fn, key))
+        return self
+
+    def _timed(self, fn, key):
+        def timed(*a, **kw):
+            c = time.process_time()
+            try:
+                return fn(*a, **kw)
+            finally:
+                self.cpu[key] += time.process_time() - c
+        return timed
+
+    def __exit__(self, *exc):
+        for owner, name, fn in self.saved:
+            setattr(owner, name, fn)
+
+
 def per_sample(plan, cday, c_day_cpu, locate=True):
-    """[3]: CPU per sample-day in this process, interleaved C days."""
+    """[3]: CPU per sample-day in this process, interleaved C days; where it goes."""
     from cubesat_res.analysis.montecarlo import evaluate_sample
 
     tasks = plan.tasks(0, plan.samples)
     evaluate_sample(plan.context, tasks[0])  # JIT cache load
     outs = []
     c_cpu = [c_day_cpu]
-    with _Counting(locate) as cnt:
+    with _Counting(locate) as cnt, _CpuSplit() as split:
         cpu = 0.0
         for i, tk in enumerate(tasks):
             c, o = _cpu(lambda: evaluate_sample(plan.context, tk))
@@ -226,11 +256,14 @@ def per_sample(plan, cday, c_day_cpu, locate=True):
     days = plan.samples * plan.duration_s / DAY_S
     c_ref = statistics.median(c_cpu)
     per = cpu / days
+    parts = ", ".join(f"{k} {v / days * 1e3:.1f} ms" for k, v in split.cpu.items())
+    rest = per - sum(split.cpu.values()) / days
     print(f"[3] dispersed SamSat-218D, {plan.samples} one-day samples, kinks {'located' if locate else 'crossed'}: "
           f"CPU {per * 1e3:.1f} ms per sample-day = {per / c_ref:.2f}x the C day (median of {len(c_cpu)} C days "
-          f"{c_ref * 1e3:.1f} ms) = {1 / per:.1f} sample-days/s/core; integration {cnt.wall / days * 1e3:.1f} ms "
-          f"(wall), rest {(per - cnt.wall / days) * 1e3:.1f} ms; {cnt.n_rhs / days / 1e3:.1f} k RHS per sample-day, "
-          f"{cnt.n_rej / max(cnt.n_trial, 1):.1%} rejected")
+          f"{c_ref * 1e3:.1f} ms) = {1 / per:.1f} sample-days/s/core")
+    print(f"    per sample-day: {parts}, the rest (validation, setup, reductions) {rest * 1e3:.1f} ms; "
+          f"integration alone {split.cpu['integration'] / days / c_ref:.2f}x the C day; "
+          f"{cnt.n_rhs / days / 1e3:.1f} k RHS per sample-day, {cnt.n_rej / max(cnt.n_trial, 1):.1%} rejected")
     return outs
 
 
@@ -248,16 +281,29 @@ def same_answers(tmp, n, limit_rad):
     ok = [i for i in range(n) if new[i].valid and old[i].valid and ref[i].valid]
     a_new, a_old, a_ref = (np.array([o[i].alpha_max_rad for i in ok]) for o in (new, old, ref))
     d_new, d_old = np.degrees(np.abs(a_new - a_ref)), np.degrees(np.abs(a_old - a_ref))
+    spread = np.maximum(d_old, 1e-4)  # the former path's distance from the tight run, at least 1e-4 deg
+    worse = int(np.count_nonzero(d_new > 10 * spread))
     p = [sum(o[i].violated for i in ok) for o in (new, old, ref)]
-    print(f"[4] same {len(ok)} samples: |α max − α max(rtol 1e-11)|: kinks located median {np.median(d_new):.1e} "
-          f"deg, max {d_new.max():.2e} deg; kinks crossed (former path) median {np.median(d_old):.1e} deg, "
-          f"max {d_old.max():.2e} deg; violations (α > {math.degrees(limit_rad):g} deg) located/crossed/ref "
-          f"{p[0]}/{p[1]}/{p[2]}")
+    print(f"[4] same {len(ok)} samples, |α max − α max(rtol 1e-11)|: kinks located median {np.median(d_new):.1e} deg, "
+          f"95 % {np.quantile(d_new, 0.95):.1e}, max {d_new.max():.2e}; kinks crossed (former path) median "
+          f"{np.median(d_old):.1e}, 95 % {np.quantile(d_old, 0.95):.1e}, max {d_old.max():.2e}; samples with the "
+          f"located path > 10x the former path's distance (and > 1e-3 deg): {worse}; violations (α > "
+          f"{math.degrees(limit_rad):g} deg) located/crossed/rtol 1e-11: {p[0]}/{p[1]}/{p[2]} of {len(ok)}")
 
 
 # ----------------------------------------------------------------------------------------------
+def cpu_timed_evaluate(context, task):
+    """``evaluate_sample`` and the CPU time it took in its worker."""
+    from cubesat_res.analysis.montecarlo import evaluate_sample
+
+    c = time.process_time()
+    out = evaluate_sample(context, task)
+    return out, time.process_time() - c
+
+
 def scaling(cday, plan_small, plan_large, repeats):
-    """[5]: 2 workers against 1, against two C loops side by side."""
+    """[5]: 2 workers against 1, against two C loops side by side; CPU per sample in the pool; start-up."""
+    from cubesat_res.analysis.ensemble import run_ensemble
     from cubesat_res.analysis.montecarlo import run_montecarlo
 
     def wall(fn):
@@ -285,12 +331,20 @@ def scaling(cday, plan_small, plan_large, repeats):
     s_incl = min(m1) / min(m2s)
     steady = min(m2l) - min(m2s)  # the extra n samples of a 2n run: start-up removed
     s_steady = min(m1) / steady if steady > 0 else math.nan
-    startup = max(0.0, min(m2s) - steady)
     print(f"[5] two C loops side by side: {c_scale:.2f}x one (best of {repeats}; the machine's own scaling)")
     print(f"    montecarlo {n} samples: 1 worker {min(m1):.2f} s, 2 workers {min(m2s):.2f} s incl. start-up -> "
           f"{s_incl:.2f}x ({s_incl / c_scale:.2f} of the machine's); extra {n} of a {2 * n}-sample run {steady:.2f} s "
-          f"-> {s_steady:.2f}x ({s_steady / c_scale:.2f} of the machine's); pool start-up ≈ {startup:.1f} s; "
-          f"identical α max on 1 and 2 workers: {same}")
+          f"-> {s_steady:.2f}x ({s_steady / c_scale:.2f} of the machine's); identical α max on 1 and 2 workers: {same}")
+    cpu = {}
+    for w in (1, 2):
+        per = [o[1] for bt in run_ensemble(plan_small.tasks(0, n), cpu_timed_evaluate, plan_small.context, workers=w)
+               for o in bt.outcomes]
+        cpu[w] = sum(per[2:]) / (len(per) - 2)  # the first samples load the JIT cache
+    one = plan_small.tasks(0, 2)
+    t_pool = wall(lambda: list(run_ensemble(one, cpu_timed_evaluate, plan_small.context, workers=2, batch_size=1)))[0]
+    print(f"    CPU per sample: in-process {cpu[1] * 1e3:.1f} ms, in the 2 pool workers {cpu[2] * 1e3:.1f} ms -> "
+          f"parallel efficiency {cpu[1] / cpu[2]:.2f}; start-up of a 2-worker pool with one sample each "
+          f"{t_pool:.1f} s wall (once per run: spawn, imports, JIT cache load)")
 
 
 def big_run(tmp: Path, n: int):

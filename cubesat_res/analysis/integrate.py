@@ -51,7 +51,7 @@ ATOL_ARG_LATITUDE_RAD = 1e-9
 _RUNNING, _DONE, _FLOOR, _TOO_SMALL, _NONFINITE = 0, 1, 2, -1, -2
 C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS, C_KINKS = 0, 1, 2, 3, 4, 5
 
-#: Bisection steps that locate a kink or the floor on the dense output (fraction of the step to 2^-60)
+#: Iterations that locate the floor (bisection, to 2^-60 of the step) or a kink (regula falsi, at most)
 _N_BISECT = 60
 #: Points of a step (its end included) at which the switching functions are probed for a sign change
 _N_PROBES = 8
@@ -220,10 +220,13 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
 
     Kinks (``locate`` True): every stage is evaluated on one smooth branch of the right-hand side,
     the sign pattern ``signs`` of the switching functions (:func:`switching_nb`) held over the step.
-    When an accepted step ends with another pattern, the first sign change is located on the dense
-    output (bisection); the step ends there, just past it, the sign flips and the next step starts
-    on the new branch (counters[C_KINKS] counts these restarts). No step then integrates across a
-    kink, so the error control sees a smooth right-hand side.
+    After an accepted step the switching functions are probed on its dense output at
+    ``_N_PROBES`` points (the end included); at the first probe with another pattern, the first
+    sign change is located (Illinois regula falsi on the dense output), the step ends just past
+    it (its state from the dense output, 7th order), that sign flips and the next step starts
+    there on the new branch (counters[C_KINKS] counts these restarts). No step then integrates
+    across a kink, so the error control sees a smooth right-hand side; a change and its return
+    within one step (a graze) is caught when it spans a probe.
     """
     acc_v = np.empty(y.size)
     acc3_v = np.empty(y.size)
