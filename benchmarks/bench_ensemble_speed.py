@@ -1,6 +1,7 @@
 """Speed of a sample and of the ensemble, measured paired against a plain C loop in the same run.
 
 Run from the repository root:  python benchmarks/bench_ensemble_speed.py [--quick] [--samples-1e4]
+(``--big N --only-big``: only [6], with N samples)
 
 Timings on a shared machine are noisy, so every time is given against a reference measured in the
 same minutes: ``benchmarks/rk4_day.c``, a fixed-step (0.5 s) RK4 loop of the same spatial model,
@@ -372,6 +373,8 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer repeats and samples")
     ap.add_argument("--samples-1e4", action="store_true", help="also [6]: 10^4 one-day samples (long)")
+    ap.add_argument("--big", type=int, default=None, help="[6] with this many samples instead of 10^4")
+    ap.add_argument("--only-big", action="store_true", help="only [6]")
     ap.add_argument("--same-answers", type=int, default=None, help="samples in [4] (default 40, quick 10)")
     args = ap.parse_args()
     q = args.quick
@@ -383,6 +386,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmpd:
         tmp = Path(tmpd)
         cday = CDay(tmp, setup.params, setup.y0)
+        n_big = args.big or (10_000 if args.samples_1e4 else 0)
+        if args.only_big:
+            _big(tmp, n_big or 10_000)
+            return
         from cubesat_res.analysis.integrate import integrate_dopri853
 
         integrate_dopri853(setup.params, setup.y0, 0.0, 100.0)  # JIT cache load
@@ -397,10 +404,14 @@ def main() -> None:
         small, _ = dispersed_plan(tmp, 20 if q else 40)
         large, _ = dispersed_plan(tmp, 40 if q else 80)
         scaling(cday, small, large, 1 if q else 2)
-        if args.samples_1e4:
-            w3 = big_run(tmp, 1000)
-            w4 = big_run(tmp, 10_000)
-            print(f"    linearity: 10^4 / 10^3 wall = {w4 / w3:.2f} (10 = linear)")
+        if n_big:
+            _big(tmp, n_big)
+
+
+def _big(tmp, n):
+    w_small = big_run(tmp, n // 10)
+    w = big_run(tmp, n)
+    print(f"    linearity: wall({n}) / wall({n // 10}) = {w / w_small:.2f} (10 = linear; start-up counts once)")
 
 
 if __name__ == "__main__":
