@@ -1,0 +1,334 @@
+"""The compiled DOP853 step loop of :func:`cubesat_res.analysis.integrate.integrate_dopri853`.
+
+Dormand–Prince 8(5,3) steps with scipy's error norm and step-size control (Hairer, Nørsett &
+Wanner, *Solving ODEs I*, §II.5–II.6, II.10), the 7th-order dense output sampled on the regular
+output grid, the altitude floor located on it, and the kinks of the right-hand side (the |·| in
+S̃, :func:`cubesat_res.models.dynamics.switching_nb`) located on it so that no step crosses one
+(see :func:`_dop853_chunk`). Everything here is numba-compiled; the Python side (arguments,
+chunks, streaming, results) is :mod:`cubesat_res.analysis.integrate`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cubesat_res.models.dynamics import IDX_ALT, rhs_branch_nb, rhs_nb, switching_nb
+from cubesat_res.models.frames import njit
+
+# kernel status codes (counters[C_STATUS])
+_RUNNING, _DONE, _FLOOR, _TOO_SMALL, _NONFINITE = 0, 1, 2, -1, -2
+C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS, C_KINKS = 0, 1, 2, 3, 4, 5
+
+#: Iterations that locate the floor (bisection, to 2^-60 of the step) or a kink (regula falsi, at most)
+_N_BISECT = 60
+#: Points of a step (its end included) at which the switching functions are probed for a sign change
+_N_PROBES = 8
+
+
+@njit(cache=True)
+def _dense_eval(x, y_old, F, out):
+    """Evaluate the DOP853 dense output at the fraction x of the step into ``out``."""
+    _dense_eval_n(x, y_old, F, out, y_old.size)
+
+
+@njit(cache=True)
+def _dense_eval_n(x, y_old, F, out, m):
+    """:func:`_dense_eval` of the first ``m`` entries of the state (the quaternion: m = 4).
+
+    ``y_old + x (F0 + (1−x) (F1 + x (F2 + (1−x) (F3 + x (F4 + (1−x) (F5 + x F6))))))``, the 7 rows of
+    ``F`` (scipy's ``Dop853DenseOutput``), evaluated from the inside out.
+    """
+    u = 1.0 - x
+    for i in range(m):
+        acc = F[6, i] * x
+        acc = (acc + F[5, i]) * u
+        acc = (acc + F[4, i]) * x
+        acc = (acc + F[3, i]) * u
+        acc = (acc + F[2, i]) * x
+        acc = (acc + F[1, i]) * u
+        acc = (acc + F[0, i]) * x
+        out[i] = acc + y_old[i]
+
+
+@njit(cache=True)
+def _switching_at(x, k, y, F, p, signs, ytmp, sw):
+    """``signs[k] · s_k`` at the fraction x of the step, s_k the k-th switching function on the dense output."""
+    _dense_eval_n(x, y, F, ytmp, 4)
+    switching_nb(ytmp, p, sw)
+    return signs[k] * sw[k]
+
+
+@njit(cache=True)
+def _locate_change(k, lo, hi, g_lo, g_hi, y, F, p, signs, ytmp, sw):
+    """The fraction just past the sign change of switching function k in [lo, hi] (``g_lo ≥ 0 > g_hi``, g =
+    signs[k] · s_k on the dense output): Illinois regula falsi, the bracket shrunk to 1e-13 of the step."""
+    side = 0
+    for _ in range(_N_BISECT):
+        if hi - lo <= 1e-13:
+            break
+        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        if not (lo < x < hi):
+            x = 0.5 * (lo + hi)
+        g = _switching_at(x, k, y, F, p, signs, ytmp, sw)
+        if g < 0.0:
+            hi, g_hi = x, g
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+        else:
+            lo, g_lo = x, g
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+    return hi
+
+
+@njit(cache=True)
+def _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp):
+    """The three extra stages of the dense output and its coefficients ``F`` for the step t → t + h."""
+    n = y.size
+    n_st = K.shape[0] - 4
+    for s in range(n_st + 1, A.shape[0]):
+        _combine(A[s], s, K, F[0])  # F[0] as scratch, set below
+        for i in range(n):
+            ytmp[i] = y[i] + h * F[0, i]
+        _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
+    for r in range(D.shape[0]):
+        _combine(D[r], D.shape[1], K, F[3 + r])
+        for i in range(n):
+            F[3 + r, i] *= h
+    for i in range(n):
+        dy = y_new[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = h * f[i] - dy
+        F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
+
+
+@njit(cache=True)
+def _combine(w, m, K, out):
+    """``out[i] = Σ_{j<m} w[j] K[j, i]``, summed in order of j (zero weights skipped: the same sums)."""
+    n = out.size
+    for i in range(n):
+        out[i] = 0.0
+    for j in range(m):
+        wj = w[j]
+        if wj != 0.0:
+            for i in range(n):
+                out[i] += wj * K[j, i]
+
+
+@njit(cache=True)
+def _stage(t, y, p, signs, locate, out):
+    """One right-hand-side evaluation: on the step's branch (``locate``) or with S̃'s |·| as is."""
+    if locate:
+        rhs_branch_nb(t, y, p, signs, out)
+    else:
+        rhs_nb(t, y, p, out)
+
+
+@njit(cache=True)
+def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, dt_out, out_y, floor_alt,
+                  A, B, C, E3, E5, D, K, F, counters, step_log, signs, locate):
+    """Advance DOP853 until ``t ≥ t_stop`` (or the end, the floor, a failure); all results in place.
+
+    ``state = [t, h_abs, t_event]``; ``y``, ``f`` the current state and derivative; ``counters``
+    (int64) = [steps, rejected, nfev, k_out, status]; ``out_y`` rows ``k_out…`` receive the grid
+    samples ``t_grid0 + k_out·dt_out``; ``step_log`` (length ≥ 1) receives accepted step times while
+    it has room. When ``out_y`` ends before the grid does (streaming), the loop also returns early
+    once the next step might overflow it; the caller drains the rows and calls again.
+
+    Kinks (``locate`` True): every stage is evaluated on one smooth branch of the right-hand side,
+    the sign pattern ``signs`` of the switching functions (:func:`switching_nb`) held over the step.
+    After an accepted step the switching functions are probed on its dense output at
+    ``_N_PROBES`` points (the end included); at the first probe with another pattern, the first
+    sign change is located (Illinois regula falsi on the dense output), the step ends just past
+    it (its state from the dense output, 7th order), that sign flips and the next step starts
+    there on the new branch (counters[C_KINKS] counts these restarts). No step then integrates
+    across a kink, so the error control sees a smooth right-hand side; a change and its return
+    within one step (a graze) is caught when it spans a probe.
+    """
+    acc_v = np.empty(y.size)
+    acc3_v = np.empty(y.size)
+    sw = np.empty(3)
+    sw2 = np.empty(3)
+    sw_lo = np.empty(3)
+    sw_end = np.empty(3)
+    n = y.size
+    n_st = B.size
+    y_new = np.empty(n)
+    f_new = np.empty(n)
+    ytmp = np.empty(n)
+    t = state[0]
+    h_abs = state[1]
+    n_out_max = out_y.shape[0]
+    streaming = t_grid0 + n_out_max * dt_out <= t_end  # the buffer ends before the grid does
+    while t < t_stop:
+        if streaming and counters[C_KOUT] + h_abs / dt_out + 2.0 > n_out_max:
+            break  # the next step might not fit: return so that the caller drains the buffer
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        if h_abs > max_step:
+            h_abs = max_step
+        elif h_abs < min_step:
+            h_abs = min_step
+        rejected = False
+        while True:
+            if not h_abs >= min_step:  # also catches NaN
+                counters[C_STATUS] = _TOO_SMALL
+                state[0] = t
+                state[1] = h_abs
+                return
+            t_new = t + h_abs
+            if t_new > t_end:
+                t_new = t_end
+            h = t_new - t
+            h_abs = abs(h)
+            for i in range(n):
+                K[0, i] = f[i]
+            # (sums over the stages j with i innermost, in the same order for each i; zero weights skipped)
+            for s in range(1, n_st):
+                _combine(A[s], s, K, acc_v)
+                for i in range(n):
+                    ytmp[i] = y[i] + h * acc_v[i]
+                _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
+            _combine(B, n_st, K, acc_v)
+            for i in range(n):
+                y_new[i] = y[i] + h * acc_v[i]
+            _stage(t_new, y_new, p, signs, locate, f_new)
+            for i in range(n):
+                K[n_st, i] = f_new[i]
+            counters[C_NFEV] += n_st
+            e5 = 0.0
+            e3 = 0.0
+            _combine(E5, n_st + 1, K, acc_v)
+            _combine(E3, n_st + 1, K, acc3_v)
+            for i in range(n):
+                sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                a5 = acc_v[i] / sc
+                a3 = acc3_v[i] / sc
+                e5 += a5 * a5
+                e3 += a3 * a3
+            if e5 == 0.0 and e3 == 0.0:
+                err = 0.0
+            else:
+                err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            if not math.isfinite(err):
+                h_abs *= 0.2
+                rejected = True
+                counters[C_REJECTED] += 1
+                continue
+            if err < 1.0:
+                if err == 0.0:
+                    factor = 10.0
+                else:
+                    factor = min(10.0, 0.9 * err ** (-1.0 / 8.0))
+                if rejected:
+                    factor = min(1.0, factor)
+                h_abs *= factor
+                break
+            h_abs *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
+            rejected = True
+            counters[C_REJECTED] += 1
+        # accepted step t -> t_new
+        finite = True
+        for i in range(n):
+            if not math.isfinite(y_new[i]):
+                finite = False
+        if not finite:
+            counters[C_STATUS] = _NONFINITE
+            state[0] = t
+            state[1] = h_abs
+            return
+        # kinks: the first sign change of a switching function in the step, probed on the dense output
+        # at _N_PROBES points (a change and its return within one step is caught when it spans a
+        # probe), then bisected; the step ends just past it and the next starts on the new branch
+        n_sw = switching_nb(y_new, p, sw_end) if locate else 0
+        k_out = counters[C_KOUT]
+        need_dense = n_sw > 0 or y_new[IDX_ALT] < floor_alt or (k_out < n_out_max and t_grid0 + k_out * dt_out <= t_new)
+        if need_dense:
+            _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp)
+            counters[C_NFEV] += A.shape[0] - n_st - 1
+        kink = -1
+        x_lo = 0.0
+        x_hi = 1.0
+        for j in range(1, _N_PROBES + 1 if n_sw > 0 else 0):
+            x_hi = j / _N_PROBES
+            if j == _N_PROBES:
+                for k in range(n_sw):
+                    sw[k] = sw_end[k]
+            else:
+                _dense_eval_n(x_hi, y, F, ytmp, 4)
+                switching_nb(ytmp, p, sw)
+            for k in range(n_sw):
+                if sw[k] * signs[k] < 0.0:
+                    kink = k
+            if kink >= 0:
+                break
+            x_lo = x_hi
+            for k in range(n_sw):
+                sw_lo[k] = sw[k]
+        x_end = 1.0
+        if kink >= 0:
+            x_end = x_hi
+            for k in range(n_sw):
+                g_hi = sw[k] * signs[k]
+                if g_hi >= 0.0:
+                    continue
+                if x_end < x_hi:  # does k change sign before the earliest change found so far?
+                    g_hi = _switching_at(x_end, k, y, F, p, signs, ytmp, sw2)
+                    if g_hi >= 0.0:
+                        continue
+                if x_lo > 0.0:
+                    g_lo = signs[k] * sw_lo[k]
+                else:
+                    switching_nb(y, p, sw2)
+                    g_lo = max(0.0, signs[k] * sw2[k])
+                x_end = _locate_change(k, x_lo, x_end, g_lo, g_hi, y, F, p, signs, ytmp, sw2)
+                kink = k
+            _dense_eval(x_end, y, F, y_new)
+            signs[kink] = -signs[kink]
+            counters[C_KINKS] += 1
+            rhs_branch_nb(t + x_end * h, y_new, p, signs, f_new)
+            counters[C_NFEV] += 1
+        below = y_new[IDX_ALT] < floor_alt
+        if below:
+            lo = 0.0
+            hi = x_end
+            for _ in range(_N_BISECT):
+                mid = 0.5 * (lo + hi)
+                _dense_eval(mid, y, F, ytmp)
+                if ytmp[IDX_ALT] < floor_alt:
+                    hi = mid
+                else:
+                    lo = mid
+            x_end = hi
+            state[2] = t + x_end * h
+            _dense_eval(x_end, y, F, y_new)
+            _stage(t + x_end * h, y_new, p, signs, locate, f_new)
+            counters[C_NFEV] += 1
+        t_lim = t_new if x_end == 1.0 else t + x_end * h
+        ks = counters[C_STEPS]
+        if ks < step_log.size:
+            step_log[ks] = t_lim
+        counters[C_STEPS] = ks + 1
+        if need_dense:
+            while k_out < n_out_max:
+                tk = t_grid0 + k_out * dt_out
+                if tk > t_lim:
+                    break
+                _dense_eval((tk - t) / h, y, F, out_y[k_out])
+                k_out += 1
+            counters[C_KOUT] = k_out
+        for i in range(n):
+            y[i] = y_new[i]
+            f[i] = f_new[i]
+        t = t_lim
+        if below:
+            counters[C_STATUS] = _FLOOR
+            break
+        if t >= t_end:
+            counters[C_STATUS] = _DONE
+            break
+    state[0] = t
+    state[1] = h_abs
