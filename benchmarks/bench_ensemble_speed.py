@@ -340,10 +340,10 @@ def scaling(cday, plan_small, plan_large, repeats):
     for w in (1, 2):
         per = [o[1] for bt in run_ensemble(plan_small.tasks(0, n), cpu_timed_evaluate, plan_small.context, workers=w)
                for o in bt.outcomes]
-        cpu[w] = sum(per[2:]) / (len(per) - 2)  # the first samples load the JIT cache
+        cpu[w] = statistics.median(per)  # the median: each worker's first sample also loads the JIT cache
     one = plan_small.tasks(0, 2)
     t_pool = wall(lambda: list(run_ensemble(one, cpu_timed_evaluate, plan_small.context, workers=2, batch_size=1)))[0]
-    print(f"    CPU per sample: in-process {cpu[1] * 1e3:.1f} ms, in the 2 pool workers {cpu[2] * 1e3:.1f} ms -> "
+    print(f"    CPU per sample (median): in-process {cpu[1] * 1e3:.1f} ms, in the 2 pool workers {cpu[2] * 1e3:.1f} ms -> "
           f"parallel efficiency {cpu[1] / cpu[2]:.2f}; start-up of a 2-worker pool with one sample each "
           f"{t_pool:.1f} s wall (once per run: spawn, imports, JIT cache load)")
 
