@@ -6,9 +6,14 @@ Two integrators, chosen by name through :data:`INTEGRATORS`:
   Nørsett & Wanner, *Solving ODEs I*, §II.5 and II.6), with its 3rd/5th-order error estimate,
   scipy's step-size control (safety 0.9, factors 0.2…10, exponent −1/8) and its 7th-order dense
   output, compiled with numba. The whole step loop runs inside numba; output is sampled from
-  the dense output on the regular grid ``t0 + k·output_step_s``. The Butcher tableau is
+  the dense output on the regular grid ``t0 + k·output_step_s``. The right-hand side has kinks
+  (S̃ sums |·| of the flow direction's body components); the loop holds the branch of every |·|
+  within a step (:func:`~cubesat_res.models.dynamics.rhs_branch_nb`), locates the sign changes on
+  the dense output and restarts the step there, so every step integrates a smooth function and
+  the error control does not spend rejected steps on the kinks. The Butcher tableau is
   :mod:`cubesat_res.numerics.dop853_coefficients` (Hairer, Nørsett & Wanner, 2nd ed., §II.10; equal
-  bit for bit to scipy's copy, tested); the loop reproduces scipy's ``DOP853`` step for step (tested).
+  bit for bit to scipy's copy, tested); on a smooth right-hand side the loop reproduces scipy's
+  ``DOP853`` step for step (tested).
 - ``"scipy"``: scipy's ``DOP853`` solver (the solver behind ``solve_ivp(method="DOP853")``)
   stepped from Python on the same right-hand side, for cross-checks.
 
@@ -26,9 +31,10 @@ from typing import Callable, Optional
 
 import numpy as np
 
+from cubesat_res.numerics.dop853_loop import (C_KINKS, C_KOUT, C_NFEV, C_REJECTED, C_STATUS, C_STEPS, _DONE, _FLOOR,
+                                              _NONFINITE, _RUNNING, _TOO_SMALL, _dop853_chunk)
 from cubesat_res.errors import IntegrationError
-from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs, rhs_nb
-from cubesat_res.models.frames import njit
+from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs, switching_nb
 
 #: Stop reasons of :class:`IntegrationResult`.
 STOP_COMPLETED = "completed"
@@ -42,9 +48,6 @@ STOP_INTERRUPTED = "interrupted"
 ATOL_ALTITUDE_M = 1e-6
 ATOL_ARG_LATITUDE_RAD = 1e-9
 
-# kernel status codes (counters[C_STATUS])
-_RUNNING, _DONE, _FLOOR, _TOO_SMALL, _NONFINITE = 0, 1, 2, -1, -2
-C_STEPS, C_REJECTED, C_NFEV, C_KOUT, C_STATUS = 0, 1, 2, 3, 4
 
 
 @dataclass(frozen=True)
@@ -70,6 +73,8 @@ class IntegrationResult:
         Times of the accepted steps, when requested (tests).
     interrupt : BaseException or None
         The ``KeyboardInterrupt`` (or its SIGTERM subclass) that stopped the run, if any.
+    n_kinks : int
+        Steps ended at a located sign change of S̃'s |·| arguments (compiled loop with ``locate_kinks``).
     """
 
     t_s: np.ndarray
@@ -82,6 +87,7 @@ class IntegrationResult:
     wall_s: float
     step_times_s: Optional[np.ndarray] = None
     interrupt: Optional[BaseException] = None
+    n_kinks: int = 0
 
 
 def _tableau():
@@ -93,186 +99,6 @@ def _tableau():
             np.ascontiguousarray(c.E5, dtype=float), np.ascontiguousarray(c.D, dtype=float), n)
 
 
-@njit(cache=True)
-def _dense_eval(x, y_old, F, out):
-    """Evaluate the DOP853 dense output at the fraction x of the step into ``out``."""
-    n = y_old.size
-    npow = F.shape[0]
-    for i in range(n):
-        acc = 0.0
-        for k in range(npow):
-            acc += F[npow - 1 - k, i]
-            if k % 2 == 0:
-                acc *= x
-            else:
-                acc *= 1.0 - x
-        out[i] = acc + y_old[i]
-
-
-@njit(cache=True)
-def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, dt_out, out_y, floor_alt,
-                  A, B, C, E3, E5, D, K, F, counters, step_log):
-    """Advance DOP853 until ``t ≥ t_stop`` (or the end, the floor, a failure); all results in place.
-
-    ``state = [t, h_abs, t_event]``; ``y``, ``f`` the current state and derivative; ``counters``
-    (int64) = [steps, rejected, nfev, k_out, status]; ``out_y`` rows ``k_out…`` receive the grid
-    samples ``t_grid0 + k_out·dt_out``; ``step_log`` (length ≥ 1) receives accepted step times while
-    it has room. When ``out_y`` ends before the grid does (streaming), the loop also returns early
-    once the next step might overflow it; the caller drains the rows and calls again.
-    """
-    n = y.size
-    n_st = B.size
-    y_new = np.empty(n)
-    f_new = np.empty(n)
-    ytmp = np.empty(n)
-    t = state[0]
-    h_abs = state[1]
-    n_out_max = out_y.shape[0]
-    streaming = t_grid0 + n_out_max * dt_out <= t_end  # the buffer ends before the grid does
-    while t < t_stop:
-        if streaming and counters[C_KOUT] + h_abs / dt_out + 2.0 > n_out_max:
-            break  # the next step might not fit: return so that the caller drains the buffer
-        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-        if h_abs > max_step:
-            h_abs = max_step
-        elif h_abs < min_step:
-            h_abs = min_step
-        rejected = False
-        while True:
-            if not h_abs >= min_step:  # also catches NaN
-                counters[C_STATUS] = _TOO_SMALL
-                state[0] = t
-                state[1] = h_abs
-                return
-            t_new = t + h_abs
-            if t_new > t_end:
-                t_new = t_end
-            h = t_new - t
-            h_abs = abs(h)
-            for i in range(n):
-                K[0, i] = f[i]
-            for s in range(1, n_st):
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += A[s, j] * K[j, i]
-                    ytmp[i] = y[i] + h * acc
-                rhs_nb(t + C[s] * h, ytmp, p, K[s])
-            for i in range(n):
-                acc = 0.0
-                for j in range(n_st):
-                    acc += B[j] * K[j, i]
-                y_new[i] = y[i] + h * acc
-            rhs_nb(t_new, y_new, p, f_new)
-            for i in range(n):
-                K[n_st, i] = f_new[i]
-            counters[C_NFEV] += n_st
-            e5 = 0.0
-            e3 = 0.0
-            for i in range(n):
-                sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                a5 = 0.0
-                a3 = 0.0
-                for j in range(n_st + 1):
-                    a5 += K[j, i] * E5[j]
-                    a3 += K[j, i] * E3[j]
-                a5 /= sc
-                a3 /= sc
-                e5 += a5 * a5
-                e3 += a3 * a3
-            if e5 == 0.0 and e3 == 0.0:
-                err = 0.0
-            else:
-                err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n)
-            if not math.isfinite(err):
-                h_abs *= 0.2
-                rejected = True
-                counters[C_REJECTED] += 1
-                continue
-            if err < 1.0:
-                if err == 0.0:
-                    factor = 10.0
-                else:
-                    factor = min(10.0, 0.9 * err ** (-1.0 / 8.0))
-                if rejected:
-                    factor = min(1.0, factor)
-                h_abs *= factor
-                break
-            h_abs *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
-            rejected = True
-            counters[C_REJECTED] += 1
-        # accepted step t -> t_new
-        finite = True
-        for i in range(n):
-            if not math.isfinite(y_new[i]):
-                finite = False
-        if not finite:
-            counters[C_STATUS] = _NONFINITE
-            state[0] = t
-            state[1] = h_abs
-            return
-        ks = counters[C_STEPS]
-        if ks < step_log.size:
-            step_log[ks] = t_new
-        counters[C_STEPS] = ks + 1
-        k_out = counters[C_KOUT]
-        below = y_new[IDX_ALT] < floor_alt
-        need_dense = below or (k_out < n_out_max and t_grid0 + k_out * dt_out <= t_new)
-        if need_dense:
-            for s in range(n_st + 1, A.shape[0]):
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += A[s, j] * K[j, i]
-                    ytmp[i] = y[i] + h * acc
-                rhs_nb(t + C[s] * h, ytmp, p, K[s])
-            counters[C_NFEV] += A.shape[0] - n_st - 1
-            for i in range(n):
-                dy = y_new[i] - y[i]
-                F[0, i] = dy
-                F[1, i] = h * f[i] - dy
-                F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
-                for r in range(D.shape[0]):
-                    acc = 0.0
-                    for j in range(D.shape[1]):
-                        acc += D[r, j] * K[j, i]
-                    F[3 + r, i] = h * acc
-        t_lim = t_new
-        if below:
-            lo = 0.0
-            hi = 1.0
-            for _ in range(60):
-                mid = 0.5 * (lo + hi)
-                _dense_eval(mid, y, F, ytmp)
-                if ytmp[IDX_ALT] < floor_alt:
-                    hi = mid
-                else:
-                    lo = mid
-            t_lim = t + hi * h
-            state[2] = t_lim
-            _dense_eval(hi, y, F, y_new)
-            rhs_nb(t_lim, y_new, p, f_new)
-            counters[C_NFEV] += 1
-        if need_dense:
-            while k_out < n_out_max:
-                tk = t_grid0 + k_out * dt_out
-                if tk > t_lim:
-                    break
-                _dense_eval((tk - t) / h, y, F, out_y[k_out])
-                k_out += 1
-            counters[C_KOUT] = k_out
-        for i in range(n):
-            y[i] = y_new[i]
-            f[i] = f_new[i]
-        t = t_lim
-        if below:
-            counters[C_STATUS] = _FLOOR
-            break
-        if t >= t_end:
-            counters[C_STATUS] = _DONE
-            break
-    state[0] = t
-    state[1] = h_abs
 
 
 def _rms(x):
@@ -327,7 +153,8 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
                        floor_altitude_m=-np.inf, max_step_s=np.inf, chunk_s=1000.0,
                        progress: Optional[Callable[[float], None]] = None, record_steps=False,
                        first_step_s: Optional[float] = None,
-                       on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None):
+                       on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None,
+                       locate_kinks: bool = True):
     """Integrate :func:`rhs_nb` with the compiled DOP853 loop.
 
     Parameters
@@ -360,6 +187,10 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
         Streaming: called as ``on_output(t_s, y)`` with each new block of output samples (times [s],
         states; the arrays are the caller's to keep), in time order, the event or interruption
         sample included; the result then holds only the last sample and memory stays flat.
+    locate_kinks : bool
+        Hold the branch of S̃'s |·| within each step and restart the step at each located sign change
+        (:func:`cubesat_res.models.dynamics.rhs_branch_nb`, :func:`~cubesat_res.models.dynamics.switching_nb`);
+        False integrates across the kinks (the error control then meets them by rejecting steps).
 
     Returns
     -------
@@ -386,7 +217,10 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     k_base = 0  # grid index of out_y[0] (streaming)
     K = np.empty((A.shape[0], N_STATE))
     F = np.empty((3 + D.shape[0], N_STATE))
-    counters = np.zeros(5, dtype=np.int64)
+    counters = np.zeros(6, dtype=np.int64)
+    sw0 = np.empty(3)
+    switching_nb(y, p, sw0)
+    signs = np.where(sw0 < 0.0, -1.0, 1.0)  # the branch at the start (+ on a zero)
     counters[C_NFEV] = 2
     state = np.array([float(t0_s), h0, np.nan])
     step_log = np.empty(2_000_000 if record_steps else 1)
@@ -414,7 +248,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
                 out_y = np.empty((int(state[1] / output_step_s) + 64, N_STATE))  # a step longer than a chunk
             _dop853_chunk(state, y, f, t_stop, float(t_end_s), p, float(rtol), atol_v, float(max_step_s),
                           float(t0_s) + output_step_s * k_base, float(output_step_s), out_y, float(floor_altitude_m),
-                          A, B, C, E3, E5, D, K, F, counters, step_log)
+                          A, B, C, E3, E5, D, K, F, counters, step_log, signs, bool(locate_kinks))
             drain()
             if progress is not None:
                 progress(float(state[0]))
@@ -436,7 +270,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
         return IntegrationResult(t_s=np.array([t_last]), y=y[None, :].copy(), n_steps=steps,
                                  n_rejected=int(counters[C_REJECTED]), n_rhs=int(counters[C_NFEV]),
                                  stop_reason=STOP_FLOOR if status == _FLOOR else stop, t_end_s=float(state[0]),
-                                 wall_s=wall, interrupt=interrupt,
+                                 wall_s=wall, interrupt=interrupt, n_kinks=int(counters[C_KINKS]),
                                  step_times_s=step_log[:min(steps, step_log.size)].copy() if record_steps else None)
     k = int(counters[C_KOUT])
     t_out = t0_s + output_step_s * np.arange(k)
@@ -455,7 +289,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     steps = int(counters[C_STEPS])
     return IntegrationResult(t_s=t_out, y=y_out, n_steps=steps, n_rejected=int(counters[C_REJECTED]),
                              n_rhs=int(counters[C_NFEV]), stop_reason=stop, t_end_s=float(state[0]),
-                             wall_s=wall, interrupt=interrupt,
+                             wall_s=wall, interrupt=interrupt, n_kinks=int(counters[C_KINKS]),
                              step_times_s=step_log[:min(steps, step_log.size)].copy() if record_steps else None)
 
 
