@@ -17,6 +17,13 @@ from typing import Iterator, Optional, Sequence
 
 from cubesat_res import __version__
 
+#: Names of the provenance records in an MCAP log (written by ``outputs/mcap/provenance.py``, read by
+#: ``telemetry.mcap_scenario``): the metadata records and the attached scenario's media type and suffix.
+PROVENANCE_METADATA = "cubesat_res.provenance"
+UNITS_METADATA = "cubesat_res.units"
+SCENARIO_MEDIA_TYPE = "application/yaml"
+SCENARIO_SUFFIX = ".scenario.yaml"
+
 
 def file_sha256(path: str | Path) -> str:
     """SHA-256 of a file's bytes, as 64 lowercase hex digits."""

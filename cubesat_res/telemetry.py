@@ -227,7 +227,7 @@ def _read_mcap(path: Path, altitude_range_m) -> Telemetry:
 
 
 def mcap_scenario(path: str | Path):
-    """The scenario attached to a ``simulate`` MCAP (:mod:`cubesat_res.outputs.mcap.provenance`), or ``None``.
+    """The scenario attached to a ``simulate`` MCAP (written by :mod:`cubesat_res.outputs.mcap.provenance`), or ``None``.
 
     Raises
     ------
@@ -238,7 +238,7 @@ def mcap_scenario(path: str | Path):
     from mcap.reader import make_reader
 
     from cubesat_res.config.loader import validate_scenario
-    from cubesat_res.outputs.mcap.provenance import SCENARIO_MEDIA_TYPE, SCENARIO_SUFFIX
+    from cubesat_res.provenance import SCENARIO_MEDIA_TYPE, SCENARIO_SUFFIX
 
     path = Path(path)
     try:

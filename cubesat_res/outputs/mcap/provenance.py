@@ -17,10 +17,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Optional, Sequence
 
-PROVENANCE_METADATA = "cubesat_res.provenance"
-UNITS_METADATA = "cubesat_res.units"
-SCENARIO_MEDIA_TYPE = "application/yaml"
-SCENARIO_SUFFIX = ".scenario.yaml"
+from cubesat_res.provenance import (  # noqa: F401 - the record names, shared with the reader (telemetry)
+    PROVENANCE_METADATA,
+    SCENARIO_MEDIA_TYPE,
+    SCENARIO_SUFFIX,
+    UNITS_METADATA,
+)
 
 #: Field-name suffix → unit (longest first), the project's naming rule for logged values.
 _SUFFIX_UNITS = (("_deg_s", "deg/s"), ("_rad_s", "rad/s"), ("_Am2", "A m^2"), ("_Nm", "N m"), ("_deg", "deg"),
