@@ -194,6 +194,10 @@ def test_readme_is_a_front_page():
     # the two set-up commands, as shell lines CI and newcomers copy
     assert re.search(r'^pip install -e "\.\[dev,validation\]"$', text, re.M)
     assert re.search(r"^python -m pytest$", text, re.M)
+    # .ci/run takes the first line starting `pip install -e ` as its set-up command: it must be the
+    # one with the test extras (the install lines above it are spelled `python -m pip install`)
+    first = re.search(r"^pip install -e .*$", text, re.M).group(0)
+    assert re.sub(r"\s+#.*$", "", first) == 'pip install -e ".[dev,validation]"', first
 
 
 def test_readme_command_table_lists_every_command():
