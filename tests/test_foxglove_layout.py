@@ -43,7 +43,7 @@ def test_every_plotted_path_is_a_number_in_the_state_schema():
 def test_the_3d_panel_shows_the_scene_in_the_trajectory_frame():
     import numpy as np
 
-    from cubesat_res.outputs.mcap_log import tf_payloads
+    from cubesat_res.outputs.mcap_simulate import tf_payloads
 
     tf = json.loads(tf_payloads(np.array([0]), np.array([[1.0, 0.0, 0.0, 0.0]]))[0])  # what /tf carries
     cfg = _layout()["configById"]["3D!satellite"]
