@@ -6,14 +6,60 @@ EXIT_INTERNAL = 70
 
 
 class CubesatResError(Exception):
-    """Base of all domain errors.
+    """Base of all domain errors: a message and, where known, where it comes from.
 
     ``exit_code`` is the process exit code the CLI gives it, ``label`` the word that starts its one line
     (``error`` for bad input, ``FAIL``/``MISSED`` for a verdict).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, without the file or field it concerns.
+    source : str, optional
+        The file (or, before a file is known, the scenario's name) the error concerns; a pipeline that knows
+        the scenario's file puts it here (:func:`attach_source`).
+    field : str, optional
+        The dotted path of the field (``orbit.altitude_km``) or the flag (``--margin``).
+    allowed : str, optional
+        The allowed values or range, as data for a program (the message says them to the user).
+
+    ``str(exc)`` is the one line ``<source>: <field>: <message>`` of the parts given.
     """
 
     exit_code = 2
     label = "error"
+
+    def __init__(self, message: str = "", *, source: str | None = None, field: str | None = None,
+                 allowed: str | None = None):
+        self.message = message
+        self.source = source
+        self.field = field
+        self.allowed = allowed
+        super().__init__(message)
+
+    def text(self, names=None) -> str:  # noqa: ARG002 - ParameterError spells parameters by ``names``
+        """The message alone (no source, no field)."""
+        return self.message
+
+    def render(self, names=None, *, source: str | None = None) -> str:
+        """The one line: ``source`` (default: the error's own; ``""`` for none), field and message joined by
+        ``": "``; ``names`` spells the parameters of a :class:`ParameterError`."""
+        where = source if source is not None else self.source
+        field = _spell(self.field, names or {}) if self.field else None
+        return ": ".join(str(x) for x in (where, field, self.text(names or {})) if x)
+
+    def __str__(self) -> str:
+        return self.render()
+
+    def __reduce__(self):  # keep source, field and allowed across processes (ensemble workers)
+        return (_rebuild, (type(self), self.args, self.__dict__))
+
+
+def _rebuild(cls, args, state):
+    exc = cls.__new__(cls)
+    Exception.__init__(exc, *args)
+    exc.__dict__.update(state)
+    return exc
 
 
 class ScenarioError(CubesatResError):
@@ -44,15 +90,21 @@ class ParameterError(ScenarioError):
 
     exit_code = 2
 
-    def __init__(self, template: str):
+    def __init__(self, template: str, *, source: str | None = None, field: str | None = None,
+                 allowed: str | None = None):
         self.template = template
         self.parameters = tuple(template.split(_MARK)[1::2])
-        super().__init__(self.render({}))
+        super().__init__(self.text({}), source=source, field=field, allowed=allowed)
 
-    def render(self, names) -> str:
+    def text(self, names=None) -> str:
         """The message with every parameter ``p`` spelled ``names.get(p, p)``."""
-        parts = self.template.split(_MARK)
-        return "".join(names.get(x, x) if i % 2 else x for i, x in enumerate(parts))
+        return _spell(self.template, names or {})
+
+
+def _spell(text: str, names) -> str:
+    """``text`` with every parameter marked by :func:`param` spelled ``names.get(p, p)``."""
+    parts = text.split(_MARK)
+    return "".join(names.get(x, x) if i % 2 else x for i, x in enumerate(parts))
 
 
 class AnalysisError(CubesatResError):
@@ -79,6 +131,25 @@ class InfeasibleError(AnalysisError):
     exit_code = 1
     label = "MISSED"
 
+
+
+def attach_source(name: str, path) -> "_AttachSource":
+    """A context in which a domain error about the scenario named ``name`` (``exc.source == name``) is
+    re-attributed to its file ``path``: analyses know the scenario, the pipeline knows the file."""
+    return _AttachSource(name, str(path))
+
+
+class _AttachSource:
+    def __init__(self, name: str, path: str):
+        self.name, self.path = name, path
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if isinstance(exc, CubesatResError) and exc.source == self.name:
+            exc.source = self.path
+        return False
 
 
 class Terminated(KeyboardInterrupt):

@@ -197,8 +197,7 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
                 build_setup(validate_scenario(apply_overrides(base, {_ALT_PATH: h, _SPIN_PATH: w}), source),
                             duration_s=dur)
             except ScenarioError as exc:
-                text = str(exc)
-                text = text[len(source) + 2:] if text.startswith(f"{source}: ") else text
+                text = exc.render(source="") if exc.source == source else str(exc)
                 raise ParameterError(f"{source}: {param('altitude_km')}/{param('spin_deg_s')}: the cell ({h:g} km, {w:g} deg/s) is invalid "
                                     f"({text})") from None
     ctx = AtlasContext(base=base, duration_s=dur, growth_rad=deg_to_rad(growth))

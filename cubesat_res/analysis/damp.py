@@ -26,9 +26,9 @@ def analyse_damp(scenario, design: bool = False, on_phase=None):
     """Dispatch ``damp`` on ``control.mode`` (:data:`DAMP_MODES`); ``on_phase`` receives sub-phase names."""
     mode = scenario.control.mode
     if mode not in DAMP_MODES:
-        raise ScenarioError(f"{scenario.name}: control.mode: damp needs one of {sorted(DAMP_MODES)}, got {mode!r}")
+        raise ScenarioError(f"control.mode: damp needs one of {sorted(DAMP_MODES)}, got {mode!r}", source=scenario.name)
     if design and mode == "relay":
-        raise ParameterError(f"{scenario.name}: {param('design')} is for passive and bdot; relay takes its gains from the file")
+        raise ParameterError(f"{param('design')} is for passive and bdot; relay takes its gains from the file", source=scenario.name)
     return DAMP_MODES[mode](scenario, design=design, on_phase=on_phase)
 
 

@@ -387,8 +387,9 @@ def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
                               target_rate_rad_s=target_rate, output_step_s=sim.output_step_s, rtol=sim.rtol,
                               atol=sim.atol, inclination_rad=incl, field_model=ctl.field.model, epoch=scenario.epoch)
     except ScenarioError as exc:  # name the scenario (the CLI shows its file) in a field error
-        text = str(exc)
-        raise ScenarioError(text if text.startswith(f"{scenario.name}: ") else f"{scenario.name}: {text}") from None
+        if exc.source is None:
+            exc.source = scenario.name
+        raise exc from None
     return sp, incl
 
 
@@ -485,24 +486,24 @@ def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATI
     if design:
         phase("design")
         if tg is None:
-            raise ParameterError(f"{scenario.name}: {param('design')} needs control.target (rate_deg_s, time_s)")
+            raise ParameterError(f"{param('design')} needs control.target (rate_deg_s, time_s)", source=scenario.name)
         if scenario.simulation.duration_s < tg.time_s:
             raise ParameterError(
-                f"{scenario.name}: simulation.duration_s: must be >= control.target.time_s = {tg.time_s:g} s for "
-                f"{param('design')} (the design is verified on the run that reports it), got {scenario.simulation.duration_s:g}")
+                f"simulation.duration_s: must be >= control.target.time_s = {tg.time_s:g} s for "
+                f"{param('design')} (the design is verified on the run that reports it), got {scenario.simulation.duration_s:g}", source=scenario.name)
         gain, trials, verified_run = design_bdot_gain(scenario)
         if gain is None:
             best = min(trials, key=lambda x: x[2])
             raise InfeasibleError(
-                f"{scenario.name}: no gain in 1e3..1e6 A m^2 s/T brings |ω| to {tg.rate_deg_s:g} °/s within "
+                f"no gain in 1e3..1e6 A m^2 s/T brings |ω| to {tg.rate_deg_s:g} °/s within "
                 f"{tg.time_s:g} s (dipole limit {ctl.max_dipole_Am2} A m^2); the lowest final rate was "
                 f"{rad_to_deg(best[2]):.3g} °/s at k = {best[0]:.3g}. Larger gains saturate the dipole, so the "
                 "torque, not the gain, limits the decay; and B-dot cannot bring |ω| below the rotation of the field "
                 "along the orbit (of the order of the orbital rate, 0.06–0.2 °/s here), around which the "
-                "gravity-gradient and aerodynamic torques keep the body oscillating")
+                "gravity-gradient and aerodynamic torques keep the body oscillating", source=scenario.name)
     else:
         if ctl.gain is None:
-            raise ParameterError(f"{scenario.name}: control.gain is missing (or run with {param('design')})")
+            raise ParameterError(f"control.gain is missing (or run with {param('design')})", source=scenario.name)
         gain = float(ctl.gain)
     duration = scenario.simulation.duration_s
     target = tg.rate_rad_s if tg is not None else 0.0

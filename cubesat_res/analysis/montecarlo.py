@@ -172,8 +172,8 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
         raise ParameterError(f"{source}: {param('seed')}: must be >= 0, got {s}")
     try:
         setup = build_setup(scenario, duration_s=mc.duration_s)
-    except ScenarioError as exc:
-        raise ScenarioError(f"{source}: {exc}") from None
+    except ScenarioError as exc:  # the file, then what the setup names (the scenario) and says
+        raise ScenarioError(str(exc), source=source) from None
     base = scenario_mapping(scenario)
     base.pop("monte_carlo", None)
     base.pop("dispersions", None)
@@ -214,8 +214,8 @@ def sample_scenario(plan: MonteCarloPlan, index: int) -> tuple[dict, dict]:
         ``index`` outside the plan's samples.
     """
     if not 0 <= index < plan.samples:
-        raise ScenarioError(f"{plan.name}: sample index: must be in [0, {plan.samples - 1}] (the plan's samples), "
-                            f"got {index}")
+        raise ScenarioError(f"sample index: must be in [0, {plan.samples - 1}] (the plan's samples), "
+                            f"got {index}", source=plan.name)
     task = plan.tasks(index, index + 1)[0]
     mapping = sampling.apply_overrides(plan.context.base, task.values)
     mapping["name"] = f"{plan.name}-sample-{index}"
@@ -223,9 +223,9 @@ def sample_scenario(plan: MonteCarloPlan, index: int) -> tuple[dict, dict]:
     return mapping, dict(task.values)
 
 
-def _reason(exc: Exception, source: str) -> str:
-    text = str(exc)
-    return text[len(source) + 2:] if text.startswith(f"{source}: ") else text
+def _reason(exc: CubesatResError, source: str) -> str:
+    """What ``exc`` says about ``source``, without naming it again."""
+    return exc.render(source="") if exc.source == source else str(exc)
 
 
 def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:

@@ -226,13 +226,13 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     a0 = eq.alpha_rad + d0
     tgt = ctl.target
     if design and tgt is None:
-        raise ParameterError(f"{scenario.name}: {param('design')} needs control.target (angle_deg, rate_deg_s, orbits or time_s)")
+        raise ParameterError(f"{param('design')} needs control.target (angle_deg, rate_deg_s, orbits or time_s)", source=scenario.name)
     if tgt is not None:
         duration = tgt.duration_s(c.orbital_period_s)
     elif scenario.simulation is not None:
         duration = scenario.simulation.duration_s
     else:
-        raise ScenarioError(f"{scenario.name}: give control.target or simulation.duration_s for the passive run")
+        raise ScenarioError(f"give control.target or simulation.duration_s for the passive run", source=scenario.name)
     rtol, atol, step = _planar_settings(scenario)
 
     def verify(k):
@@ -245,17 +245,17 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
                                                        tgt.rate_rad_s)
         if linear_kd is None:
             raise InfeasibleError(
-                f"{scenario.name}: no underdamped k_d < 2 sqrt(Δk) = {2 * eq.frequency_rad_s:.4g} 1/s brings the "
-                f"amplitudes to {tgt.angle_deg:g}° / {tgt.rate_deg_s:g} °/s within {duration:.0f} s")
+                f"no underdamped k_d < 2 sqrt(Δk) = {2 * eq.frequency_rad_s:.4g} 1/s brings the "
+                f"amplitudes to {tgt.angle_deg:g}° / {tgt.rate_deg_s:g} °/s within {duration:.0f} s", source=scenario.name)
         kd, run = verified_damping(linear_kd, verify, tgt.angle_rad, tgt.rate_rad_s, 2.0 * eq.frequency_rad_s)
         if run is None:
             raise InfeasibleError(
-                f"{scenario.name}: the linear design k_d = {linear_kd:.5g} 1/s and every k_d up to critical damping "
+                f"the linear design k_d = {linear_kd:.5g} 1/s and every k_d up to critical damping "
                 f"2 sqrt(Δk) = {2 * eq.frequency_rad_s:.4g} 1/s miss {tgt.angle_deg:g}° / {tgt.rate_deg_s:g} °/s "
-                f"after {duration:.0f} s on the nonlinear planar model")
+                f"after {duration:.0f} s on the nonlinear planar model", source=scenario.name)
     else:
         if ctl.damping_per_s is None:
-            raise ParameterError(f"{scenario.name}: control.damping_per_s is missing (or run with {param('design')})")
+            raise ParameterError(f"control.damping_per_s is missing (or run with {param('design')})", source=scenario.name)
         kd = float(ctl.damping_per_s)
     try:
         la, lr = damping_model.damped_linear_envelopes(duration, d0, r0, eq.stiffness_per_s2, kd)

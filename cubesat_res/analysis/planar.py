@@ -245,8 +245,8 @@ def analyse_planar(scenario) -> PlanarResult:
     """
     c = planar_coefficients(scenario)
     if c.k_a_per_s2 == 0.0 and c.k_g_per_s2 == 0.0:
-        raise AnalysisError(f"{scenario.name}: k_a = |k_g| = 0 (aerodynamics and gravity gradient both off): "
-                            "the planar model has no restoring torque")
+        raise AnalysisError(f"k_a = |k_g| = 0 (aerodynamics and gravity gradient both off): "
+                            "the planar model has no restoring torque", source=scenario.name)
     ist = scenario.initial_state
     a0 = ist.alpha_rad if ist is not None else 0.0
     r0 = ist.alpha_rate_rad_s if ist is not None else 0.0

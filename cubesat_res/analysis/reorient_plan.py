@@ -79,11 +79,11 @@ class ReorientProblem:
 
     def __post_init__(self):
         if not self.max_torque_Nm > 0.0:
-            raise ScenarioError(f"{self.name}: control.max_torque_Nm must be > 0, got {self.max_torque_Nm!r}")
+            raise ScenarioError(f"control.max_torque_Nm must be > 0, got {self.max_torque_Nm!r}", source=self.name)
         if self.duration_s is not None and not self.duration_s > 0.0:
-            raise ScenarioError(f"{self.name}: control.duration_s must be > 0, got {self.duration_s!r}")
+            raise ScenarioError(f"control.duration_s must be > 0, got {self.duration_s!r}", source=self.name)
         if not self.transverse_inertia_kg_m2 > 0.0:
-            raise ScenarioError(f"{self.name}: J_n must be > 0")
+            raise ScenarioError(f"J_n must be > 0", source=self.name)
 
     @property
     def control_accel_rad_s2(self) -> float:
@@ -164,8 +164,8 @@ def problem_from_scenario(scenario) -> ReorientProblem:
 
     ctl = scenario.control
     if getattr(ctl, "mode", None) != "reorient":
-        raise ScenarioError(f"{scenario.name}: reorient needs control.mode: reorient "
-                            f"(got control.mode: {getattr(ctl, 'mode', None)})")
+        raise ScenarioError(f"reorient needs control.mode: reorient "
+                            f"(got control.mode: {getattr(ctl, 'mode', None)})", source=scenario.name)
     coeff = planar_coefficients(scenario)
     p = ReorientProblem(
         alpha0_rad=ctl.from_.alpha_rad, rate0_rad_s=ctl.from_.rate_rad_s,
@@ -206,7 +206,7 @@ def nearest_equivalent_target(p: ReorientProblem) -> ReorientProblem:
 
 def _required_duration(p: ReorientProblem, method: str) -> float:
     if p.duration_s is None:
-        raise ParameterError(f"{p.name}: control.duration_s is required for {param('method')} {method}")
+        raise ParameterError(f"control.duration_s is required for {param('method')} {method}", source=p.name)
     return p.duration_s
 
 
@@ -231,7 +231,7 @@ def _fly_open_loop(p: ReorientProblem, torque_of_t: Callable[[float], float], du
     if not sol.success or not np.all(np.isfinite(sol.y[:, -1])):
         from cubesat_res.errors import IntegrationError
 
-        raise IntegrationError(f"{p.name}: open-loop flight of the program failed: {sol.message}")
+        raise IntegrationError(f"open-loop flight of the program failed: {sol.message}", source=p.name)
     return float(sol.y[0, -1]), float(sol.y[1, -1])
 
 
@@ -279,8 +279,8 @@ def shortest_feasible_inverse_duration(p: ReorientProblem, lower_s: float | None
         if ok(T):
             break
         if T >= hi:
-            raise InfeasibleError(f"{p.name}: inverse dynamics: no duration in [{lo:.6g}, {hi:.6g}] s keeps "
-                                  f"|u| <= {p.max_torque_Nm:g} N m")
+            raise InfeasibleError(f"inverse dynamics: no duration in [{lo:.6g}, {hi:.6g}] s keeps "
+                                  f"|u| <= {p.max_torque_Nm:g} N m", source=p.name)
         prev = T
     a, b = prev, T
     while b - a > 1e-6 * b:

@@ -219,17 +219,17 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     scenario.require("orbit", "initial_state")
     sim = scenario.simulation
     if sim is None and duration_s is None:
-        raise ParameterError(f"{scenario.name}: simulate needs the 'simulation' section (or {param('duration_s')})")
+        raise ParameterError(f"simulate needs the 'simulation' section (or {param('duration_s')})", source=scenario.name)
     dur = float(duration_s if duration_s is not None else sim.duration_s)
     if not (dur > 0 and math.isfinite(dur)):
-        raise ParameterError(f"{scenario.name}: {param('duration_s')}: must be > 0 s, got {dur:g}")
+        raise ParameterError(f"{param('duration_s')}: must be > 0 s, got {dur:g}", source=scenario.name)
     out_step = float(sim.output_step_s) if sim is not None else 5.0
     if out_step > dur:
-        raise ScenarioError(f"{scenario.name}: simulation.output_step_s ({out_step:g} s) must not exceed the "
-                            f"duration ({dur:g} s)")
+        raise ScenarioError(f"simulation.output_step_s ({out_step:g} s) must not exceed the "
+                            f"duration ({dur:g} s)", source=scenario.name)
     name = integrator or (sim.integrator if sim is not None else "dopri853")
     if name not in INTEGRATORS:
-        raise ScenarioError(f"{scenario.name}: integrator must be one of {', '.join(INTEGRATORS)}, got {name!r}")
+        raise ScenarioError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {name!r}", source=scenario.name)
     env = scenario.environment
     sat = scenario.satellite.derived()
     density_fn = env.atmosphere.density_function()
@@ -237,8 +237,8 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     h0 = float(scenario.orbit.altitude_m)
     floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
     if env.orbital_decay and h0 <= floor:
-        raise ScenarioError(f"{scenario.name}: orbit.altitude_km ({h0 / 1e3:g}) must be above the floor "
-                            f"({floor / 1e3:g} km)")
+        raise ScenarioError(f"orbit.altitude_km ({h0 / 1e3:g}) must be above the floor "
+                            f"({floor / 1e3:g} km)", source=scenario.name)
     params = spatial_params(sat, env, h0)
     st = scenario.initial_state
     rates = np.array(st.rates_rad_s, dtype=float)

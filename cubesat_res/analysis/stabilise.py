@@ -209,8 +209,8 @@ def analyse_relay(scenario) -> RelayResult:
     default = ctl.max_torque_Nm is None
     M = default_relay_torque_Nm(c) if default else float(ctl.max_torque_Nm)
     if M <= 0.0:
-        raise ScenarioError(f"{scenario.name}: control.max_torque_Nm defaults to twice the gravity-gradient "
-                            "torque, which is zero here (gravity_gradient off); give it explicitly")
+        raise ScenarioError(f"control.max_torque_Nm defaults to twice the gravity-gradient "
+                            "torque, which is zero here (gravity_gradient off); give it explicitly", source=scenario.name)
     tg = ctl.target
     a0, r0 = scenario.initial_state.alpha_rad, scenario.initial_state.alpha_rate_rad_s
     sim = scenario.simulation

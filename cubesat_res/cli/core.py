@@ -1,5 +1,5 @@
-"""The Typer app and what every command shares: choice enums, error mapping, loading, output, staged
-outputs and clean stops, the SIGTERM handler and the console entry point :func:`main`.
+"""The Typer app and what every command shares: choice enums, error mapping, loading, output, the
+pipelines' console and exit, the SIGTERM handler and the console entry point :func:`main`.
 
 The commands live in the sibling modules and register themselves on :data:`app` when imported
 (``cubesat_res.cli`` imports them all).
@@ -81,19 +81,6 @@ def _internal_error(exc: BaseException) -> None:
     raise typer.Exit(EXIT_INTERNAL)
 
 
-#: (file, scenario name) of the files loaded by the running command: analyses name the scenario in
-#: their errors; the message shown to the user names the file (see :func:`_with_file`).
-_LOADED: list[tuple[str, str]] = []
-
-
-def _with_file(message: str) -> str:
-    """Replace a leading ``<scenario name>: `` by ``<file>: `` for the files the command loaded."""
-    for path, name in _LOADED:
-        if message.startswith(f"{name}: ") and not message.startswith(f"{path}: "):
-            return f"{path}: {message[len(name) + 2:]}"
-    return message
-
-
 #: The flag that sets each analysis parameter (:class:`~cubesat_res.errors.ParameterError` names parameters).
 PARAMETER_FLAGS = {
     "samples": "--samples", "seed": "--seed", "duration_s": "--duration", "altitude_km": "--alt",
@@ -104,10 +91,8 @@ PARAMETER_FLAGS = {
 
 
 def _message(exc) -> str:
-    """A domain error's message as the CLI shows it: parameters named by their flags."""
-    from cubesat_res.errors import ParameterError
-
-    return exc.render(PARAMETER_FLAGS) if isinstance(exc, ParameterError) else str(exc)
+    """A domain error as the CLI shows it: ``<file>: <field>: <message>``, parameters named by their flags."""
+    return exc.render(PARAMETER_FLAGS)
 
 
 def _domain_errors(fn):
@@ -118,21 +103,21 @@ def _domain_errors(fn):
         from cubesat_res.errors import CubesatResError
         from cubesat_res.provenance import run_context
 
-        _LOADED.clear()
         try:
             with run_context():
                 return fn(*args, **kwargs)
         except (typer.Exit, typer.Abort, typer.TyperException):  # exits and usage errors: main() handles them
             raise
         except CubesatResError as exc:
-            _fail(_with_file(_message(exc)), exc.exit_code, exc.label)
+            _fail(_message(exc), exc.exit_code, exc.label)
         except OSError as exc:  # e.g. an output path that cannot be written
             where = f"{exc.filename}: " if exc.filename else ""
             _fail(f"{where}{exc.strerror or exc}", 2)
         except KeyboardInterrupt as exc:
             from cubesat_res.errors import interrupt_exit_code
 
-            typer.echo("cubesat-res: interrupted", err=True)
+            during = getattr(exc, "stopped_during", None)  # set by a pipeline's staged outputs
+            typer.echo("cubesat-res: interrupted" + (f" during {during}" if during else ""), err=True)
             raise typer.Exit(interrupt_exit_code(exc))
         except Exception as exc:  # noqa: BLE001 - a bug, not bad input: exit 70
             _internal_error(exc)
@@ -150,12 +135,18 @@ def _emit(text: str, output: Optional[Path]) -> None:
     write_text_atomic(output, text if text.endswith("\n") else text + "\n")
 
 
-def _load(file: Optional[Path], *, allow_satellite: bool = True):
-    from cubesat_res.config import default_satellite_path, load_scenario
+def _source(file: Optional[Path]) -> Path:
+    """The file a command loads: ``file``, else the embedded default satellite."""
+    from cubesat_res.config import default_satellite_path
 
-    path = file if file is not None else default_satellite_path()
+    return file if file is not None else default_satellite_path()
+
+
+def _load(file: Optional[Path], *, allow_satellite: bool = True):
+    from cubesat_res.config import load_scenario
+
+    path = _source(file)
     scenario = load_scenario(path, allow_satellite=allow_satellite)
-    _LOADED.append((str(path), scenario.name))
     from cubesat_res.provenance import record_file
 
     record_file(path)
@@ -175,35 +166,18 @@ def _spin_band(text: Optional[str], flag: str = "--spin"):
     return (lo, hi)
 
 
-def _staged_outputs(folder: Path, header: dict):
-    """Staged outputs of damp/reorient/planar in ``folder``; a failing chart is reported on stderr."""
-    from cubesat_res.pipelines.staged import StagedOutputs
+def _console():
+    """A pipeline's console that prints as the pipeline goes: reports on stdout, lines on stderr."""
+    from cubesat_res.pipelines.console import Console
 
-    return StagedOutputs(folder / "summary.json", header,
-                         warn=lambda message: typer.echo(f"cubesat-res: warning: {message}", err=True))
+    return Console(stdout=sys.stdout.write, stderr=lambda line: typer.echo(line, err=True))
 
 
-class _stop_cleanly:
-    """On Ctrl-C/SIGTERM inside the block: write the summary of what is complete, one line, exit 130/143."""
-
-    def __init__(self, staged):
-        self.staged = staged
-
-    def __enter__(self):
-        return self.staged
-
-    def __exit__(self, kind, exc, tb):
-        if exc is None or not isinstance(exc, KeyboardInterrupt):
-            return False
-        from cubesat_res.errors import interrupt_exit_code
-
-        try:
-            path = self.staged.interrupted()
-            where = f"; {path} lists the complete outputs"
-        except (OSError, KeyboardInterrupt):
-            where = ""
-        typer.echo(f"cubesat-res: interrupted during {self.staged.phase}{where}", err=True)
-        raise typer.Exit(interrupt_exit_code(exc))
+def _exit(report) -> None:
+    """A pipeline's verdict as the exit: its ``failure`` as one line (exit 1), else its exit code."""
+    if report.failure is not None:
+        raise report.failure
+    raise typer.Exit(report.exit_code)
 
 
 def _install_sigterm_handler() -> None:

@@ -1,5 +1,5 @@
-"""Ensemble commands: ``montecarlo`` (alias ``mc``) and ``atlas``, the ``check --method monte-carlo`` and
-``check --method atlas`` gates, and the progress bar they share."""
+"""Ensemble commands: ``montecarlo`` (alias ``mc``) and ``atlas``, and the progress bar they share with the
+``check --method monte-carlo`` and ``check --method atlas`` gates."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from cubesat_res.cli.core import ReportFormat, _domain_errors, _emit, _load, _spin_band, app
+from cubesat_res.cli.core import ReportFormat, _domain_errors, _emit, _load, app
 
 
 # --------------------------------------------------------------------------------------------
@@ -44,6 +44,11 @@ def _ensemble_progress(label: str, total: int, quiet: bool, counter: str, count)
 def _mc_progress(total: int, quiet: bool):
     """The montecarlo bar: samples done, violations so far, ETA."""
     return _ensemble_progress("montecarlo", total, quiet, "violations", lambda outs: sum(o.violated for o in outs))
+
+
+def _progress(kind: str, total: int):
+    """The progress bar of ``check --method monte-carlo | atlas`` (``kind``: montecarlo | atlas)."""
+    return _mc_progress(total, False) if kind == "montecarlo" else _atlas_progress(total, False)
 
 
 def _check_engine_flags(workers, batch_size, scheduler, out=None) -> None:
@@ -152,65 +157,6 @@ def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
     typer.echo(f"wrote {path}", err=True)
 
 
-def _fail_unstable(name: str, method: str, reason: str, fmt: str) -> None:
-    """The verdict of a ``check`` method on a statically unstable design: FAIL (exit 1) before any run."""
-    import json
-
-    if fmt == "json":
-        _emit(json.dumps(dict(passed=False, method=method, reason=reason), ensure_ascii=False), None)
-    else:
-        _emit(f"{name}: FAIL: {reason} (no {method} run needed: it tumbles whatever the spin)", None)
-    raise typer.Exit(1)
-
-
-def _check_monte_carlo(design: Path, fmt: str, junit: Optional[Path] = None) -> None:
-    """``check --method monte-carlo``: exit 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
-    import json
-
-    from cubesat_res.analysis.check import check_probability
-    from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo, summarise
-    from cubesat_res.errors import ScenarioError
-
-    sc = _load(design, allow_satellite=False)
-    req = sc.requirements
-    if req is None or req.max_violation_probability is None:
-        raise ScenarioError(f"{design}: requirements.max_violation_probability: needed by --method monte-carlo "
-                            "(a probability in [0, 1])")
-    plan = plan_montecarlo(sc, str(design))
-    if plan.unstable is not None:
-        _fail_unstable(sc.name, "monte-carlo", plan.unstable, fmt)
-    update, stop = _mc_progress(plan.samples, False)
-    try:
-        outcomes = run_montecarlo(plan, on_batch=update)
-    finally:
-        stop()
-    summary = summarise(plan, outcomes)
-    verdict = check_probability(summary, req.max_violation_probability)
-    lo, hi = verdict.ci95
-    invalid = verdict.samples - verdict.valid
-    if fmt == "json":
-        from cubesat_res.outputs.files import dumps_json
-
-        report = dumps_json(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
-                                 p_violation_ci95=[lo, hi], max_violation_probability=verdict.max_probability,
-                                 counts=dict(samples=verdict.samples, valid=verdict.valid, invalid=invalid,
-                                             violated=verdict.violated)))
-    else:
-        from cubesat_res.outputs.charts.style import format_probability
-
-        report = (f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = "
-                  f"{format_probability(verdict.p_violation, 4)}, 95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, "
-                  f"{verdict.violated}/{verdict.valid} valid samples, {invalid} invalid); "
-                  f"required upper bound <= {verdict.max_probability:g}")
-    from cubesat_res.cli.ci_report import ci_outputs
-    from cubesat_res.outputs.reports.check_ci import probability_case
-
-    _emit(ci_outputs(design, fmt, junit, f"check monte-carlo: {sc.name}", [probability_case(verdict, sc.name)],
-                     report, time_s=summary.wall_s, properties=[("samples", str(plan.samples)),
-                                                                ("seed", str(plan.seed))]), None)
-    raise typer.Exit(0 if verdict.passed else 1)
-
-
 # --------------------------------------------------------------------------------------------
 # atlas
 # --------------------------------------------------------------------------------------------
@@ -292,61 +238,3 @@ def atlas_cmd(
         typer.echo("cubesat-res: interrupted; atlas.csv keeps the finished cells, the map and atlas.json are "
                    "partial (continue with --resume)", err=True)
         raise run.interrupt
-
-
-def _check_atlas(design: Path, fmt: str, spin: Optional[str], alt: Optional[str], margin: Optional[float],
-                 junit: Optional[Path] = None) -> None:
-    """``check --method atlas``: exit 1 when any cell over the altitudes x the widened spin band is resonant."""
-    import json
-    import time
-
-    from cubesat_res.analysis.atlas import assemble, default_grid, plan_atlas, run_atlas
-    from cubesat_res.cli.parsing import parse_range
-    from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.reports.atlas import band_row, bands_text, window_row
-
-    sc = _load(design, allow_satellite=False)
-    req = sc.requirements
-    if req is None and (spin is None or alt is None):
-        raise ScenarioError(f"{design}: requirements: section missing (or give --spin and --alt)")
-    (_, _, alt_step), (_, _, spin_step) = default_grid(sc)
-    a_lo, a_hi = parse_range(alt, "--alt") if alt is not None else tuple(req.altitude_km)
-    s_lo, s_hi = _spin_band(spin) if spin is not None else tuple(req.spin_deg_s)
-    m = (margin if margin is not None else (req.margin_pct if req is not None else 10.0)) / 100.0
-    if not 0.0 <= m < 1.0:
-        raise ScenarioError(f"--margin: must be in [0, 100) %, got {m * 100:g}")
-    plan = plan_atlas(sc, str(design), altitude_km=(a_lo, a_hi, alt_step),
-                      spin_deg_s=(s_lo * (1.0 - m), s_hi * (1.0 + m), spin_step))
-    if plan.unstable is not None:
-        _fail_unstable(sc.name, "atlas", plan.unstable, fmt)
-    update, stop = _atlas_progress(plan.n_cells, False)
-    wall0 = time.perf_counter()
-    try:
-        outcomes = run_atlas(plan, on_batch=update)
-    finally:
-        stop()
-    result = assemble(plan, outcomes, sc, partial=False, wall_s=time.perf_counter() - wall0)
-    passed = result.resonant_cells == 0
-    if fmt == "json":
-        from cubesat_res.outputs.files import json_safe
-
-        deg = 180.0 / 3.141592653589793
-        report = (json.dumps(json_safe(dict(
-            passed=passed, method="atlas", cells=plan.n_cells, resonant_cells=result.resonant_cells,
-            altitude_km=[a_lo, a_hi], spin_deg_s=[plan.spins_deg_s[0], plan.spins_deg_s[-1]],
-            margin_pct=m * 100, duration_s=plan.duration_s, growth_deg=plan.growth_rad * deg,
-            bands=[band_row(b, json=True) for b in result.bands],
-            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s],
-            clear_windows=[window_row(plan, lo, hi) for lo, hi in result.clear_windows_rad_s]))))
-    else:
-        report = (f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas "
-                  f"cells resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "
-                  f"({plan.spins_deg_s[0]:g}–{plan.spins_deg_s[-1]:g} °/s); {result.wall_s:.0f} s\n"
-                  + bands_text(result))
-    from cubesat_res.cli.ci_report import ci_outputs
-    from cubesat_res.outputs.reports.check_ci import atlas_cases
-
-    _emit(ci_outputs(design, fmt, junit, f"check atlas: {sc.name}", atlas_cases(result), report,
-                     time_s=result.wall_s, properties=[("margin_pct", f"{m * 100:g}"),
-                                                       ("duration_s", f"{plan.duration_s:g}")]), None)
-    raise typer.Exit(0 if passed else 1)

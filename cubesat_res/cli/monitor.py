@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from cubesat_res.cli.core import ReportFormat, _domain_errors, _emit, _load, app
+from cubesat_res.cli.core import ReportFormat, _console, _domain_errors, _exit, _load, _source, app
 
 
 # --------------------------------------------------------------------------------------------
@@ -25,39 +25,12 @@ def monitor_cmd(
     plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this file (.png, .pdf or .svg)"),
 ) -> None:
     """Operations: telemetry against the excitable critical curves; exit 1 when inside the margin or a crossing is near."""
-    from cubesat_res.analysis.monitor import DAY_S, check_monitor_parameters, monitor_track
-    from cubesat_res.outputs.reports.monitor import monitor_json, monitor_text
-    from cubesat_res.telemetry import read_telemetry
-
     from cubesat_res.cli.parsing import output_file
+    from cubesat_res.pipelines.monitor import MonitorOptions, attached_scenario, run_monitor
 
-    plot = output_file(plot, "--plot", figure=True)
-    check_monitor_parameters(margin, window, horizon)
-    scenario = _monitor_scenario(telemetry, satellite)
-    atm = scenario.environment.atmosphere
-    tel = read_telemetry(telemetry, atm.altitude_range_m())
-    result = monitor_track(tel, scenario.satellite.derived(), atm.density_function(), atm.altitude_range_m(),
-                           margin / 100.0, window * DAY_S, horizon * DAY_S)
-    _emit(monitor_json(result) if fmt.value == "json" else monitor_text(result), None)
-    if plot is not None:
-        from cubesat_res.outputs.charts.figures import save_figure
-        from cubesat_res.outputs.charts.monitor import monitor_figure
-
-        save_figure(monitor_figure(result, scenario.satellite.derived(), atm.density_function(),
-                                   *atm.altitude_range_m()), plot)
-        typer.echo(f"wrote {plot}", err=True)
-    raise typer.Exit(1 if result.warning else 0)
-
-
-def _monitor_scenario(telemetry: Path, satellite: Optional[Path]):
-    """``--satellite``, else the scenario attached to an MCAP (an MCAP without one is an error), else the default."""
-    if satellite is not None or telemetry.suffix.lower() != ".mcap":
-        return _load(satellite)
-    from cubesat_res.errors import ScenarioError
-    from cubesat_res.telemetry import mcap_scenario
-
-    scenario = mcap_scenario(telemetry)
-    if scenario is None:
-        raise ScenarioError(f"{telemetry}: no scenario attached to this MCAP (not written by cubesat-res simulate, "
-                            "or by an older version): pass --satellite")
-    return scenario
+    opts = MonitorOptions(margin_pct=margin, window_days=window, horizon_days=horizon, fmt=fmt.value,
+                          plot=output_file(plot, "--plot", figure=True))
+    # --satellite, else the scenario attached to a simulate MCAP, else the default satellite
+    from_mcap = satellite is None and telemetry.suffix.lower() == ".mcap"
+    scenario = attached_scenario(telemetry) if from_mcap else _load(satellite)
+    _exit(run_monitor(scenario, None if from_mcap else _source(satellite), telemetry, opts, _console()))

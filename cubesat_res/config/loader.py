@@ -14,7 +14,7 @@ import numpy as np
 import yaml
 from pydantic import ValidationError
 
-from cubesat_res.config.messages import _format_validation_error, _one_line
+from cubesat_res.config.messages import _one_line, validation_error
 from cubesat_res.config.schema_scenario import Scenario
 from cubesat_res.errors import ScenarioError
 
@@ -155,6 +155,8 @@ def load_scenario(path: str | Path, *, allow_satellite: bool = True) -> Scenario
     try:
         return _load_scenario(path, allow_satellite=allow_satellite)
     except ScenarioError as exc:
+        if exc.source is not None:  # structured: each part is one line already
+            raise exc from None
         raise ScenarioError(_one_line(str(exc))) from None
 
 
@@ -192,7 +194,7 @@ def validate_scenario(data: dict, path: str | Path = "<scenario>") -> Scenario:
     try:
         return Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(_format_validation_error(Path(path), exc, data)) from None
+        raise validation_error(Path(path), exc, data) from None
     except (ValueError, TypeError, ArithmeticError, np.linalg.LinAlgError, RecursionError) as exc:
         raise ScenarioError(_one_line(f"{path}: {exc}")) from None
 

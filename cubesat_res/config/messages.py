@@ -90,6 +90,15 @@ def _close_match(key: str, allowed: list[str]) -> str | None:
 
 
 def _format_validation_error(path: Path, exc: ValidationError, data: Any = None) -> str:
+    return str(validation_error(path, exc, data))
+
+
+def validation_error(path: Path, exc: ValidationError, data: Any = None):
+    """The first error of ``exc`` as a :class:`~cubesat_res.errors.ScenarioError`: ``source`` the file,
+    ``field`` the dotted path (None when a cross-field check names its own), ``allowed`` the keys of an
+    unknown key's section."""
+    from cubesat_res.errors import ScenarioError
+
     errors = exc.errors(include_url=False)
     # an unknown key first: a misspelt key (``Ixx`` for ``xx``) also makes the real one "missing"
     errors = sorted(errors, key=lambda e: e["type"] != "extra_forbidden")
@@ -126,8 +135,9 @@ def _format_validation_error(path: Path, exc: ValidationError, data: Any = None)
             and not isinstance(value, bool) and len(repr(value)) < 80:
         shown = f" (got {value!r})"
     more = f" [and {len(errors) - 1} more error(s)]" if len(errors) > 1 else ""
-    if not loc and re.match(r"[A-Za-z_][\w\[\]]*(\.[\w\[\]]+)+( =|:) ", msg):
-        return _one_line(f"{path}: {msg}{shown}{more}")  # a cross-field check names its own field path
-    return _one_line(f"{path}: {loc or '(top level)'}: {msg}{shown}{more}")
+    named = not loc and re.match(r"[A-Za-z_][\w\[\]]*(\.[\w\[\]]+)+( =|:) ", msg)  # names its own field
+    return ScenarioError(_one_line(f"{msg}{shown}{more}"), source=_one_line(str(path)),
+                         field=None if named else _one_line(loc or "(top level)"),
+                         allowed=", ".join(allowed) if first["type"] == "extra_forbidden" and allowed else None)
 
 

@@ -175,7 +175,7 @@ class Scenario(_Model):
         """Raise ScenarioError unless every named section is present (for subcommands that need them)."""
         for s in sections:
             if getattr(self, s) is None:
-                raise ScenarioError(f"{self.name}: this command needs the '{s}' section, which the scenario lacks")
+                raise ScenarioError(f"this command needs the '{s}' section, which the scenario lacks", source=self.name)
 
 
 

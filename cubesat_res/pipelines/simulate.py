@@ -93,8 +93,8 @@ def log_every(setup, log_step_s: Optional[float]) -> int:
         return 1
     k = log_step_s / setup.output_step_s
     if not (log_step_s > 0 and math.isfinite(k) and k >= 1 - 1e-9 and abs(k - round(k)) < 1e-6):
-        raise ScenarioError(f"{setup.name}: --log-step: must be a positive multiple of simulation.output_step_s "
-                            f"({setup.output_step_s:g} s), got {log_step_s:g}")
+        raise ScenarioError(f"--log-step: must be a positive multiple of simulation.output_step_s "
+                            f"({setup.output_step_s:g} s), got {log_step_s:g}", source=setup.name)
     return int(round(k))
 
 

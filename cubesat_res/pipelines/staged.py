@@ -15,8 +15,9 @@ files completed in this run), ``chart_errors`` (``{"chart", "error"}`` per faile
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.pipelines.run_set import RunSet
@@ -100,3 +101,22 @@ class StagedOutputs:
         """Write the summary of a stopped run: what is complete, ``interrupted: true`` and the phase it stopped in."""
         write_json_atomic(self.summary_path, self._content(True))
         return self.files.commit(self.summary_path)
+
+
+@contextmanager
+def stop_cleanly(staged: StagedOutputs) -> Iterator[StagedOutputs]:
+    """On Ctrl-C/SIGTERM inside the block: write the summary of what is complete, then let the interrupt go on.
+
+    The interrupt is re-raised (its type keeps the exit code, 130 or 143) with ``stopped_during`` set to the
+    phase it stopped in and, when the summary could be written, where the complete outputs are listed.
+    """
+    try:
+        yield staged
+    except KeyboardInterrupt as exc:
+        try:
+            path = staged.interrupted()
+            where = f"; {path} lists the complete outputs"
+        except (OSError, KeyboardInterrupt):
+            where = ""
+        exc.stopped_during = f"{staged.phase}{where}"
+        raise
