@@ -170,22 +170,22 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
 
     if scenario.orbit is None or scenario.initial_state is None:
         missing = "orbit" if scenario.orbit is None else "initial_state"
-        raise ScenarioError(f"{source}: {missing}: atlas needs the section (the cells' template)")
+        raise ScenarioError(f"{missing}: atlas needs the section (the cells' template)", source=str(source))
     at = scenario.atlas or Atlas()
     alt_d, spin_d = default_grid(scenario)
     alt = tuple(altitude_km) if altitude_km is not None else alt_d
     spin = tuple(spin_deg_s) if spin_deg_s is not None else spin_d
     for name, (lo, hi, step) in (("altitude_km", alt), ("spin_deg_s", spin)):
         if not (lo <= hi and step > 0 and lo >= 0):
-            raise ParameterError(f"{source}: {param(name)}: need 0 <= LO <= HI and STEP > 0, got {lo:g}:{hi:g}:{step:g}")
+            raise ParameterError(f"{param(name)}: need 0 <= LO <= HI and STEP > 0, got {lo:g}:{hi:g}:{step:g}", source=str(source))
         if (hi - lo) / step > 100_000:
-            raise ParameterError(f"{source}: {param(name)}: STEP {step:g} gives more than 100001 points")
+            raise ParameterError(f"{param(name)}: STEP {step:g} gives more than 100001 points", source=str(source))
     dur = float(duration_s if duration_s is not None else at.duration_s)
     if not (dur > 0 and math.isfinite(dur)):
-        raise ParameterError(f"{source}: {param('duration_s')}: must be > 0 s, got {dur:g}")
+        raise ParameterError(f"{param('duration_s')}: must be > 0 s, got {dur:g}", source=str(source))
     growth = float(growth_deg if growth_deg is not None else at.growth_deg)
     if not (growth > 0 and math.isfinite(growth)):
-        raise ParameterError(f"{source}: {param('growth_deg')}: must be > 0, got {growth:g}")
+        raise ParameterError(f"{param('growth_deg')}: must be > 0, got {growth:g}", source=str(source))
     base = scenario_mapping(scenario)
     for key in ("atlas", "monte_carlo", "dispersions"):
         base.pop(key, None)
@@ -198,8 +198,8 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
                             duration_s=dur)
             except ScenarioError as exc:
                 text = exc.render(source="") if exc.source == source else str(exc)
-                raise ParameterError(f"{source}: {param('altitude_km')}/{param('spin_deg_s')}: the cell ({h:g} km, {w:g} deg/s) is invalid "
-                                    f"({text})") from None
+                raise ParameterError(f"{param('altitude_km')}/{param('spin_deg_s')}: the cell ({h:g} km, {w:g} deg/s) is invalid "
+                                    f"({text})", source=str(source)) from None
     ctx = AtlasContext(base=base, duration_s=dur, growth_rad=deg_to_rad(growth))
     ident = dict(base=base, altitudes_km=alts, spins_deg_s=spins, duration_s=dur, growth_deg=growth)
     fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()

@@ -178,8 +178,8 @@ def merge_requirements(requirements, where: str, *, spin_deg_s=None, altitude_km
 
     req = requirements
     if req is None and (spin_deg_s is None or altitude_km is None):
-        raise ParameterError(f"{where}: requirements: section missing (or give {param('spin_deg_s')} and "
-                             f"{param('altitude_km')})")
+        raise ParameterError(f"requirements: section missing (or give {param('spin_deg_s')} and "
+                             f"{param('altitude_km')})", source=str(where))
     spin = tuple(spin_deg_s) if spin_deg_s is not None else tuple(req.spin_deg_s)
     alt = tuple(altitude_km) if altitude_km is not None else (float(req.altitude_km[0]), float(req.altitude_km[1]))
     margin = margin_pct if margin_pct is not None else (req.margin_pct if req is not None else 10.0)

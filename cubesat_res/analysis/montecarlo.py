@@ -162,14 +162,14 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
     from cubesat_res.config import MonteCarlo, validate_scenario
 
     if not scenario.dispersions:
-        raise ScenarioError(f"{source}: dispersions: montecarlo needs at least one dispersed field")
+        raise ScenarioError(f"dispersions: montecarlo needs at least one dispersed field", source=str(source))
     mc = scenario.monte_carlo or MonteCarlo()
     n = int(samples if samples is not None else mc.samples)
     if n < 1:
-        raise ParameterError(f"{source}: {param('samples')}: must be >= 1, got {n}")
+        raise ParameterError(f"{param('samples')}: must be >= 1, got {n}", source=str(source))
     s = int(seed if seed is not None else mc.seed)
     if s < 0:
-        raise ParameterError(f"{source}: {param('seed')}: must be >= 0, got {s}")
+        raise ParameterError(f"{param('seed')}: must be >= 0, got {s}", source=str(source))
     try:
         setup = build_setup(scenario, duration_s=mc.duration_s)
     except ScenarioError as exc:  # the file, then what the setup names (the scenario) and says
@@ -187,9 +187,9 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
                 build_setup(validate_scenario(sampling.apply_overrides(base, {path: probe}), source),
                             duration_s=mc.duration_s)
             except ScenarioError as exc:
-                raise ScenarioError(f"{source}: dispersions.{path}: the {d.kind} distribution can give {probe:g}, "
+                raise ScenarioError(f"dispersions.{path}: the {d.kind} distribution can give {probe:g}, "
                                     f"which gives an invalid scenario ({_reason(exc, source)}); narrow its support "
-                                    "(uniform, truncnormal, lognormal or choice)") from None
+                                    "(uniform, truncnormal, lognormal or choice)", source=str(source)) from None
     ctx = SampleContext(base=base, alpha_limit_rad=mc.alpha_limit_rad, duration_s=mc.duration_s)
     ident = dict(base=base, dispersions={p: d.model_dump(mode="json", exclude_none=True) for p, d in disp},
                  seed=s, sampling=mc.sampling, alpha_limit_deg=mc.alpha_limit_deg, duration_s=setup.duration_s)

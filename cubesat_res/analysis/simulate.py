@@ -202,8 +202,8 @@ def check_spatial_alpha(state, name: str | None = None) -> None:
     planar analyses, whose α is an angle in the orbit plane). Raises ScenarioError naming the field."""
     lo, hi = SPATIAL_ALPHA_RANGE_DEG
     if not lo <= state.alpha_deg <= hi:
-        raise ScenarioError(f"{name + ': ' if name else ''}initial_state.alpha_deg: the spatial model takes {lo:g}..{hi:g} deg "
-                            f"(the Euler angle between the long axis and the velocity), got {state.alpha_deg:g}")
+        raise ScenarioError(f"the spatial model takes {lo:g}..{hi:g} deg (the Euler angle between the long axis and "
+                            f"the velocity), got {state.alpha_deg:g}", source=name or None, field="initial_state.alpha_deg")
 
 
 def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Optional[str] = None) -> SimulationSetup:

@@ -150,8 +150,8 @@ def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
     try:
         mapping, values = sample_scenario(plan, index)
     except ScenarioError:
-        raise ScenarioError(f"{source}: --export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
-                            f"plan; see --samples), got {index}") from None
+        raise ScenarioError(f"--export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
+                            f"plan; see --samples), got {index}", source=str(source)) from None
     path = write_text_atomic(folder / f"{plan.name}-sample-{index}.yaml", sample_yaml(
         mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index))
     typer.echo(f"wrote {path}", err=True)
