@@ -1,6 +1,6 @@
 """The ``cubesat-res`` command line. This package is the only place that imports typer.
 
-Each command: load (config) -> analyse (analysis) -> write (outputs). Domain errors become
+Each command: parse flags -> load (config) -> one pipeline (pipelines) -> print -> exit code. Domain errors become
 one-line messages and exit codes: 0 success, 1 analysis verdict/failure (a margin violated,
 an infeasible design), 2 bad input, 130 interrupted. Heavy libraries are imported inside the
 commands so that ``cubesat-res --help`` stays fast.
