@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from cubesat_res.cli.core import ReportFormat, _domain_errors, _emit, _load, app
+from cubesat_res.cli.core import ReportFormat, _console, _domain_errors, _exit, _load, app
 
 
 # --------------------------------------------------------------------------------------------
@@ -93,68 +93,14 @@ def montecarlo_cmd(
                                                 "nothing"),
 ) -> None:
     """Probability of resonance over dispersed initial conditions and parameters: samples.csv, summary.json, PNGs."""
-    import json
-
-    from cubesat_res.analysis.montecarlo import critical_rates_at_start, plan_montecarlo
-    from cubesat_res.pipelines.montecarlo import execute, resumed_plan
-    from cubesat_res.pipelines.run_set import check_out_folder
-    from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.files import json_safe
-    from cubesat_res.outputs.reports.montecarlo import summary_dict, summary_text
+    from cubesat_res.pipelines.montecarlo import MonteCarloOptions, run_montecarlo_command
 
     _check_engine_flags(workers, batch_size, scheduler, out)
-    sc = _load(scenario, allow_satellite=False)
-    plan = plan_montecarlo(sc, str(scenario), samples=samples, seed=seed)
-    folder = out if out is not None else Path("runs") / f"{sc.name}-mc"
-    if export_sample is not None:  # writes one scenario YAML and runs nothing: no run set to guard
-        return _export_sample(plan, export_sample, folder, scenario)
-    check_out_folder(folder, "montecarlo", resume=resume, overwrite=overwrite)
-    if resume:
-        plan = resumed_plan(plan, folder, samples_given=samples is not None)
-    update, stop = _mc_progress(plan.samples, quiet)
-    try:
-        run = execute(plan, folder, workers=workers, scheduler=scheduler, resume=resume, batch_size=batch_size,
-                      progress=update)
-    finally:
-        stop()
-    pngs = []
-    if not no_plots and run.interrupt is None:
-        from cubesat_res.outputs.charts.montecarlo import write_montecarlo_plots
-
-        path = "initial_state.rates_deg_s.x"
-        base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
-        wx = [o.values.get(path, base_wx) for o in run.outcomes]
-        pngs = [run.files.commit(p) for p in
-                write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))]
-    if fmt.value == "json":
-        from cubesat_res.provenance import with_provenance
-
-        _emit(json.dumps(json_safe(with_provenance(summary_dict(run.summary))), indent=1, ensure_ascii=False), None)
-    else:
-        _emit(summary_text(run.summary), None)
-    typer.echo(f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}"
-               + (f" and {len(pngs)} PNGs" if pngs else ""), err=True)
-    if run.interrupt is not None:
-        typer.echo("cubesat-res: interrupted; samples.csv keeps the finished samples, summary.json is partial "
-                   "(continue with --resume)", err=True)
-        raise run.interrupt
-
-
-def _export_sample(plan, index: int, folder: Path, source: Path) -> None:
-    """``montecarlo --export-sample I``: sample I as a scenario YAML in ``folder``."""
-    from cubesat_res.analysis.montecarlo import sample_scenario
-    from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.files import write_text_atomic
-    from cubesat_res.outputs.reports.montecarlo import sample_yaml
-
-    try:
-        mapping, values = sample_scenario(plan, index)
-    except ScenarioError:
-        raise ScenarioError(f"--export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
-                            f"plan; see --samples), got {index}", source=str(source)) from None
-    path = write_text_atomic(folder / f"{plan.name}-sample-{index}.yaml", sample_yaml(
-        mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index))
-    typer.echo(f"wrote {path}", err=True)
+    opts = MonteCarloOptions(samples=samples, seed=seed, workers=workers, scheduler=scheduler, out=out,
+                             resume=resume, overwrite=overwrite, plots=not no_plots, batch_size=batch_size,
+                             fmt=fmt.value, export_sample=export_sample)
+    _exit(run_montecarlo_command(_load(scenario, allow_satellite=False), scenario, opts, _console(),
+                                 progress=lambda total: _mc_progress(total, quiet)))
 
 
 # --------------------------------------------------------------------------------------------
@@ -200,41 +146,12 @@ def atlas_cmd(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ) -> None:
     """The full model's resonance map over altitude x spin: atlas.csv, bands.csv, atlas.json, atlas.png."""
-    import json
-
-    from cubesat_res.analysis.atlas import plan_atlas
-    from cubesat_res.pipelines.atlas import execute_atlas
-    from cubesat_res.pipelines.run_set import check_out_folder
-    from cubesat_res.errors import ScenarioError
-    from cubesat_res.outputs.reports.atlas import atlas_dict, bands_text
-    from cubesat_res.outputs.files import json_safe
+    from cubesat_res.pipelines.atlas import AtlasOptions, run_atlas_command
 
     _check_engine_flags(workers, batch_size, scheduler, out)
     sc = _load(scenario, allow_satellite=False)
-    plan = plan_atlas(sc, str(scenario), altitude_km=_grid_flag(alt, "--alt", 10.0),
-                      spin_deg_s=_grid_flag(spin, "--spin", 0.01), duration_s=duration, growth_deg=growth_deg)
-    folder = out if out is not None else Path("runs") / f"{sc.name}-atlas"
-    check_out_folder(folder, "atlas", resume=resume, overwrite=overwrite)
-    update, stop = _atlas_progress(plan.n_cells, quiet)
-    try:
-        run = execute_atlas(plan, sc, folder, workers=workers, scheduler=scheduler, resume=resume,
-                            batch_size=batch_size, progress=update)
-    finally:
-        stop()
-    png = None
-    if not no_plots and run.result.outcomes:
-        from cubesat_res.outputs.charts.atlas import write_atlas_plot
-
-        png = run.files.commit(write_atlas_plot(run.result, folder))
-    if fmt.value == "json":
-        from cubesat_res.provenance import with_provenance
-
-        _emit(json.dumps(json_safe(with_provenance(atlas_dict(run.result))), indent=1, ensure_ascii=False), None)
-    else:
-        _emit(bands_text(run.result), None)
-    typer.echo(f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
-               + (f" and {png}" if png else ""), err=True)
-    if run.interrupt is not None:
-        typer.echo("cubesat-res: interrupted; atlas.csv keeps the finished cells, the map and atlas.json are "
-                   "partial (continue with --resume)", err=True)
-        raise run.interrupt
+    opts = AtlasOptions(altitude_km=_grid_flag(alt, "--alt", 10.0), spin_deg_s=_grid_flag(spin, "--spin", 0.01),
+                        duration_s=duration, growth_deg=growth_deg, workers=workers, scheduler=scheduler, out=out,
+                        resume=resume, overwrite=overwrite, plots=not no_plots, batch_size=batch_size,
+                        fmt=fmt.value)
+    _exit(run_atlas_command(sc, scenario, opts, _console(), progress=lambda total: _atlas_progress(total, quiet)))

@@ -94,3 +94,63 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
     files.commit(write_text_atomic(folder / "bands.csv", af.bands_csv(result)))
     files.commit(write_json_atomic(folder / "atlas.json", with_provenance(af.atlas_dict(result))))
     return AtlasRun(result=result, folder=folder, resumed_cells=len(old), interrupt=interrupt, files=files)
+
+
+@dataclass(frozen=True)
+class AtlasOptions:
+    """The ``atlas`` command: ``altitude_km``/``spin_deg_s`` the grid (lo, hi, step) in km and °/s (None: the
+    file's atlas section, else its requirements, else the defaults); ``duration_s``, ``growth_deg`` override
+    the section; ``workers``, ``scheduler``, ``batch_size`` go to the engine; ``out`` the folder (None:
+    ``runs/<name>-atlas/``); ``resume``/``overwrite``; ``plots`` draw atlas.png; ``fmt`` text | json."""
+
+    altitude_km: Optional[tuple[float, float, float]] = None
+    spin_deg_s: Optional[tuple[float, float, float]] = None
+    duration_s: Optional[float] = None
+    growth_deg: Optional[float] = None
+    workers: Optional[int] = None
+    scheduler: Optional[str] = None
+    out: Optional[Path] = None
+    resume: bool = False
+    overwrite: bool = False
+    plots: bool = True
+    batch_size: Optional[int] = None
+    fmt: str = "text"
+
+
+def run_atlas_command(sc, source: Path, opts: AtlasOptions, console, *,
+                      progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None))):
+    """Plan, run (resumably) into the folder, draw the map, report; an interrupt is re-raised after the report
+    of the finished cells. ``progress(total)`` returns ``(update, stop)`` (the CLI's bar)."""
+    import json
+
+    from cubesat_res.analysis.atlas import plan_atlas
+    from cubesat_res.outputs.files import json_safe
+    from cubesat_res.pipelines.run_set import check_out_folder
+
+    plan = plan_atlas(sc, str(source), altitude_km=opts.altitude_km, spin_deg_s=opts.spin_deg_s,
+                      duration_s=opts.duration_s, growth_deg=opts.growth_deg)
+    folder = opts.out if opts.out is not None else Path("runs") / f"{sc.name}-atlas"
+    check_out_folder(folder, "atlas", resume=opts.resume, overwrite=opts.overwrite)
+    update, stop = progress(plan.n_cells)
+    try:
+        run = execute_atlas(plan, sc, folder, workers=opts.workers, scheduler=opts.scheduler, resume=opts.resume,
+                            batch_size=opts.batch_size, progress=update)
+    finally:
+        stop()
+    png = None
+    if opts.plots and run.result.outcomes:
+        from cubesat_res.outputs.charts.atlas import write_atlas_plot
+
+        png = run.files.commit(write_atlas_plot(run.result, folder))
+    if opts.fmt == "json":
+        console.emit(json.dumps(json_safe(with_provenance(af.atlas_dict(run.result))), indent=1, ensure_ascii=False))
+    else:
+        console.emit(af.bands_text(run.result))
+    console.note(f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
+                 + (f" and {png}" if png else ""))
+    if run.interrupt is not None:
+        console.note("cubesat-res: interrupted; atlas.csv keeps the finished cells, the map and atlas.json are "
+                     "partial (continue with --resume)")
+        raise run.interrupt
+    return console.report(files=[folder / "atlas.csv", folder / "bands.csv", folder / "atlas.json", png],
+                          result=run.result)

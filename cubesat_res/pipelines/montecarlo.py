@@ -122,3 +122,85 @@ def execute(plan: MonteCarloPlan, folder: Path, *, workers: Optional[int] = None
     files.commit(write_json_atomic(folder / "summary.json", with_provenance(mcf.summary_dict(summary))))
     return MonteCarloRun(summary=summary, outcomes=outcomes, folder=folder, resumed_from=len(old),
                          interrupt=interrupt, files=files)
+
+
+@dataclass(frozen=True)
+class MonteCarloOptions:
+    """The ``montecarlo`` command: ``samples``/``seed`` override the file's; ``workers``, ``scheduler`` and
+    ``batch_size`` go to the engine; ``out`` the folder (None: ``runs/<name>-mc/``); ``resume``/``overwrite``
+    what to do with an earlier run there; ``plots`` draw the PNGs; ``fmt`` text | json; ``export_sample``
+    write that sample as a scenario YAML and run nothing."""
+
+    samples: Optional[int] = None
+    seed: Optional[int] = None
+    workers: Optional[int] = None
+    scheduler: Optional[str] = None
+    out: Optional[Path] = None
+    resume: bool = False
+    overwrite: bool = False
+    plots: bool = True
+    batch_size: Optional[int] = None
+    fmt: str = "text"
+    export_sample: Optional[int] = None
+
+
+def run_montecarlo_command(sc, source: Path, opts: MonteCarloOptions, console, *,
+                           progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None))):
+    """Plan, run (resumably) into the folder, draw the charts, report; an interrupt is re-raised after the
+    report of the finished samples. ``progress(total)`` returns ``(update, stop)`` (the CLI's bar)."""
+    import json
+
+    from cubesat_res.analysis.montecarlo import critical_rates_at_start, plan_montecarlo
+    from cubesat_res.outputs.files import json_safe
+    from cubesat_res.pipelines.run_set import check_out_folder
+
+    plan = plan_montecarlo(sc, str(source), samples=opts.samples, seed=opts.seed)
+    folder = opts.out if opts.out is not None else Path("runs") / f"{sc.name}-mc"
+    if opts.export_sample is not None:  # writes one scenario YAML and runs nothing: no run set to guard
+        return _export_sample(plan, opts.export_sample, folder, source, console)
+    check_out_folder(folder, "montecarlo", resume=opts.resume, overwrite=opts.overwrite)
+    if opts.resume:
+        plan = resumed_plan(plan, folder, samples_given=opts.samples is not None)
+    update, stop = progress(plan.samples)
+    try:
+        run = execute(plan, folder, workers=opts.workers, scheduler=opts.scheduler, resume=opts.resume,
+                      batch_size=opts.batch_size, progress=update)
+    finally:
+        stop()
+    pngs = []
+    if opts.plots and run.interrupt is None:
+        from cubesat_res.outputs.charts.montecarlo import write_montecarlo_plots
+
+        path = "initial_state.rates_deg_s.x"
+        base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
+        wx = [o.values.get(path, base_wx) for o in run.outcomes]
+        pngs = [run.files.commit(p) for p in
+                write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))]
+    if opts.fmt == "json":
+        console.emit(json.dumps(json_safe(with_provenance(mcf.summary_dict(run.summary))), indent=1,
+                                ensure_ascii=False))
+    else:
+        console.emit(mcf.summary_text(run.summary))
+    console.note(f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}"
+                 + (f" and {len(pngs)} PNGs" if pngs else ""))
+    if run.interrupt is not None:
+        console.note("cubesat-res: interrupted; samples.csv keeps the finished samples, summary.json is partial "
+                     "(continue with --resume)")
+        raise run.interrupt
+    return console.report(files=[folder / "samples.csv", folder / "summary.json", *pngs], result=run)
+
+
+def _export_sample(plan: MonteCarloPlan, index: int, folder: Path, source: Path, console):
+    """``montecarlo --export-sample I``: sample I as a scenario YAML in ``folder``."""
+    from cubesat_res.analysis.montecarlo import sample_scenario
+    from cubesat_res.outputs.files import write_text_atomic
+
+    try:
+        mapping, values = sample_scenario(plan, index)
+    except ScenarioError:
+        raise ScenarioError(f"--export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
+                            f"plan; see --samples), got {index}", source=str(source)) from None
+    path = write_text_atomic(folder / f"{plan.name}-sample-{index}.yaml", mcf.sample_yaml(
+        mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index))
+    console.note(f"wrote {path}")
+    return console.report(files=[path])
