@@ -1,5 +1,5 @@
-"""The command modules only parse flags, load, call one pipeline and map the result to an exit code: the
-commands with a pipeline import neither analyses nor writers."""
+"""The command modules only parse flags, load, call one pipeline and map the result to an exit code: they
+import neither analyses nor models nor writers."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ def _imports(path: Path) -> set[str]:
     return out
 
 
-@pytest.mark.parametrize("module", ["design.py", "control.py", "monitor.py"])
+@pytest.mark.parametrize("module", ["design.py", "simulate.py", "control.py", "monitor.py", "ensemble.py"])
 def test_command_modules_reach_analyses_and_outputs_only_through_pipelines(module):
     bad = sorted(m for m in _imports(CLI / module)
                  if m.startswith(("cubesat_res.analysis", "cubesat_res.outputs", "cubesat_res.models")))
