@@ -66,7 +66,7 @@ def inspect_scenario(scenario, altitudes_m=(200e3, 250e3, 300e3, 350e3, 400e3, 4
             if scenario.orbit is None:
                 from cubesat_res.errors import ScenarioError
 
-                raise ScenarioError(f"rates_frame: inertial needs the 'orbit' section (for ω0)", source=scenario.name)
+                raise ScenarioError("rates_frame: inertial needs the 'orbit' section (for ω0)", source=scenario.name)
             w0 = float(resonance.orbital_rate_rad_s(scenario.orbit.altitude_m))
             from cubesat_res.models import frames
 

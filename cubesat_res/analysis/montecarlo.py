@@ -162,7 +162,7 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
     from cubesat_res.config import MonteCarlo, validate_scenario
 
     if not scenario.dispersions:
-        raise ScenarioError(f"dispersions: montecarlo needs at least one dispersed field", source=str(source))
+        raise ScenarioError("dispersions: montecarlo needs at least one dispersed field", source=str(source))
     mc = scenario.monte_carlo or MonteCarlo()
     n = int(samples if samples is not None else mc.samples)
     if n < 1:

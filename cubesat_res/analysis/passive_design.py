@@ -232,7 +232,7 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     elif scenario.simulation is not None:
         duration = scenario.simulation.duration_s
     else:
-        raise ScenarioError(f"give control.target or simulation.duration_s for the passive run", source=scenario.name)
+        raise ScenarioError("give control.target or simulation.duration_s for the passive run", source=scenario.name)
     rtol, atol, step = _planar_settings(scenario)
 
     def verify(k):

@@ -174,7 +174,7 @@ def setup_from_scenario(scenario, spin_rad_s: float | None = None) -> SpatialSet
     scenario.require("orbit")
     ctl = scenario.control
     if getattr(ctl, "mode", None) != "reorient":
-        raise ScenarioError(f"reorient needs control.mode: reorient", source=scenario.name)
+        raise ScenarioError("reorient needs control.mode: reorient", source=scenario.name)
     box = TargetBox(ctl.target_box.alpha_rad, ctl.target_box.rate_rad_s)
     spin, transverse = 0.0, 0.0
     ini = getattr(scenario, "initial_state", None)

@@ -83,7 +83,7 @@ class ReorientProblem:
         if self.duration_s is not None and not self.duration_s > 0.0:
             raise ScenarioError(f"control.duration_s must be > 0, got {self.duration_s!r}", source=self.name)
         if not self.transverse_inertia_kg_m2 > 0.0:
-            raise ScenarioError(f"J_n must be > 0", source=self.name)
+            raise ScenarioError("J_n must be > 0", source=self.name)
 
     @property
     def control_accel_rad_s2(self) -> float:
