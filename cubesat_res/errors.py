@@ -90,22 +90,33 @@ class Terminated(KeyboardInterrupt):
 
     exit_code = 143
 
-    #: Set when a Terminated has been raised in this process (see :func:`pending_interrupt`).
-    raised = False
 
-    def __init__(self, *args):
-        super().__init__(*args)
-        Terminated.raised = True
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by Ctrl-C or SIGTERM, carrying what was computed before the stop.
 
+    Raised by the integrators (:mod:`cubesat_res.numerics.integrate`) and re-raised, with a richer
+    ``partial``, by the analyses that reduce their output (``analysis.simulate.run_setup``). A caller
+    that can use a partial run (the ``simulate`` pipeline writes it out) catches it; every other caller
+    lets it propagate, so an interrupt is never lost. A ``KeyboardInterrupt`` subclass: code written for
+    Ctrl-C also stops on it.
 
-def pending_interrupt() -> KeyboardInterrupt:
-    """The interrupt to re-raise after a loop that caught one and returned its partial result.
-
-    The compiled integrator stops cleanly on an interrupt and returns what it integrated; a caller that cannot
-    use a partial run (a damping analysis) raises this instead: :class:`Terminated` if SIGTERM was received,
-    a plain ``KeyboardInterrupt`` (Ctrl-C) otherwise, so the exit code stays 143 or 130.
+    Attributes
+    ----------
+    partial : object
+        The partial result (an ``IntegrationResult``, a ``SimulationResult``, …), or None.
+    exit_code : int
+        130 for Ctrl-C, 143 for SIGTERM (the signal that caused it).
     """
-    return Terminated() if Terminated.raised else KeyboardInterrupt()
+
+    def __init__(self, partial=None, exit_code: int = 130):
+        super().__init__()
+        self.partial = partial
+        self.exit_code = int(exit_code)
+
+    @classmethod
+    def from_interrupt(cls, exc: BaseException, partial=None) -> "Interrupted":
+        """The :class:`Interrupted` for a caught ``KeyboardInterrupt`` ``exc`` (its exit code kept)."""
+        return cls(partial, interrupt_exit_code(exc))
 
 
 def interrupt_exit_code(exc: BaseException) -> int:

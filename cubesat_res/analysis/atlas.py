@@ -235,8 +235,6 @@ def evaluate_cell(context: AtlasContext, task: CellTask) -> CellOutcome:
     except CubesatResError as exc:
         return CellOutcome(index=task.index, altitude_m=task.altitude_km * 1e3, spin_rad_s=deg_to_rad(task.spin_deg_s),
                            valid=False, reason=str(exc), wall_s=time.perf_counter() - wall0)
-    if result.stop_reason == "interrupted":  # the integrator keeps what it has on Ctrl-C; a cell must not
-        raise KeyboardInterrupt
     return reduce_cell(result, task, context.growth_rad, time.perf_counter() - wall0)
 
 

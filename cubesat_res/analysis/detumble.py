@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cubesat_res import defaults
 from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import planar_coefficients
 from cubesat_res.constants import R_EARTH_M
@@ -94,7 +95,8 @@ def _milestone_times(t_s, rate_rad_s) -> dict:
 
 
 def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am2, tilt_rad, duration_s, *,
-                     target_rate_rad_s=0.0, output_step_s=5.0, rtol=1e-9, atol=1e-10, ideal=False,
+                     target_rate_rad_s=0.0, output_step_s=defaults.OUTPUT_STEP_S, rtol=defaults.BDOT_RTOL,
+                     atol=defaults.BDOT_ATOL, ideal=False,
                      integrator="auto", inclination_rad=None, field_model="dipole", epoch=None,
                      raan_rad=None) -> BdotRun:
     """B-dot on the spatial dynamics (:mod:`cubesat_res.models.dynamics`) with the dipole field along the orbit.
@@ -189,10 +191,6 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
         from cubesat_res.numerics.integrate import integrate_dopri853
 
         res = integrate_dopri853(p, y0, 0.0, duration_s, rtol=rtol, atol=atol, output_step_s=output_step_s)
-        if res.stop_reason == "interrupted":  # the loop keeps a partial run; a B-dot verdict needs the whole one
-            from cubesat_res.errors import pending_interrupt
-
-            raise pending_interrupt()
         t_s, ys = res.t_s, res.y
         name = "dopri853"
     else:
@@ -230,7 +228,8 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
 
 def run_bdot_planar(k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2, radius_m, orbital_rate_rad_s, inclination_rad,
                     alpha0_rad, rate0_rad_s, gain, duration_s, *, u0_rad=0.0, max_dipole_Am2=None,
-                    target_rate_rad_s=0.0, output_step_s=5.0, rtol=1e-10, atol=1e-12) -> BdotRun:
+                    target_rate_rad_s=0.0, output_step_s=defaults.OUTPUT_STEP_S, rtol=defaults.CONTROL_RTOL,
+                    atol=defaults.CONTROL_ATOL) -> BdotRun:
     """The textbook's planar B-dot model (T 3.1 with the ideal law and the aligned dipole): a time-varying damping.
 
     Rotation α' about the orbit normal with m = k ω × B gives M = −k α' |B_⊥(u)|² about the normal

@@ -249,8 +249,6 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
     except CubesatResError as exc:
         return SampleOutcome(index=task.index, values=task.values, valid=False, reason=_reason(exc, "sample"),
                              wall_s=time.perf_counter() - wall0)
-    if result.stop_reason == "interrupted":  # the integrator keeps what it has on Ctrl-C; a sample must not
-        raise KeyboardInterrupt
     out = reduce_result(result, task, context.alpha_limit_rad, time.perf_counter() - wall0)
     return replace(out, violated=True) if static_instability(sc.satellite.derived()) is not None else out
 

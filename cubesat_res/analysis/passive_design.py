@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res import defaults
 from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.analysis.planar import Well, oscillation_amplitudes, well_of, wrap_angle_rad
@@ -161,7 +162,7 @@ def verified_damping(linear_kd, verify, angle_target_rad, rate_target_rad_s, cri
 
 
 def run_passive(k_a_per_s2, k_g_per_s2, well: Well, alpha0_rad, rate0_rad_s, damping_per_s, duration_s,
-                output_step_s=None, rtol=1e-10, atol=1e-12) -> PassiveRun:
+                output_step_s=None, rtol=defaults.CONTROL_RTOL, atol=defaults.CONTROL_ATOL) -> PassiveRun:
     """Integrate the nonlinear planar model with damping −k_d α' (T 2.8, 2.13) and measure the final amplitudes.
 
     Parameters

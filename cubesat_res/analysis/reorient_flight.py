@@ -27,6 +27,7 @@ from typing import Mapping
 
 import numpy as np
 
+from cubesat_res import defaults
 from cubesat_res.analysis.reorient_plan import MethodResult, ReorientProblem, ReorientResult
 from cubesat_res.errors import ScenarioError
 from cubesat_res.models import dynamics as dyn
@@ -34,8 +35,8 @@ from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models import reorient as rm
 
 BOUNDARY_LAYER_RAD = 1e-5  # ε of the regularised relay: a switch crosses it in < 1 ms at the Appendix-B rates
-RTOL = 1e-10
-ATOL = 1e-12
+RTOL = defaults.CONTROL_RTOL
+ATOL = defaults.CONTROL_ATOL
 OUTPUT_SAMPLES = 2000  # output intervals per flight
 TABLE_SAMPLES = 20001  # nodes of a tabulated program computed in closed form (the cubic)
 CLOSED_LOOP = ("time-optimal",)
@@ -210,7 +211,7 @@ def _params(setup: SpatialSetup, p: ReorientProblem, r: MethodResult):
         return "pitch-bang-bang", spatial_params(setup.sat, setup.environment, setup.altitude_m,
                                                  control_law="pitch-bang-bang", control_params=cp)
     base = spatial_params(setup.sat, setup.environment, setup.altitude_m, control_law="pitch-table",
-                          control_params=np.zeros(4))
+                          control_params=np.zeros(pc.N_TABLE_PARAMS))
     u, t0, dt = _torque_table(p, r)
     return "pitch-table", pc.append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
 

@@ -24,6 +24,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from cubesat_res import defaults
 from cubesat_res.analysis.results import compact_repr
 from cubesat_res.numerics.switched import Plant, PerArcSamples, Target, integrate_switched
 from cubesat_res.numerics.switching_laws import TimeOptimalSwitchingCurve
@@ -33,8 +34,8 @@ from cubesat_res.models.planar import planar_rhs, restoring_acceleration
 from cubesat_res.units import rad_to_deg
 
 DENSE_POINTS = 20001  # grid for max |u| and the energy quadrature (Simpson); u is smooth on it
-FLIGHT_RTOL = 1e-10
-FLIGHT_ATOL = 1e-12
+FLIGHT_RTOL = defaults.CONTROL_RTOL
+FLIGHT_ATOL = defaults.CONTROL_ATOL
 BVP_TOL = 1e-7  # solve_bvp tol on the scaled state (O(1..100)); see solve_min_energy
 BVP_MAX_NODES = 100_000
 FEASIBILITY_RTOL = 1e-9  # |u| ≤ u_max (1 + this): rounding, not a physical margin

@@ -22,6 +22,7 @@ import numpy as np
 from cubesat_res.analysis.detect import Detection, default_window_s
 from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.detect_stream import StreamingDetector
+from cubesat_res import defaults
 from cubesat_res.errors import ParameterError, ScenarioError, param
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
@@ -154,7 +155,6 @@ class SimulationResult:
     sat: SatelliteParams
     density_fn: Callable  # ρ(H) [kg/m^3] of the run's atmosphere
     history: Optional[dict] = field(default=None, repr=False)
-    interrupt: Optional[BaseException] = None
 
     _repr_properties = ("alpha_max_rad", "precession_start")
 
@@ -223,7 +223,7 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     dur = float(duration_s if duration_s is not None else sim.duration_s)
     if not (dur > 0 and math.isfinite(dur)):
         raise ParameterError(f"{scenario.name}: {param('duration_s')}: must be > 0 s, got {dur:g}")
-    out_step = float(sim.output_step_s) if sim is not None else 5.0
+    out_step = float(sim.output_step_s) if sim is not None else defaults.OUTPUT_STEP_S
     if out_step > dur:
         raise ScenarioError(f"{scenario.name}: simulation.output_step_s ({out_step:g} s) must not exceed the "
                             f"duration ({dur:g} s)")
@@ -250,7 +250,8 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
                            u0_rad=float(scenario.orbit.argument_of_latitude_rad))
     return SimulationSetup(
         name=scenario.name, sat=sat, params=params, y0=y0, duration_s=dur, output_step_s=out_step,
-        rtol=float(sim.rtol) if sim is not None else 1e-9, atol=float(sim.atol) if sim is not None else 1e-12,
+        rtol=float(sim.rtol) if sim is not None else defaults.RTOL,
+        atol=float(sim.atol) if sim is not None else defaults.ATOL,
         integrator=name, floor_altitude_m=floor if env.orbital_decay else -math.inf,
         window_s=(float(sim.window_s) if sim is not None and sim.window_s is not None else None),
         density_fn=density_fn, orbital_decay=bool(env.orbital_decay),
@@ -477,7 +478,7 @@ def critical_over_run(setup: SimulationSetup, lo_m: float, hi_m: float, n: int =
 
 
 def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], None]] = None,
-              chunk_s: float = 1000.0, on_block: Optional[Callable] = None,
+              chunk_s: float = defaults.CHUNK_S, on_block: Optional[Callable] = None,
               keep_history: bool = True, reduced: bool = False,
               alpha_limit_rad: Optional[float] = None) -> SimulationResult:
     """Integrate a :class:`SimulationSetup`, streaming the samples through the reductions.
@@ -500,16 +501,28 @@ def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], No
     alpha_limit_rad : float, optional
         Record the first output time with α above this [rad] in ``stats.t_exceed_s``.
 
-    Ctrl-C (or SIGTERM) ends the integration early; what was integrated is kept and
-    ``stop_reason`` is "interrupted".
+    Raises
+    ------
+    cubesat_res.errors.Interrupted
+        Ctrl-C (or SIGTERM) ends the integration early: its ``partial`` is the :class:`SimulationResult` of
+        what was integrated (``stop_reason`` "interrupted").
     """
+    from cubesat_res.errors import Interrupted
     from cubesat_res.numerics.integrate import INTEGRATORS
 
     acc = _Accumulator(setup, on_block, keep_history, series=not reduced, alpha_limit_rad=alpha_limit_rad)
-    out = INTEGRATORS[setup.integrator](
-        setup.params, setup.y0, 0.0, setup.duration_s, rtol=setup.rtol, atol=setup.atol,
-        output_step_s=setup.output_step_s, floor_altitude_m=setup.floor_altitude_m, chunk_s=chunk_s,
-        progress=progress, on_output=acc)
+    try:
+        out = INTEGRATORS[setup.integrator](
+            setup.params, setup.y0, 0.0, setup.duration_s, rtol=setup.rtol, atol=setup.atol,
+            output_step_s=setup.output_step_s, floor_altitude_m=setup.floor_altitude_m, chunk_s=chunk_s,
+            progress=progress, on_output=acc)
+    except Interrupted as exc:
+        raise Interrupted(_result(setup, acc, exc.partial, reduced), exc.exit_code) from exc
+    return _result(setup, acc, out, reduced)
+
+
+def _result(setup: SimulationSetup, acc: _Accumulator, out, reduced: bool) -> SimulationResult:
+    """The :class:`SimulationResult` of an integration ``out`` whose samples ``acc`` reduced."""
     det, flags = acc.finish()
     stats = acc.statistics()
     crit = critical_over_run(setup, stats.min_altitude_m, stats.max_altitude_m) \
@@ -519,7 +532,7 @@ def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], No
         n_rhs=out.n_rhs, integration_wall_s=out.wall_s - acc.consumer_wall_s, stop_reason=out.stop_reason,
         duration_requested_s=setup.duration_s, t_end_s=out.t_end_s, floor_altitude_m=setup.floor_altitude_m,
         detection=det, resonance_flags=flags, stats=stats, critical=crit, sat=setup.sat,
-        density_fn=setup.density_fn, history=acc.history_dict(), interrupt=out.interrupt)
+        density_fn=setup.density_fn, history=acc.history_dict())
 
 
 def spatial_params(sat, env, altitude_m: float, *, control_law: str = "none", control_params=None):

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res import defaults
 from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.analysis.planar import well_of
@@ -75,7 +76,8 @@ class RelayRun:
 def integrate_relay(alpha0_rad, rate0_rad_s, max_torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad,
                     target_alpha_rad, target_rate_rad_s, tolerance_rad, tolerance_rad_s, duration_s, *,
                     k_a_per_s2=0.0, k_g_per_s2=0.0, transverse_inertia_kg_m2=1.0, model="nonlinear",
-                    equilibrium_rad=None, stiffness_per_s2=None, output_step_s=5.0, rtol=1e-10, atol=1e-12,
+                    equilibrium_rad=None, stiffness_per_s2=None, output_step_s=defaults.OUTPUT_STEP_S,
+                    rtol=defaults.CONTROL_RTOL, atol=defaults.CONTROL_ATOL,
                     max_switches=100000) -> RelayRun:
     """Integrate α'' = f(α) + u/J_n, u = −M sign(s) (T 3.6–3.7), with events at s = 0 and Filippov sliding.
 

@@ -13,6 +13,7 @@ from cubesat_res.config.schema_control import Control, ControlNone
 from cubesat_res.config.schema_ensemble import Atlas, Dispersions, MonteCarlo
 from cubesat_res.config.schema_environment import Environment
 from cubesat_res.config.schema_satellite import Satellite, Vector3
+from cubesat_res import defaults
 from cubesat_res.units import deg_to_rad
 from cubesat_res.errors import ScenarioError
 
@@ -82,9 +83,9 @@ class Simulation(_Model):
     """Integration settings."""
 
     duration_s: PositiveFloat = Field(description="simulated time [s]")
-    output_step_s: PositiveFloat = Field(5.0, description="output (log) step [s]")
-    rtol: Number = Field(1e-9, gt=0, lt=1e-2, description="relative tolerance of the adaptive integrator")
-    atol: Number = Field(1e-12, gt=0, lt=1e-2, description="absolute tolerance of the adaptive integrator")
+    output_step_s: PositiveFloat = Field(defaults.OUTPUT_STEP_S, description="output (log) step [s]")
+    rtol: Number = Field(defaults.RTOL, gt=0, lt=1e-2, description="relative tolerance of the adaptive integrator")
+    atol: Number = Field(defaults.ATOL, gt=0, lt=1e-2, description="absolute tolerance of the adaptive integrator")
     integrator: Literal["dopri853", "scipy"] = Field("dopri853", description="compiled Dormand–Prince or scipy DOP853")
     window_s: PositiveFloat | None = Field(None, description="resonance-analysis window [s]; default chosen from ω")
 

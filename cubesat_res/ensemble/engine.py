@@ -11,8 +11,8 @@ scheduler.
 Executors (:data:`EXECUTORS`, chosen by :func:`executor_name`):
 
 - ``"serial"``: in this process (``workers=1``). SIGINT and SIGTERM are held while a batch runs
-  and delivered between batches, so a batch is never cut short and no callee can swallow the
-  interrupt (the integrator would otherwise return what it has on Ctrl-C).
+  and delivered between batches (:func:`cubesat_res.interrupts.deferred`), so a batch is never cut
+  short.
 - ``"processes"``: a ``concurrent.futures`` process pool with the ``spawn`` start method (default
   for ``workers > 1``). The compiled code is cached on disk by numba, so a worker starts in ≈ 1–2 s.
   Workers ignore SIGINT; on an interrupt they are terminated.
@@ -32,7 +32,6 @@ from __future__ import annotations
 import math
 import os
 import signal
-import threading
 from dataclasses import dataclass
 from typing import Any, Callable, Iterator, Optional, Sequence
 
@@ -161,35 +160,16 @@ class _Batches:
 
 
 def _serial(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
-    # While a batch runs, SIGINT/SIGTERM only record themselves; the previous handler (KeyboardInterrupt,
-    # or Terminated for SIGTERM) is called once the batch is complete and yielded. Python runs signal
-    # handlers in the main thread only, so this holds whatever other threads (a progress bar) exist.
-    guard = threading.current_thread() is threading.main_thread()
-    caught: list = []
-    old: dict = {}
+    # While a batch runs, SIGINT/SIGTERM only record themselves (cubesat_res.interrupts.deferred); the
+    # previous handler (KeyboardInterrupt, or Terminated for SIGTERM) is called once the batch is complete
+    # and yielded.
+    from cubesat_res.interrupts import deferred
+
     for start, tasks in batches:
-        if guard:
-            old = {s: signal.signal(s, lambda signum, frame: caught.append(signum))
-                   for s in (signal.SIGINT, signal.SIGTERM) if signal.getsignal(s) is not signal.SIG_IGN}
-        try:
+        with deferred(deliver=False) as held:
             batch = run_batch(evaluate, context, start, tasks)
-        finally:
-            if guard:
-                for s, h in old.items():
-                    signal.signal(s, h)
         yield batch
-        if caught:
-            _deliver(caught[0], old)
-    if caught:
-        _deliver(caught[0], old)
-
-
-def _deliver(signum, handlers) -> None:
-    """Call the handler that was installed for ``signum`` (raises the interrupt)."""
-    handler = handlers.get(signum)
-    if callable(handler):
-        handler(signum, None)
-    raise KeyboardInterrupt
+        held.deliver()
 
 
 _WORKER: dict = {}

@@ -29,10 +29,12 @@ Environment switches are 0/1 entries. The atmosphere is a table of ln ρ on a un
 grid (any model of :mod:`cubesat_res.models.atmosphere` sampled once; linear interpolation in
 ln ρ, exact for an exponential atmosphere; one node = constant density).
 
-Control-torque seam: ``p[P_CONTROL_LAW]`` holds an integer law code; :func:`control_torque_nb`
-dispatches on it and receives the law's own parameters ``p[P_CONTROL : P_CONTROL + N_CONTROL]``
-together with the state, the rotation matrix and ω_rel. Code 0 (``"none"``) gives no torque. A
-control module adds its law by a branch there (see that function's docstring).
+Control-torque seam: ``p[P_CONTROL_LAW]`` holds the integer id of a law of the registry
+:data:`cubesat_res.models.control_laws.registry.LAWS`; its compiled dispatch
+:func:`~cubesat_res.models.control_laws.registry.control_torque_nb` receives the law's parameter block
+``p[P_CONTROL : P_CONTROL + N_CONTROL]`` together with the state, the rotation matrix and ω_rel.
+Id 0 (``"none"``) gives no torque. A new law is a module of :mod:`cubesat_res.models.control_laws`
+and an entry in that registry (see its docstring); this module does not change.
 """
 
 from __future__ import annotations
@@ -45,8 +47,9 @@ from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
 from cubesat_res.models.frames import body_to_traj_nb, dcm_from_euler, njit, quat_from_dcm
 from cubesat_res.models.satellite import SatelliteParams
 from cubesat_res.models.torques import aerodynamic_torque_signed_nb, gravity_gradient_torque_nb
-from cubesat_res.models.control_laws.bdot import bdot_torque_nb
-from cubesat_res.models.control_laws.pitch import pitch_bang_bang_torque_nb, pitch_table_torque_nb
+from cubesat_res.models.control_laws.registry import (  # noqa: F401 - the seam's names, re-exported
+    CONTROL_BDOT, CONTROL_LAWS, CONTROL_NONE, CONTROL_PITCH_BANG_BANG, CONTROL_PITCH_TABLE, LAWS_BY_NAME,
+    control_torque_nb)
 
 N_STATE = 9
 IDX_Q = 0
@@ -65,21 +68,14 @@ P_GG_ON = 25  # 1: gravity-gradient torque on
 P_DECAY_ON = 26  # 1: orbital decay on
 P_MU = 27  # μ [m^3/s^2]
 P_RE = 28  # R_E [m]
-P_CONTROL_LAW = 29  # integer code of the control law (CONTROL_LAWS)
+P_CONTROL_LAW = 29  # integer id of the control law (control_laws.registry.LAWS)
 P_CONTROL = 30  # first of N_CONTROL law parameters (meaning defined by the law)
-N_CONTROL = 16
+N_CONTROL = 16  # slots reserved for the law's parameter block (every block of the registry fits)
 P_RHO_H0 = P_CONTROL + N_CONTROL  # altitude of the first density node [m]
 P_RHO_DH = P_RHO_H0 + 1  # node spacing [m]
 P_RHO_N = P_RHO_H0 + 2  # number of nodes
 P_RHO_TABLE = P_RHO_H0 + 3  # ln ρ [ln(kg/m^3)] at the nodes follow
 
-#: Control laws known to the right-hand side: name -> integer code in ``p[P_CONTROL_LAW]``.
-CONTROL_NONE = 0
-CONTROL_BDOT = 1  # B-dot magnetic detumbling, cubesat_res.models.control_laws.bdot.bdot_torque_nb
-CONTROL_PITCH_TABLE = 2  # tabulated pitch torque u(t), cubesat_res.models.control_laws.pitch.pitch_table_torque_nb
-CONTROL_PITCH_BANG_BANG = 3  # closed-loop time-optimal pitch torque, pitch_control.pitch_bang_bang_torque_nb
-CONTROL_LAWS = {"none": CONTROL_NONE, "bdot": CONTROL_BDOT, "pitch-table": CONTROL_PITCH_TABLE,
-                "pitch-bang-bang": CONTROL_PITCH_BANG_BANG}
 
 
 @njit(cache=True)
@@ -105,50 +101,6 @@ def density_nb(altitude_m, p):
     f = x - i
     a = p[P_RHO_TABLE + i]
     return math.exp(a + f * (p[P_RHO_TABLE + i + 1] - a))
-
-
-@njit(cache=True)
-def control_torque_nb(law, t, y, cp, r, wrx, wry, wrz, omega0):
-    """Control torque in body axes [N m], chosen by the integer ``law`` (the control seam).
-
-    Parameters
-    ----------
-    law : int
-        Code from :data:`CONTROL_LAWS` (``p[P_CONTROL_LAW]``).
-    t : float
-        Time [s].
-    y : numpy.ndarray, shape (N_STATE,)
-        State (see the module docstring); ``y[IDX_U]`` is the argument of latitude u [rad],
-        ``y[IDX_ALT]`` the altitude [m], ``y[4:7]`` the absolute rate [rad/s].
-    cp : numpy.ndarray
-        ``p[P_CONTROL:]``: the law's parameters in its first ``N_CONTROL`` entries (layout defined by
-        the law); a law may keep a table further on (e.g. the tabulated pitch torque).
-    r : tuple of 9 float
-        ``R = B^T`` body → trajectory, row-major: ``v_traj = R v_body``, ``v_body = R^T v_traj``.
-    wrx, wry, wrz : float
-        ω_rel, body axes [rad/s].
-    omega0 : float
-        Current orbital rate [rad/s] (so ``u' = omega0``).
-
-    Returns
-    -------
-    tuple of 3 float
-        (M_x, M_y, M_z) [N m].
-
-    Notes
-    -----
-    To add a law: give it a new code in :data:`CONTROL_LAWS` and a branch
-    ``elif law == CODE: return my_law_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0)``, with
-    ``my_law_torque_nb`` an ``@njit(cache=True)`` function in the law's own models module (it
-    must not import this module at module level, to avoid a cycle).
-    """
-    if law == CONTROL_BDOT:
-        return bdot_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0)
-    elif law == CONTROL_PITCH_TABLE:
-        return pitch_table_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0)
-    elif law == CONTROL_PITCH_BANG_BANG:
-        return pitch_bang_bang_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0)
-    return 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
@@ -347,9 +299,10 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     aerodynamics, gravity_gradient, orbital_decay : bool
         Environment switches (scenario ``environment``).
     control_law : str
-        A key of :data:`CONTROL_LAWS`.
-    control_params : array_like, optional
-        Up to ``N_CONTROL`` law parameters (units defined by the law).
+        A law name of :data:`cubesat_res.models.control_laws.registry.LAWS`.
+    control_params : array_like or NamedTuple, optional
+        The law's parameter block (its ``params`` record, or a vector of at most that many floats in slot
+        order; units defined by the law).
     table_step_m : float
         Node spacing of the ln ρ table [m]; 50 m keeps the linear-in-ln ρ interpolation error
         below 1e-6 relative for scale heights above 30 km.
@@ -359,8 +312,9 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     numpy.ndarray
         p (float64).
     """
-    if control_law not in CONTROL_LAWS:
-        raise ValueError(f"control_law must be one of {sorted(CONTROL_LAWS)}, got {control_law!r}")
+    if control_law not in LAWS_BY_NAME:
+        raise ValueError(f"control_law must be one of {sorted(LAWS_BY_NAME)}, got {control_law!r}")
+    law = LAWS_BY_NAME[control_law]
     inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
     lo, hi = float(altitude_range_m[0]), float(altitude_range_m[1])
     if not orbital_decay and lo != hi:
@@ -388,11 +342,14 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     p[P_DECAY_ON] = float(bool(orbital_decay))
     p[P_MU] = MU_EARTH_M3_S2
     p[P_RE] = R_EARTH_M
-    p[P_CONTROL_LAW] = CONTROL_LAWS[control_law]
+    p[P_CONTROL_LAW] = law.law_id
     if control_params is not None:
-        cp = np.asarray(control_params, dtype=float).ravel()
-        if cp.size > N_CONTROL:
-            raise ValueError(f"at most {N_CONTROL} control parameters")
+        cp = np.asarray(tuple(control_params) if isinstance(control_params, tuple) else control_params,
+                        dtype=float).ravel()
+        n_block = len(law.params._fields)
+        if cp.size > n_block:
+            raise ValueError(f"the {control_law!r} law has {n_block} parameters "
+                             f"({', '.join(law.params._fields) or 'none'}), got {cp.size}")
         p[P_CONTROL:P_CONTROL + cp.size] = cp
     p[P_RHO_H0] = nodes[0]
     p[P_RHO_DH] = dh

@@ -135,8 +135,8 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
 
     ``state = [t, h_abs, t_event]``; ``y``, ``f`` the current state and derivative; ``counters``
     (int64) = [steps, rejected, nfev, k_out, status]; ``out_y`` rows ``k_out…`` receive the grid
-    samples ``t_grid0 + k_out·dt_out``; ``step_log`` (length ≥ 1) receives accepted step times while
-    it has room. When ``out_y`` ends before the grid does (streaming), the loop also returns early
+    samples ``t_grid0 + k_out·dt_out``; ``step_log`` receives the accepted step times (length 0: none
+    recorded); when it is full the loop returns early and the caller enlarges it. When ``out_y`` ends before the grid does (streaming), the loop also returns early
     once the next step might overflow it; the caller drains the rows and calls again.
 
     Kinks (``locate`` True): every stage is evaluated on one smooth branch of the right-hand side,
@@ -167,6 +167,8 @@ def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, 
     while t < t_stop:
         if streaming and counters[C_KOUT] + h_abs / dt_out + 2.0 > n_out_max:
             break  # the next step might not fit: return so that the caller drains the buffer
+        if step_log.size > 0 and counters[C_STEPS] >= step_log.size:
+            break  # the step log is full: return so that the caller enlarges it
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
         if h_abs > max_step:
             h_abs = max_step

@@ -19,7 +19,9 @@ Two integrators, chosen by name through :data:`INTEGRATORS`:
 
 Both run in chunks of simulated time so a caller can show progress, stop at an altitude floor
 (an event located on the dense output by bisection) and stop on Ctrl-C keeping what was
-integrated. Chunking does not change the steps taken.
+integrated: an interruption raises :class:`cubesat_res.errors.Interrupted` whose ``partial`` is the
+:class:`IntegrationResult` up to the stop (``stop_reason`` "interrupted"). Chunking does not change the
+steps taken. Default tolerances and steps: :mod:`cubesat_res.defaults`.
 """
 
 from __future__ import annotations
@@ -33,7 +35,8 @@ import numpy as np
 
 from cubesat_res.numerics.dop853_loop import (C_KINKS, C_KOUT, C_NFEV, C_REJECTED, C_STATUS, C_STEPS, _DONE, _FLOOR,
                                               _NONFINITE, _RUNNING, _TOO_SMALL, _dop853_chunk)
-from cubesat_res.errors import IntegrationError
+from cubesat_res import defaults
+from cubesat_res.errors import IntegrationError, Interrupted
 from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs, switching_nb
 
 #: Stop reasons of :class:`IntegrationResult`.
@@ -70,9 +73,7 @@ class IntegrationResult:
     wall_s : float
         Wall time of the integration alone [s].
     step_times_s : numpy.ndarray or None
-        Times of the accepted steps, when requested (tests).
-    interrupt : BaseException or None
-        The ``KeyboardInterrupt`` (or its SIGTERM subclass) that stopped the run, if any.
+        Times of the accepted steps, when requested (tests), all of them.
     n_kinks : int
         Steps ended at a located sign change of S̃'s |·| arguments (compiled loop with ``locate_kinks``).
     """
@@ -86,7 +87,6 @@ class IntegrationResult:
     t_end_s: float
     wall_s: float
     step_times_s: Optional[np.ndarray] = None
-    interrupt: Optional[BaseException] = None
     n_kinks: int = 0
 
 
@@ -149,8 +149,9 @@ def _check_args(t0, t_end, output_step_s, rtol, atol):
         raise IntegrationError("rtol and atol must be > 0")
 
 
-def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_step_s=5.0,
-                       floor_altitude_m=-np.inf, max_step_s=np.inf, chunk_s=1000.0,
+def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=defaults.ATOL,
+                       output_step_s=defaults.OUTPUT_STEP_S, floor_altitude_m=-np.inf, max_step_s=np.inf,
+                       chunk_s=defaults.CHUNK_S,
                        progress: Optional[Callable[[float], None]] = None, record_steps=False,
                        first_step_s: Optional[float] = None,
                        on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None,
@@ -195,6 +196,11 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     Returns
     -------
     IntegrationResult
+
+    Raises
+    ------
+    cubesat_res.errors.Interrupted
+        On Ctrl-C or SIGTERM, with the :class:`IntegrationResult` up to the stop as ``partial``.
     """
     _check_args(t0_s, t_end_s, output_step_s, rtol, atol)
     A, B, C, E3, E5, D, _ = _tableau()
@@ -223,7 +229,7 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     signs = np.where(sw0 < 0.0, -1.0, 1.0)  # the branch at the start (+ on a zero)
     counters[C_NFEV] = 2
     state = np.array([float(t0_s), h0, np.nan])
-    step_log = np.empty(2_000_000 if record_steps else 1)
+    step_log = np.empty(defaults.STEP_LOG_START if record_steps else 0)
     stop = STOP_COMPLETED
     interrupt = None
     wall0 = time.perf_counter()
@@ -249,6 +255,8 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
             _dop853_chunk(state, y, f, t_stop, float(t_end_s), p, float(rtol), atol_v, float(max_step_s),
                           float(t0_s) + output_step_s * k_base, float(output_step_s), out_y, float(floor_altitude_m),
                           A, B, C, E3, E5, D, K, F, counters, step_log, signs, bool(locate_kinks))
+            if record_steps and counters[C_STEPS] >= step_log.size:  # full: the loop returned early
+                step_log = np.concatenate([step_log, np.empty(step_log.size)])
             drain()
             if progress is not None:
                 progress(float(state[0]))
@@ -267,11 +275,11 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
         if t_last > emitted_s:  # the event or interruption sample
             on_output(np.array([t_last]), y[None, :].copy())
         steps = int(counters[C_STEPS])
-        return IntegrationResult(t_s=np.array([t_last]), y=y[None, :].copy(), n_steps=steps,
-                                 n_rejected=int(counters[C_REJECTED]), n_rhs=int(counters[C_NFEV]),
-                                 stop_reason=STOP_FLOOR if status == _FLOOR else stop, t_end_s=float(state[0]),
-                                 wall_s=wall, interrupt=interrupt, n_kinks=int(counters[C_KINKS]),
-                                 step_times_s=step_log[:min(steps, step_log.size)].copy() if record_steps else None)
+        return _finished(IntegrationResult(
+            t_s=np.array([t_last]), y=y[None, :].copy(), n_steps=steps, n_rejected=int(counters[C_REJECTED]),
+            n_rhs=int(counters[C_NFEV]), stop_reason=STOP_FLOOR if status == _FLOOR else stop,
+            t_end_s=float(state[0]), wall_s=wall, n_kinks=int(counters[C_KINKS]),
+            step_times_s=step_log[:steps].copy() if record_steps else None), interrupt)
     k = int(counters[C_KOUT])
     t_out = t0_s + output_step_s * np.arange(k)
     y_out = out_y[:k]
@@ -287,14 +295,22 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_st
     else:
         y_out = y_out.copy()
     steps = int(counters[C_STEPS])
-    return IntegrationResult(t_s=t_out, y=y_out, n_steps=steps, n_rejected=int(counters[C_REJECTED]),
-                             n_rhs=int(counters[C_NFEV]), stop_reason=stop, t_end_s=float(state[0]),
-                             wall_s=wall, interrupt=interrupt, n_kinks=int(counters[C_KINKS]),
-                             step_times_s=step_log[:min(steps, step_log.size)].copy() if record_steps else None)
+    return _finished(IntegrationResult(
+        t_s=t_out, y=y_out, n_steps=steps, n_rejected=int(counters[C_REJECTED]), n_rhs=int(counters[C_NFEV]),
+        stop_reason=stop, t_end_s=float(state[0]), wall_s=wall, n_kinks=int(counters[C_KINKS]),
+        step_times_s=step_log[:steps].copy() if record_steps else None), interrupt)
 
 
-def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_step_s=5.0,
-                    floor_altitude_m=-np.inf, max_step_s=np.inf, chunk_s=1000.0,
+def _finished(result: IntegrationResult, interrupt: Optional[BaseException]) -> IntegrationResult:
+    """``result``, or :class:`Interrupted` carrying it when the run was stopped by ``interrupt``."""
+    if interrupt is not None:
+        raise Interrupted.from_interrupt(interrupt, result) from interrupt
+    return result
+
+
+def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=defaults.ATOL,
+                    output_step_s=defaults.OUTPUT_STEP_S, floor_altitude_m=-np.inf, max_step_s=np.inf,
+                    chunk_s=defaults.CHUNK_S,
                     progress: Optional[Callable[[float], None]] = None, record_steps=False,
                     first_step_s: Optional[float] = None,
                     on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None):
@@ -377,9 +393,9 @@ def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=1e-9, atol=1e-10, output_step_
         if t_out.size:
             on_output(t_out, y_out)
         t_out, y_out = t_out[-1:], y_out[-1:]
-    return IntegrationResult(t_s=t_out, y=y_out, n_steps=n_steps, n_rejected=-1, n_rhs=int(solver.nfev),
-                             stop_reason=stop, t_end_s=t_reached, wall_s=wall, interrupt=interrupt,
-                             step_times_s=np.array(steps) if record_steps else None)
+    return _finished(IntegrationResult(t_s=t_out, y=y_out, n_steps=n_steps, n_rejected=-1, n_rhs=int(solver.nfev),
+                                       stop_reason=stop, t_end_s=t_reached, wall_s=wall,
+                                       step_times_s=np.array(steps) if record_steps else None), interrupt)
 
 
 #: Integrators by name (scenario ``simulation.integrator``, CLI ``--integrator``).

@@ -32,6 +32,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
+from cubesat_res import defaults
 from cubesat_res.errors import IntegrationError
 
 TANGENCY_RTOL = 1e-9  # |ṡ| below this fraction of its terms is "tangent": rounding, not a direction
@@ -188,7 +189,7 @@ class SwitchedRun:
 
 def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm: float, alpha0_rad: float,
                        rate0_rad_s: float, end_time_s: float, *, sampling, target: Target | None = None,
-                       rtol: float = 1e-10, atol: float = 1e-12, max_switches: int = 100000) -> SwitchedRun:
+                       rtol: float = defaults.CONTROL_RTOL, atol: float = defaults.CONTROL_ATOL, max_switches: int = 100000) -> SwitchedRun:
     """Integrate α'' = f(α) + u/J_n, u = −M sign(s), in arcs and Filippov sliding segments (module docstring).
 
     Parameters

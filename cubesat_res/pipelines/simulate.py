@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Optional
 
-from cubesat_res.errors import ScenarioError
+from cubesat_res.errors import Interrupted, ScenarioError
 
 
 @dataclass(frozen=True)
@@ -162,9 +162,10 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
 
                 table = HistoryCsv(out / f"{opts.name}.csv", log_every=every)
         sink = log if table is None else Tee(log, table)
-        rep.result = run_setup(setup, progress=progress, on_block=sink, keep_history=False)
-        if rep.result.interrupt is not None:
-            rep.interrupt, rep.interrupted_phase = rep.result.interrupt, "integration"
+        try:
+            rep.result = run_setup(setup, progress=progress, on_block=sink, keep_history=False)
+        except Interrupted as exc:  # the partial run is written out like a whole one, without the charts
+            rep.result, rep.interrupt, rep.interrupted_phase = exc.partial, exc, "integration"
         rep.gate = _gate(rep.result, opts.alpha_limit_deg)
         phase = "mcap"
         if log is not None:

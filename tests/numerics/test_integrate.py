@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from cubesat_res.errors import Interrupted, Terminated
 from cubesat_res.numerics import integrate as integ
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
@@ -87,21 +88,51 @@ def test_altitude_floor_event():
         assert np.all(np.diff(r.t_s) > 0) and np.all(r.y[:-1, dyn.IDX_ALT] >= floor)
 
 
-def test_interruption_keeps_what_was_integrated():
+@pytest.mark.parametrize("signal_exc,code", [(KeyboardInterrupt, 130), (Terminated, 143)])
+def test_interruption_raises_with_what_was_integrated(signal_exc, code):
+    """Ctrl-C / SIGTERM: both integrators raise Interrupted carrying the partial result and the exit code."""
     p, y0 = fig07_setup()
     calls = []
 
     def progress(t):
         calls.append(t)
         if len(calls) == 3:
-            raise KeyboardInterrupt
+            raise signal_exc
 
     for fn in (integ.integrate_dopri853, integ.integrate_scipy):
         calls.clear()
-        r = fn(p, y0, 0.0, 20000.0, chunk_s=500.0, progress=progress)
+        with pytest.raises(Interrupted) as info:
+            fn(p, y0, 0.0, 20000.0, chunk_s=500.0, progress=progress)
+        r = info.value.partial
+        assert info.value.exit_code == code
         assert r.stop_reason == integ.STOP_INTERRUPTED
         assert 1000.0 <= r.t_s[-1] < 20000.0
         assert np.all(np.isfinite(r.y))
+
+
+def test_recorded_steps_are_all_kept(monkeypatch):
+    """The step log grows as the run needs it (it used to stop recording silently at a fixed cap)."""
+    p, y0 = fig07_setup()
+    ref = integ.integrate_dopri853(p, y0, 0.0, 3000.0, output_step_s=1.0, record_steps=True)
+    monkeypatch.setattr(integ.defaults, "STEP_LOG_START", 7)  # far fewer than the run's steps
+    r = integ.integrate_dopri853(p, y0, 0.0, 3000.0, output_step_s=1.0, record_steps=True)
+    assert r.n_steps > 100 and r.step_times_s.size == r.n_steps
+    np.testing.assert_array_equal(r.step_times_s, ref.step_times_s)  # growing the log changes no step
+    np.testing.assert_array_equal(r.y, ref.y)
+
+
+def test_defaults_are_shared_by_config_analysis_and_numerics():
+    import inspect
+
+    from cubesat_res import defaults
+    from cubesat_res.config.schema_scenario import Simulation
+
+    sig = inspect.signature(integ.integrate_dopri853).parameters
+    assert sig["rtol"].default == defaults.RTOL and sig["atol"].default == defaults.ATOL
+    assert sig["output_step_s"].default == defaults.OUTPUT_STEP_S
+    fields = Simulation.model_fields
+    assert fields["rtol"].default == defaults.RTOL and fields["atol"].default == defaults.ATOL
+    assert fields["output_step_s"].default == defaults.OUTPUT_STEP_S
 
 
 def test_convergence_with_tolerance():

@@ -20,10 +20,12 @@ degree-n term, < 4e-7 for n = 13 at h = 0.1 s; rounding < 1e-10 relative).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from cubesat_res.constants import DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, EARTH_ROTATION_RAD_S, R_EARTH_M
+from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 from cubesat_res.models.igrf import IGRF_REFERENCE_RADIUS_M, igrf_eci_nb
 
@@ -80,22 +82,41 @@ def magnetic_torque_Nm(dipole_Am2, field_body_T):
 # --------------------------------------------------------------------------------------------
 # Compiled B-dot torque for the spatial right-hand side (cubesat_res.models.dynamics control seam)
 # --------------------------------------------------------------------------------------------
-#: Layout of the B-dot law's parameters ``cp`` (``p[P_CONTROL:]`` of the spatial right-hand side).
-BDOT_GAIN = 0  # k [A m^2 s/T]
-BDOT_MAX_DIPOLE = 1  # per-axis limit [A m^2]; <= 0: unlimited
-BDOT_INCLINATION = 2  # i [rad]
-BDOT_RAAN = 3  # Ω [rad]
-BDOT_TILT = 4  # dipole tilt θ_d [rad]
-BDOT_LONGITUDE0 = 5  # dipole ECI longitude at t = 0 [rad]
-BDOT_EARTH_RATE = 6  # ω_E [rad/s]
-BDOT_B0 = 7  # dipole strength [T]
-BDOT_RADIUS0 = 8  # reference radius of the field and of the orbit, r = R + H [m]
-BDOT_IDEAL = 9  # 1: ideal law Ḃ_b = −ω × B_b (field fixed in inertial space); 0: full Ḃ_b
-BDOT_FIELD = 10  # field model code: FIELD_DIPOLE or FIELD_IGRF
-BDOT_EARTH_ANGLE0 = 11  # IGRF: Earth rotation angle θ_E at t = 0 (GMST of the epoch) [rad]
-BDOT_TABLE_OFFSET = 12  # IGRF: index of the coefficient table relative to P_CONTROL [-]
-BDOT_NMAX = 13  # IGRF: highest degree of the table [-]
-N_BDOT_PARAMS = 14
+class BdotParams(NamedTuple):
+    """Parameter block of the B-dot law (``cp = p[P_CONTROL:]`` of the spatial right-hand side), in slot order."""
+
+    gain: float  # k [A m^2 s/T]
+    max_dipole: float  # per-axis limit [A m^2]; <= 0: unlimited
+    inclination: float  # i [rad]
+    raan: float  # Ω [rad]
+    tilt: float  # dipole tilt θ_d [rad]
+    longitude0: float  # dipole ECI longitude at t = 0 [rad]
+    earth_rate: float  # ω_E [rad/s]
+    b0: float  # dipole strength [T]
+    radius0: float  # reference radius of the field and of the orbit, r = R + H [m]
+    ideal: float  # 1: ideal law Ḃ_b = −ω × B_b (field fixed in inertial space); 0: full Ḃ_b
+    field: float  # field model code: FIELD_DIPOLE or FIELD_IGRF
+    earth_angle0: float = 0.0  # IGRF: Earth rotation angle θ_E at t = 0 (GMST of the epoch) [rad]
+    table_offset: float = 0.0  # IGRF: index of the coefficient table relative to P_CONTROL [-]
+    nmax: float = 0.0  # IGRF: highest degree of the table [-]
+
+
+_AT = offsets(BdotParams)
+BDOT_GAIN = _AT["gain"]
+BDOT_MAX_DIPOLE = _AT["max_dipole"]
+BDOT_INCLINATION = _AT["inclination"]
+BDOT_RAAN = _AT["raan"]
+BDOT_TILT = _AT["tilt"]
+BDOT_LONGITUDE0 = _AT["longitude0"]
+BDOT_EARTH_RATE = _AT["earth_rate"]
+BDOT_B0 = _AT["b0"]
+BDOT_RADIUS0 = _AT["radius0"]
+BDOT_IDEAL = _AT["ideal"]
+BDOT_FIELD = _AT["field"]
+BDOT_EARTH_ANGLE0 = _AT["earth_angle0"]
+BDOT_TABLE_OFFSET = _AT["table_offset"]
+BDOT_NMAX = _AT["nmax"]
+N_BDOT_PARAMS = size(BdotParams)
 
 #: Field models of the compiled seam: name -> code in ``cp[BDOT_FIELD]``.
 FIELD_DIPOLE = 0
@@ -108,7 +129,7 @@ IGRF_RATE_STEP_S = 0.1
 def bdot_params(gain, max_dipole_Am2, inclination_rad, raan_rad=0.0, tilt_rad=0.0,
                 longitude0_rad=DIPOLE_LONGITUDE_RAD, earth_rate_rad_s=EARTH_ROTATION_RAD_S, b0_T=DIPOLE_B0_T,
                 reference_radius_m=R_EARTH_M, ideal=False, field_model="dipole", earth_angle0_rad=0.0):
-    """Parameter vector of :func:`bdot_torque_nb` (layout ``BDOT_*``).
+    """Parameter vector of :func:`bdot_torque_nb` (the :class:`BdotParams` block).
 
     Parameters
     ----------
@@ -128,20 +149,11 @@ def bdot_params(gain, max_dipole_Am2, inclination_rad, raan_rad=0.0, tilt_rad=0.
     earth_angle0_rad : float
         IGRF: θ_E at t = 0 [rad] (:func:`cubesat_res.models.igrf.gmst_rad` of the epoch).
     """
-    cp = np.zeros(N_BDOT_PARAMS)
-    cp[BDOT_GAIN] = gain
-    cp[BDOT_MAX_DIPOLE] = -1.0 if max_dipole_Am2 is None else max_dipole_Am2
-    cp[BDOT_INCLINATION] = inclination_rad
-    cp[BDOT_RAAN] = raan_rad
-    cp[BDOT_TILT] = tilt_rad
-    cp[BDOT_LONGITUDE0] = longitude0_rad
-    cp[BDOT_EARTH_RATE] = earth_rate_rad_s
-    cp[BDOT_B0] = b0_T
-    cp[BDOT_RADIUS0] = reference_radius_m
-    cp[BDOT_IDEAL] = 1.0 if ideal else 0.0
-    cp[BDOT_FIELD] = FIELD_CODES[field_model]
-    cp[BDOT_EARTH_ANGLE0] = earth_angle0_rad
-    return cp
+    return pack(BdotParams(
+        gain=gain, max_dipole=-1.0 if max_dipole_Am2 is None else max_dipole_Am2, inclination=inclination_rad,
+        raan=raan_rad, tilt=tilt_rad, longitude0=longitude0_rad, earth_rate=earth_rate_rad_s, b0=b0_T,
+        radius0=reference_radius_m, ideal=1.0 if ideal else 0.0, field=FIELD_CODES[field_model],
+        earth_angle0=earth_angle0_rad))
 
 
 def append_igrf_table(p, p_control_index, gh, nmax):

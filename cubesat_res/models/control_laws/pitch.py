@@ -25,32 +25,48 @@ docs/model.md "Frames and angles" for any α (not only [0, π]).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
+from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 
-# tabulated torque, cp layout
-PT_OFFSET = 0  # index of the first table value relative to P_CONTROL [-]
-PT_N = 1  # number of table values [-]
-PT_T0 = 2  # time of the first value [s]
-PT_DT = 3  # spacing [s]
+class PitchTableParams(NamedTuple):
+    """Parameter block of the tabulated pitch torque, in slot order (the table follows the vector)."""
 
-# bang-bang, cp layout
-PB_ALPHA_T = 0  # α^T [rad]
-PB_RATE_T = 1  # α'^T [rad/s]
-PB_UMAX = 2  # u_max [N m]
-PB_ACCEL = 3  # a = u_max / J_n [rad/s²]
-PB_EPS = 4  # boundary-layer width ε [rad]
-PB_T_OFF = 5  # control off after this time [s]
-PB_SIGMA = 6  # reference program (for the branch of θ): first-arc sign σ [-]
-PB_TS = 7  # switch time t_s [s]
-PB_T_END = 8  # program end T* [s]
-PB_ALPHA0 = 9  # α0 [rad]
-PB_RATE0 = 10  # α'0 [rad/s]
-PB_ALPHA_S = 11  # α at the switch [rad]
-PB_RATE_S = 12  # α' at the switch [rad/s]
-N_BANG_BANG_PARAMS = 13
+    offset: float  # index of the first table value relative to P_CONTROL [-]
+    n: float  # number of table values [-]
+    t0: float  # time of the first value [s]
+    dt: float  # spacing [s]
+
+
+class BangBangParams(NamedTuple):
+    """Parameter block of the closed-loop time-optimal pitch torque, in slot order."""
+
+    alpha_target: float  # α^T [rad]
+    rate_target: float  # α'^T [rad/s]
+    umax: float  # u_max [N m]
+    accel: float  # a = u_max / J_n [rad/s²]
+    eps: float  # boundary-layer width ε [rad]
+    t_off: float  # control off after this time [s]
+    sigma: float  # reference program (for the branch of θ): first-arc sign σ [-]
+    ts: float  # switch time t_s [s]
+    t_end: float  # program end T* [s]
+    alpha0: float  # α0 [rad]
+    rate0: float  # α'0 [rad/s]
+    alpha_s: float  # α at the switch [rad]
+    rate_s: float  # α' at the switch [rad/s]
+
+
+_PT = offsets(PitchTableParams)
+PT_OFFSET, PT_N, PT_T0, PT_DT = _PT["offset"], _PT["n"], _PT["t0"], _PT["dt"]
+N_TABLE_PARAMS = size(PitchTableParams)
+_PB = offsets(BangBangParams)
+PB_ALPHA_T, PB_RATE_T, PB_UMAX, PB_ACCEL = _PB["alpha_target"], _PB["rate_target"], _PB["umax"], _PB["accel"]
+PB_EPS, PB_T_OFF, PB_SIGMA, PB_TS, PB_T_END = _PB["eps"], _PB["t_off"], _PB["sigma"], _PB["ts"], _PB["t_end"]
+PB_ALPHA0, PB_RATE0, PB_ALPHA_S, PB_RATE_S = _PB["alpha0"], _PB["rate0"], _PB["alpha_s"], _PB["rate_s"]
+N_BANG_BANG_PARAMS = size(BangBangParams)
 
 
 @njit(cache=True)
@@ -219,18 +235,8 @@ def bang_bang_params(alpha_target_rad, rate_target_rad_s, max_torque_Nm, transve
     """
     if not boundary_layer_rad > 0.0:
         raise ValueError("boundary_layer_rad must be > 0")
-    cp = np.zeros(N_BANG_BANG_PARAMS)
-    cp[PB_ALPHA_T] = alpha_target_rad
-    cp[PB_RATE_T] = rate_target_rad_s
-    cp[PB_UMAX] = max_torque_Nm
-    cp[PB_ACCEL] = max_torque_Nm / transverse_inertia_kg_m2
-    cp[PB_EPS] = boundary_layer_rad
-    cp[PB_T_OFF] = t_off_s
-    cp[PB_SIGMA] = program.first_sign
-    cp[PB_TS] = program.switch_time_s
-    cp[PB_T_END] = program.duration_s
-    cp[PB_ALPHA0] = program.alpha0_rad
-    cp[PB_RATE0] = program.rate0_rad_s
-    cp[PB_ALPHA_S] = program.switch_alpha_rad
-    cp[PB_RATE_S] = program.switch_rate_rad_s
-    return cp
+    return pack(BangBangParams(
+        alpha_target=alpha_target_rad, rate_target=rate_target_rad_s, umax=max_torque_Nm,
+        accel=max_torque_Nm / transverse_inertia_kg_m2, eps=boundary_layer_rad, t_off=t_off_s,
+        sigma=program.first_sign, ts=program.switch_time_s, t_end=program.duration_s, alpha0=program.alpha0_rad,
+        rate0=program.rate0_rad_s, alpha_s=program.switch_alpha_rad, rate_s=program.switch_rate_rad_s))
