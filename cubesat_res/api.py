@@ -109,6 +109,11 @@ def simulate(scenario: ScenarioLike, *, duration_s: Optional[float] = None,
     -------
     SimulationResult
         ``to_xarray()`` gives the history as an ``xarray.Dataset`` over time.
+
+    Raises
+    ------
+    cubesat_res.errors.Interrupted
+        On Ctrl-C (or SIGTERM): ``.partial`` is the :class:`SimulationResult` up to the stop.
     """
     from cubesat_res.analysis.simulate import simulate as _simulate
 
