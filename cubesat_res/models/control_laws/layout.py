@@ -11,16 +11,22 @@ from __future__ import annotations
 import numpy as np
 
 
+def fields(block: type) -> tuple[str, ...]:
+    """The field names of a parameter block (a NamedTuple class), in slot order."""
+    names: tuple[str, ...] = getattr(block, "_fields")
+    return names
+
+
 def offsets(block: type) -> dict[str, int]:
     """Slot of every field of a parameter block (a NamedTuple class): ``{field: index}``."""
-    return {name: i for i, name in enumerate(block._fields)}
+    return {name: i for i, name in enumerate(fields(block))}
 
 
 def size(block: type) -> int:
     """Number of slots of a parameter block."""
-    return len(block._fields)
+    return len(fields(block))
 
 
-def pack(params) -> np.ndarray:
+def pack(params: tuple[float, ...]) -> np.ndarray:
     """A parameter block (NamedTuple instance) as the float64 vector the compiled law reads."""
     return np.array(tuple(params), dtype=float)
