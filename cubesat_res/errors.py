@@ -1,5 +1,7 @@
 """Domain errors. The CLI maps each to an exit code; nothing else catches them."""
 
+from collections.abc import Mapping
+
 
 #: Exit code of an internal error (a bug, not bad input and not a verdict): EX_SOFTWARE of sysexits.h.
 EXIT_INTERNAL = 70
@@ -49,7 +51,7 @@ class ParameterError(ScenarioError):
         self.parameters = tuple(template.split(_MARK)[1::2])
         super().__init__(self.render({}))
 
-    def render(self, names) -> str:
+    def render(self, names: Mapping[str, str]) -> str:
         """The message with every parameter ``p`` spelled ``names.get(p, p)``."""
         parts = self.template.split(_MARK)
         return "".join(names.get(x, x) if i % 2 else x for i, x in enumerate(parts))
@@ -93,7 +95,7 @@ class Terminated(KeyboardInterrupt):
     #: Set when a Terminated has been raised in this process (see :func:`pending_interrupt`).
     raised = False
 
-    def __init__(self, *args):
+    def __init__(self, *args: object) -> None:
         super().__init__(*args)
         Terminated.raised = True
 

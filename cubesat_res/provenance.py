@@ -13,7 +13,7 @@ import sys
 from contextlib import contextmanager
 from contextvars import ContextVar
 from pathlib import Path
-from typing import Iterator, Optional, Sequence
+from typing import Any, Iterator, Optional, Sequence
 
 from cubesat_res import __version__
 
@@ -77,7 +77,7 @@ def command_line(argv: Optional[Sequence[str]] = None) -> str:
 
 
 def provenance(scenario_path: Optional[str | Path] = None, *,
-               argv: Optional[Sequence[str]] = None) -> dict:
+               argv: Optional[Sequence[str]] = None) -> dict[str, Any]:
     """The provenance block of a run's files.
 
     Keys: ``tool`` ("cubesat-res"), ``version``, ``command`` (the command line), ``scenario_file`` and
@@ -121,12 +121,12 @@ def record_file(path: str | Path) -> None:
     _RUN_FILES.set(_RUN_FILES.get() + (str(path),))
 
 
-def current() -> dict:
+def current() -> dict[str, Any]:
     """:func:`provenance` of the running command: its first loaded scenario file, if any."""
     files = _RUN_FILES.get()
     return provenance(files[0] if files else None)
 
 
-def with_provenance(doc: dict) -> dict:
+def with_provenance(doc: dict[str, Any]) -> dict[str, Any]:
     """``doc`` with a ``provenance`` entry (:func:`current`) appended; ``doc`` itself is not changed."""
     return {**doc, "provenance": current()}

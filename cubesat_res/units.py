@@ -8,19 +8,31 @@ arrays go through numpy.
 from __future__ import annotations
 
 import math
+from typing import Any, overload
 
 import numpy as np
+import numpy.typing as npt
 
 
-def deg_to_rad(x):
+@overload
+def deg_to_rad(x: float) -> float: ...
+@overload
+def deg_to_rad(x: npt.ArrayLike) -> npt.NDArray[Any]: ...
+def deg_to_rad(x: npt.ArrayLike) -> float | npt.NDArray[Any]:
     """Degrees (or °/s) -> radians (rad/s); a float for a scalar, an array for an array."""
     if isinstance(x, (int, float)):
         return math.radians(x)
-    return np.radians(x)
+    out: npt.NDArray[Any] = np.radians(x)
+    return out
 
 
-def rad_to_deg(x):
+@overload
+def rad_to_deg(x: float) -> float: ...
+@overload
+def rad_to_deg(x: npt.ArrayLike) -> npt.NDArray[Any]: ...
+def rad_to_deg(x: npt.ArrayLike) -> float | npt.NDArray[Any]:
     """Radians (rad/s) -> degrees (°/s); a float for a scalar, an array for an array."""
     if isinstance(x, (int, float)):
         return math.degrees(x)
-    return np.degrees(x)
+    out: npt.NDArray[Any] = np.degrees(x)
+    return out

@@ -46,7 +46,7 @@ CUBESAT_BOUNDS = {"length_m": 1.0, "mass_kg": 100.0, "area_m2": 1.0, "side_area_
                   "inertia_kg_m2": 10.0}
 
 
-def model_candidates(ann: Any) -> list:
+def model_candidates(ann: Any) -> list[type[Any]]:
     """The pydantic models inside an annotation (through Optional, Union, Annotated, …), breadth first."""
     import typing
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 
 def field_lines(path: str | Path, *fields: str) -> dict[str, int]:
@@ -27,7 +27,7 @@ def field_lines(path: str | Path, *fields: str) -> dict[str, int]:
     return out
 
 
-def _line(node, keys: list[str]) -> Optional[int]:
+def _line(node: Any, keys: list[str]) -> Optional[int]:
     import yaml
 
     found: Optional[int] = None

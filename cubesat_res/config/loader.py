@@ -27,12 +27,12 @@ class _DuplicateKey(Exception):
         self.key, self.first_line, self.second_line = key, first_line, second_line
 
 
-class _StrictLoader(yaml.SafeLoader):
+class _StrictLoader(yaml.SafeLoader):  # type: ignore[misc]  # yaml ships no annotations
     """SafeLoader that refuses a key repeated in one mapping (``mass_kg: 4`` then ``mass_kg: 5``)."""
 
 
-def _construct_mapping_once(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
-    seen: dict = {}
+def _construct_mapping_once(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+    seen: dict[Any, int] = {}
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=True)
         line = key_node.start_mark.line + 1
@@ -42,7 +42,8 @@ def _construct_mapping_once(loader: _StrictLoader, node: yaml.MappingNode, deep:
             seen[key] = line
         except TypeError:  # an unhashable key: the base constructor reports it
             break
-    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+    out: dict[Any, Any] = yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+    return out
 
 
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping_once)
@@ -83,7 +84,7 @@ def _read_yaml(path: Path, what: str = "file") -> Any:
         raise ScenarioError(f"{path}: cannot parse YAML: {type(exc).__name__}: {exc}") from None
 
 
-def _deep_merge(base: dict, over: dict) -> dict:
+def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     out = dict(base)
     for k, v in over.items():
         out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
@@ -138,7 +139,7 @@ def _load_table_file(env: Any, here: Path) -> Any:
     return env
 
 
-def _is_satellite_mapping(data: dict) -> bool:
+def _is_satellite_mapping(data: dict[str, Any]) -> bool:
     return "satellite" not in data
 
 
@@ -187,7 +188,7 @@ def _safe_name(name: Any, path: Path) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "-", base).strip("-") or "scenario"
 
 
-def validate_scenario(data: dict, path: str | Path = "<scenario>") -> Scenario:
+def validate_scenario(data: dict[str, Any], path: str | Path = "<scenario>") -> Scenario:
     """Validate an already-parsed mapping (references resolved) into a Scenario."""
     try:
         return Scenario.model_validate(data)

@@ -19,7 +19,7 @@ def _one_line(text: str) -> str:
 _UNION_FIELDS = {"control", "atmosphere"}
 
 
-def _field_path(loc: tuple) -> tuple:
+def _field_path(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     out = []
     skip_next = False
     for p in loc:
@@ -34,7 +34,7 @@ def _field_path(loc: tuple) -> tuple:
     return tuple(out)
 
 
-def _allowed_keys(loc: tuple, data: Any) -> list[str] | None:
+def _allowed_keys(loc: tuple[Any, ...], data: Any) -> list[str] | None:
     """The keys allowed at ``loc`` (the parent of an unknown key), walking the model tree."""
     import typing
 
@@ -108,7 +108,7 @@ def _format_validation_error(path: Path, exc: ValidationError, data: Any = None)
         msg = "unknown key" + (f" (allowed: {', '.join(allowed)})" if allowed else "")
         close = _close_match(str(loc_t[-1]) if loc_t else "", allowed or [])
         if close:
-            msg = f"unknown key (did you mean {close}? allowed: {', '.join(allowed)})"
+            msg = f"unknown key (did you mean {close}? allowed: {', '.join(allowed or [])})"
     elif first["type"] in ("model_type", "model_attributes_type", "dict_type"):
         keys = None
         try:

@@ -39,7 +39,10 @@ class DampingTarget(_Model):
         return deg_to_rad(self.rate_deg_s)
 
     def duration_s(self, orbital_period_s: float) -> float:
-        return float(self.time_s) if self.time_s is not None else float(self.orbits) * orbital_period_s
+        if self.time_s is not None:
+            return float(self.time_s)
+        assert self.orbits is not None  # _one checked exactly one is given
+        return float(self.orbits) * orbital_period_s
 
 
 class ControlPassive(_Model):

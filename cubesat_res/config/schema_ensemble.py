@@ -8,7 +8,7 @@ distribution, in the unit of that field; a path that names no numeric field is r
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Callable, Literal
 
 from pydantic import AfterValidator, BaseModel, Field, field_validator, model_validator
 
@@ -95,9 +95,9 @@ def numeric_field_exists(path: str) -> bool:
     names a numeric field of the scenario schema (a field of any member of a tagged union counts)."""
     from cubesat_res.config.schema_scenario import Scenario  # the whole schema (imports this module)
 
-    annotations: list = [Scenario]
+    annotations: list[Any] = [Scenario]
     for part in path.split("."):
-        nxt: list = []
+        nxt: list[Any] = []
         for ann in annotations:
             if part.isdigit():  # an item of a tuple of models
                 nxt.extend(a for a in _leaf_types(ann) if isinstance(a, type) and issubclass(a, BaseModel))
@@ -112,7 +112,7 @@ def numeric_field_exists(path: str) -> bool:
     return any(a in (float, int) for ann in annotations for a in _leaf_types(ann))
 
 
-def _leaf_types(ann: Any) -> list:
+def _leaf_types(ann: Any) -> list[Any]:
     """The types inside an annotation (through Optional, Union, Annotated, tuple[...])."""
     import typing
 
@@ -140,7 +140,7 @@ Dispersions = Annotated[dict[str, Dispersion], AfterValidator(_check_dispersion_
 
 
 # Atlas: the full model's resonance map over altitude x spin (``atlas``, ``check --method atlas``)
-def _grid_axis(name: str, lo_min: float):
+def _grid_axis(name: str, lo_min: float) -> Callable[[tuple[float, float, float]], tuple[float, float, float]]:
     def check(v: tuple[float, float, float]) -> tuple[float, float, float]:
         lo, hi, step = v
         if lo < lo_min:

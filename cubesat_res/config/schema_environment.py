@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import functools
-from typing import Annotated, Any, Callable, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Callable, Literal, Union
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -14,6 +14,9 @@ from cubesat_res.units import deg_to_rad
 
 
 class _Atmosphere(_Model):
+    if TYPE_CHECKING:  # every model declares its own Literal tag (declared here it would reorder the fields)
+        model: str
+
     density_scale: PositiveFloat = Field(1.0, description="multiplier on the model's density [-] (atmosphere uncertainty)")
 
     def model_kwargs(self) -> dict[str, Any]:
@@ -87,6 +90,7 @@ class NrlmsisAtmosphere(_Atmosphere):
             from cubesat_res.constants import SOLAR_ACTIVITY_PRESETS
 
             return SOLAR_ACTIVITY_PRESETS[self.activity]
+        assert self.f107 is not None and self.f107a is not None and self.ap is not None  # _indices checked them
         return float(self.f107), float(self.f107a), float(self.ap)
 
     def describe(self) -> dict[str, Any]:
@@ -94,8 +98,9 @@ class NrlmsisAtmosphere(_Atmosphere):
 
     def with_activity(self, level: str) -> "NrlmsisAtmosphere":
         """The same date and place with the ``level`` preset."""
-        return NrlmsisAtmosphere(model="nrlmsis", activity=level, date=self.date, latitude_deg=self.latitude_deg,
-                                 longitude_deg=self.longitude_deg)
+        return NrlmsisAtmosphere.model_validate(dict(model="nrlmsis", activity=level, date=self.date,
+                                                     latitude_deg=self.latitude_deg, longitude_deg=self.longitude_deg,
+                                                     density_scale=self.density_scale))
 
     def model_kwargs(self) -> dict[str, Any]:
         t = self.date.replace(tzinfo=None) if self.date.tzinfo is None else self.date.astimezone(_dt.timezone.utc).replace(tzinfo=None)

@@ -3,18 +3,29 @@
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 from pydantic import Field, model_validator
 
 from cubesat_res.config.fields import CUBESAT_BOUNDS as _B
 from cubesat_res.config.fields import Number, PositiveFloat, _Model, cubesat_bound
 
-_Length = cubesat_bound(_B["length_m"], "m")
-_Mass = cubesat_bound(_B["mass_kg"], "kg")
-_Area = cubesat_bound(_B["area_m2"], "m^2")
-_Moment = cubesat_bound(_B["inertia_kg_m2"], "kg m^2")
-_Product = cubesat_bound(_B["inertia_kg_m2"], "kg m^2", signed=True)
+if TYPE_CHECKING:  # the bounded numbers are floats to a type checker; pydantic sees the validators
+    _Length: TypeAlias = float
+    _Mass: TypeAlias = float
+    _Area: TypeAlias = float
+    _Ratio: TypeAlias = float
+    _Moment: TypeAlias = float
+    _Product: TypeAlias = float
+else:
+    _Length = cubesat_bound(_B["length_m"], "m")
+    _Mass = cubesat_bound(_B["mass_kg"], "kg")
+    _Area = cubesat_bound(_B["area_m2"], "m^2")
+    _Ratio = cubesat_bound(_B["side_area_ratio"], "-")
+    _Moment = cubesat_bound(_B["inertia_kg_m2"], "kg m^2")
+    _Product = cubesat_bound(_B["inertia_kg_m2"], "kg m^2", signed=True)
 from cubesat_res.models.satellite import SatelliteParams, box_face_areas_m2, composite_box_properties
 
 
@@ -25,8 +36,8 @@ class Vector3(_Model):
     y: Number = 0.0
     z: Number = 0.0
 
-    def as_array(self) -> np.ndarray:
-        return np.array([self.x, self.y, self.z], dtype=float)
+    def as_array(self) -> npt.NDArray[np.float64]:
+        return np.array([self.x, self.y, self.z], dtype=np.float64)
 
 
 class PositiveVector3(_Model):
@@ -36,8 +47,8 @@ class PositiveVector3(_Model):
     y: _Length
     z: _Length
 
-    def as_array(self) -> np.ndarray:
-        return np.array([self.x, self.y, self.z], dtype=float)
+    def as_array(self) -> npt.NDArray[np.float64]:
+        return np.array([self.x, self.y, self.z], dtype=np.float64)
 
 
 class Inertia(_Model):
@@ -54,9 +65,9 @@ class Inertia(_Model):
     xz: _Product = Field(0.0, description="product of inertia I_xz [kg m^2], |I_xz| at most 10")
     yz: _Product = Field(0.0, description="product of inertia I_yz [kg m^2], |I_yz| at most 10")
 
-    def tensor(self) -> np.ndarray:
+    def tensor(self) -> npt.NDArray[np.float64]:
         return np.array(
-            [[self.xx, -self.xy, -self.xz], [-self.xy, self.yy, -self.yz], [-self.xz, -self.yz, self.zz]], dtype=float
+            [[self.xx, -self.xy, -self.xz], [-self.xy, self.yy, -self.yz], [-self.xz, -self.yz, self.zz]], dtype=np.float64
         )
 
 
@@ -69,7 +80,7 @@ class Component(_Model):
     position_m: Vector3 = Field(Vector3(), description="centre of the box in any body-fixed origin [m]")
 
 
-def _check_tensor(tensor: np.ndarray) -> None:
+def _check_tensor(tensor: npt.NDArray[np.float64]) -> None:
     principal = np.linalg.eigvalsh(tensor)
     if principal[0] <= 0.0:
         raise ValueError(f"inertia_kg_m2: the tensor is not positive definite (principal moments {principal.tolist()} kg m^2)")
@@ -88,7 +99,7 @@ class Satellite(_Model):
                                   "components when omitted")
     length_m: _Length | None = Field(None, description="length l of the long (x) edge [m], at most 1")
     reference_area_m2: _Area | None = Field(None, description="S, area of the front (+x) face [m^2], at most 1")
-    side_area_ratio: cubesat_bound(_B["side_area_ratio"], "-") | None = Field(
+    side_area_ratio: _Ratio | None = Field(
         None, description="k_s = side-face area / S [-], at most 20")
     drag_coefficient: Number = Field(2.2, ge=2.0, le=3.0, description="c0, free-molecular drag factor, 2..3 [-]")
     inertia_kg_m2: Inertia | None = Field(None, description="inertia tensor about the centre of mass [kg m^2]")
@@ -129,7 +140,9 @@ class Satellite(_Model):
 
 
 def _derive(sat: Satellite) -> SatelliteParams:
-    if sat.components is None:
+    if sat.components is None:  # _complete checked the five fields are given
+        assert sat.mass_kg is not None and sat.length_m is not None and sat.reference_area_m2 is not None
+        assert sat.side_area_ratio is not None and sat.inertia_kg_m2 is not None
         return SatelliteParams(
             name=sat.name, mass_kg=float(sat.mass_kg), length_m=float(sat.length_m),
             reference_area_m2=float(sat.reference_area_m2), side_area_ratio=float(sat.side_area_ratio),

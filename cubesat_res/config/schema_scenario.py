@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from datetime import datetime, timezone
-from typing import Any, Literal
+from typing import Any, Callable, Literal
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
@@ -95,7 +95,7 @@ class Simulation(_Model):
         return self
 
 
-def _range(name: str, lo_min: float | None = None):
+def _range(name: str, lo_min: float | None = None) -> Callable[[tuple[float, float]], tuple[float, float]]:
     def check(v: tuple[float, float]) -> tuple[float, float]:
         lo, hi = v
         if lo > hi:
