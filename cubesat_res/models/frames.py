@@ -25,18 +25,27 @@ numba-compiled scalar versions for the right-hand side.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
+
 import numpy as np
 
-try:  # numba is a hard dependency; the guard only keeps this module importable without it
-    from numba import njit
-except ImportError:  # pragma: no cover
-    def njit(*args, **kwargs):
-        if args and callable(args[0]):
-            return args[0]
-        return lambda f: f
+from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+if TYPE_CHECKING:  # numba ships no annotations: to mypy a compiled function keeps its Python signature
+    def njit(*, cache: bool = ...) -> Callable[[_F], _F]: ...
+else:
+    try:  # numba is a hard dependency; the guard only keeps this module importable without it
+        from numba import njit
+    except ImportError:  # pragma: no cover
+        def njit(*args, **kwargs):
+            if args and callable(args[0]):
+                return args[0]
+            return lambda f: f
 
 
-def rot_x(angle_rad):
+def rot_x(angle_rad: ArrayLike) -> FloatArray:
     """Passive elementary rotation about x, ``A_x(θ)`` (Belokonov & Kramlikh 2022, eq. (1.1)).
 
     Parameters
@@ -50,7 +59,7 @@ def rot_x(angle_rad):
         ``[[1, 0, 0], [0, c, s], [0, −s, c]]``: components in the old frame → components in the
         frame turned by θ about x.
     """
-    a = np.asarray(angle_rad, dtype=float)
+    a = np.asarray(angle_rad, dtype=np.float64)
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
     return np.stack([np.stack([one, zero, zero], -1),
@@ -58,7 +67,7 @@ def rot_x(angle_rad):
                      np.stack([zero, -s, c], -1)], -2)
 
 
-def rot_y(angle_rad):
+def rot_y(angle_rad: ArrayLike) -> FloatArray:
     """Passive elementary rotation about y, ``A_y(θ) = [[c, 0, −s], [0, 1, 0], [s, 0, c]]``.
 
     Parameters
@@ -70,7 +79,7 @@ def rot_y(angle_rad):
     -------
     numpy.ndarray, shape (..., 3, 3)
     """
-    a = np.asarray(angle_rad, dtype=float)
+    a = np.asarray(angle_rad, dtype=np.float64)
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
     return np.stack([np.stack([c, zero, -s], -1),
@@ -78,7 +87,7 @@ def rot_y(angle_rad):
                      np.stack([s, zero, c], -1)], -2)
 
 
-def dcm_from_euler(psi_rad, alpha_rad, phi_rad):
+def dcm_from_euler(psi_rad: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike) -> FloatArray:
     """DCM trajectory → body from the Euler angles (docs/model.md#frames-and-angles; Barinova et al. 2021, Fig. 1).
 
     Parameters
@@ -95,8 +104,8 @@ def dcm_from_euler(psi_rad, alpha_rad, phi_rad):
     numpy.ndarray, shape (..., 3, 3)
         ``B`` with ``v_body = B @ v_traj``; entries ``b_ij`` exactly as printed in docs/model.md#frames-and-angles.
     """
-    psi, alpha, phi = np.broadcast_arrays(np.asarray(psi_rad, float), np.asarray(alpha_rad, float),
-                                          np.asarray(phi_rad, float))
+    psi, alpha, phi = np.broadcast_arrays(np.asarray(psi_rad, np.float64), np.asarray(alpha_rad, np.float64),
+                                          np.asarray(phi_rad, np.float64))
     ca, sa = np.cos(alpha), np.sin(alpha)
     cp, sp = np.cos(psi), np.sin(psi)
     cf, sf = np.cos(phi), np.sin(phi)
@@ -113,7 +122,7 @@ def dcm_from_euler(psi_rad, alpha_rad, phi_rad):
     return b
 
 
-def euler_from_dcm(dcm):
+def euler_from_dcm(dcm: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Euler angles (ψ, α, φ) from the DCM trajectory → body (docs/model.md#frames-and-angles, inverse).
 
     ``α = arccos b11`` ∈ [0, π], ``ψ = atan2(b12, −b13)``, ``φ = atan2(b21, b31)``, both in (−π, π].
@@ -130,7 +139,7 @@ def euler_from_dcm(dcm):
     tuple of numpy.ndarray
         (ψ, α, φ) [rad].
     """
-    b = np.asarray(dcm, dtype=float)
+    b = np.asarray(dcm, dtype=np.float64)
     b11 = np.clip(b[..., 0, 0], -1.0, 1.0)
     # sin α from the off-diagonal entries is accurate near α = 0, π where arccos is not
     s_alpha = np.hypot(b[..., 1, 0], b[..., 2, 0])
@@ -146,7 +155,7 @@ def euler_from_dcm(dcm):
     return psi, alpha, phi
 
 
-def dcm_from_quat(q):
+def dcm_from_quat(q: ArrayLike) -> FloatArray:
     """DCM trajectory → body ``B = R(q)^T`` from the quaternion of the body in the trajectory frame.
 
     Parameters
@@ -159,10 +168,10 @@ def dcm_from_quat(q):
     numpy.ndarray, shape (..., 3, 3)
         ``B`` [-].
     """
-    q = np.asarray(q, dtype=float)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    r = np.empty(q.shape[:-1] + (3, 3))
+    qn: FloatArray = np.asarray(q, dtype=np.float64)
+    qn = qn / np.linalg.norm(qn, axis=-1, keepdims=True)
+    w, x, y, z = qn[..., 0], qn[..., 1], qn[..., 2], qn[..., 3]
+    r = np.empty(qn.shape[:-1] + (3, 3))
     r[..., 0, 0] = 1 - 2 * (y * y + z * z)
     r[..., 0, 1] = 2 * (x * y - w * z)
     r[..., 0, 2] = 2 * (x * z + w * y)
@@ -175,7 +184,7 @@ def dcm_from_quat(q):
     return np.swapaxes(r, -1, -2)
 
 
-def quat_from_dcm(dcm):
+def quat_from_dcm(dcm: ArrayLike) -> FloatArray:
     """Quaternion (w, x, y, z) of the body in the trajectory frame from ``B`` (Shepperd's method).
 
     Parameters
@@ -188,7 +197,7 @@ def quat_from_dcm(dcm):
     numpy.ndarray, shape (..., 4)
         Unit quaternion with w ≥ 0.
     """
-    r = np.swapaxes(np.asarray(dcm, dtype=float), -1, -2)  # R = B^T, body → trajectory
+    r = np.swapaxes(np.asarray(dcm, dtype=np.float64), -1, -2)  # R = B^T, body → trajectory
     shape = r.shape[:-2]
     r = r.reshape((-1, 3, 3))
     tr = r[:, 0, 0] + r[:, 1, 1] + r[:, 2, 2]
@@ -221,12 +230,13 @@ def quat_from_dcm(dcm):
     return q.reshape(shape + (4,))
 
 
-def max_(x):
+def max_(x: ArrayLike) -> FloatArray:
     """``max(x, 0)`` elementwise (guards a square root against rounding) [-]."""
-    return np.maximum(x, 0.0)
+    out: FloatArray = np.maximum(x, 0.0)
+    return out
 
 
-def quat_from_euler(psi_rad, alpha_rad, phi_rad):
+def quat_from_euler(psi_rad: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike) -> FloatArray:
     """Quaternion (w, x, y, z) of the body in the trajectory frame from (ψ, α, φ) [rad].
 
     Returns
@@ -236,12 +246,12 @@ def quat_from_euler(psi_rad, alpha_rad, phi_rad):
     return quat_from_dcm(dcm_from_euler(psi_rad, alpha_rad, phi_rad))
 
 
-def euler_from_quat(q):
+def euler_from_quat(q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Euler angles (ψ, α, φ) [rad] from the quaternion (w, x, y, z) of the body in the trajectory frame."""
     return euler_from_dcm(dcm_from_quat(q))
 
 
-def trajectory_to_inertial(u_rad):
+def trajectory_to_inertial(u_rad: ArrayLike) -> FloatArray:
     """Rotation matrix trajectory → inertial (orbit-plane) components, ``v_i = C(u) v_traj``.
 
     The trajectory frame turns about ``Y_k`` by the argument of latitude ``u`` (its angular
@@ -260,7 +270,7 @@ def trajectory_to_inertial(u_rad):
     return np.swapaxes(rot_y(u_rad), -1, -2)
 
 
-def omega_rel_from_absolute(omega_body_rad_s, dcm, omega0_rad_s):
+def omega_rel_from_absolute(omega_body_rad_s: ArrayLike, dcm: ArrayLike, omega0_rad_s: ArrayLike) -> FloatArray:
     """Body rate relative to the trajectory frame, ``ω_rel = ω − ω0 (b12, b22, b32)`` (docs/model.md#kinematics).
 
     Parameters
@@ -277,17 +287,17 @@ def omega_rel_from_absolute(omega_body_rad_s, dcm, omega0_rad_s):
     numpy.ndarray, shape (..., 3)
         ω_rel, body axes [rad/s].
     """
-    b = np.asarray(dcm, dtype=float)
-    return np.asarray(omega_body_rad_s, float) - np.asarray(omega0_rad_s, float)[..., None] * b[..., :, 1]
+    b = np.asarray(dcm, dtype=np.float64)
+    return np.asarray(omega_body_rad_s, np.float64) - np.asarray(omega0_rad_s, np.float64)[..., None] * b[..., :, 1]
 
 
-def omega_absolute_from_rel(omega_rel_rad_s, dcm, omega0_rad_s):
+def omega_absolute_from_rel(omega_rel_rad_s: ArrayLike, dcm: ArrayLike, omega0_rad_s: ArrayLike) -> FloatArray:
     """Absolute body rate ``ω = ω_rel + ω0 (b12, b22, b32)`` [rad/s], body axes (docs/model.md#kinematics)."""
-    b = np.asarray(dcm, dtype=float)
-    return np.asarray(omega_rel_rad_s, float) + np.asarray(omega0_rad_s, float)[..., None] * b[..., :, 1]
+    b = np.asarray(dcm, dtype=np.float64)
+    return np.asarray(omega_rel_rad_s, np.float64) + np.asarray(omega0_rad_s, np.float64)[..., None] * b[..., :, 1]
 
 
-def euler_rates_to_omega_rel(psi_dot, alpha_dot, phi_dot, alpha_rad, phi_rad):
+def euler_rates_to_omega_rel(psi_dot: Floats, alpha_dot: Floats, phi_dot: Floats, alpha_rad: Floats, phi_rad: Floats) -> FloatArray:
     """ω_rel in body axes from the Euler-angle rates (Barinova et al. 2021, eq. (4), corrected in docs/model.md#kinematics).
 
     Parameters
@@ -310,7 +320,7 @@ def euler_rates_to_omega_rel(psi_dot, alpha_dot, phi_dot, alpha_rad, phi_rad):
 
 
 @njit(cache=True)
-def body_to_traj_nb(qw, qx, qy, qz):
+def body_to_traj_nb(qw: float, qx: float, qy: float, qz: float) -> tuple[float, float, float, float, float, float, float, float, float]:
     """Rotation matrix ``R(q)`` body → trajectory (= ``B^T``), scalar numba version.
 
     Parameters

@@ -30,13 +30,14 @@ import math
 
 import numpy as np
 
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.frames import njit
 
 #: IGRF reference radius a [m] (Alken et al. 2021).
 IGRF_REFERENCE_RADIUS_M = 6371.2e3
 
 
-def schmidt_factors(nmax):
+def schmidt_factors(nmax: int) -> FloatArray:
     """Schmidt semi-normalisation factors S_n^m relating them to the Gauss-normalised P_n^m (Wertz 1978, app. H).
 
     Parameters
@@ -58,7 +59,7 @@ def schmidt_factors(nmax):
     return s
 
 
-def coefficient_table(g_T, h_T):
+def coefficient_table(g_T: ArrayLike, h_T: ArrayLike) -> FloatArray:
     """The compiled sum's table ``gh`` from Gauss coefficients (module docstring).
 
     Parameters
@@ -81,7 +82,7 @@ def coefficient_table(g_T, h_T):
 
 
 @njit(cache=True)
-def igrf_ecef_nb(x, y, z, gh, nmax, a):
+def igrf_ecef_nb(x: float, y: float, z: float, gh: FloatArray, nmax: int, a: float) -> tuple[float, float, float]:
     """IGRF main field at an Earth-fixed position, Cartesian Earth-fixed components [T] (module docstring).
 
     Parameters
@@ -155,7 +156,7 @@ def igrf_ecef_nb(x, y, z, gh, nmax, a):
 
 
 @njit(cache=True)
-def igrf_eci_nb(px, py, pz, earth_angle_rad, gh, nmax, a):
+def igrf_eci_nb(px: float, py: float, pz: float, earth_angle_rad: float, gh: FloatArray, nmax: int, a: float) -> tuple[float, float, float]:
     """IGRF field at an ECI position when the Earth has turned by ``earth_angle_rad``, ECI components [T].
 
     Parameters
@@ -172,7 +173,7 @@ def igrf_eci_nb(px, py, pz, earth_angle_rad, gh, nmax, a):
     return c * bx - s * by, s * bx + c * by, bz
 
 
-def igrf_ecef_T(position_ecef_m, gh, nmax, reference_radius_m=IGRF_REFERENCE_RADIUS_M):
+def igrf_ecef_T(position_ecef_m: ArrayLike, gh: FloatArray, nmax: int, reference_radius_m: float=IGRF_REFERENCE_RADIUS_M) -> FloatArray:
     """Vectorised :func:`igrf_ecef_nb`: IGRF field at Earth-fixed positions [T].
 
     Parameters
@@ -199,7 +200,7 @@ def igrf_ecef_T(position_ecef_m, gh, nmax, reference_radius_m=IGRF_REFERENCE_RAD
     return out.reshape(pos.shape)
 
 
-def gmst_rad(julian_date_ut1):
+def gmst_rad(julian_date_ut1: float) -> float:
     """Greenwich mean sidereal time θ_G [rad], 280.46061837° + 360.98564736629° (JD − 2451545.0).
 
     Meeus (1998), *Astronomical Algorithms*, 2nd ed., eq. (12.4) (the IAU 1982 expression to first order in

@@ -14,9 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
 
-def aerodynamic_coefficient_per_s2(dynamic_pressure_pa, drag_coefficient, reference_area_m2, com_offset_x_m,
-                                   m_nk_value, transverse_inertia_kg_m2):
+
+def aerodynamic_coefficient_per_s2(dynamic_pressure_pa: ArrayLike, drag_coefficient: float, reference_area_m2: float, com_offset_x_m: float,
+                                   m_nk_value: float, transverse_inertia_kg_m2: float) -> FloatArray:
     """k_a = c0 m_nk q S Δx / J_n [1/s^2] (Belokonov & Kramlikh 2022, eq. (1.14); docs/model.md#planar-model).
 
     Parameters
@@ -38,7 +40,7 @@ def aerodynamic_coefficient_per_s2(dynamic_pressure_pa, drag_coefficient, refere
             * com_offset_x_m / transverse_inertia_kg_m2)
 
 
-def gravity_coefficient_per_s2(orbital_rate_rad_s, transverse_inertia_kg_m2, axial_inertia_kg_m2):
+def gravity_coefficient_per_s2(orbital_rate_rad_s: float, transverse_inertia_kg_m2: float, axial_inertia_kg_m2: float) -> float:
     """|k_g| = 3 ω0² (J_n − J_x) / J_n [1/s^2] (Belokonov & Kramlikh 2022, eq. (1.15); docs/model.md#planar-model).
 
     Parameters
@@ -54,7 +56,7 @@ def gravity_coefficient_per_s2(orbital_rate_rad_s, transverse_inertia_kg_m2, axi
     return 3.0 * w0 * w0 * (transverse_inertia_kg_m2 - axial_inertia_kg_m2) / transverse_inertia_kg_m2
 
 
-def restoring_acceleration(alpha_rad, k_a_per_s2, k_g_per_s2):
+def restoring_acceleration(alpha_rad: ArrayLike, k_a_per_s2: Floats, k_g_per_s2: Floats) -> FloatArray:
     """f(α) = −k_a sin α + |k_g| sin α cos α [rad/s^2] (docs/model.md#planar-model).
 
     Parameters
@@ -71,7 +73,7 @@ def restoring_acceleration(alpha_rad, k_a_per_s2, k_g_per_s2):
     return -k_a_per_s2 * s + k_g_per_s2 * s * np.cos(a)
 
 
-def restoring_slope(alpha_rad, k_a_per_s2, k_g_per_s2):
+def restoring_slope(alpha_rad: ArrayLike, k_a_per_s2: Floats, k_g_per_s2: Floats) -> FloatArray:
     """df/dα = −k_a cos α + |k_g| cos 2α [1/s^2] (Belokonov & Kramlikh 2022, eq. (2.7)).
 
     The linearised stiffness about an equilibrium is Δk = −df/dα; stable where Δk > 0.
@@ -80,7 +82,7 @@ def restoring_slope(alpha_rad, k_a_per_s2, k_g_per_s2):
     return -k_a_per_s2 * np.cos(a) + k_g_per_s2 * np.cos(2.0 * a)
 
 
-def planar_rhs(t, y, k_a_per_s2, k_g_per_s2, damping_per_s=0.0, torque_Nm=0.0, transverse_inertia_kg_m2=1.0):
+def planar_rhs(t: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: float, damping_per_s: float=0.0, torque_Nm: float=0.0, transverse_inertia_kg_m2: float=1.0) -> FloatArray:
     """Right-hand side of the planar model, y = (α, α') (docs/model.md#planar-model; Belokonov & Kramlikh 2022, eq. (2.8)).
 
     α'' = −k_a sin α + |k_g| sin α cos α − k_d α' + u / J_n
@@ -165,7 +167,7 @@ def equilibria(k_a_per_s2: float, k_g_per_s2: float) -> list[Equilibrium]:
     return out
 
 
-def planar_energy(alpha_rad, rate_rad_s, k_a_per_s2, k_g_per_s2):
+def planar_energy(alpha_rad: ArrayLike, rate_rad_s: ArrayLike, k_a_per_s2: Floats, k_g_per_s2: Floats) -> FloatArray:
     """First integral of the undamped model, E = α'²/2 − k_a cos α − |k_g| sin² α / 2 [1/s^2].
 
     dE/dt = α' (α'' + k_a sin α − |k_g| sin α cos α) = 0 when k_d = u = 0.

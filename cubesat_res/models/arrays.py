@@ -1,0 +1,15 @@
+"""Array types of the model signatures: float arrays out, anything array-like (floats, lists, arrays) in."""
+
+from __future__ import annotations
+
+from typing import TypeAlias
+
+import numpy as np
+import numpy.typing as npt
+
+#: A float64 array, the result of a vectorised model function.
+FloatArray: TypeAlias = npt.NDArray[np.float64]
+#: What the vectorised model functions accept: a float, a sequence or an array (``np.asarray`` applies).
+ArrayLike: TypeAlias = npt.ArrayLike
+#: A float or a float array, for inputs used in arithmetic directly (without ``np.asarray``).
+Floats: TypeAlias = FloatArray | float
