@@ -32,10 +32,12 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
+from typing import Any
 from importlib import resources
 
 import numpy as np
 import numpy.typing as npt
+from cubesat_res.models.arrays import Floats
 from cubesat_res.units import rad_to_deg
 
 __all__ = [
@@ -82,7 +84,7 @@ def _check_range(model: str, altitude_m: np.ndarray, lo_m: float, hi_m: float) -
         )
 
 
-def _shape_like(values: np.ndarray, altitude_m: np.ndarray):
+def _shape_like(values: np.ndarray, altitude_m: np.ndarray) -> Floats:
     """Return float64 ``values`` with the shape of ``altitude_m`` (a numpy scalar for 0-d input)."""
     out = np.asarray(values, dtype=np.float64).reshape(altitude_m.shape)
     return out[()] if out.ndim == 0 else out
@@ -141,7 +143,7 @@ def ussa76_table() -> tuple[np.ndarray, np.ndarray]:
     return altitude_m, density
 
 
-def ussa76_density(altitude_m: npt.ArrayLike):
+def ussa76_density(altitude_m: npt.ArrayLike) -> Floats:
     """Mass density of the U.S. Standard Atmosphere 1976, 86-1000 km.
 
     Parameters
@@ -180,7 +182,7 @@ def exponential_density(
     reference_density_kg_m3: float,
     reference_altitude_m: float,
     scale_height_m: float,
-):
+) -> Floats:
     """Exponential atmosphere: rho = rho0 exp(-(h - h0) / H).
 
     Parameters
@@ -231,7 +233,7 @@ def nrlmsis_density(
     time_utc: np.datetime64,
     latitude_rad: float,
     longitude_rad: float,
-):
+) -> Floats:
     """Mass density of NRLMSIS 2.1 (via pymsis) along a vertical profile.
 
     Parameters
@@ -279,10 +281,10 @@ def nrlmsis_density(
     if h.size == 0:
         return np.zeros(h.shape)
 
-    import pymsis  # lazy: heavy compiled extension
+    import pymsis  # type: ignore[import-untyped]  # lazy: heavy compiled extension
 
     output = pymsis.calculate(
-        np.array([np.datetime64(time_utc, "ms")]),
+        np.array([np.datetime64(time_utc, "ms")]),  # type: ignore[call-overload]  # numpy's stubs lack (datetime64, unit)
         np.array([rad_to_deg(longitude_rad)]),  # pymsis API takes degrees
         np.array([rad_to_deg(latitude_rad)]),
         h.ravel() / 1e3,  # pymsis API takes km
@@ -316,7 +318,7 @@ def table_density(
     altitude_m: npt.ArrayLike,
     table_altitude_m: npt.ArrayLike,
     table_density_kg_m3: npt.ArrayLike,
-):
+) -> Floats:
     """Density from a user table, interpolated linearly in ln(rho).
 
     Parameters
@@ -363,7 +365,7 @@ def table_density(
 #: ``exponential(altitude_m, rho0, h0, H)``, ``nrlmsis(altitude_m, *, indices...)``,
 #: ``table(altitude_m, table_altitude_m, table_density_kg_m3)``; the config layer binds the
 #: parameters (functools.partial) to get a callable of altitude alone.
-ATMOSPHERE_MODELS: dict[str, Callable[..., object]] = {
+ATMOSPHERE_MODELS: dict[str, Callable[..., Floats]] = {
     "ussa76": ussa76_density,
     "exponential": exponential_density,
     "nrlmsis": nrlmsis_density,
@@ -380,7 +382,7 @@ ALTITUDE_RANGE_M: dict[str, tuple[float, float]] = {
 }
 
 
-def scaled_density(altitude_m: npt.ArrayLike, *, model: str, density_scale: float = 1.0, **model_kwargs):
+def scaled_density(altitude_m: npt.ArrayLike, *, model: str, density_scale: float = 1.0, **model_kwargs: Any) -> Floats:
     """Density of ``ATMOSPHERE_MODELS[model]`` times a multiplier [kg/m^3].
 
     The multiplier is the usual way to carry atmosphere uncertainty (solar activity, model error)

@@ -72,8 +72,8 @@ def coefficient_table(g_T: ArrayLike, h_T: ArrayLike) -> FloatArray:
     numpy.ndarray, shape (2 (N+1)²,)
         S-scaled g then h [T].
     """
-    g = np.asarray(g_T, dtype=float)
-    h = np.asarray(h_T, dtype=float)
+    g = np.asarray(g_T, dtype=np.float64)
+    h = np.asarray(h_T, dtype=np.float64)
     nmax = g.shape[0] - 1
     s = schmidt_factors(nmax)
     mask = np.tril(np.ones_like(s))
@@ -192,7 +192,7 @@ def igrf_ecef_T(position_ecef_m: ArrayLike, gh: FloatArray, nmax: int, reference
     numpy.ndarray, shape (..., 3)
         B [T], Earth-fixed Cartesian.
     """
-    pos = np.asarray(position_ecef_m, dtype=float)
+    pos = np.asarray(position_ecef_m, dtype=np.float64)
     flat = pos.reshape(-1, 3)
     out = np.empty_like(flat)
     for j in range(flat.shape[0]):

@@ -48,7 +48,7 @@ def orbit_axes_eci(u_rad: ArrayLike, inclination_rad: float, raan_rad: float=0.0
     numpy.ndarray, shape (..., 3, 3)
         Columns X_k, Y_k, Z_k in ECI: ``v_eci = E @ v_traj``.
     """
-    u = np.asarray(u_rad, dtype=float)
+    u = np.asarray(u_rad, dtype=np.float64)
     ci, si = math.cos(inclination_rad), math.sin(inclination_rad)
     co, so = math.cos(raan_rad), math.sin(raan_rad)
     node = np.array([co, so, 0.0])
@@ -80,7 +80,7 @@ def dipole_axis_eci(t_s: ArrayLike, tilt_rad: float, longitude0_rad: float=DIPOL
     numpy.ndarray, shape (..., 3)
         d̂ [-], ECI.
     """
-    lam = longitude0_rad + earth_rate_rad_s * np.asarray(t_s, dtype=float)
+    lam = longitude0_rad + earth_rate_rad_s * np.asarray(t_s, dtype=np.float64)
     st, ct = math.sin(tilt_rad), math.cos(tilt_rad)
     return np.stack([st * np.cos(lam), st * np.sin(lam), np.full_like(lam, -ct)], axis=-1)
 
@@ -99,8 +99,8 @@ def dipole_field_eci_T(position_m: ArrayLike, dipole_axis: ArrayLike, b0_T: floa
     reference_radius_m : float
         R [m] (the Earth radius of the coefficients; the project uses the mean radius).
     """
-    r = np.asarray(position_m, dtype=float)
-    d = np.asarray(dipole_axis, dtype=float)
+    r = np.asarray(position_m, dtype=np.float64)
+    d = np.asarray(dipole_axis, dtype=np.float64)
     rn = np.linalg.norm(r, axis=-1, keepdims=True)
     rh = r / rn
     k = b0_T * (reference_radius_m / rn) ** 3
@@ -136,7 +136,7 @@ def field_trajectory_frame_T(t_s: ArrayLike, radius_m: float, orbital_rate_rad_s
     tuple of numpy.ndarray, shape (..., 3)
         (B_t [T], Ḃ_t [T/s]) in trajectory axes (X_k along the velocity, Y_k orbit normal, Z_k radial).
     """
-    t = np.asarray(t_s, dtype=float)
+    t = np.asarray(t_s, dtype=np.float64)
     w0 = orbital_rate_rad_s
     axes = orbit_axes_eci(u0_rad + w0 * t, inclination_rad, raan_rad)
     v_hat, r_hat = axes[..., :, 0], axes[..., :, 2]
@@ -189,7 +189,7 @@ def planar_field_rate_coefficient(u_rad: ArrayLike, radius_m: float, inclination
     b0_T, reference_radius_m : float
         Dipole strength [T], reference radius [m].
     """
-    u = np.asarray(u_rad, dtype=float)
+    u = np.asarray(u_rad, dtype=np.float64)
     k = b0_T * (reference_radius_m / radius_m) ** 3
     return (k * math.sin(inclination_rad)) ** 2 * (np.cos(u) ** 2 + 4.0 * np.sin(u) ** 2)
 

@@ -81,7 +81,7 @@ def damped_linear_solution(t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0_
         (Δα [rad], Δα' [rad/s]).
     """
     lam, beta, c1, c2 = damped_linear_constants(delta_alpha0_rad, delta_rate0_rad_s, stiffness_per_s2, damping_per_s)
-    t = np.asarray(t_s, dtype=float)
+    t = np.asarray(t_s, dtype=np.float64)
     e = np.exp(-lam * t)
     cb, sb = np.cos(beta * t), np.sin(beta * t)
     angle = e * (c1 * cb + c2 * sb)
@@ -111,7 +111,7 @@ def damped_linear_envelopes(t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0
         (angle envelope [rad], rate envelope [rad/s]).
     """
     lam, beta, c1, c2 = damped_linear_constants(delta_alpha0_rad, delta_rate0_rad_s, stiffness_per_s2, damping_per_s)
-    a = np.exp(-lam * np.asarray(t_s, dtype=float)) * math.hypot(c1, c2)
+    a = np.exp(-lam * np.asarray(t_s, dtype=np.float64)) * math.hypot(c1, c2)
     return a, math.sqrt(stiffness_per_s2) * a
 
 

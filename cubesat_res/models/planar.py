@@ -36,7 +36,7 @@ def aerodynamic_coefficient_per_s2(dynamic_pressure_pa: ArrayLike, drag_coeffici
     transverse_inertia_kg_m2 : float
         J_n [kg m^2].
     """
-    return (drag_coefficient * m_nk_value * np.asarray(dynamic_pressure_pa, dtype=float) * reference_area_m2
+    return (drag_coefficient * m_nk_value * np.asarray(dynamic_pressure_pa, dtype=np.float64) * reference_area_m2
             * com_offset_x_m / transverse_inertia_kg_m2)
 
 
@@ -52,7 +52,7 @@ def gravity_coefficient_per_s2(orbital_rate_rad_s: float, transverse_inertia_kg_
     axial_inertia_kg_m2 : float
         J_x [kg m^2].
     """
-    w0 = np.asarray(orbital_rate_rad_s, dtype=float)
+    w0 = np.asarray(orbital_rate_rad_s, dtype=np.float64)
     return 3.0 * w0 * w0 * (transverse_inertia_kg_m2 - axial_inertia_kg_m2) / transverse_inertia_kg_m2
 
 
@@ -68,7 +68,7 @@ def restoring_acceleration(alpha_rad: ArrayLike, k_a_per_s2: Floats, k_g_per_s2:
     k_g_per_s2 : float
         Gravity-gradient coefficient |k_g| [1/s^2].
     """
-    a = np.asarray(alpha_rad, dtype=float)
+    a = np.asarray(alpha_rad, dtype=np.float64)
     s = np.sin(a)
     return -k_a_per_s2 * s + k_g_per_s2 * s * np.cos(a)
 
@@ -78,7 +78,7 @@ def restoring_slope(alpha_rad: ArrayLike, k_a_per_s2: Floats, k_g_per_s2: Floats
 
     The linearised stiffness about an equilibrium is Δk = −df/dα; stable where Δk > 0.
     """
-    a = np.asarray(alpha_rad, dtype=float)
+    a = np.asarray(alpha_rad, dtype=np.float64)
     return -k_a_per_s2 * np.cos(a) + k_g_per_s2 * np.cos(2.0 * a)
 
 
@@ -172,6 +172,6 @@ def planar_energy(alpha_rad: ArrayLike, rate_rad_s: ArrayLike, k_a_per_s2: Float
 
     dE/dt = α' (α'' + k_a sin α − |k_g| sin α cos α) = 0 when k_d = u = 0.
     """
-    a = np.asarray(alpha_rad, dtype=float)
-    w = np.asarray(rate_rad_s, dtype=float)
+    a = np.asarray(alpha_rad, dtype=np.float64)
+    w = np.asarray(rate_rad_s, dtype=np.float64)
     return 0.5 * w * w - k_a_per_s2 * np.cos(a) - 0.5 * k_g_per_s2 * np.sin(a) ** 2

@@ -19,13 +19,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.models.arrays import FloatArray, Floats
 from cubesat_res.models.planar import restoring_acceleration, restoring_slope
 
 
 # ------------------------------------------------------------------------------------------
 # Inverse dynamics (T 3.10–3.16)
 # ------------------------------------------------------------------------------------------
-def cubic_coefficients(alpha0_rad, rate0_rad_s, alpha_target_rad, rate_target_rad_s, duration_s):
+def cubic_coefficients(alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, duration_s: float) -> FloatArray:
     """Coefficients (c1, c2, c3, c4) of α̃(t) = c1 + c2 t + c3 t² + c4 t³ (Belokonov & Kramlikh 2022, eqs (3.13)–(3.15)).
 
     The cubic meets the four boundary conditions (T 3.12) α̃(0) = α⁰, α̃'(0) = α'⁰, α̃(T) = α^T,
@@ -57,7 +58,7 @@ def cubic_coefficients(alpha0_rad, rate0_rad_s, alpha_target_rad, rate_target_ra
     return np.array([float(alpha0_rad), v0, c3, c4])
 
 
-def cubic_state(time_s, coefficients):
+def cubic_state(time_s: Floats, coefficients: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """α̃, α̃', α̃'', α̃''' of the cubic (Belokonov & Kramlikh 2022, eqs (3.13)–(3.14)).
 
     Parameters
@@ -72,7 +73,7 @@ def cubic_state(time_s, coefficients):
     tuple of numpy.ndarray
         α̃ [rad], α̃' [rad/s], α̃'' [rad/s²], α̃''' [rad/s³].
     """
-    t = np.asarray(time_s, dtype=float)
+    t = np.asarray(time_s, dtype=np.float64)
     c1, c2, c3, c4 = (float(c) for c in coefficients)
     alpha = c1 + t * (c2 + t * (c3 + t * c4))
     rate = c2 + t * (2.0 * c3 + 3.0 * c4 * t)
@@ -81,7 +82,7 @@ def cubic_state(time_s, coefficients):
     return alpha, rate, acc, jerk
 
 
-def inverse_dynamics_torque(time_s, coefficients, k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2):
+def inverse_dynamics_torque(time_s: Floats, coefficients: FloatArray, k_a_per_s2: Floats, k_g_per_s2: Floats, transverse_inertia_kg_m2: Floats) -> FloatArray:
     """u(t) = J_n (α̃'' − f(α̃)) [N m] (Belokonov & Kramlikh 2022, eq. (3.16), signs of docs/model.md#planar-model).
 
     Parameters
@@ -107,7 +108,7 @@ def inverse_dynamics_torque(time_s, coefficients, k_a_per_s2, k_g_per_s2, transv
 # ------------------------------------------------------------------------------------------
 # Time-optimal, double integrator (T 3.17–3.28)
 # ------------------------------------------------------------------------------------------
-def switching_function(alpha_error_rad, rate_rad_s, rate_target_rad_s, control_accel_rad_s2):
+def switching_function(alpha_error_rad: Floats, rate_rad_s: Floats, rate_target_rad_s: Floats, control_accel_rad_s2: Floats) -> FloatArray:
     """Switching function s of the time-optimal double integrator [rad] (Belokonov & Kramlikh 2022, eq. (3.28)).
 
     s = α1 + |α2 − α'^T| (α2 + α'^T) / (2 a),  α1 = α − α^T,  α2 = α',  a = u_max / J_n.
@@ -128,12 +129,12 @@ def switching_function(alpha_error_rad, rate_rad_s, rate_target_rad_s, control_a
     control_accel_rad_s2 : float
         a = u_max / J_n > 0 [rad/s²].
     """
-    v = np.asarray(rate_rad_s, dtype=float)
-    return (np.asarray(alpha_error_rad, dtype=float)
+    v = np.asarray(rate_rad_s, dtype=np.float64)
+    return (np.asarray(alpha_error_rad, dtype=np.float64)
             + np.abs(v - rate_target_rad_s) * (v + rate_target_rad_s) / (2.0 * control_accel_rad_s2))
 
 
-def switching_function_rate_derivative(rate_rad_s, rate_target_rad_s, control_accel_rad_s2):
+def switching_function_rate_derivative(rate_rad_s: Floats, rate_target_rad_s: Floats, control_accel_rad_s2: Floats) -> FloatArray:
     """∂s/∂α2 = sign(α2 − α'^T) α2 / a [s] of :func:`switching_function` (∂s/∂α1 = 1).
 
     Parameters
@@ -145,11 +146,11 @@ def switching_function_rate_derivative(rate_rad_s, rate_target_rad_s, control_ac
     control_accel_rad_s2 : float
         a = u_max / J_n [rad/s²].
     """
-    v = np.asarray(rate_rad_s, dtype=float)
+    v = np.asarray(rate_rad_s, dtype=np.float64)
     return np.sign(v - rate_target_rad_s) * v / control_accel_rad_s2
 
 
-def bang_bang_torque(alpha_error_rad, rate_rad_s, rate_target_rad_s, max_torque_Nm, transverse_inertia_kg_m2):
+def bang_bang_torque(alpha_error_rad: Floats, rate_rad_s: Floats, rate_target_rad_s: Floats, max_torque_Nm: Floats, transverse_inertia_kg_m2: Floats) -> FloatArray:
     """Time-optimal feedback u = −u_max sign(s) [N m] (Belokonov & Kramlikh 2022, eqs (3.26)–(3.28); docs/model.md#planar-model).
 
     On the switching curve (s = 0) the torque of the last arc is returned, −u_max sign(α2 − α'^T),
@@ -170,7 +171,7 @@ def bang_bang_torque(alpha_error_rad, rate_rad_s, rate_target_rad_s, max_torque_
     """
     a = max_torque_Nm / transverse_inertia_kg_m2
     s = switching_function(alpha_error_rad, rate_rad_s, rate_target_rad_s, a)
-    on_curve = -np.sign(np.asarray(rate_rad_s, dtype=float) - rate_target_rad_s)
+    on_curve = -np.sign(np.asarray(rate_rad_s, dtype=np.float64) - rate_target_rad_s)
     return max_torque_Nm * np.where(s != 0.0, -np.sign(s), on_curve)
 
 
@@ -204,8 +205,8 @@ class TimeOptimalProgram:
     control_accel_rad_s2: float
 
 
-def time_optimal_program(alpha0_rad, rate0_rad_s, alpha_target_rad, rate_target_rad_s, max_torque_Nm,
-                         transverse_inertia_kg_m2) -> TimeOptimalProgram:
+def time_optimal_program(alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, max_torque_Nm: float,
+                         transverse_inertia_kg_m2: float) -> TimeOptimalProgram:
     """Analytic switching time and minimum duration of the double integrator α'' = u/J_n, |u| ≤ u_max.
 
     Belokonov & Kramlikh 2022, eqs (3.17)–(3.28): the optimal control is bang-bang with at most one
@@ -243,7 +244,7 @@ def time_optimal_program(alpha0_rad, rate0_rad_s, alpha_target_rad, rate_target_
     return TimeOptimalProgram(sigma, float(t1), float(t1 + t2), float(xs), float(vs), x0, v0, a)
 
 
-def time_optimal_state(time_s, program: TimeOptimalProgram):
+def time_optimal_state(time_s: Floats, program: TimeOptimalProgram) -> tuple[FloatArray, FloatArray, FloatArray]:
     """α, α', u/u_max of the analytic time-optimal program (Belokonov & Kramlikh 2022, eq. (3.24)).
 
     Parameters
@@ -258,7 +259,7 @@ def time_optimal_state(time_s, program: TimeOptimalProgram):
     tuple of numpy.ndarray
         α [rad], α' [rad/s], u / u_max [-] (the torque is this times u_max [N m]).
     """
-    t = np.asarray(time_s, dtype=float)
+    t = np.asarray(time_s, dtype=np.float64)
     a, s, ts = program.control_accel_rad_s2, program.first_sign, program.switch_time_s
     first = t < ts
     t2 = t - ts
@@ -269,8 +270,8 @@ def time_optimal_state(time_s, program: TimeOptimalProgram):
     return alpha, rate, sign
 
 
-def sliding_torque(alpha_rad, rate_rad_s, branch_sign, k_a_per_s2, k_g_per_s2, max_torque_Nm,
-                   transverse_inertia_kg_m2):
+def sliding_torque(alpha_rad: Floats, rate_rad_s: Floats, branch_sign: Floats, k_a_per_s2: Floats, k_g_per_s2: Floats, max_torque_Nm: Floats,
+                   transverse_inertia_kg_m2: Floats) -> FloatArray:
     """Equivalent (Filippov) torque that keeps ds/dt = 0 on the switching curve [N m].
 
     From ds/dt = α2 + (∂s/∂α2)(f(α) + u/J_n) = 0 with ∂s/∂α2 = b α2 / a, b = sign(α2 − α'^T):
@@ -301,7 +302,7 @@ def sliding_torque(alpha_rad, rate_rad_s, branch_sign, k_a_per_s2, k_g_per_s2, m
 # ------------------------------------------------------------------------------------------
 # Minimum energy, Pontryagin (T 3.29–3.35)
 # ------------------------------------------------------------------------------------------
-def min_energy_rhs(time_s, y, k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2):
+def min_energy_rhs(time_s: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: float, transverse_inertia_kg_m2: float) -> FloatArray:
     """Canonical system of the minimum-energy problem (Belokonov & Kramlikh 2022, eqs (3.31)–(3.35)).
 
     With H = ψ1 α2 + ψ2 (f(α1) + u/J_n) − u²/2, the maximum over u is at u = ψ2 / J_n (T 3.33), and
@@ -331,7 +332,7 @@ def min_energy_rhs(time_s, y, k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2):
                      -psi1])
 
 
-def min_energy_rhs_scaled(tau, z, duration_s, k_a_per_s2, k_g_per_s2):
+def min_energy_rhs_scaled(tau: float, z: FloatArray, duration_s: float, k_a_per_s2: float, k_g_per_s2: float) -> FloatArray:
     """The canonical system (T 3.35) in dimensionless time τ = t/T, as solved numerically.
 
     Variables z = (α, T α', T² w, T³ μ) with w = u/J_n = ψ2/J_n² [rad/s²] and μ = ψ1/J_n² [rad/s³];
@@ -358,7 +359,7 @@ def min_energy_rhs_scaled(tau, z, duration_s, k_a_per_s2, k_g_per_s2):
                      -t2 * restoring_slope(z[0], k_a_per_s2, k_g_per_s2) * z[2]])
 
 
-def min_energy_bc(z_start, z_end, alpha0_rad, rate0_rad_s, alpha_target_rad, rate_target_rad_s, duration_s):
+def min_energy_bc(z_start: FloatArray, z_end: FloatArray, alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, duration_s: float) -> FloatArray:
     """Residuals of the boundary conditions (Belokonov & Kramlikh 2022, eq. (3.30)) for the scaled state.
 
     Parameters
@@ -382,7 +383,7 @@ def min_energy_bc(z_start, z_end, alpha0_rad, rate0_rad_s, alpha_target_rad, rat
                      z_end[0] - alpha_target_rad, z_end[1] - T * rate_target_rad_s])
 
 
-def inverse_dynamics_costates(time_s, coefficients, k_a_per_s2, k_g_per_s2):
+def inverse_dynamics_costates(time_s: Floats, coefficients: FloatArray, k_a_per_s2: Floats, k_g_per_s2: Floats) -> tuple[FloatArray, FloatArray]:
     """w = u/J_n and μ = −w' along the cubic, the inverse-dynamics guess for the costates (T 3.16, 3.33).
 
     w = α̃'' − f(α̃) [rad/s²]; μ = −(α̃''' − f'(α̃) α̃') [rad/s³], so that ψ2 = J_n² w and ψ1 = J_n² μ

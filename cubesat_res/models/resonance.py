@@ -12,8 +12,10 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+import numpy.typing as npt
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
+from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
 from cubesat_res.models.satellite import SatelliteParams
 
 #: Causes of a resonance (Barinova et al. 2021, table of resonant ratios).
@@ -139,7 +141,7 @@ def is_excitable(ratio: ResonantRatio, causes_present: frozenset[str]) -> bool:
     return bool(set(ratio.causes) & causes_present)
 
 
-def orbital_speed_m_s(altitude_m):
+def orbital_speed_m_s(altitude_m: ArrayLike) -> FloatArray:
     """Circular orbital speed V = sqrt(μ / (R_E + H)) [m/s] (Barinova et al. 2021, after eq. (2)).
 
     Parameters
@@ -147,10 +149,10 @@ def orbital_speed_m_s(altitude_m):
     altitude_m : array_like
         Altitude H above the mean Earth radius [m].
     """
-    return np.sqrt(MU_EARTH_M3_S2 / (R_EARTH_M + np.asarray(altitude_m, dtype=float)))
+    return np.sqrt(MU_EARTH_M3_S2 / (R_EARTH_M + np.asarray(altitude_m, dtype=np.float64)))
 
 
-def orbital_rate_rad_s(altitude_m):
+def orbital_rate_rad_s(altitude_m: ArrayLike) -> FloatArray:
     """Orbital rate ω0 = sqrt(μ / r³) of a circular orbit [rad/s] (docs/model.md#frames-and-angles).
 
     Parameters
@@ -158,11 +160,11 @@ def orbital_rate_rad_s(altitude_m):
     altitude_m : array_like
         Altitude H [m]; r = R_E + H.
     """
-    r = R_EARTH_M + np.asarray(altitude_m, dtype=float)
+    r = R_EARTH_M + np.asarray(altitude_m, dtype=np.float64)
     return np.sqrt(MU_EARTH_M3_S2 / r**3)
 
 
-def dynamic_pressure_pa(altitude_m, density_kg_m3):
+def dynamic_pressure_pa(altitude_m: ArrayLike, density_kg_m3: ArrayLike) -> FloatArray:
     """Dynamic pressure q = ρ V² / 2 [Pa], atmosphere rotation neglected (Barinova et al. 2021, eq. (2)).
 
     Parameters
@@ -173,7 +175,7 @@ def dynamic_pressure_pa(altitude_m, density_kg_m3):
         Atmospheric density at that altitude [kg/m^3].
     """
     v = orbital_speed_m_s(altitude_m)
-    return 0.5 * np.asarray(density_kg_m3, dtype=float) * v * v
+    return 0.5 * np.asarray(density_kg_m3, dtype=np.float64) * v * v
 
 
 def m_nk(side_area_ratio: float) -> float:
@@ -220,7 +222,7 @@ def static_instability(sat: SatelliteParams) -> str | None:
     return f"{STATIC_INSTABILITY} (Δx = {dx * 100:+.3g} cm)"
 
 
-def omega_a_rad_s(altitude_m, density_kg_m3, sat: SatelliteParams):
+def omega_a_rad_s(altitude_m: ArrayLike, density_kg_m3: ArrayLike, sat: SatelliteParams) -> FloatArray:
     """Aerodynamic frequency ω_a = sqrt(−m0 m_nk) [rad/s] (Barinova et al. 2021, eqs (10), (17), (27)).
 
     m0 = −c0 q S Δx / I_n is the restoring coefficient of eq. (10).
@@ -246,7 +248,7 @@ def omega_a_rad_s(altitude_m, density_kg_m3, sat: SatelliteParams):
         return np.where(arg > 0, np.sqrt(np.where(arg > 0, arg, 0.0)), np.nan)
 
 
-def rg_from_rates(omega_rel_rad_s, alpha_rad, phi_rad, ix_bar: float):
+def rg_from_rates(omega_rel_rad_s: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike, ix_bar: float) -> tuple[FloatArray, FloatArray]:
     """R and G of Barinova et al. 2021, eq. (6) [rad/s].
 
     Parameters
@@ -265,20 +267,20 @@ def rg_from_rates(omega_rel_rad_s, alpha_rad, phi_rad, ix_bar: float):
     R, G : numpy.ndarray
         R = Ī_x ω_x, G = R cos α + (ω_y sin φ + ω_z cos φ) sin α [rad/s].
     """
-    w = np.asarray(omega_rel_rad_s, dtype=float)
-    alpha = np.asarray(alpha_rad, dtype=float)
-    phi = np.asarray(phi_rad, dtype=float)
+    w = np.asarray(omega_rel_rad_s, dtype=np.float64)
+    alpha = np.asarray(alpha_rad, dtype=np.float64)
+    phi = np.asarray(phi_rad, dtype=np.float64)
     r = ix_bar * w[..., 0]
     g = r * np.cos(alpha) + (w[..., 1] * np.sin(phi) + w[..., 2] * np.cos(phi)) * np.sin(alpha)
     return r, g
 
 
-def precession_type(r, g):
+def precession_type(r: ArrayLike, g: ArrayLike) -> npt.NDArray[np.str_]:
     """"direct" where G > R, else "reverse" (Barinova et al. 2021, after eq. (6)); vectorised."""
     return np.where(np.asarray(g) > np.asarray(r), "direct", "reverse")
 
 
-def lambda_omega(r, g, omega_a, ix_bar: float):
+def lambda_omega(r: ArrayLike, g: ArrayLike, omega_a: ArrayLike, ix_bar: float) -> tuple[FloatArray, FloatArray]:
     """Mean proper-rotation frequency λ and attack-angle frequency ω (Barinova et al. 2021, eqs (27), (28)).
 
     Parameters
@@ -296,9 +298,9 @@ def lambda_omega(r, g, omega_a, ix_bar: float):
         λ ≈ R (1/Ī_x − 1/2) + sign(R − G) sqrt(ω_a² + R²/4) [rad/s];
         ω ≈ 2 sqrt(ω_a² + R²/4) [rad/s].
     """
-    r = np.asarray(r, dtype=float)
-    root = np.sqrt(np.asarray(omega_a, dtype=float) ** 2 + 0.25 * r * r)
-    lam = r * (1.0 / ix_bar - 0.5) + np.sign(r - np.asarray(g, dtype=float)) * root
+    r = np.asarray(r, dtype=np.float64)
+    root = np.sqrt(np.asarray(omega_a, dtype=np.float64) ** 2 + 0.25 * r * r)
+    lam = r * (1.0 / ix_bar - 0.5) + np.sign(r - np.asarray(g, dtype=np.float64)) * root
     return lam, 2.0 * root
 
 
@@ -309,7 +311,7 @@ def resonance_d(k_res: float, precession: str) -> float:
     return 2.0 * k_res + 1.0 if precession == "direct" else 2.0 * k_res - 1.0
 
 
-def critical_rate_rad_s(k_res: float, precession: str, omega_a, ix_bar: float):
+def critical_rate_rad_s(k_res: float, precession: str, omega_a: ArrayLike, ix_bar: float) -> FloatArray:
     """Critical longitudinal rate ω_x,kr (Barinova et al. 2021, eq. (29)) [rad/s].
 
     ω_x,kr = d sqrt(ω_a² / (1 − Ī_x + (1 − d²) Ī_x² / 4)), d from :func:`resonance_d`.
@@ -331,7 +333,7 @@ def critical_rate_rad_s(k_res: float, precession: str, omega_a, ix_bar: float):
         ω_x,kr [rad/s]; NaN where d ≤ 0 or the denominator is ≤ 0 (no real solution).
     """
     d = resonance_d(k_res, precession)
-    omega_a = np.asarray(omega_a, dtype=float)
+    omega_a = np.asarray(omega_a, dtype=np.float64)
     den = 1.0 - ix_bar + 0.25 * (1.0 - d * d) * ix_bar * ix_bar
     if d <= 0.0 or den <= 0.0:
         return np.full_like(omega_a, np.nan)

@@ -40,7 +40,7 @@ def bdot_dipole_Am2(field_rate_body_T_s, gain, max_dipole_Am2=None):
     max_dipole_Am2 : float or None
         Per-axis limit |m_i| ≤ m_max [A m^2]; None: unlimited.
     """
-    m = -gain * np.asarray(field_rate_body_T_s, dtype=float)
+    m = -gain * np.asarray(field_rate_body_T_s, dtype=np.float64)
     if max_dipole_Am2 is not None:
         m = np.clip(m, -max_dipole_Am2, max_dipole_Am2)
     return m
@@ -163,10 +163,10 @@ def append_igrf_table(p, p_control_index, gh, nmax):
     numpy.ndarray
         A new vector: ``p`` followed by the table.
     """
-    table = np.asarray(gh, dtype=float).ravel()
+    table = np.asarray(gh, dtype=np.float64).ravel()
     if table.size != 2 * (nmax + 1) ** 2:
         raise ValueError(f"an IGRF table of degree {nmax} has {2 * (nmax + 1) ** 2} entries, got {table.size}")
-    out = np.concatenate([np.asarray(p, dtype=float), table])
+    out = np.concatenate([np.asarray(p, dtype=np.float64), table])
     out[p_control_index + BDOT_TABLE_OFFSET] = p.size - p_control_index
     out[p_control_index + BDOT_NMAX] = nmax
     return out

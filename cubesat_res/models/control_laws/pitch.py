@@ -187,10 +187,10 @@ def append_torque_table(p, p_control_index, torque_Nm, t0_s, dt_s):
     numpy.ndarray
         A new vector: ``p`` followed by the table.
     """
-    u = np.asarray(torque_Nm, dtype=float).ravel()
+    u = np.asarray(torque_Nm, dtype=np.float64).ravel()
     if u.size < 2 or not dt_s > 0.0:
         raise ValueError("the torque table needs at least 2 values and dt_s > 0")
-    out = np.concatenate([np.asarray(p, dtype=float), u])
+    out = np.concatenate([np.asarray(p, dtype=np.float64), u])
     out[p_control_index + PT_OFFSET] = p.size - p_control_index
     out[p_control_index + PT_N] = u.size
     out[p_control_index + PT_T0] = t0_s

@@ -25,9 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cubesat_res.models.arrays import FloatArray, Floats
 
-def switching_function(alpha_rad, rate_rad_s, gain_angle_per_rad, gain_rate_s_per_rad, target_alpha_rad,
-                       target_rate_rad_s):
+
+def switching_function(alpha_rad: Floats, rate_rad_s: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats, target_alpha_rad: Floats,
+                       target_rate_rad_s: Floats) -> FloatArray:
     """s = k_α (α − α_k) + k_α' (α' − α'_k) [-] (Belokonov & Kramlikh 2022, eq. (3.6)).
 
     Parameters
@@ -43,11 +45,11 @@ def switching_function(alpha_rad, rate_rad_s, gain_angle_per_rad, gain_rate_s_pe
     target_alpha_rad, target_rate_rad_s : float
         α_k [rad], α'_k [rad/s].
     """
-    return (gain_angle_per_rad * (np.asarray(alpha_rad, float) - target_alpha_rad)
-            + gain_rate_s_per_rad * (np.asarray(rate_rad_s, float) - target_rate_rad_s))
+    return (gain_angle_per_rad * (np.asarray(alpha_rad, np.float64) - target_alpha_rad)
+            + gain_rate_s_per_rad * (np.asarray(rate_rad_s, np.float64) - target_rate_rad_s))
 
 
-def relay_torque_Nm(switching_value, max_torque_Nm):
+def relay_torque_Nm(switching_value: Floats, max_torque_Nm: Floats) -> FloatArray:
     """u = −M_max sign(s) [N m] about the orbit normal (Belokonov & Kramlikh 2022, eq. (3.6)).
 
     Parameters
@@ -60,8 +62,8 @@ def relay_torque_Nm(switching_value, max_torque_Nm):
     return -max_torque_Nm * np.sign(switching_value)
 
 
-def switching_line_rate_rad_s(alpha_rad, gain_angle_per_rad, gain_rate_s_per_rad, target_alpha_rad,
-                              target_rate_rad_s):
+def switching_line_rate_rad_s(alpha_rad: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats, target_alpha_rad: Floats,
+                              target_rate_rad_s: Floats) -> FloatArray:
     """α' on the switching line, −(k_α / k_α')(α − α_k) + α'_k [rad/s] (Belokonov & Kramlikh 2022, after eq. (3.6)).
 
     Parameters
@@ -73,12 +75,12 @@ def switching_line_rate_rad_s(alpha_rad, gain_angle_per_rad, gain_rate_s_per_rad
     target_alpha_rad, target_rate_rad_s : float
         α_k [rad], α'_k [rad/s].
     """
-    return -(gain_angle_per_rad / gain_rate_s_per_rad) * (np.asarray(alpha_rad, float) - target_alpha_rad) \
+    return -(gain_angle_per_rad / gain_rate_s_per_rad) * (np.asarray(alpha_rad, np.float64) - target_alpha_rad) \
         + target_rate_rad_s
 
 
-def switching_rate(alpha_rad, rate_rad_s, restoring_rad_s2, torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad,
-                   transverse_inertia_kg_m2):
+def switching_rate(alpha_rad: Floats, rate_rad_s: Floats, restoring_rad_s2: Floats, torque_Nm: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats,
+                   transverse_inertia_kg_m2: Floats) -> Floats:
     """ṡ = k_α α' + k_α' (f(α) + u / J_n) [1/s] along the motion (time derivative of (T 3.6)'s argument).
 
     Parameters
@@ -99,8 +101,8 @@ def switching_rate(alpha_rad, rate_rad_s, restoring_rad_s2, torque_Nm, gain_angl
     return gain_angle_per_rad * rate_rad_s + gain_rate_s_per_rad * (restoring_rad_s2 + torque_Nm / transverse_inertia_kg_m2)
 
 
-def is_sliding(rate_rad_s, restoring_rad_s2, max_torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad,
-               transverse_inertia_kg_m2):
+def is_sliding(rate_rad_s: float, restoring_rad_s2: float, max_torque_Nm: float, gain_angle_per_rad: float, gain_rate_s_per_rad: float,
+               transverse_inertia_kg_m2: float) -> bool:
     """True when both vector fields point into the switching line: ṡ(−M) < 0 < ṡ(+M) (Filippov condition).
 
     Parameters
@@ -123,8 +125,8 @@ def is_sliding(rate_rad_s, restoring_rad_s2, max_torque_Nm, gain_angle_per_rad, 
     return bool(down < 0.0 < up)
 
 
-def equivalent_torque_Nm(rate_rad_s, restoring_rad_s2, gain_angle_per_rad, gain_rate_s_per_rad,
-                         transverse_inertia_kg_m2):
+def equivalent_torque_Nm(rate_rad_s: Floats, restoring_rad_s2: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats,
+                         transverse_inertia_kg_m2: Floats) -> FloatArray:
     """Equivalent control on the switching line, u_eq = J_n (−(k_α / k_α') α' − f(α)) [N m] (from ṡ = 0).
 
     Parameters
@@ -138,11 +140,11 @@ def equivalent_torque_Nm(rate_rad_s, restoring_rad_s2, gain_angle_per_rad, gain_
     transverse_inertia_kg_m2 : float
         J_n [kg m^2].
     """
-    return transverse_inertia_kg_m2 * (-(gain_angle_per_rad / gain_rate_s_per_rad) * np.asarray(rate_rad_s, float)
-                                       - np.asarray(restoring_rad_s2, float))
+    return transverse_inertia_kg_m2 * (-(gain_angle_per_rad / gain_rate_s_per_rad) * np.asarray(rate_rad_s, np.float64)
+                                       - np.asarray(restoring_rad_s2, np.float64))
 
 
-def linearised_rhs(t, y, equilibrium_rad, stiffness_per_s2, torque_Nm, transverse_inertia_kg_m2):
+def linearised_rhs(t: float, y: FloatArray, equilibrium_rad: float, stiffness_per_s2: float, torque_Nm: float, transverse_inertia_kg_m2: float) -> FloatArray:
     """Right-hand side of the linearised model Δα'' = −Δk (α − α_e) + u / J_n (Belokonov & Kramlikh 2022, eq. (3.8)).
 
     This is the model the closed-form arcs (T 3.9) solve exactly; the nonlinear model is
@@ -166,7 +168,7 @@ def linearised_rhs(t, y, equilibrium_rad, stiffness_per_s2, torque_Nm, transvers
     return np.array([y[1], -stiffness_per_s2 * (y[0] - equilibrium_rad) + torque_Nm / transverse_inertia_kg_m2])
 
 
-def linear_arc(t_s, alpha0_rad, rate0_rad_s, equilibrium_rad, stiffness_per_s2, torque_Nm, transverse_inertia_kg_m2):
+def linear_arc(t_s: Floats, alpha0_rad: Floats, rate0_rad_s: Floats, equilibrium_rad: Floats, stiffness_per_s2: Floats, torque_Nm: Floats, transverse_inertia_kg_m2: Floats) -> tuple[FloatArray, FloatArray]:
     """Closed-form arc with constant u of the linearised model (Belokonov & Kramlikh 2022, solution of eq. (3.8)).
 
     Parameters
@@ -193,14 +195,14 @@ def linear_arc(t_s, alpha0_rad, rate0_rad_s, equilibrium_rad, stiffness_per_s2, 
     c = torque_Nm / (transverse_inertia_kg_m2 * stiffness_per_s2)
     c1 = alpha0_rad - equilibrium_rad - c
     c2 = rate0_rad_s / w
-    t = np.asarray(t_s, dtype=float)
+    t = np.asarray(t_s, dtype=np.float64)
     cw, sw = np.cos(w * t), np.sin(w * t)
     return equilibrium_rad + c + c1 * cw + c2 * sw, w * (c2 * cw - c1 * sw)
 
 
-def linear_switch_time_s(alpha0_rad, rate0_rad_s, equilibrium_rad, stiffness_per_s2, torque_Nm,
-                         transverse_inertia_kg_m2, gain_angle_per_rad, gain_rate_s_per_rad, target_alpha_rad,
-                         target_rate_rad_s, direction):
+def linear_switch_time_s(alpha0_rad: float, rate0_rad_s: float, equilibrium_rad: float, stiffness_per_s2: float, torque_Nm: float,
+                         transverse_inertia_kg_m2: float, gain_angle_per_rad: float, gain_rate_s_per_rad: float, target_alpha_rad: float,
+                         target_rate_rad_s: float, direction: int) -> float | None:
     """Time to the next crossing of the switching line on a linear arc (Belokonov & Kramlikh 2022, eq. (3.9)).
 
     Parameters
@@ -272,9 +274,9 @@ class LinearRelayArcs:
     ends: str
 
 
-def linear_relay_arcs(alpha0_rad, rate0_rad_s, equilibrium_rad, stiffness_per_s2, transverse_inertia_kg_m2,
-                      max_torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad, target_alpha_rad, target_rate_rad_s,
-                      horizon_s, max_switches=10000):
+def linear_relay_arcs(alpha0_rad: float, rate0_rad_s: float, equilibrium_rad: float, stiffness_per_s2: float, transverse_inertia_kg_m2: float,
+                      max_torque_Nm: float, gain_angle_per_rad: float, gain_rate_s_per_rad: float, target_alpha_rad: float, target_rate_rad_s: float,
+                      horizon_s: float, max_switches: int=10000) -> LinearRelayArcs:
     """Closed-form switching sequence of the linearised relay motion (Belokonov & Kramlikh 2022, eqs (3.8)–(3.9)).
 
     Each arc has u = −M sign(s); at a crossing the new sign is taken unless the Filippov condition holds
@@ -303,7 +305,10 @@ def linear_relay_arcs(alpha0_rad, rate0_rad_s, equilibrium_rad, stiffness_per_s2
     s0 = float(switching_function(alpha0_rad, rate0_rad_s, ka, kr, target_alpha_rad, target_rate_rad_s))
     sign = 1.0 if s0 > 0.0 else -1.0  # s0 = 0 is treated as s > 0
     t, a, r = 0.0, float(alpha0_rad), float(rate0_rad_s)
-    times, alphas, rates, torques = [], [], [], []
+    times: list[float] = []
+    alphas: list[float] = []
+    rates: list[float] = []
+    torques: list[float] = []
     while True:
         u = -max_torque_Nm * sign
         torques.append(u)
