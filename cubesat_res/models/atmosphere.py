@@ -281,7 +281,7 @@ def nrlmsis_density(
     if h.size == 0:
         return np.zeros(h.shape)
 
-    import pymsis  # type: ignore[import-untyped]  # lazy: heavy compiled extension
+    import pymsis  # lazy: heavy compiled extension
 
     output = pymsis.calculate(
         np.array([np.datetime64(time_utc, "ms")]),  # type: ignore[call-overload]  # numpy's stubs lack (datetime64, unit)

@@ -40,7 +40,7 @@ def aerodynamic_coefficient_per_s2(dynamic_pressure_pa: ArrayLike, drag_coeffici
             * com_offset_x_m / transverse_inertia_kg_m2)
 
 
-def gravity_coefficient_per_s2(orbital_rate_rad_s: float, transverse_inertia_kg_m2: float, axial_inertia_kg_m2: float) -> float:
+def gravity_coefficient_per_s2(orbital_rate_rad_s: ArrayLike, transverse_inertia_kg_m2: float, axial_inertia_kg_m2: float) -> FloatArray:
     """|k_g| = 3 ω0² (J_n − J_x) / J_n [1/s^2] (Belokonov & Kramlikh 2022, eq. (1.15); docs/model.md#planar-model).
 
     Parameters

@@ -24,11 +24,12 @@ import math
 import numpy as np
 
 from cubesat_res.constants import DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, EARTH_ROTATION_RAD_S, R_EARTH_M
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.frames import njit
 from cubesat_res.models.igrf import IGRF_REFERENCE_RADIUS_M, igrf_eci_nb
 
 
-def bdot_dipole_Am2(field_rate_body_T_s, gain, max_dipole_Am2=None):
+def bdot_dipole_Am2(field_rate_body_T_s: ArrayLike, gain: float, max_dipole_Am2: float | None=None) -> FloatArray:
     """B-dot dipole m = −k Ḃ_b with per-axis saturation [A m^2] (Belokonov & Kramlikh 2022, eq. (3.2)).
 
     Parameters
@@ -46,7 +47,7 @@ def bdot_dipole_Am2(field_rate_body_T_s, gain, max_dipole_Am2=None):
     return m
 
 
-def ideal_bdot_dipole_Am2(omega_rad_s, field_body_T, gain, max_dipole_Am2=None):
+def ideal_bdot_dipole_Am2(omega_rad_s: FloatArray, field_body_T: FloatArray, gain: float, max_dipole_Am2: float | None=None) -> FloatArray:
     """Ideal B-dot, Ḃ_b ≈ −ω × B_b, so m = k ω × B_b, saturated per axis [A m^2] (T 3.2 for a fixed field).
 
     Parameters
@@ -63,7 +64,7 @@ def ideal_bdot_dipole_Am2(omega_rad_s, field_body_T, gain, max_dipole_Am2=None):
     return bdot_dipole_Am2(-np.cross(omega_rad_s, field_body_T), gain, max_dipole_Am2)
 
 
-def magnetic_torque_Nm(dipole_Am2, field_body_T):
+def magnetic_torque_Nm(dipole_Am2: FloatArray, field_body_T: FloatArray) -> FloatArray:
     """M = m × B [N m], body axes (Belokonov & Kramlikh 2022, eqs (3.3)–(3.4)).
 
     Parameters
@@ -105,9 +106,9 @@ FIELD_CODES = {"dipole": FIELD_DIPOLE, "igrf": FIELD_IGRF}
 IGRF_RATE_STEP_S = 0.1
 
 
-def bdot_params(gain, max_dipole_Am2, inclination_rad, raan_rad=0.0, tilt_rad=0.0,
-                longitude0_rad=DIPOLE_LONGITUDE_RAD, earth_rate_rad_s=EARTH_ROTATION_RAD_S, b0_T=DIPOLE_B0_T,
-                reference_radius_m=R_EARTH_M, ideal=False, field_model="dipole", earth_angle0_rad=0.0):
+def bdot_params(gain: float, max_dipole_Am2: float | None, inclination_rad: float, raan_rad: float=0.0, tilt_rad: float=0.0,
+                longitude0_rad: float=DIPOLE_LONGITUDE_RAD, earth_rate_rad_s: float=EARTH_ROTATION_RAD_S, b0_T: float=DIPOLE_B0_T,
+                reference_radius_m: float=R_EARTH_M, ideal: bool=False, field_model: str="dipole", earth_angle0_rad: float=0.0) -> FloatArray:
     """Parameter vector of :func:`bdot_torque_nb` (layout ``BDOT_*``).
 
     Parameters
@@ -144,7 +145,7 @@ def bdot_params(gain, max_dipole_Am2, inclination_rad, raan_rad=0.0, tilt_rad=0.
     return cp
 
 
-def append_igrf_table(p, p_control_index, gh, nmax):
+def append_igrf_table(p: FloatArray, p_control_index: int, gh: ArrayLike, nmax: int) -> FloatArray:
     """Append an IGRF coefficient table to a parameter vector and fill ``BDOT_TABLE_OFFSET``, ``BDOT_NMAX``.
 
     Parameters
@@ -173,7 +174,7 @@ def append_igrf_table(p, p_control_index, gh, nmax):
 
 
 @njit(cache=True)
-def _igrf_orbit_eci_nb(t, rad, rx, ry, rz, vx, vy, vz, omega0, cp):
+def _igrf_orbit_eci_nb(t: float, rad: float, rx: float, ry: float, rz: float, vx: float, vy: float, vz: float, omega0: float, cp: FloatArray) -> tuple[float, float, float, float, float, float]:
     """IGRF field [T] and its rate [T/s] in ECI at radius ``rad`` [m], radial r̂ and along-track v̂ (unit, ECI).
 
     The rate is the central difference along the circular orbit, r̂(u ± δ) = cos δ r̂ ± sin δ v̂ with
@@ -196,7 +197,7 @@ def _igrf_orbit_eci_nb(t, rad, rx, ry, rz, vx, vy, vz, omega0, cp):
 
 
 @njit(cache=True)
-def field_body_nb(t, u, altitude_m, cp, r, wrx, wry, wrz, omega0):
+def field_body_nb(t: float, u: float, altitude_m: float, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float, float, float, float]:
     """Field (dipole or IGRF, ``cp[BDOT_FIELD]``) and the rate of its body-axis components, scalar compiled.
 
     Dipole: the model of :func:`field_trajectory_frame_T` followed by :func:`field_rate_body_T_s`; IGRF:
@@ -271,7 +272,7 @@ def field_body_nb(t, u, altitude_m, cp, r, wrx, wry, wrz, omega0):
 
 
 @njit(cache=True)
-def bdot_dipole_nb(t, u, altitude_m, cp, r, wx, wy, wz, wrx, wry, wrz, omega0):
+def bdot_dipole_nb(t: float, u: float, altitude_m: float, cp: FloatArray, r: FloatArray, wx: float, wy: float, wz: float, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float, float, float, float]:
     """B-dot dipole m = −k Ḃ_b with per-axis saturation, and the body field (T 3.2), compiled.
 
     Parameters
@@ -302,7 +303,7 @@ def bdot_dipole_nb(t, u, altitude_m, cp, r, wx, wy, wz, wrx, wry, wrz, omega0):
 
 
 @njit(cache=True)
-def bdot_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0):
+def bdot_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float]:
     """B-dot control torque M = m × B_b [N m], body axes, for the spatial right-hand side's control seam.
 
     Signature of ``cubesat_res.models.dynamics.control_torque_nb``'s law branches:

@@ -25,10 +25,15 @@ docs/model.md "Frames and angles" for any α (not only [0, π]).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.frames import njit
+
+if TYPE_CHECKING:
+    from cubesat_res.models.reorient import TimeOptimalProgram
 
 # tabulated torque, cp layout
 PT_OFFSET = 0  # index of the first table value relative to P_CONTROL [-]
@@ -54,7 +59,7 @@ N_BANG_BANG_PARAMS = 13
 
 
 @njit(cache=True)
-def pitch_angle_rate_nb(r, wry, wrz):
+def pitch_angle_rate_nb(r: FloatArray, wry: float, wrz: float) -> tuple[float, float]:
     """Pitch angle θ ∈ (−π, π] [rad] and its rate θ' [rad/s] from the attitude.
 
     Parameters
@@ -83,7 +88,7 @@ def pitch_angle_rate_nb(r, wry, wrz):
 
 
 @njit(cache=True)
-def pitch_table_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0):
+def pitch_table_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float]:
     """Tabulated pitch torque (0, u(t), 0) [N m], body axes (seam branch; T eq. (3.16) or (3.33) flown open-loop).
 
     Parameters
@@ -116,7 +121,7 @@ def pitch_table_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0):
 
 
 @njit(cache=True)
-def _reference_alpha(t, cp):
+def _reference_alpha(t: float, cp: FloatArray) -> float:
     """α of the analytic time-optimal program at t [rad] (T eq. (3.24)); α^T after its end."""
     a = cp[PB_ACCEL]
     s = cp[PB_SIGMA]
@@ -130,7 +135,7 @@ def _reference_alpha(t, cp):
 
 
 @njit(cache=True)
-def pitch_bang_bang_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0):
+def pitch_bang_bang_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float]:
     """Closed-loop time-optimal pitch torque (0, u, 0) [N m], body axes (T eq. (3.28), boundary layer ε).
 
     u = −u_max clip(s/ε, −1, 1), s = α1 + |α2 − α'^T|(α2 + α'^T)/(2a), α1 = θ − α^T, α2 = θ', with θ, θ'
@@ -168,7 +173,7 @@ def pitch_bang_bang_torque_nb(t, y, cp, r, wrx, wry, wrz, omega0):
     return 0.0, -cp[PB_UMAX] * x, 0.0
 
 
-def append_torque_table(p, p_control_index, torque_Nm, t0_s, dt_s):
+def append_torque_table(p: FloatArray, p_control_index: int, torque_Nm: ArrayLike, t0_s: float, dt_s: float) -> FloatArray:
     """Append a uniform torque table to a parameter vector and fill the ``PT_*`` entries.
 
     Parameters
@@ -198,8 +203,8 @@ def append_torque_table(p, p_control_index, torque_Nm, t0_s, dt_s):
     return out
 
 
-def bang_bang_params(alpha_target_rad, rate_target_rad_s, max_torque_Nm, transverse_inertia_kg_m2, program,
-                     boundary_layer_rad, t_off_s):
+def bang_bang_params(alpha_target_rad: float, rate_target_rad_s: float, max_torque_Nm: float, transverse_inertia_kg_m2: float, program: TimeOptimalProgram,
+                     boundary_layer_rad: float, t_off_s: float) -> FloatArray:
     """``PB_*`` parameter vector of :func:`pitch_bang_bang_torque_nb`.
 
     Parameters
