@@ -387,6 +387,7 @@ class IncrementalFlagger:
         self._seed: WindowStats | None = None  # a lock of the baseline, carried through unresolved windows
 
     def _flagged(self) -> bool:
+        assert self._run is not None  # called after a run was opened or extended
         return self._run.peak_rad - self.record >= self.threshold
 
     def add(self, w: WindowStats) -> bool:
@@ -439,6 +440,7 @@ class IncrementalFlagger:
             return
         if run.peak_rad - self.record >= self.threshold:
             f, lock = run.first, run.lock
+            assert lock.matched_label is not None  # a run is opened only on a locked window
             tols = [x for x in run.tols if math.isfinite(x)]
             self.events.append(ResonanceEvent(
                 t_s=f.t_start_s, t_end_s=run.last.t_end_s, altitude_m=f.altitude_m, label=lock.matched_label,

@@ -63,6 +63,7 @@ class StreamingDetector:
             self._buf = {k: np.concatenate([self._buf[k], np.asarray(block[k])]) for k in _FIELDS}
 
     def _bounds(self, k: int) -> tuple[float, float]:
+        assert self._t0 is not None  # set by the first block
         return self._t0 + k * self.window_s, self._t0 + (k + 1) * self.window_s
 
     def feed(self, block: dict) -> list[tuple[WindowStats, bool]]:
@@ -78,6 +79,7 @@ class StreamingDetector:
             self._prefix["t"].append(t)
             self._prefix["alpha"].append(np.asarray(block["alpha"], dtype=float))
         self._append(block)
+        assert self._buf is not None  # _append filled it
         done = []
         while self._buf["t"][-1] > self._bounds(self._k)[1]:
             done.extend(self._close_window())
@@ -99,6 +101,7 @@ class StreamingDetector:
     def _close_window(self) -> list[tuple[WindowStats, bool]]:
         a, b = self._bounds(self._k)
         buf = self._buf
+        assert buf is not None  # a window closes only after samples came
         t = buf["t"]
         # t increases: the window's samples and those kept for the next windows are slices
         m = slice(int(np.searchsorted(t, a, side="left")), int(np.searchsorted(t, b, side="right")))
@@ -132,7 +135,7 @@ class StreamingDetector:
         if self._initial is None and self._prefix is not None and (self.windows or final):
             om0 = self.windows[0].omega_rad_s if self.windows else float("nan")
             period = 2.0 * math.pi / om0 if om0 > 0 else self.window_s / 6.0
-            if final or self._t_last > self._t0 + period:
+            if final or (self._t0 is not None and self._t_last > self._t0 + period):
                 t = np.concatenate(self._prefix["t"])
                 a = np.concatenate(self._prefix["alpha"])
                 self._initial = float(np.max(a[t <= t[0] + period]))

@@ -183,6 +183,7 @@ def run_passive(k_a_per_s2, k_g_per_s2, well: Well, alpha0_rad, rate0_rad_s, dam
     """
     from scipy.integrate import solve_ivp
 
+    assert well.equilibrium.frequency_rad_s is not None  # a well's equilibrium is stable
     period = 2.0 * math.pi / well.equilibrium.frequency_rad_s
     step = output_step_s if output_step_s is not None else period / 40.0
     n = max(2, int(math.ceil(duration_s / step)) + 1)
@@ -222,6 +223,7 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     a0, r0 = scenario.initial_state.alpha_rad, scenario.initial_state.alpha_rate_rad_s
     well = well_of(a0, c.k_a_per_s2, c.k_g_per_s2)
     eq = well.equilibrium
+    assert eq.frequency_rad_s is not None  # a well's equilibrium is stable
     d0 = float(wrap_angle_rad(a0 - eq.alpha_rad))
     a0 = eq.alpha_rad + d0
     tgt = ctl.target
@@ -257,9 +259,11 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
         if ctl.damping_per_s is None:
             raise ParameterError(f"{scenario.name}: control.damping_per_s is missing (or run with {param('design')})")
         kd = float(ctl.damping_per_s)
+    la: float | None
+    lr: float | None
     try:
-        la, lr = damping_model.damped_linear_envelopes(duration, d0, r0, eq.stiffness_per_s2, kd)
-        la, lr = float(la), float(lr)
+        envelopes = damping_model.damped_linear_envelopes(duration, d0, r0, eq.stiffness_per_s2, kd)
+        la, lr = float(envelopes[0]), float(envelopes[1])
     except ValueError:
         la = lr = None
     if run is None:

@@ -227,6 +227,7 @@ def phase_portrait(k_a_per_s2: float, k_g_per_s2: float, initial_alpha_rad: floa
     aa, rr = np.meshgrid(alpha, rate)
     energy = planar.planar_energy(aa, rr, k_a_per_s2, k_g_per_s2)
     w = well_of(a0, k_a_per_s2, k_g_per_s2)
+    assert w.equilibrium.frequency_rad_s is not None  # a well's equilibrium is stable
     period = 2.0 * math.pi / w.equilibrium.frequency_rad_s
     sol = solve_ivp(planar.planar_rhs, (0.0, 1.2 * period), [a0, initial_rate_rad_s], method="DOP853",
                     rtol=1e-10, atol=1e-12, args=(k_a_per_s2, k_g_per_s2), dense_output=True)

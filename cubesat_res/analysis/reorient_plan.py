@@ -20,7 +20,7 @@ the program on the plant, not just of its own trajectory. Energies are ∫u² dt
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
@@ -136,7 +136,7 @@ class MethodResult:
     feasible: bool
     trajectory: Trajectory
     converged: bool | None = None
-    details: Mapping[str, object] = field(default_factory=dict)
+    details: Mapping[str, Any] = field(default_factory=dict)
 
 
 @compact_repr
@@ -436,7 +436,7 @@ def solve_min_energy(p: ReorientProblem, duration_s: float, nodes: int = 101):
     ka, kg = p.k_a_per_s2, p.k_g_per_s2
     coeffs = rm.cubic_coefficients(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s, T)
 
-    def guess(n, lam):
+    def guess(n: int, lam: float) -> tuple[np.ndarray, np.ndarray]:
         tau = np.linspace(0.0, 1.0, n)
         alpha, rate, _, _ = rm.cubic_state(tau * T, coeffs)
         w, mu = rm.inverse_dynamics_costates(tau * T, coeffs, lam * ka, lam * kg)
@@ -616,5 +616,5 @@ def verdict(result: ReorientResult) -> str | None:
         return None if why is None else f"{p.name}: {why}"
     failures = [method_failure(p, result.methods[k]) for k in VERDICT_METHODS if k in result.methods]
     if failures and all(f is not None for f in failures):
-        return f"{p.name}: no method is feasible: " + "; ".join(failures)
+        return f"{p.name}: no method is feasible: " + "; ".join(f for f in failures if f is not None)
     return None

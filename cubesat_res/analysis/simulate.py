@@ -368,7 +368,7 @@ class _Accumulator:
             if self.by_altitude else SeriesReducer(0.0, setup.duration_s, ("omega_x_deg_s", "altitude_km"))
         self.history: Optional[list] = [] if keep_history else None
         self.q_last = None
-        self.phi_last = None  # last unwrapped φ [rad]
+        self.phi_last: float | None = None  # last unwrapped φ [rad]
         self.n = 0
         self.alpha_max = -math.inf
         self.h_first = self.h_last = math.nan
@@ -421,6 +421,7 @@ class _Accumulator:
             self.on_block(c, done)
 
     def _add_series(self, c: StateChunk) -> None:
+        assert self.series is not None and self.omega_x is not None  # made when with_series
         # φ unwrapped across blocks: unwrap after the previous block's last unwrapped value
         ph = np.unwrap(c.phi_rad) if self.phi_last is None else \
             np.unwrap(np.concatenate([[self.phi_last], c.phi_rad]))[1:]
@@ -443,11 +444,11 @@ class _Accumulator:
     def statistics(self) -> RunStatistics:
         hod = {}
         det = self.detector
-        if det is not None and det.first_window is not None:
+        if det is not None and det.first_window is not None and det.widest_window is not None:  # set together
             for key, (w, axis) in (("start", det.first_window), ("widest amplitude", det.widest_window)):
                 hod[key] = (w.t_start_s, w.t_end_s, axis)
         names = ("alpha_deg", "altitude_km", "phi_unwrapped_deg", "omega_x_deg_s")
-        series = {} if not self.with_series else \
+        series = {} if not self.with_series or self.series is None or self.omega_x is None else \
             {**{k: self.series.series(k) for k in names},
              "omega_x_vs_altitude_deg_s": self.omega_x.series("omega_x_deg_s"),
              "omega_x_vs_altitude_km": self.omega_x.series("altitude_km")}

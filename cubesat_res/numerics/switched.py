@@ -28,7 +28,7 @@ segments are kept in the result for anything that needs the motion between sampl
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Protocol
+from typing import Any, Callable, Protocol
 
 import numpy as np
 
@@ -53,8 +53,9 @@ class SwitchingFunction(Protocol):
     def sliding_acceleration(self, alpha_rad: float, rate_rad_s: float, branch: int) -> float:
         """α'' that keeps ṡ = 0 on that piece of s = 0, −s_α α'/s_α' [rad/s²]."""
 
-    branch_event: Callable[[float, float], float] | None
-    """Optional function of (α, α') whose zero ends a sliding segment (None: no such point)."""
+    @property
+    def branch_event(self) -> Callable[[float, float], float] | None:
+        """Optional function of (α, α') whose zero ends a sliding segment (None: no such point)."""
 
 
 @dataclass(frozen=True)
@@ -131,7 +132,7 @@ class Segment:
     kind: str
     torque_sign: int
     start_state: tuple[float, float]
-    solution: object
+    solution: Any  # scipy's OdeSolution (callable on times)
 
     def state(self, time_s) -> np.ndarray:
         """(α [rad], α' [rad/s]) at ``time_s`` (array) inside the segment, shape (2, n)."""
@@ -242,7 +243,7 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
         return J * (sw.sliding_acceleration(a, r, sw.branch(a, r) if branch is None else branch) - f(a))
 
     samples_t, samples_y, samples_u, samples_sl = [], [], [], []
-    segments = []
+    segments: list[Segment] = []
     sw_t, sw_a, sw_r, slide_iv = [], [], [], []
     exits = 0
 
@@ -292,8 +293,8 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
             def ev_cross(tt, yy, s_ref=s_ref):
                 return sw.value(yy[0], yy[1]) - s_ref
 
-            ev_cross.terminal = True
-            ev_cross.direction = 1.0 if sign == 1 else -1.0
+            ev_cross.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
+            ev_cross.direction = 1.0 if sign == 1 else -1.0  # type: ignore[attr-defined]
             sol = solve_ivp(rhs, (t, end_time_s), y, method="DOP853", rtol=rtol, atol=atol,
                             events=[ev_cross] + target_events, dense_output=True)
             if sol.status < 0:
@@ -327,14 +328,14 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
             def ev_exit(tt, yy):
                 return M * (1.0 + TANGENCY_RTOL) - abs(u_eq(yy[0], yy[1], piece))
 
-            ev_exit.terminal = True
-            ev_exit.direction = -1.0
+            ev_exit.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
+            ev_exit.direction = -1.0  # type: ignore[attr-defined]
             events = [ev_exit]
             if sw.branch_event is not None:
                 def ev_branch(tt, yy):
                     return sw.branch_event(yy[0], yy[1])
 
-                ev_branch.terminal = True
+                ev_branch.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
                 events.append(ev_branch)
             sol = solve_ivp(rhs_line, (t, end_time_s), y, method="DOP853", rtol=rtol, atol=atol,
                             events=events + target_events, dense_output=True)

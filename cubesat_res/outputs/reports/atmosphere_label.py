@@ -15,6 +15,9 @@ def atmosphere_label(describe: dict) -> str:
     model = str(describe.get("model", "?"))
     if model == "nrlmsis":
         level = describe.get("activity")
+        f107: float | None
+        f107a: float | None
+        ap: float | None
         if level is not None:  # a preset: its indices (ECSS-E-ST-10-04C Table 6-3)
             from cubesat_res.constants import SOLAR_ACTIVITY_PRESETS
 
