@@ -8,10 +8,14 @@ activity, so the low-activity curve is the lower edge of a band and the high-act
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from cubesat_res.constants import SOLAR_ACTIVITY_LEVELS
+
+if TYPE_CHECKING:
+    from cubesat_res.analysis.critical import CriticalResult
 
 
 def activity_atmosphere(atmosphere, level: str):
@@ -59,9 +63,9 @@ class ActivityBand:
     low, moderate, high : cubesat_res.analysis.critical.CriticalResult
     """
 
-    low: object
-    moderate: object
-    high: object
+    low: CriticalResult
+    moderate: CriticalResult
+    high: CriticalResult
 
     def edges_rad_s(self, index: int) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) edge of curve ``index`` [rad/s]: elementwise min and max over the three levels."""

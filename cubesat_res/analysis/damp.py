@@ -7,6 +7,8 @@
 
 from __future__ import annotations
 
+from typing import Any, Callable
+
 from cubesat_res.analysis.detumble import analyse_bdot
 from cubesat_res.analysis.passive_design import analyse_passive
 from cubesat_res.analysis.stabilise import analyse_relay
@@ -15,7 +17,7 @@ from cubesat_res.units import rad_to_deg
 
 #: The damp modes: control.mode -> analysis function (scenario, design) -> result.
 #: ``on_phase(name)`` is told the sub-phase a long analysis enters (bdot: design, spatial run, ...).
-DAMP_MODES = {
+DAMP_MODES: dict[str, Callable[..., Any]] = {
     "passive": lambda scenario, design=False, on_phase=None: analyse_passive(scenario, design=design),
     "bdot": analyse_bdot,
     "relay": lambda scenario, design=False, on_phase=None: analyse_relay(scenario),

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
@@ -32,6 +32,10 @@ from cubesat_res.errors import ScenarioError
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models import reorient as rm
+
+if TYPE_CHECKING:
+    from cubesat_res.config.schema_environment import Environment
+    from cubesat_res.models.satellite import SatelliteParams
 
 BOUNDARY_LAYER_RAD = 1e-5  # ε of the regularised relay: a switch crosses it in < 1 ms at the Appendix-B rates
 RTOL = 1e-10
@@ -158,8 +162,8 @@ class SpinScan:
 class SpatialSetup:
     """What the flights need from a scenario: satellite, environment, altitude [m], box, initial rates [rad/s]."""
 
-    sat: object
-    environment: object
+    sat: SatelliteParams
+    environment: Environment
     altitude_m: float
     box: TargetBox
     spin_rad_s: float

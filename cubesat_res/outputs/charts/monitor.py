@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -37,7 +37,7 @@ def monitor_figure(r: MonitorResult, sat: SatelliteParams, density_function: Cal
     fig, ax = plt.subplots(figsize=(11, 7.5), layout="constrained")
     present = resonance.design_causes(sat)
     # eq. (29) gives the same curve for some pairs (e.g. -1/4 direct and 3/4 reverse): draw and name it once
-    drawn: list[tuple[np.ndarray, list[str], bool]] = []
+    drawn: list[list[Any]] = []  # [y, names, watched], the names and the flag grow with twins
     for prec in resonance.PRECESSIONS:
         for ratio in resonance.ratios_for(prec):
             if not resonance.is_excitable(ratio, present):
@@ -73,9 +73,9 @@ def monitor_figure(r: MonitorResult, sat: SatelliteParams, density_function: Cal
                     label=f"margin ±{100 * r.margin:g} %")
     notes = []
     for k, c in enumerate(r.crossings, start=1):
-        x, y = c.altitude_m / 1e3, rad_to_deg(c.omega_x_rad_s)
-        ax.plot(x, y, "X", ms=10, color="tab:red", zorder=6)
-        ax.annotate(str(k), (x, y), xytext=(0, -14), textcoords="offset points", ha="center", fontsize=9,
+        x_km, y_deg = c.altitude_m / 1e3, rad_to_deg(c.omega_x_rad_s)
+        ax.plot(x_km, y_deg, "X", ms=10, color="tab:red", zorder=6)
+        ax.annotate(str(k), (x_km, y_deg), xytext=(0, -14), textcoords="offset points", ha="center", fontsize=9,
                     color="tab:red", fontweight="bold")
         notes.append(f"{k}: meets {c.ratio_label} {c.precession} in {c.t_from_last_s / DAY_S:.1f} days, "
                      f"at {c.altitude_m / 1e3:.1f} km")

@@ -185,7 +185,9 @@ def satellite_box(sat) -> SatelliteBox:
     geometric centre −Δ (``com_offset_m`` is the centre of mass relative to it, body axes)."""
     w = sat.side_area_ratio * sat.reference_area_m2 / sat.length_m
     size = (float(sat.length_m), float(w), float(sat.reference_area_m2 / w))
-    return SatelliteBox(tuple(_len(v) for v in size), tuple(_len(-float(c)) for c in sat.com_offset_m))
+    sx, sy, sz = (_len(v) for v in size)
+    cx, cy, cz = (_len(-float(c)) for c in sat.com_offset_m)
+    return SatelliteBox((sx, sy, sz), (cx, cy, cz))
 
 
 def _len(x: float) -> float:
@@ -291,7 +293,7 @@ class SimulationLog:
                 times += [t, t]
                 payloads += [state_payloads(chunk, idx),
                              tf_payloads(t, np.round(chunk.quaternion[idx], LOG_DECIMALS["quaternion"]))]
-                if self.c_scene is not None:
+                if self.c_scene is not None and self.box is not None:  # /scene exists exactly when a box is given
                     while self._next_scene_ns <= t[-1]:
                         ts = max(self._next_scene_ns, int(t[0]))
                         cids.append(np.array([self.c_scene]))

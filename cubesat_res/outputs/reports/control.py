@@ -66,7 +66,7 @@ def passive_summary(result: PassiveResult) -> dict:
         "linear_design_damping_per_s": result.linear_design_damping_per_s,
         "duration_s": result.duration_s,
         "orbits": result.duration_s / result.coefficients.orbital_period_s,
-        "target": None if result.angle_target_rad is None else {
+        "target": None if result.angle_target_rad is None or result.rate_target_rad_s is None else {
             "angle_deg": rad_to_deg(result.angle_target_rad), "rate_deg_s": rad_to_deg(result.rate_target_rad_s)},
         "linear_angle_amplitude_deg": None if result.linear_angle_amplitude_rad is None
         else rad_to_deg(result.linear_angle_amplitude_rad),
@@ -82,6 +82,7 @@ def passive_summary(result: PassiveResult) -> dict:
     }
     if result.reduced_check is not None:
         r = result.reduced_check
+        assert result.angle_target_rad is not None and result.rate_target_rad_s is not None  # a design has a target
         out["reduced_check"] = {
             "damping_per_s": r.damping_per_s,
             "final_angle_amplitude_deg": rad_to_deg(r.final_angle_amplitude_rad),
@@ -252,7 +253,7 @@ REORIENT_TABLE_COLUMNS = ("method", "T [s]", "∫u² dt [N²m²s]", "max|u| [N m
 
 def reorient_comparison_rows(result: ReorientResult) -> list[tuple[str, ...]]:
     """Rows of the ``reorient`` comparison table (strings, edge units), columns :data:`REORIENT_TABLE_COLUMNS`."""
-    rows = []
+    rows: list[tuple[str, ...]] = []
     for k, r in result.methods.items():
         feas = "yes" if r.feasible else "NO (infeasible)"
         if r.converged is False:

@@ -39,7 +39,7 @@ def critical_records(result: CriticalResult, band_deg_s: tuple[float, float] | N
     ncurves = len(result.curves)
     for j, (h, c, rate) in enumerate(result.rows()):
         v = _deg(rate)
-        extra = {} if band_deg_s is None else {"in_spin_band": _in_band(v, band_deg_s)}
+        extra: dict[str, Any] = {} if band_deg_s is None else {"in_spin_band": _in_band(v, band_deg_s)}
         if edges is not None:
             lo, hi = edges[j % ncurves]
             a, b = _deg(float(lo[j // ncurves])), _deg(float(hi[j // ncurves]))
