@@ -622,3 +622,15 @@ def test_cubesat_bounds_are_inclusive_and_in_the_schema(tmp_path):
     assert s.satellite.length_m == 1.0 and s.satellite.mass_kg == 100
     props = scenario_json_schema()["$defs"]["Satellite"]["properties"]
     assert "at most 1" in props["length_m"]["description"] and "at most 100" in props["mass_kg"]["description"]
+
+
+def test_an_activity_preset_keeps_the_density_scale_date_and_place():
+    # check --activity swaps the preset in; the scenario's density uncertainty multiplier must stay (it was reset to 1)
+    from cubesat_res.config.schema_environment import NrlmsisAtmosphere
+
+    atm = NrlmsisAtmosphere(model="nrlmsis", f107=150.0, f107a=150.0, ap=4.0, density_scale=2.0,
+                            latitude_deg=51.7, longitude_deg=39.2)
+    high = atm.with_activity("high")
+    assert high.activity == "high" and high.f107 is None
+    assert high.density_scale == 2.0
+    assert (high.date, high.latitude_deg, high.longitude_deg) == (atm.date, 51.7, 39.2)
