@@ -2,7 +2,6 @@
 
 from collections.abc import Mapping
 
-
 #: Exit code of an internal error (a bug, not bad input and not a verdict): EX_SOFTWARE of sysexits.h.
 EXIT_INTERNAL = 70
 

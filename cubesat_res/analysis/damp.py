@@ -7,7 +7,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from cubesat_res.analysis.detumble import analyse_bdot
 from cubesat_res.analysis.passive_design import analyse_passive

@@ -8,7 +8,8 @@ distribution, in the unit of that field; a path that names no numeric field is r
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Callable, Literal
+from collections.abc import Callable
+from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, Field, field_validator, model_validator
 
@@ -93,7 +94,9 @@ DISTRIBUTION_KINDS = ("uniform", "normal", "truncnormal", "lognormal", "choice")
 def numeric_field_exists(path: str) -> bool:
     """Whether a dotted path (``initial_state.rates_deg_s.x``, ``satellite.components.0.mass_kg``)
     names a numeric field of the scenario schema (a field of any member of a tagged union counts)."""
-    from cubesat_res.config.schema_scenario import Scenario  # the whole schema (imports this module)
+    from cubesat_res.config.schema_scenario import (
+        Scenario,  # the whole schema (imports this module)
+    )
 
     annotations: list[Any] = [Scenario]
     for part in path.split("."):

@@ -98,9 +98,9 @@ class NrlmsisAtmosphere(_Atmosphere):
 
     def with_activity(self, level: str) -> "NrlmsisAtmosphere":
         """The same date and place with the ``level`` preset."""
-        return NrlmsisAtmosphere.model_validate(dict(model="nrlmsis", activity=level, date=self.date,
-                                                     latitude_deg=self.latitude_deg, longitude_deg=self.longitude_deg,
-                                                     density_scale=self.density_scale))
+        return NrlmsisAtmosphere.model_validate({"model": "nrlmsis", "activity": level, "date": self.date,
+                                                 "latitude_deg": self.latitude_deg, "longitude_deg": self.longitude_deg,
+                                                 "density_scale": self.density_scale})
 
     def model_kwargs(self) -> dict[str, Any]:
         t = self.date.replace(tzinfo=None) if self.date.tzinfo is None else self.date.astimezone(_dt.timezone.utc).replace(tzinfo=None)

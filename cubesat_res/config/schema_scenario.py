@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from datetime import datetime, timezone
-from typing import Any, Callable, Literal
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
@@ -13,8 +14,8 @@ from cubesat_res.config.schema_control import Control, ControlNone
 from cubesat_res.config.schema_ensemble import Atlas, Dispersions, MonteCarlo
 from cubesat_res.config.schema_environment import Environment
 from cubesat_res.config.schema_satellite import Satellite, Vector3
-from cubesat_res.units import deg_to_rad
 from cubesat_res.errors import ScenarioError
+from cubesat_res.units import deg_to_rad
 
 
 class Orbit(_Model):
