@@ -1,5 +1,6 @@
 """Domain errors. The CLI maps each to an exit code; nothing else catches them."""
 
+from collections.abc import Mapping
 
 #: Exit code of an internal error (a bug, not bad input and not a verdict): EX_SOFTWARE of sysexits.h.
 EXIT_INTERNAL = 70

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from datetime import datetime, timezone
 from typing import Any, Literal
 
@@ -16,6 +17,7 @@ from cubesat_res.config.schema_satellite import Satellite, Vector3
 from cubesat_res import defaults
 from cubesat_res.units import deg_to_rad
 from cubesat_res.errors import ScenarioError
+from cubesat_res.units import deg_to_rad
 
 
 class Orbit(_Model):
@@ -96,7 +98,7 @@ class Simulation(_Model):
         return self
 
 
-def _range(name: str, lo_min: float | None = None):
+def _range(name: str, lo_min: float | None = None) -> Callable[[tuple[float, float]], tuple[float, float]]:
     def check(v: tuple[float, float]) -> tuple[float, float]:
         lo, hi = v
         if lo > hi:
