@@ -66,5 +66,6 @@ nav:
   - Operations: operations.md
   - CI recipes: ci.md
   - Python API: api.md
+  - A notebook session: notebook.md
   - Benchmarks: benchmarks.md
   - Architecture: architecture.md
