@@ -223,10 +223,53 @@ def locking_tolerance(ratio_sigma: float, floor: float, max_sigma: float) -> flo
     return max(float(floor), 2.0 * ratio_sigma)
 
 
+_CANDIDATES: dict = {}
+
+
 def _nearest(ratio: float, precession: str):
-    cands = res.ratios_for(precession)
-    best = min(cands, key=lambda r: abs(r.value - ratio))
+    """The ratio of the table for ``precession`` nearest to ``ratio`` (the first of equals)."""
+    cands = _CANDIDATES.get(precession)
+    if cands is None:
+        cands = _CANDIDATES[precession] = tuple((r.value, r) for r in res.ratios_for(precession))
+    best, dist = None, math.inf
+    for value, r in cands:
+        d = abs(value - ratio)
+        if d < dist:
+            best, dist = r, d
     return best
+
+
+def window_stats(t_start_s: float, t_end_s: float, altitude_m: float, precession: str, lambda_rad_s: float,
+                 omega_rad_s: float, ratio_sigma: float, omega_x_rad_s: float, alpha_max_rad: float,
+                 alpha_min_rad: float, alpha_growth_rad: float, sat: SatelliteParams, density_kg_m3: float, *,
+                 ratio_tol: float = 0.03, max_sigma: float = 0.1, ix_bar: float | None = None,
+                 causes: frozenset | None = None, omega_a_rad_s: float | None = None) -> WindowStats:
+    """A window's :class:`WindowStats` from its measurements: λ/ω, the locking tolerance, the nearest ratio of
+    the table for ``precession``, its critical rate at the window's altitude (P eq. (29), ``density_kg_m3``
+    the density there) and whether λ/ω is locked to it (module docstring). ``ix_bar`` and ``causes``
+    (:func:`cubesat_res.models.resonance.design_causes`) default to the design's, ``omega_a_rad_s`` to ω_a at the
+    window's altitude and density (P eq. (27))."""
+    ix_bar = res.relative_axial_inertia(sat) if ix_bar is None else ix_bar
+    causes = res.design_causes(sat) if causes is None else causes
+    om = omega_rad_s
+    ratio = lambda_rad_s / om if om > 0 else float("nan")
+    tol = locking_tolerance(ratio_sigma, ratio_tol, max_sigma)
+    matched, excitable = None, None
+    if math.isfinite(ratio):
+        near = _nearest(ratio, precession)
+        label, value = near.label, near.value
+        om_a = float(res.omega_a_rad_s(altitude_m, density_kg_m3, sat)) if omega_a_rad_s is None else omega_a_rad_s
+        crit = float(res.critical_rate_rad_s(value, precession, om_a, ix_bar))
+        if abs(ratio - value) <= tol:  # False for NaN (unresolved)
+            matched, excitable = label, res.is_excitable(near, causes)
+    else:
+        label, value, crit = "", float("nan"), float("nan")
+    return WindowStats(
+        t_start_s=t_start_s, t_end_s=t_end_s, altitude_m=altitude_m, precession=precession, lambda_rad_s=lambda_rad_s,
+        omega_rad_s=om, ratio=ratio, nearest_label=label, nearest_value=value, critical_rate_rad_s=crit,
+        omega_x_rad_s=omega_x_rad_s, alpha_max_rad=alpha_max_rad, alpha_min_rad=alpha_min_rad,
+        alpha_growth_rad=alpha_growth_rad, ratio_sigma=ratio_sigma, ratio_tol=tol, matched_label=matched,
+        excitable=excitable)
 
 
 def detect_resonances(t_s, alpha_rad, phi_rad, altitude_m, omega_rel_rad_s, precession, sat: SatelliteParams,
@@ -285,29 +328,11 @@ def detect_resonances(t_s, alpha_rad, phi_rad, altitude_m, omega_rel_rad_s, prec
             prec = "direct" if np.count_nonzero(prec_w == "direct") * 2 > prec_w.size else "reverse"
             ph = np.unwrap(np.ascontiguousarray(phi_rad[m], dtype=float))
             idx, tc = _upward_crossings(tw, aw)
-            lam = _slope(tw, ph)
-            om = _frequency(tc)
-            ratio = lam / om if om > 0 else float("nan")
-            sigma = _ratio_sigma(tw, tc, ph)
-            tol = locking_tolerance(sigma, ratio_tol, max_sigma)
-            matched, excitable = None, None
-            if math.isfinite(ratio):
-                near = _nearest(ratio, prec)
-                label, value = near.label, near.value
-                rho = float(np.asarray(density_fn(np.array([alt])), dtype=float).ravel()[0])
-                om_a = float(res.omega_a_rad_s(alt, rho, sat))
-                crit = float(res.critical_rate_rad_s(value, prec, om_a, ix_bar))
-                if abs(ratio - value) <= tol:  # False for NaN (unresolved)
-                    matched, excitable = label, res.is_excitable(near, present)
-            else:
-                label, value, crit = "", float("nan"), float("nan")
-            windows.append(WindowStats(
-                t_start_s=float(a), t_end_s=float(b), altitude_m=alt, precession=prec, lambda_rad_s=lam,
-                omega_rad_s=om, ratio=ratio, nearest_label=label, nearest_value=value,
-                critical_rate_rad_s=crit, omega_x_rad_s=float(np.mean(np.ascontiguousarray(omega_rel_rad_s[m, 0]))),
-                alpha_max_rad=float(np.max(aw)), alpha_min_rad=float(np.min(aw)),
-                alpha_growth_rad=_growth(tw, aw, idx, tc), ratio_sigma=sigma, ratio_tol=tol,
-                matched_label=matched, excitable=excitable))
+            windows.append(window_stats(
+                float(a), float(b), alt, prec, _slope(tw, ph), _frequency(tc), _ratio_sigma(tw, tc, ph),
+                float(np.mean(np.ascontiguousarray(omega_rel_rad_s[m, 0]))), float(np.max(aw)), float(np.min(aw)),
+                _growth(tw, aw, idx, tc), sat, float(np.asarray(density_fn(np.array([alt])), dtype=float).ravel()[0]),
+                ratio_tol=ratio_tol, max_sigma=max_sigma, ix_bar=ix_bar, causes=present))
     initial = first_period_alpha_max(t, alpha_rad, windows, window_s)
     return Detection(window_s=float(window_s), windows=tuple(windows),
                      events=tuple(_flag(windows, ratio_tol, growth_threshold_rad, initial)))

@@ -1,25 +1,29 @@
 """Resonance detection fed chunk by chunk, with memory bounded by one analysis window.
 
-The measurements per window are those of :func:`cubesat_res.analysis.detect.detect_resonances`
-(it is called on each window's samples, so λ, ω, λ/ω, the critical rate and α max/min are the
-same numbers), and the flagging rule is the detector's own :class:`~cubesat_res.analysis.detect.IncrementalFlagger`
-(Barinova et al. 2021, §2: λ/ω locked to a ratio of the table while α max rises
-``growth_threshold_rad`` above the record before the run), applied window by window: a window's ``resonance`` flag is known when the window ends (causal), and
-the events equal the batch detector's (tested).
+The measurements per window are those of :func:`cubesat_res.analysis.detect.detect_resonances`, made by
+the compiled :func:`cubesat_res.analysis.reduce_kernels.window_measures_nb` for all the windows a block
+completes in one call (the same numbers: the kernel repeats the reference operation for operation, tested),
+and :func:`~cubesat_res.analysis.detect.window_stats` turns them into λ/ω, the nearest ratio and its critical
+rate. The flagging rule is the detector's own :class:`~cubesat_res.analysis.detect.IncrementalFlagger`
+(Barinova et al. 2021, §2: λ/ω locked to a ratio of the table while α max rises ``growth_threshold_rad``
+above the record before the run), applied window by window: a window's ``resonance`` flag is known when the
+window ends (causal), and the events equal the batch detector's (tested).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from typing import Optional
 
 import numpy as np
 
-from cubesat_res.analysis.detect import Detection, IncrementalFlagger, WindowStats, detect_resonances
+from cubesat_res.analysis import reduce_kernels as rk
+from cubesat_res.analysis.detect import Detection, IncrementalFlagger, WindowStats, window_stats
+from cubesat_res.models import resonance as res
 
-#: Per-sample fields a window keeps (``axis`` = long body axis in trajectory axes, for the hodograph).
-_FIELDS = ("t", "alpha", "phi", "altitude", "omega_rel", "precession", "axis")
+#: Per-sample fields a window keeps: t [s], α, φ [rad], altitude [m], ω_rel,x [rad/s], direct precession
+#: (bool), and ``axis`` (long body axis in trajectory axes, for the hodograph; optional).
+_FIELDS = ("t", "alpha", "phi", "altitude", "omega_x", "direct", "axis")
 
 
 class StreamingDetector:
@@ -27,7 +31,7 @@ class StreamingDetector:
 
     Feed :meth:`feed` with blocks of samples in time order; it returns the windows completed by the
     block as ``(WindowStats, resonance_flag)``. Keeps the samples of the current window only (and,
-    for the hodograph, those of the first and of the widest-amplitude window).
+    when the blocks carry ``axis``, for the hodograph those of the first and of the widest-amplitude window).
 
     Parameters
     ----------
@@ -39,9 +43,10 @@ class StreamingDetector:
     """
 
     def __init__(self, sat, density_fn, window_s: float, *, ratio_tol: float = 0.03,
-                 growth_threshold_rad: float = math.radians(3.0)):
+                 growth_threshold_rad: float = math.radians(3.0), max_sigma: float = 0.1):
         self.sat, self.density_fn, self.window_s = sat, density_fn, float(window_s)
-        self.ratio_tol, self.threshold = ratio_tol, growth_threshold_rad
+        self.ratio_tol, self.threshold, self.max_sigma = ratio_tol, growth_threshold_rad, max_sigma
+        self._ix_bar, self._causes = res.relative_axial_inertia(sat), res.design_causes(sat)
         self.windows: list[WindowStats] = []
         self.flags: list[bool] = []
         self.first_window: Optional[tuple[WindowStats, np.ndarray]] = None  # (stats, axis samples)
@@ -57,17 +62,19 @@ class StreamingDetector:
 
     # -- sample buffer --------------------------------------------------------------------
     def _append(self, block: dict) -> None:
+        new = {k: np.asarray(block[k]) for k in _FIELDS if block.get(k) is not None}
         if self._buf is None:
-            self._buf = {k: np.asarray(block[k]) for k in _FIELDS}
+            self._buf = new
         else:
-            self._buf = {k: np.concatenate([self._buf[k], np.asarray(block[k])]) for k in _FIELDS}
+            self._buf = {k: np.concatenate([self._buf[k], new[k]]) for k in self._buf}
 
     def _bounds(self, k: int) -> tuple[float, float]:
         return self._t0 + k * self.window_s, self._t0 + (k + 1) * self.window_s
 
     def feed(self, block: dict) -> list[tuple[WindowStats, bool]]:
-        """Add samples (dict of arrays: t [s], alpha, phi [rad], altitude [m], omega_rel (n,3) [rad/s],
-        precession (str), axis (n,3)); returns the windows completed so far as (stats, flag)."""
+        """Add samples (dict of arrays: t [s], alpha, phi [rad], altitude [m], omega_x [rad/s] (ω_rel,x),
+        direct (bool: direct precession), optionally axis (n,3)); returns the windows completed so far as
+        (stats, flag)."""
         t = np.asarray(block["t"], dtype=float)
         if t.size == 0:
             return []
@@ -78,9 +85,11 @@ class StreamingDetector:
             self._prefix["t"].append(t)
             self._prefix["alpha"].append(np.asarray(block["alpha"], dtype=float))
         self._append(block)
-        done = []
-        while self._buf["t"][-1] > self._bounds(self._k)[1]:
-            done.extend(self._close_window())
+        last = float(self._buf["t"][-1])
+        k_end = self._k
+        while last > self._bounds(k_end)[1]:
+            k_end += 1
+        done = self._close_windows(k_end)
         done.extend(self._settle_initial(final=False))
         return done
 
@@ -89,42 +98,55 @@ class StreamingDetector:
         done = []
         if self._t0 is not None:
             n_win = int(math.floor((self._t_last - self._t0) / self.window_s + 1e-9))
-            while self._k < n_win:
-                done.extend(self._close_window())
+            done.extend(self._close_windows(max(n_win, self._k)))
         done.extend(self._settle_initial(final=True))
         events = self._flagger.finish() if self._flagger is not None else ()
         return done, Detection(window_s=self.window_s, windows=tuple(self.windows), events=tuple(events))
 
     # -- windows --------------------------------------------------------------------------
-    def _close_window(self) -> list[tuple[WindowStats, bool]]:
-        a, b = self._bounds(self._k)
+    def _close_windows(self, k_end: int) -> list[tuple[WindowStats, bool]]:
+        """Measure windows ``self._k … k_end − 1`` (one kernel call) and keep the samples of the next."""
+        if k_end <= self._k:
+            return []
         buf = self._buf
         t = buf["t"]
-        # t increases: the window's samples and those kept for the next windows are slices
-        m = slice(int(np.searchsorted(t, a, side="left")), int(np.searchsorted(t, b, side="right")))
-        self._k += 1
-        keep = slice(int(np.searchsorted(t, self._bounds(self._k)[0], side="left")), None)
-        stats = None
-        if m.stop - m.start >= 10:
-            tw = t[m]
-            span = float(tw[-1] - tw[0]) * (1.0 + 1e-12)
-            det = detect_resonances(tw, buf["alpha"][m], buf["phi"][m], buf["altitude"][m], buf["omega_rel"][m],
-                                    buf["precession"][m], self.sat, self.density_fn, span,
-                                    ratio_tol=self.ratio_tol, growth_threshold_rad=self.threshold)
-            if det.windows:
-                stats = dataclasses.replace(det.windows[0], t_start_s=float(a), t_end_s=float(b))
-                axis = buf["axis"][m].copy()
+        ks = range(self._k, k_end)
+        bounds = [self._bounds(k) for k in ks]
+        lo = np.searchsorted(t, [a for a, _ in bounds], side="left").astype(np.int64)
+        hi = np.searchsorted(t, [b for _, b in bounds], side="right").astype(np.int64)
+        self._k = k_end
+        keep = int(np.searchsorted(t, self._bounds(self._k)[0], side="left"))
+        full = hi - lo >= 10
+        sel = np.flatnonzero(full)
+        meas = rk.window_measures_nb(t, buf["alpha"], buf["phi"], buf["altitude"], buf["omega_x"], buf["direct"],
+                                     lo[sel], hi[sel]) if sel.size else np.empty((0, rk.N_MEASURES))
+        alts = np.ascontiguousarray(meas[:, rk.W_ALT])
+        rho = np.asarray(self.density_fn(alts), dtype=float).ravel() if sel.size else ()
+        om_a = np.asarray(res.omega_a_rad_s(alts, rho, self.sat), dtype=float).ravel() if sel.size else ()
+        axis = buf.get("axis")
+        new = []
+        for j, i in enumerate(sel):
+            m = meas[j]
+            a, b = bounds[i]
+            stats = window_stats(
+                float(a), float(b), float(m[rk.W_ALT]), "direct" if m[rk.W_NDIRECT] * 2 > m[rk.W_N] else "reverse",
+                float(m[rk.W_LAMBDA]), float(m[rk.W_OMEGA]), math.hypot(m[rk.W_SIGMA_LAMBDA], m[rk.W_SIGMA_OMEGA]),
+                float(m[rk.W_OMX]),
+                float(m[rk.W_AMAX]), float(m[rk.W_AMIN]), float(m[rk.W_GROWTH]), self.sat, float(rho[j]),
+                ratio_tol=self.ratio_tol, max_sigma=self.max_sigma, ix_bar=self._ix_bar, causes=self._causes,
+                omega_a_rad_s=float(om_a[j]))
+            if axis is not None:
+                ax = axis[lo[i]:hi[i]].copy()
                 if self.first_window is None:
-                    self.first_window = (stats, axis)
+                    self.first_window = (stats, ax)
                 wid = stats.alpha_max_rad - stats.alpha_min_rad
                 if self.widest_window is None or wid > (self.widest_window[0].alpha_max_rad
                                                         - self.widest_window[0].alpha_min_rad):
-                    self.widest_window = (stats, axis)
-        self._buf = {k: v[keep] for k, v in buf.items()}
-        if stats is None:
-            return []
-        self.windows.append(stats)
-        self._pending.append(stats)
+                    self.widest_window = (stats, ax)
+            new.append(stats)
+        self._buf = {k: v[keep:] for k, v in buf.items()}
+        self.windows.extend(new)
+        self._pending.extend(new)
         return self._flush_pending()
 
     def _settle_initial(self, final: bool) -> list[tuple[WindowStats, bool]]:

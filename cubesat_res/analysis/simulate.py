@@ -318,9 +318,35 @@ def derive_outputs(t_s, y, sat: SatelliteParams, q_prev=None):
                 precession=prec, quaternion_norm_drift=float(np.max(np.abs(norm - 1.0))) if norm.size else 0.0)
 
 
+def derive_block(y, sat: SatelliteParams, q_prev=None, *, full: bool = True) -> dict:
+    """:func:`derive_outputs` by the compiled kernel (:func:`cubesat_res.analysis.reduce_kernels.derive_block_nb`,
+    the same numbers, tested), plus ``direct`` (G > R, bool). ``full`` False: only what a reduced run needs —
+    α, φ, ω_rel, R, ``direct``, the drift and G of the first sample only (no quaternion, DCM row, ψ or
+    precession strings)."""
+    from cubesat_res.analysis.reduce_kernels import derive_block_nb
+
+    y = np.ascontiguousarray(y, dtype=float)
+    n = y.shape[0]
+    q = np.empty((n, 4)) if full else np.empty((0, 4))
+    axis = np.empty((n, 3)) if full else np.empty((0, 3))
+    psi = np.empty(n) if full else np.empty(0)
+    alpha, phi, r, g = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    w_rel = np.empty((n, 3))
+    direct = np.empty(n, dtype=np.bool_)
+    has_prev = q_prev is not None
+    drift = derive_block_nb(y, res.relative_axial_inertia(sat), np.asarray(q_prev if has_prev else np.zeros(4), float),
+                            has_prev, full, q, axis, psi, alpha, phi, w_rel, r, g, direct)
+    out = dict(alpha=alpha, phi=phi, omega_body=y[:, 4:7], omega_rel=w_rel, R=r, G=g if full else g[:1], direct=direct,
+               quaternion_norm_drift=float(drift) if n else 0.0)
+    if full:
+        out.update(quaternion=q, long_axis=axis, psi=psi, precession=np.where(direct, "direct", "reverse"))
+    return out
+
+
 def _chunk(t_s, y, d) -> StateChunk:
+    axis = d["long_axis"] if "long_axis" in d else np.ascontiguousarray(d["dcm"][:, 0, :])
     return StateChunk(t_s=t_s, altitude_m=y[:, dyn.IDX_ALT].copy(), u_rad=y[:, dyn.IDX_U].copy(),
-                      quaternion=d["quaternion"], long_axis=np.ascontiguousarray(d["dcm"][:, 0, :]),
+                      quaternion=d["quaternion"], long_axis=axis,
                       omega_body_rad_s=d["omega_body"].copy(), omega_rel_rad_s=d["omega_rel"], alpha_rad=d["alpha"],
                       psi_rad=d["psi"], phi_rad=d["phi"], r_rad_s=d["R"], g_rad_s=d["G"], precession=d["precession"])
 
@@ -332,14 +358,14 @@ def state_chunk(t_s, y, sat: SatelliteParams, q_prev=None) -> StateChunk:
     return _chunk(t, y, derive_outputs(t, y, sat, q_prev))
 
 
-def _window_s(setup: SimulationSetup, first: StateChunk) -> float:
+def _window_s(setup: SimulationSetup, r0_rad_s: float, g0_rad_s: float) -> float:
     """The analysis window: ``simulation.window_s`` or 6 attack-angle periods at the start (P eq. (28))."""
     if setup.window_s is not None:
         return setup.window_s
     h0 = float(setup.y0[dyn.IDX_ALT])
     rho0 = float(np.asarray(setup.density_fn(np.array([h0])), dtype=float).ravel()[0])
     om_a = float(res.omega_a_rad_s(h0, rho0, setup.sat))
-    _, om = res.lambda_omega(float(first.r_rad_s[0]), float(first.g_rad_s[0]), om_a,
+    _, om = res.lambda_omega(float(r0_rad_s), float(g0_rad_s), om_a,
                              res.relative_axial_inertia(setup.sat))
     return default_window_s(float(om), setup.output_step_s)
 
@@ -389,23 +415,27 @@ class _Accumulator:
             self.consumer_wall_s += time.perf_counter() - wall0
 
     def _take(self, t_s, y) -> None:
-        d = derive_outputs(t_s, y, self.setup.sat, self.q_last)
-        c = _chunk(t_s, y, d)
+        full = self.with_series or self.history is not None or self.on_block is not None
+        d = derive_block(y, self.setup.sat, self.q_last, full=full)
+        c = _chunk(t_s, y, d) if full else None
+        alpha, alt = d["alpha"], y[:, dyn.IDX_ALT]
         if self.detector is None:
-            self.detector = StreamingDetector(self.setup.sat, self.setup.density_fn, _window_s(self.setup, c))
-            self.h_first = float(c.altitude_m[0])
-            self.prec_first = str(c.precession[0])
-        self.q_last = c.quaternion[-1].copy()
-        self.n += c.size
-        self.alpha_max = max(self.alpha_max, float(np.max(c.alpha_rad)))
+            self.detector = StreamingDetector(self.setup.sat, self.setup.density_fn,
+                                              _window_s(self.setup, d["R"][0], d["G"][0]))
+            self.h_first = float(alt[0])
+            self.prec_first = "direct" if d["direct"][0] else "reverse"
+        if full:
+            self.q_last = c.quaternion[-1].copy()
+        self.n += t_s.size
+        self.alpha_max = max(self.alpha_max, float(np.max(alpha)))
         if self.alpha_limit is not None and math.isnan(self.t_exceed):
-            over = np.flatnonzero(c.alpha_rad > self.alpha_limit)
+            over = np.flatnonzero(alpha > self.alpha_limit)
             if over.size:
-                self.t_exceed = float(c.t_s[over[0]])
-        self.h_last = float(c.altitude_m[-1])
-        self.h_min = min(self.h_min, float(np.min(c.altitude_m)))
-        self.h_max = max(self.h_max, float(np.max(c.altitude_m)))
-        direct = c.precession == "direct"  # the values are "direct" | "reverse" (P eq. (6))
+                self.t_exceed = float(t_s[over[0]])
+        self.h_last = float(alt[-1])
+        self.h_min = min(self.h_min, float(np.min(alt)))
+        self.h_max = max(self.h_max, float(np.max(alt)))
+        direct = d["direct"]  # G > R (P eq. (6))
         if direct.any():
             self.precessions.add("direct")
         if not direct.all():
@@ -415,8 +445,9 @@ class _Accumulator:
             self._add_series(c)
         if self.history is not None:
             self.history.append(c)
-        done = self.detector.feed(dict(t=c.t_s, alpha=c.alpha_rad, phi=c.phi_rad, altitude=c.altitude_m,
-                                       omega_rel=c.omega_rel_rad_s, precession=c.precession, axis=c.long_axis))
+        done = self.detector.feed(dict(t=t_s, alpha=alpha, phi=d["phi"], altitude=np.ascontiguousarray(alt),
+                                       omega_x=np.ascontiguousarray(d["omega_rel"][:, 0]), direct=direct,
+                                       axis=c.long_axis if full else None))
         if self.on_block is not None:
             self.on_block(c, done)
 
