@@ -218,7 +218,7 @@ class _CpuSplit:
 
         self.cpu = {"integration": 0.0, "derived angles": 0.0, "detection": 0.0}
         self.saved = []
-        for owner, name, key in ((integrate, "_dop853_chunk", "integration"), (simulate, "derive_outputs", "derived angles"),
+        for owner, name, key in ((integrate, "_dop853_chunk", "integration"), (simulate, "derive_block", "derived angles"),
                                  (stream_detect.StreamingDetector, "feed", "detection"),
                                  (stream_detect.StreamingDetector, "finish", "detection")):
             fn = getattr(owner, name)

@@ -214,11 +214,11 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
 
 def cell_scenario(context: AtlasContext, task: CellTask, source: str = "cell"):
     """The validated scenario of one cell (the template with the cell's altitude and spin, no decay)."""
-    from cubesat_res.ensemble.sampling import apply_overrides
+    from cubesat_res.ensemble.sampling import overridden
     from cubesat_res.config import validate_scenario
 
-    return validate_scenario(apply_overrides(context.base, {_ALT_PATH: task.altitude_km,
-                                                            _SPIN_PATH: task.spin_deg_s}), source)
+    return validate_scenario(overridden(context.base, {_ALT_PATH: task.altitude_km,
+                                                       _SPIN_PATH: task.spin_deg_s}), source)
 
 
 def evaluate_cell(context: AtlasContext, task: CellTask) -> CellOutcome:

@@ -45,6 +45,7 @@ amplitude is flagged once at most. Per window the trend of the per-period maxima
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -227,16 +228,18 @@ _CANDIDATES: dict = {}
 
 
 def _nearest(ratio: float, precession: str):
-    """The ratio of the table for ``precession`` nearest to ``ratio`` (the first of equals)."""
+    """The ratio of the table for ``precession`` nearest to ``ratio`` (the lower of two at equal distance)."""
     cands = _CANDIDATES.get(precession)
     if cands is None:
-        cands = _CANDIDATES[precession] = tuple((r.value, r) for r in res.ratios_for(precession))
-    best, dist = None, math.inf
-    for value, r in cands:
-        d = abs(value - ratio)
-        if d < dist:
-            best, dist = r, d
-    return best
+        rs = tuple(sorted(res.ratios_for(precession), key=lambda r: r.value))
+        cands = _CANDIDATES[precession] = (tuple(r.value for r in rs), rs)
+    values, rs = cands
+    i = bisect.bisect_left(values, ratio)
+    if i == 0:
+        return rs[0]
+    if i == len(values) or abs(values[i - 1] - ratio) <= abs(values[i] - ratio):
+        return rs[i - 1]
+    return rs[i]
 
 
 def window_stats(t_start_s: float, t_end_s: float, altitude_m: float, precession: str, lambda_rad_s: float,

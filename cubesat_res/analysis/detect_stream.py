@@ -110,44 +110,43 @@ class StreamingDetector:
             return []
         buf = self._buf
         t = buf["t"]
-        ks = range(self._k, k_end)
-        bounds = [self._bounds(k) for k in ks]
-        lo = np.searchsorted(t, [a for a, _ in bounds], side="left").astype(np.int64)
-        hi = np.searchsorted(t, [b for _, b in bounds], side="right").astype(np.int64)
+        ks = np.arange(self._k, k_end)
+        starts = self._t0 + ks * self.window_s  # the same float operations as _bounds
+        ends = self._t0 + (ks + 1) * self.window_s
+        lo = np.searchsorted(t, starts, side="left").astype(np.int64)
+        hi = np.searchsorted(t, ends, side="right").astype(np.int64)
         self._k = k_end
         keep = int(np.searchsorted(t, self._bounds(self._k)[0], side="left"))
-        full = hi - lo >= 10
-        sel = np.flatnonzero(full)
-        meas = rk.window_measures_nb(t, buf["alpha"], buf["phi"], buf["altitude"], buf["omega_x"], buf["direct"],
-                                     lo[sel], hi[sel]) if sel.size else np.empty((0, rk.N_MEASURES))
-        alts = np.ascontiguousarray(meas[:, rk.W_ALT])
-        rho = np.asarray(self.density_fn(alts), dtype=float).ravel() if sel.size else ()
-        om_a = np.asarray(res.omega_a_rad_s(alts, rho, self.sat), dtype=float).ravel() if sel.size else ()
-        axis = buf.get("axis")
+        sel = np.flatnonzero(hi - lo >= 10)
         new = []
-        for j, i in enumerate(sel):
-            m = meas[j]
-            a, b = bounds[i]
-            stats = window_stats(
-                float(a), float(b), float(m[rk.W_ALT]), "direct" if m[rk.W_NDIRECT] * 2 > m[rk.W_N] else "reverse",
-                float(m[rk.W_LAMBDA]), float(m[rk.W_OMEGA]), math.hypot(m[rk.W_SIGMA_LAMBDA], m[rk.W_SIGMA_OMEGA]),
-                float(m[rk.W_OMX]),
-                float(m[rk.W_AMAX]), float(m[rk.W_AMIN]), float(m[rk.W_GROWTH]), self.sat, float(rho[j]),
-                ratio_tol=self.ratio_tol, max_sigma=self.max_sigma, ix_bar=self._ix_bar, causes=self._causes,
-                omega_a_rad_s=float(om_a[j]))
-            if axis is not None:
-                ax = axis[lo[i]:hi[i]].copy()
-                if self.first_window is None:
-                    self.first_window = (stats, ax)
-                wid = stats.alpha_max_rad - stats.alpha_min_rad
-                if self.widest_window is None or wid > (self.widest_window[0].alpha_max_rad
-                                                        - self.widest_window[0].alpha_min_rad):
-                    self.widest_window = (stats, ax)
-            new.append(stats)
+        if sel.size:
+            meas = rk.window_measures_nb(t, buf["alpha"], buf["phi"], buf["altitude"], buf["omega_x"],
+                                         buf["direct"], lo[sel], hi[sel])
+            alts = np.ascontiguousarray(meas[:, rk.W_ALT])
+            rho = np.asarray(self.density_fn(alts), dtype=float).ravel()
+            om_a = np.asarray(res.omega_a_rad_s(alts, rho, self.sat), dtype=float).ravel().tolist()
+            rho = rho.tolist()
+            axis = buf.get("axis")
+            for j, (i, m) in enumerate(zip(sel.tolist(), meas.tolist())):
+                stats = window_stats(
+                    float(starts[i]), float(ends[i]), m[rk.W_ALT], "direct" if m[rk.W_NDIRECT] * 2 > m[rk.W_N] else "reverse",
+                    m[rk.W_LAMBDA], m[rk.W_OMEGA], math.hypot(m[rk.W_SIGMA_LAMBDA], m[rk.W_SIGMA_OMEGA]), m[rk.W_OMX],
+                    m[rk.W_AMAX], m[rk.W_AMIN], m[rk.W_GROWTH], self.sat, rho[j], ratio_tol=self.ratio_tol,
+                    max_sigma=self.max_sigma, ix_bar=self._ix_bar, causes=self._causes, omega_a_rad_s=om_a[j])
+                if axis is not None:
+                    self._hodograph(stats, axis[lo[i]:hi[i]].copy())
+                new.append(stats)
         self._buf = {k: v[keep:] for k, v in buf.items()}
         self.windows.extend(new)
         self._pending.extend(new)
         return self._flush_pending()
+
+    def _hodograph(self, stats: WindowStats, axis: np.ndarray) -> None:
+        if self.first_window is None:
+            self.first_window = (stats, axis)
+        wid = stats.alpha_max_rad - stats.alpha_min_rad
+        if self.widest_window is None or wid > (self.widest_window[0].alpha_max_rad - self.widest_window[0].alpha_min_rad):
+            self.widest_window = (stats, axis)
 
     def _settle_initial(self, final: bool) -> list[tuple[WindowStats, bool]]:
         """α max of the first attack-angle period (the detector's initial record), once the data cover it."""

@@ -29,7 +29,7 @@ from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, p
 
 #: Simulated time per block of a sample [s]: the step sequence does not depend on it (the integrator
 #: never shortens a step to a block's end), only the per-block overhead of the derived angles does.
-SAMPLE_CHUNK_S = 20000.0
+SAMPLE_CHUNK_S = 86400.0
 
 #: α_max quantiles reported [-].
 ALPHA_QUANTILES = (0.05, 0.5, 0.95, 0.99)
@@ -243,7 +243,7 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
 
     wall0 = time.perf_counter()
     try:
-        sc = validate_scenario(sampling.apply_overrides(context.base, task.values), "sample")
+        sc = validate_scenario(sampling.overridden(context.base, task.values), "sample")
         result = run_setup(build_setup(sc, duration_s=context.duration_s), keep_history=False, reduced=True,
                            alpha_limit_rad=context.alpha_limit_rad, chunk_s=SAMPLE_CHUNK_S)
     except CubesatResError as exc:

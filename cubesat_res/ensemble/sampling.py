@@ -143,3 +143,23 @@ def apply_overrides(base: dict, values: dict[str, Any]) -> dict:
         else:
             node[parts[-1]] = value
     return data
+
+
+def overridden(base: dict, values: dict[str, Any]) -> dict:
+    """:func:`apply_overrides` copying only the mappings and lists along the dotted paths: the rest is shared
+    with ``base``, so the result is for reading (validation), not for editing. Equal to ``apply_overrides``."""
+    data = dict(base)
+    fresh = {id(data)}  # containers made here, safe to set into
+    for path, value in values.items():
+        node: Any = data
+        parts = path.split(".")
+        for part in parts[:-1]:
+            key: Any = int(part) if isinstance(node, list) else part
+            child = node[key] if isinstance(node, list) or key in node else {}
+            if id(child) not in fresh:
+                child = list(child) if isinstance(child, list) else dict(child)
+                fresh.add(id(child))
+                node[key] = child
+            node = child
+        node[int(parts[-1]) if isinstance(node, list) else parts[-1]] = value
+    return data
