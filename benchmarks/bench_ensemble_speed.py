@@ -13,7 +13,7 @@ built here with gcc (or $CC). Counts (RHS evaluations, rejected steps) are deter
 2. Accuracy: α over the first 5 000 s against an rtol 1e-12 reference (both paths).
 3. Per-sample cost of the dispersed SamSat-218D case (scenarios/montecarlo-samsat-218d.yaml with a
    transverse-rate dispersion on z as well), 1-day samples, decay on: CPU per sample-day against
-   the C day, split into integration and the rest (setup, derived angles, detection).
+   the C day, split into integration, derived angles, detection, validation and setup, and the rest.
 4. Same answers: the same samples with kinks integrated across (the former path) and at rtol 1e-11;
    α max differences against the spread of the tolerance, and P(α > limit) of each.
 5. Scaling: 2 workers against 1 (wall, start-up included and removed), against the two-process
@@ -209,18 +209,23 @@ class _Counting:
 
 
 class _CpuSplit:
-    """CPU time spent in the compiled loop, the derived angles and the detector (functions wrapped)."""
+    """CPU time spent in the compiled loop, the derived angles, the detector and the sample's validation and
+    setup (functions wrapped)."""
 
     def __enter__(self):
         from cubesat_res.analysis import simulate
         from cubesat_res.numerics import integrate
         from cubesat_res.analysis import detect_stream as stream_detect
 
-        self.cpu = {"integration": 0.0, "derived angles": 0.0, "detection": 0.0}
+        from cubesat_res import config
+
+        self.cpu = {"integration": 0.0, "derived angles": 0.0, "detection": 0.0, "validation and setup": 0.0}
         self.saved = []
         for owner, name, key in ((integrate, "_dop853_chunk", "integration"), (simulate, "derive_block", "derived angles"),
                                  (stream_detect.StreamingDetector, "feed", "detection"),
-                                 (stream_detect.StreamingDetector, "finish", "detection")):
+                                 (stream_detect.StreamingDetector, "finish", "detection"),
+                                 (config, "validate_scenario", "validation and setup"),
+                                 (simulate, "build_setup", "validation and setup")):
             fn = getattr(owner, name)
             self.saved.append((owner, name, fn))
             setattr(owner, name, self._timed(fn, key))
@@ -264,7 +269,7 @@ def per_sample(plan, cday, c_day_cpu, locate=True):
     print(f"[3] dispersed SamSat-218D, {plan.samples} one-day samples, kinks {'located' if locate else 'crossed'}: "
           f"CPU {per * 1e3:.1f} ms per sample-day = {per / c_ref:.2f}x the C day (median of {len(c_cpu)} C days "
           f"{c_ref * 1e3:.1f} ms) = {1 / per:.1f} sample-days/s/core")
-    print(f"    per sample-day: {parts}, the rest (validation, setup, reductions) {rest * 1e3:.1f} ms; "
+    print(f"    per sample-day: {parts}, the rest (the integrator's Python side, reductions) {rest * 1e3:.1f} ms; "
           f"integration alone {split.cpu['integration'] / days / c_ref:.2f}x the C day; "
           f"{cnt.n_rhs / days / 1e3:.1f} k RHS per sample-day, {cnt.n_rej / max(cnt.n_trial, 1):.1%} rejected")
     return outs

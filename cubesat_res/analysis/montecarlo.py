@@ -28,8 +28,10 @@ from cubesat_res.ensemble.statistics import quartile_rates, spearman_rho, value_
 from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
 
 #: Simulated time per block of a sample [s]: the step sequence does not depend on it (the integrator
-#: never shortens a step to a block's end), only the per-block overhead of the derived angles does.
-SAMPLE_CHUNK_S = 86400.0
+#: never shortens a step to a block's end), nor do the detector's windows; only the per-block overheads do
+#: (fewer blocks: fewer Python calls; a block of ~8 600 output rows stays below the size where each
+#: allocation is a fresh mapping whose pages fault in, ~1 ms per 17 000 rows).
+SAMPLE_CHUNK_S = 43200.0
 
 #: α_max quantiles reported [-].
 ALPHA_QUANTILES = (0.05, 0.5, 0.95, 0.99)

@@ -96,7 +96,7 @@ def test_streaming_detector_equals_the_batch_reference_on_paper_cases(name):
 
 def test_reduced_ensemble_samples_equal_the_reference_path(tmp_path):
     """Dispersed SamSat-218D samples (partly tumbling, both precession types): the reduced run a montecarlo
-    sample makes (one block per day, no history, the precession type decided from B) against the kept history through the numpy reference."""
+    sample makes (blocks of half a day, no history, the precession type decided from B) against the kept history through the numpy reference."""
     from cubesat_res.analysis.montecarlo import SAMPLE_CHUNK_S, plan_montecarlo
 
     text = (ROOT / "scenarios" / "montecarlo-samsat-218d.yaml").read_text().replace(
