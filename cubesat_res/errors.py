@@ -1,6 +1,9 @@
 """Domain errors. The CLI maps each to an exit code; nothing else catches them."""
 
-from collections.abc import Mapping
+import os
+from collections.abc import Callable, Mapping
+from types import TracebackType
+from typing import Any, Literal
 
 #: Exit code of an internal error (a bug, not bad input and not a verdict): EX_SOFTWARE of sysexits.h.
 EXIT_INTERNAL = 70
@@ -38,11 +41,11 @@ class CubesatResError(Exception):
         self.allowed = allowed
         super().__init__(message)
 
-    def text(self, names=None) -> str:  # noqa: ARG002 - ParameterError spells parameters by ``names``
+    def text(self, names: Mapping[str, str] | None = None) -> str:  # noqa: ARG002 - ParameterError spells parameters by ``names``
         """The message alone (no source, no field)."""
         return self.message
 
-    def render(self, names=None, *, source: str | None = None) -> str:
+    def render(self, names: Mapping[str, str] | None = None, *, source: str | None = None) -> str:
         """The one line: ``source`` (default: the error's own; ``""`` for none), field and message joined by
         ``": "``; ``names`` spells the parameters of a :class:`ParameterError`."""
         where = source if source is not None else self.source
@@ -52,11 +55,11 @@ class CubesatResError(Exception):
     def __str__(self) -> str:
         return self.render()
 
-    def __reduce__(self):  # keep source, field and allowed across processes (ensemble workers)
+    def __reduce__(self) -> tuple[Callable[..., "CubesatResError"], tuple[Any, ...]]:  # keep source, field and allowed across processes (ensemble workers)
         return (_rebuild, (type(self), self.args, self.__dict__))
 
 
-def _rebuild(cls, args, state):
+def _rebuild(cls: type["CubesatResError"], args: tuple[Any, ...], state: dict[str, Any]) -> "CubesatResError":
     exc = cls.__new__(cls)
     Exception.__init__(exc, *args)
     exc.__dict__.update(state)
@@ -97,12 +100,12 @@ class ParameterError(ScenarioError):
         self.parameters = tuple(template.split(_MARK)[1::2])
         super().__init__(self.text({}), source=source, field=field, allowed=allowed)
 
-    def text(self, names=None) -> str:
+    def text(self, names: Mapping[str, str] | None = None) -> str:
         """The message with every parameter ``p`` spelled ``names.get(p, p)``."""
         return _spell(self.template, names or {})
 
 
-def _spell(text: str, names) -> str:
+def _spell(text: str, names: Mapping[str, str]) -> str:
     """``text`` with every parameter marked by :func:`param` spelled ``names.get(p, p)``."""
     parts = text.split(_MARK)
     return "".join(names.get(x, x) if i % 2 else x for i, x in enumerate(parts))
@@ -134,7 +137,7 @@ class InfeasibleError(AnalysisError):
 
 
 
-def attach_source(name: str, path) -> "_AttachSource":
+def attach_source(name: str, path: str | os.PathLike[str]) -> "_AttachSource":
     """A context in which a domain error about the scenario named ``name`` (``exc.source == name``) is
     re-attributed to its file ``path``: analyses know the scenario, the pipeline knows the file."""
     return _AttachSource(name, str(path))
@@ -144,10 +147,11 @@ class _AttachSource:
     def __init__(self, name: str, path: str):
         self.name, self.path = name, path
 
-    def __enter__(self):
+    def __enter__(self) -> "_AttachSource":
         return self
 
-    def __exit__(self, kind, exc, tb):
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> Literal[False]:
         if isinstance(exc, CubesatResError) and exc.source == self.name:
             exc.source = self.path
         return False
@@ -180,13 +184,13 @@ class Interrupted(KeyboardInterrupt):
         130 for Ctrl-C, 143 for SIGTERM (the signal that caused it).
     """
 
-    def __init__(self, partial=None, exit_code: int = 130):
+    def __init__(self, partial: Any = None, exit_code: int = 130):
         super().__init__()
         self.partial = partial
         self.exit_code = int(exit_code)
 
     @classmethod
-    def from_interrupt(cls, exc: BaseException, partial=None) -> "Interrupted":
+    def from_interrupt(cls, exc: BaseException, partial: Any = None) -> "Interrupted":
         """The :class:`Interrupted` for a caught ``KeyboardInterrupt`` ``exc`` (its exit code kept)."""
         return cls(partial, interrupt_exit_code(exc))
 
