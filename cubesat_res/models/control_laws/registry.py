@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, NamedTuple, Optional
 
+from cubesat_res.models.arrays import FloatArray
 from cubesat_res.models.control_laws.bdot import BdotParams, bdot_torque_nb
 from cubesat_res.models.control_laws.pitch import (BangBangParams, PitchTableParams, pitch_bang_bang_torque_nb,
                                                    pitch_table_torque_nb)
@@ -36,7 +37,7 @@ class ControlLaw:
     name: str
     law_id: int
     params: type
-    torque_nb: Optional[Callable]
+    torque_nb: Optional[Callable[..., tuple[float, float, float]]]
 
 
 #: Integer ids (``p[P_CONTROL_LAW]``); 0 is no control.
@@ -58,7 +59,8 @@ CONTROL_LAWS = {law.name: law.law_id for law in LAWS}
 
 
 @njit(cache=True)
-def control_torque_nb(law, t, y, cp, r, wrx, wry, wrz, omega0):
+def control_torque_nb(law: int, t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float,
+                      wrz: float, omega0: float) -> tuple[float, float, float]:
     """Control torque in body axes [N m] of the law with id ``law`` (the control seam; :data:`LAWS`).
 
     Parameters
