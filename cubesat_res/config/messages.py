@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ValidationError
 
 from cubesat_res.config.fields import model_candidates as _model_candidates
+
+if TYPE_CHECKING:
+    from cubesat_res.errors import ScenarioError
 
 
 def _one_line(text: str) -> str:
@@ -93,7 +96,7 @@ def _format_validation_error(path: Path, exc: ValidationError, data: Any = None)
     return str(validation_error(path, exc, data))
 
 
-def validation_error(path: Path, exc: ValidationError, data: Any = None):
+def validation_error(path: Path, exc: ValidationError, data: Any = None) -> ScenarioError:
     """The first error of ``exc`` as a :class:`~cubesat_res.errors.ScenarioError`: ``source`` the file,
     ``field`` the dotted path (None when a cross-field check names its own), ``allowed`` the keys of an
     unknown key's section."""
