@@ -139,6 +139,7 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
     from cubesat_res.models import dynamics
     from cubesat_res.models.frames import body_to_traj_nb
     from cubesat_res.models.control_laws.bdot import bdot_dipole_nb, bdot_params
+    from cubesat_res.models.control_laws.registry import CONTROL_LAWS
 
     incl = orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
     raan = float(getattr(orbit, "raan_rad", 0.0)) if raan_rad is None else float(raan_rad)
@@ -167,7 +168,7 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
     cp = p[dynamics.P_CONTROL:].copy()
     if not use_compiled:
         p = p.copy()
-        p[dynamics.P_CONTROL_LAW] = dynamics.CONTROL_LAWS["none"]
+        p[dynamics.P_CONTROL_LAW] = CONTROL_LAWS["none"]
     from cubesat_res.analysis.simulate import check_spatial_alpha
 
     check_spatial_alpha(initial_state)
