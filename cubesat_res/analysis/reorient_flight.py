@@ -32,6 +32,7 @@ from cubesat_res.analysis.reorient_plan import MethodResult, ReorientProblem, Re
 from cubesat_res.errors import ScenarioError
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models.control_laws import pitch as pc
+from cubesat_res.models.control_laws.registry import CONTROL_LAWS
 from cubesat_res.models import reorient as rm
 
 if TYPE_CHECKING:
@@ -269,7 +270,7 @@ def fly_method(setup: SpatialSetup, p: ReorientProblem, r: MethodResult, *, spin
     zd = b[:, 1, 2] * w[:, 2] - b[:, 2, 2] * w[:, 1]
     rate = (z_ * xd - x_ * zd) / np.maximum(x_ * x_ + z_ * z_, 1e-300)
     tilt = np.arcsin(np.clip(b[:, 0, 1], -1.0, 1.0))
-    torque = _control_torque(dyn.CONTROL_LAWS[law], t, y, params)
+    torque = _control_torque(CONTROL_LAWS[law], t, y, params)
     power = np.einsum("ij,ij->i", y[:, 4:7], torque)
     ea = float(math.remainder(theta[-1] - p.alpha_target_rad, 2.0 * math.pi))  # α is modulo 2π: a turn more arrives too
     er, et = float(rate[-1] - p.rate_target_rad_s), float(tilt[-1])
