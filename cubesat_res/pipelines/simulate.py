@@ -19,9 +19,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
+from typing import TYPE_CHECKING, Callable, Optional
 
 from cubesat_res.errors import Interrupted, ScenarioError
+
+if TYPE_CHECKING:
+    from cubesat_res.analysis.simulate import SimulationResult
 
 
 @dataclass(frozen=True)
@@ -75,7 +78,7 @@ class SimulateReport:
     """What a run produced: the result, the files, failures, where an interrupt stopped it, the gate, and
     whether helper processes were used (``worker_processes``)."""
 
-    result: object = None
+    result: Optional[SimulationResult] = None
     summary_path: Optional[Path] = None
     mcap_path: Optional[Path] = None
     csv_path: Optional[Path] = None
@@ -174,7 +177,8 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
             rep.csv_path = files.commit(table.finish())
         phase = "summary"
         summary()
-        if opts.plots and not opts.summary_only and rep.interrupt is None and rep.result.stats.n_samples:
+        if opts.plots and not opts.summary_only and rep.interrupt is None and rep.result is not None \
+                and rep.result.stats.n_samples:
             from cubesat_res.outputs.charts.simulate import CHARTS, write_chart
 
             phase = "plots"
