@@ -91,8 +91,9 @@ def run_simulate(sc, source: Path, opts: SimulateCommandOptions, console: Option
         written = [str(p) for p in (rep.mcap_path, rep.csv_path, rep.summary_path) if p is not None]
         console.echo(f"wrote {', '.join(written)}" + (f" and {len(rep.charts)} PNGs" if rep.charts else ""))
     if rep.interrupt is not None:
-        rep.interrupt.stopped_during = (f"{rep.interrupted_phase}; the outputs written so far are complete and "
-                                        "summary.json says where it stopped")
+        setattr(rep.interrupt, "stopped_during",  # noqa: B010 - an attribute KeyboardInterrupt does not declare
+                f"{rep.interrupted_phase}; the outputs written so far are complete and "
+                "summary.json says where it stopped")
         raise rep.interrupt
     files = [rep.mcap_path, rep.csv_path, rep.summary_path, *rep.charts]
     if rep.gate is not None and not rep.gate["passed"]:
