@@ -118,5 +118,5 @@ def stop_cleanly(staged: StagedOutputs) -> Iterator[StagedOutputs]:
             where = f"; {path} lists the complete outputs"
         except (OSError, KeyboardInterrupt):
             where = ""
-        exc.stopped_during = f"{staged.phase}{where}"
+        setattr(exc, "stopped_during", f"{staged.phase}{where}")  # noqa: B010 - KeyboardInterrupt does not declare it
         raise
