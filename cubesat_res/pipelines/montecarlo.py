@@ -174,6 +174,7 @@ def run_montecarlo_command(sc, source: Path, opts: MonteCarloOptions, console, *
         path = "initial_state.rates_deg_s.x"
         base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
         wx = [o.values.get(path, base_wx) for o in run.outcomes]
+        assert run.files is not None, "execute() always returns the run's files"
         pngs = [run.files.commit(p) for p in
                 write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))]
     if opts.fmt == "json":
