@@ -83,7 +83,7 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
     else:
         curves, result = check_scenario(scenario, settings)
     report = tables.check_json(result) if json_out else tables.check_text(result)
-    if levels is not None:
+    if per_level is not None:  # set with levels
         if json_out:
             report = _with_keys(report, passed=not failing, activity_levels=[
                 {"activity": lv, "passed": r.passed, "violations": tables.findings_list(r.violations)}
@@ -104,7 +104,7 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
             report += advice_text(result, advice)
     from cubesat_res.outputs.reports.check_ci import formula_cases
 
-    cases = ([c for lv, _, r in per_level for c in formula_cases(r, lv)] if levels is not None
+    cases = ([c for lv, _, r in per_level for c in formula_cases(r, lv)] if per_level is not None
              else formula_cases(result))
     report = ci_outputs(design, opts.fmt, opts.junit_xml, f"check formula: {scenario.name}", cases, report,
                         properties=[("margin_pct", f"{settings.margin_pct:g}")])
@@ -114,7 +114,7 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
         from cubesat_res.outputs.charts.figures import save_figure
 
         violating = {(f.ratio_label, f.precession) for f in result.violations}
-        if levels is not None:
+        if per_level is not None:
             from cubesat_res.analysis.activity import critical_band
 
             act = critical_band(scenario.satellite.derived(), scenario.environment.atmosphere, curves.altitudes_m)
