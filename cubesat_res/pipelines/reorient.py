@@ -3,6 +3,7 @@ model (``--fly spatial``: an MCAP per method, a chart, spatial-summary.json) -> 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -71,7 +72,7 @@ def run_reorient(sc, source: Path, opts: ReorientOptions, console: Optional[Cons
         json_path = staged.write_summary(summary)
         mcap_path = staged.output("mcap", lambda: write_topics(
             out_dir / f"{sc.name}.mcap", reorient_topics(result, epoch_ns=sc.epoch_ns), provenance=prov))
-        pngs = [staged.chart(name, lambda fn=fn: fn(result), out_dir / f"{sc.name}-{name}.png")
+        pngs = [staged.chart(name, functools.partial(fn, result), out_dir / f"{sc.name}-{name}.png")
                 for name, fn in (("phase", phase_portrait_figure), ("torque", torque_figure))]
         staged.finish()
         if opts.fmt == "json":
