@@ -25,6 +25,12 @@ def parse_range(text: str, flag: str, *, allow_step: bool = False) -> tuple[floa
     return vals
 
 
+def parse_pair(text: str, flag: str) -> tuple[float, float]:
+    """Parse ``LO:HI`` (or ``X`` = ``X:X``) from a CLI flag as a pair (:func:`parse_range` without a step)."""
+    lo, hi = parse_range(text, flag)
+    return lo, hi
+
+
 def output_file(path, flag: str, *, figure: bool = False):
     """Check an output file flag (``--plot``, ``--output``) before any work: not a directory, and for a figure
     a name ending in .png, .pdf or .svg. Returns ``path``. Raises ScenarioError."""
