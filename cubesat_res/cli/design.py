@@ -85,7 +85,7 @@ def check(
 ) -> None:
     """CI gate: exit 0 when no excitable critical curve comes within the margin of the spin band, 1 when one does."""
     from cubesat_res.cli.ensemble import _progress  # here: the ensemble commands follow in --help
-    from cubesat_res.cli.parsing import output_file, parse_range
+    from cubesat_res.cli.parsing import output_file, parse_pair
     from cubesat_res.pipelines.check import CheckOptions
     from cubesat_res.pipelines.check_ensemble import run_check
 
@@ -94,7 +94,7 @@ def check(
     scenario = _load(design, allow_satellite=formula)
     bands = method is not CheckMethod.monte_carlo  # monte-carlo takes its ranges from the dispersions
     opts = CheckOptions(spin_deg_s=_spin_band(spin) if bands else None,
-                        altitude_km=parse_range(alt, "--alt") if bands and alt is not None else None,
+                        altitude_km=parse_pair(alt, "--alt") if bands and alt is not None else None,
                         margin_pct=margin, precession=precession.value if precession is not None else None,
                         activity=activity if formula else None, fmt=fmt.value, junit_xml=junit_xml,
                         plot=plot if formula else None)
