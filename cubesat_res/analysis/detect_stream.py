@@ -114,8 +114,10 @@ class StreamingDetector:
         assert buf is not None  # a window closes only after samples came
         t = buf["t"]
         ks = np.arange(self._k, k_end)
-        starts = self._t0 + ks * self.window_s  # the same float operations as _bounds
-        ends = self._t0 + (ks + 1) * self.window_s
+        t0 = self._t0
+        assert t0 is not None  # set by the first block
+        starts = t0 + ks * self.window_s  # the same float operations as _bounds
+        ends = t0 + (ks + 1) * self.window_s
         lo = np.searchsorted(t, starts, side="left").astype(np.int64)
         hi = np.searchsorted(t, ends, side="right").astype(np.int64)
         self._k = k_end
@@ -126,9 +128,9 @@ class StreamingDetector:
             meas = rk.window_measures_nb(t, buf["alpha"], buf["phi"], buf["altitude"], buf["omega_x"],
                                          buf["direct"], lo[sel], hi[sel])
             alts = np.ascontiguousarray(meas[:, rk.W_ALT])
-            rho = np.asarray(self.density_fn(alts), dtype=float).ravel()
-            om_a = np.asarray(res.omega_a_rad_s(alts, rho, self.sat), dtype=float).ravel().tolist()
-            rho = rho.tolist()
+            rho_arr = np.asarray(self.density_fn(alts), dtype=float).ravel()
+            om_a = np.asarray(res.omega_a_rad_s(alts, rho_arr, self.sat), dtype=float).ravel().tolist()
+            rho = rho_arr.tolist()
             axis = buf.get("axis")
             for j, (i, m) in enumerate(zip(sel.tolist(), meas.tolist())):
                 stats = window_stats(

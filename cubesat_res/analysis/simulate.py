@@ -425,7 +425,7 @@ class _Accumulator:
                                               _window_s(self.setup, d["R"][0], d["G"][0]))
             self.h_first = float(alt[0])
             self.prec_first = "direct" if d["direct"][0] else "reverse"
-        if full:
+        if c is not None:  # the full path (history, series or quaternion continuity)
             self.q_last = c.quaternion[-1].copy()
         self.n += t_s.size
         self.alpha_max = max(self.alpha_max, float(np.max(alpha)))
@@ -443,12 +443,13 @@ class _Accumulator:
             self.precessions.add("reverse")
         self.drift = max(self.drift, d["quaternion_norm_drift"])
         if self.with_series:
+            assert c is not None  # series need the full path (with_series implies full)
             self._add_series(c)
         if self.history is not None:
             self.history.append(c)
         done = self.detector.feed(dict(t=t_s, alpha=alpha, phi=d["phi"], altitude=np.ascontiguousarray(alt),
                                        omega_x=np.ascontiguousarray(d["omega_rel"][:, 0]), direct=direct,
-                                       axis=c.long_axis if full else None))
+                                       axis=c.long_axis if c is not None else None))
         if self.on_block is not None:
             self.on_block(c, done)
 
