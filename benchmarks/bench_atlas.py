@@ -41,11 +41,15 @@ def main() -> None:
         wall = time.perf_counter() - t0
         per_cell = sum(o.wall_s for o in out) / len(out)
         rates[workers] = n / wall
-        print(f"  workers={workers}: {wall:6.1f} s wall, {n / wall:6.1f} cells/s (pool start included), "
-              f"{per_cell * 1e3:5.1f} ms per cell inside a worker")
+        print(
+            f"  workers={workers}: {wall:6.1f} s wall, {n / wall:6.1f} cells/s (pool start included), "
+            f"{per_cell * 1e3:5.1f} ms per cell inside a worker"
+        )
     default_cells = 21 * 291
-    print(f"default grid 21 x 291 = {default_cells} cells x {args.duration:g} s: ~{default_cells / rates[2]:.0f} s "
-          f"on 2 workers at the measured rate")
+    print(
+        f"default grid 21 x 291 = {default_cells} cells x {args.duration:g} s: ~{default_cells / rates[2]:.0f} s "
+        f"on 2 workers at the measured rate"
+    )
 
 
 if __name__ == "__main__":

@@ -52,28 +52,58 @@ def main():
 
     c = igrf_coefficients(dt.datetime(2026, 1, 1))
     cp_d = bdot.bdot_params(1.0, None, 0.9)
-    cp_i = bdot.append_igrf_table(np.concatenate([bdot.bdot_params(1.0, None, 0.9, field_model="igrf"), np.zeros(2)]),
-                                  0, c.table(), c.nmax)
-    print(f"field_body_nb: dipole {field_cost_ns(cp_d):.0f} ns, IGRF-14 degree 13 (3 evaluations for the rate) "
-          f"{field_cost_ns(cp_i):.0f} ns per call")
+    cp_i = bdot.append_igrf_table(
+        np.concatenate([bdot.bdot_params(1.0, None, 0.9, field_model="igrf"), np.zeros(2)]), 0, c.table(), c.nmax
+    )
+    print(
+        f"field_body_nb: dipole {field_cost_ns(cp_d):.0f} ns, IGRF-14 degree 13 (3 evaluations for the rate) "
+        f"{field_cost_ns(cp_i):.0f} ns per call"
+    )
 
     sc = load_scenario(ROOT / "scenarios" / "damp-bdot-10deg-s-igrf.yaml")
     ctl, sim = sc.control, sc.simulation
     rows = []
     for model in ("dipole", "igrf"):
         for incl in (51.6, 70.0, 90.0, 97.5):
-            kw = dict(target_rate_rad_s=ctl.target.rate_rad_s, output_step_s=sim.output_step_s, rtol=sim.rtol,
-                      atol=sim.atol, inclination_rad=math.radians(incl), field_model=model, epoch=sc.epoch)
-            run_bdot_spatial(sc.satellite.derived(), sc.environment, sc.orbit, sc.initial_state, ctl.gain,
-                             ctl.max_dipole_Am2, 0.0, 100.0, **{**kw, "output_step_s": 50.0})  # JIT warm-up
+            kw = dict(
+                target_rate_rad_s=ctl.target.rate_rad_s,
+                output_step_s=sim.output_step_s,
+                rtol=sim.rtol,
+                atol=sim.atol,
+                inclination_rad=math.radians(incl),
+                field_model=model,
+                epoch=sc.epoch,
+            )
+            run_bdot_spatial(
+                sc.satellite.derived(),
+                sc.environment,
+                sc.orbit,
+                sc.initial_state,
+                ctl.gain,
+                ctl.max_dipole_Am2,
+                0.0,
+                100.0,
+                **{**kw, "output_step_s": 50.0},
+            )  # JIT warm-up
             t0 = time.perf_counter()
-            run = run_bdot_spatial(sc.satellite.derived(), sc.environment, sc.orbit, sc.initial_state, ctl.gain,
-                                   ctl.max_dipole_Am2, 0.0, sim.duration_s, **kw)
+            run = run_bdot_spatial(
+                sc.satellite.derived(),
+                sc.environment,
+                sc.orbit,
+                sc.initial_state,
+                ctl.gain,
+                ctl.max_dipole_Am2,
+                0.0,
+                sim.duration_s,
+                **kw,
+            )
             wall = time.perf_counter() - t0
             ms = [run.milestone_times_s[m] for m in sorted(run.milestone_times_s, reverse=True)]
             rows.append((model, incl, ms, math.degrees(run.final_rate_rad_s), wall))
-    print(f"textbook example: k = {ctl.gain:g} A m^2 s/T, 10 deg/s, {ctl.max_dipole_Am2} A m^2, "
-          f"{sim.duration_s:g} s, 450 km, epoch {sc.epoch.isoformat()}, RAAN {sc.orbit.raan_deg:g} deg")
+    print(
+        f"textbook example: k = {ctl.gain:g} A m^2 s/T, 10 deg/s, {ctl.max_dipole_Am2} A m^2, "
+        f"{sim.duration_s:g} s, 450 km, epoch {sc.epoch.isoformat()}, RAAN {sc.orbit.raan_deg:g} deg"
+    )
     print("field    i [deg]   to 1 deg/s [s]   to 0.5 [s]   to 0.1 [s]   final |w| [deg/s]   run wall [s]")
     for model, incl, ms, fin, wall in rows:
         cells = ["—" if v is None else f"{v:.0f}" for v in ms]

@@ -62,8 +62,11 @@ class CDay:
         np.ascontiguousarray(y0, dtype=float).tofile(self.y0)
 
     def popen(self, duration_s=DAY_S, repeats=1):
-        return subprocess.Popen([str(self.exe), str(self.p), str(self.y0), repr(duration_s), "0.5", str(repeats)],
-                                stdout=subprocess.PIPE, text=True)
+        return subprocess.Popen(
+            [str(self.exe), str(self.p), str(self.y0), repr(duration_s), "0.5", str(repeats)],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
 
     @staticmethod
     def parse(proc):
@@ -94,8 +97,13 @@ def fig07_day(cday, setup, repeats):
     """[1]: counts and CPU of one day, kinks located and not, interleaved with the C day."""
     from cubesat_res.numerics.integrate import integrate_dopri853
 
-    kw = dict(rtol=setup.rtol, atol=setup.atol, output_step_s=setup.output_step_s,
-              floor_altitude_m=setup.floor_altitude_m, chunk_s=20000.0)
+    kw = dict(
+        rtol=setup.rtol,
+        atol=setup.atol,
+        output_step_s=setup.output_step_s,
+        floor_altitude_m=setup.floor_altitude_m,
+        chunk_s=20000.0,
+    )
     runs = {True: [], False: []}
     c_cpu = []
     res = {}
@@ -106,34 +114,48 @@ def fig07_day(cday, setup, repeats):
             runs[loc].append(cpu)
             res[loc] = r
     c_best = min(c_cpu)
-    print(f"[1] C RK4 day (0.5 s, {int(4 * DAY_S / 0.5)} RHS): CPU {c_best * 1e3:.1f} ms (best of {repeats}; "
-          f"median {statistics.median(c_cpu) * 1e3:.1f} ms)")
+    print(
+        f"[1] C RK4 day (0.5 s, {int(4 * DAY_S / 0.5)} RHS): CPU {c_best * 1e3:.1f} ms (best of {repeats}; "
+        f"median {statistics.median(c_cpu) * 1e3:.1f} ms)"
+    )
     for loc in (True, False):
         r = res[loc]
         trial = r.n_steps + r.n_rejected
         best = min(runs[loc])
-        print(f"    {setup.name} day, DOP853 rtol {setup.rtol:g}, kinks {'located' if loc else 'crossed'}: "
-              f"{r.n_rhs / 1e3:.1f} k RHS, {r.n_steps} steps, {r.n_rejected} rejected "
-              f"({r.n_rejected / trial:.1%} of trial steps), {r.n_kinks} kink restarts; CPU {best * 1e3:.1f} ms "
-              f"= {best / c_best:.2f}x the C day (median ratio "
-              f"{statistics.median(runs[loc]) / statistics.median(c_cpu):.2f})")
+        print(
+            f"    {setup.name} day, DOP853 rtol {setup.rtol:g}, kinks {'located' if loc else 'crossed'}: "
+            f"{r.n_rhs / 1e3:.1f} k RHS, {r.n_steps} steps, {r.n_rejected} rejected "
+            f"({r.n_rejected / trial:.1%} of trial steps), {r.n_kinks} kink restarts; CPU {best * 1e3:.1f} ms "
+            f"= {best / c_best:.2f}x the C day (median ratio "
+            f"{statistics.median(runs[loc]) / statistics.median(c_cpu):.2f})"
+        )
     return res
 
 
 def fig07_counts_other(paths):
-    from cubesat_res.numerics.integrate import integrate_dopri853
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.config import load_scenario
+    from cubesat_res.numerics.integrate import integrate_dopri853
 
     for path in paths:
         st = build_setup(load_scenario(path), duration_s=DAY_S)
         line = []
         for loc in (True, False):
-            r = integrate_dopri853(st.params, st.y0, 0.0, DAY_S, rtol=st.rtol, atol=st.atol,
-                                   output_step_s=st.output_step_s, floor_altitude_m=st.floor_altitude_m,
-                                   locate_kinks=loc)
-            line.append(f"{'located' if loc else 'crossed'} {r.n_rhs / 1e3:.1f} k RHS, "
-                        f"{r.n_rejected / (r.n_steps + r.n_rejected):.1%} rejected")
+            r = integrate_dopri853(
+                st.params,
+                st.y0,
+                0.0,
+                DAY_S,
+                rtol=st.rtol,
+                atol=st.atol,
+                output_step_s=st.output_step_s,
+                floor_altitude_m=st.floor_altitude_m,
+                locate_kinks=loc,
+            )
+            line.append(
+                f"{'located' if loc else 'crossed'} {r.n_rhs / 1e3:.1f} k RHS, "
+                f"{r.n_rejected / (r.n_steps + r.n_rejected):.1%} rejected"
+            )
         print(f"    {path.name}: " + "; ".join(line))
 
 
@@ -142,18 +164,31 @@ def accuracy(setup, cday):
     from cubesat_res.numerics.integrate import integrate_dopri853
 
     kw = dict(output_step_s=setup.output_step_s)
-    refs = {loc: _alpha(integrate_dopri853(setup.params, setup.y0, 0.0, 5000.0, rtol=1e-12, atol=1e-15,
-                                           locate_kinks=loc, **kw).y) for loc in (True, False)}
-    print(f"[2] rtol 1e-12 references, located vs crossed: max |Δα| {math.degrees(np.max(np.abs(refs[True] - refs[False]))):.2e} deg")
+    refs = {
+        loc: _alpha(
+            integrate_dopri853(setup.params, setup.y0, 0.0, 5000.0, rtol=1e-12, atol=1e-15, locate_kinks=loc, **kw).y
+        )
+        for loc in (True, False)
+    }
+    print(
+        f"[2] rtol 1e-12 references, located vs crossed: max |Δα| {math.degrees(np.max(np.abs(refs[True] - refs[False]))):.2e} deg"
+    )
     for loc in (True, False):
-        a = _alpha(integrate_dopri853(setup.params, setup.y0, 0.0, 5000.0, rtol=setup.rtol, atol=setup.atol,
-                                      locate_kinks=loc, **kw).y)
+        a = _alpha(
+            integrate_dopri853(
+                setup.params, setup.y0, 0.0, 5000.0, rtol=setup.rtol, atol=setup.atol, locate_kinks=loc, **kw
+            ).y
+        )
         errs = [math.degrees(float(np.max(np.abs(a - refs[k])))) for k in (True, False)]
-        print(f"    rtol {setup.rtol:g}, kinks {'located' if loc else 'crossed'}: max |α − α_ref| over 5000 s "
-              f"{errs[0]:.2e} deg (located ref), {errs[1]:.2e} deg (crossed ref)   target <= 1.4e-4 deg")
+        print(
+            f"    rtol {setup.rtol:g}, kinks {'located' if loc else 'crossed'}: max |α − α_ref| over 5000 s "
+            f"{errs[0]:.2e} deg (located ref), {errs[1]:.2e} deg (crossed ref)   target <= 1.4e-4 deg"
+        )
     y_c, _ = cday.run(5000.0)
-    print(f"    C RK4 (0.5 s) α(5000 s) − reference: {math.degrees(float(_alpha(y_c[None, :])[0] - refs[True][-1])):.2e} deg "
-          "(the same model)")
+    print(
+        f"    C RK4 (0.5 s) α(5000 s) − reference: {math.degrees(float(_alpha(y_c[None, :])[0] - refs[True][-1])):.2e} deg "
+        "(the same model)"
+    )
 
 
 # ----------------------------------------------------------------------------------------------
@@ -166,12 +201,15 @@ def dispersed_plan(tmp: Path, samples: int, duration_s: float = DAY_S, rtol=None
 
     text = MC.read_text().replace("../configs/", str(ROOT / "configs") + "/")
     extra = "  initial_state.rates_deg_s.z: {normal: {mean: 0.0, sd: 0.1}}\n"
-    text = text.replace("dispersions:                  # dotted paths into this scenario -> distribution\n",
-                        "dispersions:\n" + extra)
+    text = text.replace(
+        "dispersions:                  # dotted paths into this scenario -> distribution\n", "dispersions:\n" + extra
+    )
     text = text.replace("duration_s: 86400           # default", f"duration_s: {duration_s:g}  # default")
     if rtol is not None:
-        text = text.replace("simulation: {duration_s: 86400, output_step_s: 5}",
-                            f"simulation: {{duration_s: 86400, output_step_s: 5, rtol: {rtol:g}}}")
+        text = text.replace(
+            "simulation: {duration_s: 86400, output_step_s: 5}",
+            f"simulation: {{duration_s: 86400, output_step_s: 5, rtol: {rtol:g}}}",
+        )
     path = tmp / f"mc-{samples}-{duration_s:g}-{rtol}.yaml"
     path.write_text(text)
     return plan_montecarlo(load_scenario(path), str(path), samples=samples), path
@@ -213,19 +251,21 @@ class _CpuSplit:
     setup (functions wrapped)."""
 
     def __enter__(self):
+        from cubesat_res import config
+        from cubesat_res.analysis import detect_stream as stream_detect
         from cubesat_res.analysis import simulate
         from cubesat_res.numerics import integrate
-        from cubesat_res.analysis import detect_stream as stream_detect
-
-        from cubesat_res import config
 
         self.cpu = {"integration": 0.0, "derived angles": 0.0, "detection": 0.0, "validation and setup": 0.0}
         self.saved = []
-        for owner, name, key in ((integrate, "_dop853_chunk", "integration"), (simulate, "derive_block", "derived angles"),
-                                 (stream_detect.StreamingDetector, "feed", "detection"),
-                                 (stream_detect.StreamingDetector, "finish", "detection"),
-                                 (config, "validate_scenario", "validation and setup"),
-                                 (simulate, "build_setup", "validation and setup")):
+        for owner, name, key in (
+            (integrate, "_dop853_chunk", "integration"),
+            (simulate, "derive_block", "derived angles"),
+            (stream_detect.StreamingDetector, "feed", "detection"),
+            (stream_detect.StreamingDetector, "finish", "detection"),
+            (config, "validate_scenario", "validation and setup"),
+            (simulate, "build_setup", "validation and setup"),
+        ):
             fn = getattr(owner, name)
             self.saved.append((owner, name, fn))
             setattr(owner, name, self._timed(fn, key))
@@ -238,6 +278,7 @@ class _CpuSplit:
                 return fn(*a, **kw)
             finally:
                 self.cpu[key] += time.process_time() - c
+
         return timed
 
     def __exit__(self, *exc):
@@ -266,12 +307,16 @@ def per_sample(plan, cday, c_day_cpu, locate=True):
     per = cpu / days
     parts = ", ".join(f"{k} {v / days * 1e3:.1f} ms" for k, v in split.cpu.items())
     rest = per - sum(split.cpu.values()) / days
-    print(f"[3] dispersed SamSat-218D, {plan.samples} one-day samples, kinks {'located' if locate else 'crossed'}: "
-          f"CPU {per * 1e3:.1f} ms per sample-day = {per / c_ref:.2f}x the C day (median of {len(c_cpu)} C days "
-          f"{c_ref * 1e3:.1f} ms) = {1 / per:.1f} sample-days/s/core")
-    print(f"    per sample-day: {parts}, the rest (the integrator's Python side, reductions) {rest * 1e3:.1f} ms; "
-          f"integration alone {split.cpu['integration'] / days / c_ref:.2f}x the C day; "
-          f"{cnt.n_rhs / days / 1e3:.1f} k RHS per sample-day, {cnt.n_rej / max(cnt.n_trial, 1):.1%} rejected")
+    print(
+        f"[3] dispersed SamSat-218D, {plan.samples} one-day samples, kinks {'located' if locate else 'crossed'}: "
+        f"CPU {per * 1e3:.1f} ms per sample-day = {per / c_ref:.2f}x the C day (median of {len(c_cpu)} C days "
+        f"{c_ref * 1e3:.1f} ms) = {1 / per:.1f} sample-days/s/core"
+    )
+    print(
+        f"    per sample-day: {parts}, the rest (the integrator's Python side, reductions) {rest * 1e3:.1f} ms; "
+        f"integration alone {split.cpu['integration'] / days / c_ref:.2f}x the C day; "
+        f"{cnt.n_rhs / days / 1e3:.1f} k RHS per sample-day, {cnt.n_rej / max(cnt.n_trial, 1):.1%} rejected"
+    )
     return outs
 
 
@@ -292,11 +337,13 @@ def same_answers(tmp, n, limit_rad):
     spread = np.maximum(d_old, 1e-4)  # the former path's distance from the tight run, at least 1e-4 deg
     worse = int(np.count_nonzero(d_new > 10 * spread))
     p = [sum(o[i].violated for i in ok) for o in (new, old, ref)]
-    print(f"[4] same {len(ok)} samples, |α max − α max(rtol 1e-11)|: kinks located median {np.median(d_new):.1e} deg, "
-          f"95 % {np.quantile(d_new, 0.95):.1e}, max {d_new.max():.2e}; kinks crossed (former path) median "
-          f"{np.median(d_old):.1e}, 95 % {np.quantile(d_old, 0.95):.1e}, max {d_old.max():.2e}; samples with the "
-          f"located path > 10x the former path's distance (and > 1e-3 deg): {worse}; violations (α > "
-          f"{math.degrees(limit_rad):g} deg) located/crossed/rtol 1e-11: {p[0]}/{p[1]}/{p[2]} of {len(ok)}")
+    print(
+        f"[4] same {len(ok)} samples, |α max − α max(rtol 1e-11)|: kinks located median {np.median(d_new):.1e} deg, "
+        f"95 % {np.quantile(d_new, 0.95):.1e}, max {d_new.max():.2e}; kinks crossed (former path) median "
+        f"{np.median(d_old):.1e}, 95 % {np.quantile(d_old, 0.95):.1e}, max {d_old.max():.2e}; samples with the "
+        f"located path > 10x the former path's distance (and > 1e-3 deg): {worse}; violations (α > "
+        f"{math.degrees(limit_rad):g} deg) located/crossed/rtol 1e-11: {p[0]}/{p[1]}/{p[2]} of {len(ok)}"
+    )
 
 
 # ----------------------------------------------------------------------------------------------
@@ -311,8 +358,8 @@ def cpu_timed_evaluate(context, task):
 
 def scaling(cday, plan_small, plan_large, repeats):
     """[5]: 2 workers against 1, against two C loops side by side; CPU per sample in the pool; start-up."""
-    from cubesat_res.ensemble.engine import run_ensemble
     from cubesat_res.analysis.montecarlo import run_montecarlo
+    from cubesat_res.ensemble.engine import run_ensemble
 
     def wall(fn):
         t = time.perf_counter()
@@ -340,39 +387,67 @@ def scaling(cday, plan_small, plan_large, repeats):
     steady = min(m2l) - min(m2s)  # the extra n samples of a 2n run: start-up removed
     s_steady = min(m1) / steady if steady > 0 else math.nan
     print(f"[5] two C loops side by side: {c_scale:.2f}x one (best of {repeats}; the machine's own scaling)")
-    print(f"    montecarlo {n} samples: 1 worker {min(m1):.2f} s, 2 workers {min(m2s):.2f} s incl. start-up -> "
-          f"{s_incl:.2f}x ({s_incl / c_scale:.2f} of the machine's); extra {n} of a {2 * n}-sample run {steady:.2f} s "
-          f"-> {s_steady:.2f}x ({s_steady / c_scale:.2f} of the machine's); identical α max on 1 and 2 workers: {same}")
+    print(
+        f"    montecarlo {n} samples: 1 worker {min(m1):.2f} s, 2 workers {min(m2s):.2f} s incl. start-up -> "
+        f"{s_incl:.2f}x ({s_incl / c_scale:.2f} of the machine's); extra {n} of a {2 * n}-sample run {steady:.2f} s "
+        f"-> {s_steady:.2f}x ({s_steady / c_scale:.2f} of the machine's); identical α max on 1 and 2 workers: {same}"
+    )
     cpu = {}
     for w in (1, 2):
-        per = [o[1] for bt in run_ensemble(plan_small.tasks(0, n), cpu_timed_evaluate, plan_small.context, workers=w)
-               for o in bt.outcomes]
+        per = [
+            o[1]
+            for bt in run_ensemble(plan_small.tasks(0, n), cpu_timed_evaluate, plan_small.context, workers=w)
+            for o in bt.outcomes
+        ]
         cpu[w] = statistics.median(per)  # the median: each worker's first sample also loads the JIT cache
     one = plan_small.tasks(0, 2)
     t_pool = wall(lambda: list(run_ensemble(one, cpu_timed_evaluate, plan_small.context, workers=2, batch_size=1)))[0]
-    print(f"    CPU per sample (median): in-process {cpu[1] * 1e3:.1f} ms, in the 2 pool workers {cpu[2] * 1e3:.1f} ms -> "
-          f"parallel efficiency {cpu[1] / cpu[2]:.2f}; start-up of a 2-worker pool with one sample each "
-          f"{t_pool:.1f} s wall (once per run: spawn, imports, JIT cache load)")
+    print(
+        f"    CPU per sample (median): in-process {cpu[1] * 1e3:.1f} ms, in the 2 pool workers {cpu[2] * 1e3:.1f} ms -> "
+        f"parallel efficiency {cpu[1] / cpu[2]:.2f}; start-up of a 2-worker pool with one sample each "
+        f"{t_pool:.1f} s wall (once per run: spawn, imports, JIT cache load)"
+    )
 
 
 def big_run(tmp: Path, n: int):
     """[6]: n one-day samples on 2 workers through the CLI, time and peak RSS."""
     _, path = dispersed_plan(tmp, n)
-    code = ("import resource, sys; from cubesat_res.cli import main; sys.argv = ['cubesat-res'] + sys.argv[1:]\n"
-            "try:\n    main()\nexcept SystemExit:\n    pass\n"
-            "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "
-            "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)")
+    code = (
+        "import resource, sys; from cubesat_res.cli import main; sys.argv = ['cubesat-res'] + sys.argv[1:]\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "
+        "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)"
+    )
     out = tmp / f"big-{n}"
     t = time.perf_counter()
-    p = subprocess.run([sys.executable, "-c", code, "montecarlo", str(path), "-n", str(n), "-j", "2", "--out",
-                        str(out), "--no-plots", "-q"], capture_output=True, text=True,
-                       env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            code,
+            "montecarlo",
+            str(path),
+            "-n",
+            str(n),
+            "-j",
+            "2",
+            "--out",
+            str(out),
+            "--no-plots",
+            "-q",
+        ],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+    )
     wall = time.perf_counter() - t
     rss = [ln for ln in p.stderr.splitlines() if ln.startswith("RSS")]
     parent, child = (int(x) / 1024 for x in rss[0].split()[1:]) if rss else (math.nan,) * 2
-    print(f"[6] {n} one-day samples on 2 workers (CLI, no plots): {wall:.0f} s wall = {n / wall:.2f} samples/s "
-          f"(-> 1e5 in {1e5 / (n / wall) / 3600:.2f} h); peak RSS parent {parent:.0f} MB, largest worker "
-          f"{child:.0f} MB; exit {p.returncode}")
+    print(
+        f"[6] {n} one-day samples on 2 workers (CLI, no plots): {wall:.0f} s wall = {n / wall:.2f} samples/s "
+        f"(-> 1e5 in {1e5 / (n / wall) / 3600:.2f} h); peak RSS parent {parent:.0f} MB, largest worker "
+        f"{child:.0f} MB; exit {p.returncode}"
+    )
     return wall
 
 

@@ -47,8 +47,8 @@ def _run(plan, **kw):
 
 
 def throughput(n):
-    from cubesat_res.analysis.montecarlo import evaluate_sample
     from cubesat_res.analysis import simulate as sm
+    from cubesat_res.analysis.montecarlo import evaluate_sample
 
     plan = _plan(n)
     evaluate_sample(plan.context, plan.tasks(0, 1)[0])  # JIT cache load
@@ -69,10 +69,12 @@ def throughput(n):
     cpu = time.process_time() - cpu0
     days = n * plan.duration_s / 86400.0
     per = wall / n
-    print(f"1 worker, {n} samples of {plan.duration_s:g} s: {wall:.2f} s wall -> {days / wall:.1f} sample-days/s; "
-          f"CPU {cpu:.2f} s -> {days / cpu:.1f} sample-days per CPU-second; per sample {per * 1e3:.1f} ms wall = "
-          f"integration {sum(integ) / n * 1e3:.1f} ms + rest (angles, detection, setup) "
-          f"{(per - sum(integ) / n) * 1e3:.1f} ms")
+    print(
+        f"1 worker, {n} samples of {plan.duration_s:g} s: {wall:.2f} s wall -> {days / wall:.1f} sample-days/s; "
+        f"CPU {cpu:.2f} s -> {days / cpu:.1f} sample-days per CPU-second; per sample {per * 1e3:.1f} ms wall = "
+        f"integration {sum(integ) / n * 1e3:.1f} ms + rest (angles, detection, setup) "
+        f"{(per - sum(integ) / n) * 1e3:.1f} ms"
+    )
     return plan
 
 
@@ -98,12 +100,17 @@ def worker_cpu(n):
     plan = _plan(n)
     res = {}
     for w in (1, 2):
-        cpu = [o[1] for b in run_ensemble(plan.tasks(0, n), cpu_timed_evaluate, plan.context, workers=w)
-               for o in b.outcomes]
+        cpu = [
+            o[1]
+            for b in run_ensemble(plan.tasks(0, n), cpu_timed_evaluate, plan.context, workers=w)
+            for o in b.outcomes
+        ]
         res[w] = sum(cpu[2:]) / (len(cpu) - 2)  # drop the first samples (JIT cache load)
-    print(f"CPU per sample, {n} samples: in-process {res[1] * 1e3:.1f} ms, in 2 pool workers {res[2] * 1e3:.1f} ms "
-          f"-> parallel efficiency {res[1] / res[2]:.2f} (speed-up on 2 idle cores ~{2 * res[1] / res[2]:.2f}x "
-          "less the 1-2 s pool start-up)")
+    print(
+        f"CPU per sample, {n} samples: in-process {res[1] * 1e3:.1f} ms, in 2 pool workers {res[2] * 1e3:.1f} ms "
+        f"-> parallel efficiency {res[1] / res[2]:.2f} (speed-up on 2 idle cores ~{2 * res[1] / res[2]:.2f}x "
+        "less the 1-2 s pool start-up)"
+    )
 
 
 def scaling(n, repeats=3):
@@ -119,11 +126,15 @@ def scaling(n, repeats=3):
     cpu2 = (_children_cpu() - k0) / repeats  # the pool's workers, reaped at shutdown
     w2b, b = min((_run(plan2, workers=2) for _ in range(repeats)), key=lambda r: r[0])
     steady = w2b - w2
-    print(f"{n} samples (best of {repeats}): 1 worker {w1:.2f} s ({w1 / n * 1e3:.1f} ms/sample); 2 worker processes "
-          f"{w2:.2f} s incl. start-up -> {w1 / w2:.2f}x; the extra {n} of a {2 * n}-sample run {steady:.2f} s -> "
-          f"{w1 / steady:.2f}x")
-    print(f"  CPU per sample: in-process {cpu1 / n * 1e3:.1f} ms, in the 2 pool workers {cpu2 / n * 1e3:.1f} ms "
-          f"(incl. their start-up)")
+    print(
+        f"{n} samples (best of {repeats}): 1 worker {w1:.2f} s ({w1 / n * 1e3:.1f} ms/sample); 2 worker processes "
+        f"{w2:.2f} s incl. start-up -> {w1 / w2:.2f}x; the extra {n} of a {2 * n}-sample run {steady:.2f} s -> "
+        f"{w1 / steady:.2f}x"
+    )
+    print(
+        f"  CPU per sample: in-process {cpu1 / n * 1e3:.1f} ms, in the 2 pool workers {cpu2 / n * 1e3:.1f} ms "
+        f"(incl. their start-up)"
+    )
     same = all(x.alpha_max_rad == y.alpha_max_rad for x, y in zip(a, b))
     print(f"  identical alpha max on 1 and 2 workers: {same}")
 
@@ -134,8 +145,8 @@ def threads(n):
 
     import numba
 
-    from cubesat_res.numerics import integrate
     from cubesat_res.analysis.montecarlo import evaluate_sample
+    from cubesat_res.numerics import integrate
 
     plan = _plan(n)
     tasks = plan.tasks(0, n)
@@ -163,29 +174,52 @@ def dask_vs_pool(n):
     wp, a = _run(plan, workers=2)
     wd, b = _run(plan, workers=2, scheduler="local")
     same = all(x.alpha_max_rad == y.alpha_max_rad for x, y in zip(a, b))
-    print(f"{n} samples: local pool (2 processes) {wp:.2f} s, Dask LocalCluster (2 workers) {wd:.2f} s -> "
-          f"Dask/pool {wd / wp:.2f}; identical alpha max: {same}")
+    print(
+        f"{n} samples: local pool (2 processes) {wp:.2f} s, Dask LocalCluster (2 workers) {wd:.2f} s -> "
+        f"Dask/pool {wd / wp:.2f}; identical alpha max: {same}"
+    )
 
 
 def memory(n):
     with tempfile.TemporaryDirectory() as tmp:
-        code = ("import resource, sys; from cubesat_res.cli import main; sys.argv = ['cubesat-res'] + sys.argv[1:]\n"
-                "try:\n    main()\nexcept SystemExit:\n    pass\n"
-                "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "
-                "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)")
+        code = (
+            "import resource, sys; from cubesat_res.cli import main; sys.argv = ['cubesat-res'] + sys.argv[1:]\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "print('RSS', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "
+            "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)"
+        )
         scen = Path(tmp) / "mem.yaml"
         text = SCENARIO.read_text().replace("duration_s: 86400           # default", "duration_s: 300  # default")
         text = text.replace("../configs/", str(ROOT / "configs") + "/")
         scen.write_text(text)
         t = time.perf_counter()
-        p = subprocess.run([sys.executable, "-c", code, "mc", str(scen), "-n", str(n), "-j", "2", "--out",
-                            str(Path(tmp) / "out"), "--no-plots", "-q"], capture_output=True, text=True,
-                           env=dict(os.environ, PYTHONPATH=str(ROOT)))
+        p = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                code,
+                "mc",
+                str(scen),
+                "-n",
+                str(n),
+                "-j",
+                "2",
+                "--out",
+                str(Path(tmp) / "out"),
+                "--no-plots",
+                "-q",
+            ],
+            capture_output=True,
+            text=True,
+            env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        )
         wall = time.perf_counter() - t
         rss = [ln for ln in p.stderr.splitlines() if ln.startswith("RSS")]
         parent, child = (int(x) / 1024 for x in rss[0].split()[1:]) if rss else (float("nan"),) * 2
-        print(f"{n} samples of 300 s on 2 workers: {wall:.1f} s; peak RSS parent {parent:.0f} MB, "
-              f"largest worker {child:.0f} MB")
+        print(
+            f"{n} samples of 300 s on 2 workers: {wall:.1f} s; peak RSS parent {parent:.0f} MB, "
+            f"largest worker {child:.0f} MB"
+        )
 
 
 def main() -> None:

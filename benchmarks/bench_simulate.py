@@ -33,8 +33,9 @@ LIFETIME = ROOT / "scenarios" / "lifetime-samsat-218d-330km.yaml"
 
 def _cli(args, env=None):
     t = time.perf_counter()
-    subprocess.run([str(Path(sys.executable).with_name("cubesat-res")), *args],
-                   check=True, env=env, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [str(Path(sys.executable).with_name("cubesat-res")), *args], check=True, env=env, stdout=subprocess.DEVNULL
+    )
     return time.perf_counter() - t
 
 
@@ -53,17 +54,38 @@ def end_to_end(skip_lifetime: bool, extra=()) -> None:
     """[6], [7]: the CLI at scale (the numbers the README's table quotes); ``extra`` CLI flags on every run."""
     with tempfile.TemporaryDirectory() as tmp:
         _cli(["simulate", str(FIG07), "--duration", "100", "--out", str(Path(tmp) / "warmup"), "--quiet"])
-        for flags, label, target in (([], "MCAP + PNGs + summary", "<= 4 s"), (["--no-plots"], "--no-plots", ""),
-                                     (["--summary-only"], "--summary-only", "")):
-            runs = [_cli_rss(["simulate", str(FIG07), "--duration", "864000", "--out", str(Path(tmp) / "d10"),
-                              "--quiet", *flags, *extra]) for _ in range(2)]
+        for flags, label, target in (
+            ([], "MCAP + PNGs + summary", "<= 4 s"),
+            (["--no-plots"], "--no-plots", ""),
+            (["--summary-only"], "--summary-only", ""),
+        ):
+            runs = [
+                _cli_rss(
+                    [
+                        "simulate",
+                        str(FIG07),
+                        "--duration",
+                        "864000",
+                        "--out",
+                        str(Path(tmp) / "d10"),
+                        "--quiet",
+                        *flags,
+                        *extra,
+                    ]
+                )
+                for _ in range(2)
+            ]
             wall, rss, cpu = min(runs)
-            print(f"[6] Fig. 7, 10 days (864 000 s), {label}: {wall:.2f} s wall (best of 2), CPU {cpu:.2f} s, "
-                  f"peak RSS {rss:.0f} MB" + (f"   target {target}" if target else ""))
+            print(
+                f"[6] Fig. 7, 10 days (864 000 s), {label}: {wall:.2f} s wall (best of 2), CPU {cpu:.2f} s, "
+                f"peak RSS {rss:.0f} MB" + (f"   target {target}" if target else "")
+            )
         if not skip_lifetime:
             wall, rss, cpu = _cli_rss(["simulate", str(LIFETIME), "--out", str(Path(tmp) / "life"), "--quiet", *extra])
-            print(f"[7] lifetime 330 km -> 86 km floor (MCAP + PNGs + summary): {wall:.1f} s wall, CPU {cpu:.1f} s, "
-                  f"peak RSS {rss:.0f} MB   target <= 30 s, <= 400 MB")
+            print(
+                f"[7] lifetime 330 km -> 86 km floor (MCAP + PNGs + summary): {wall:.1f} s wall, CPU {cpu:.1f} s, "
+                f"peak RSS {rss:.0f} MB   target <= 30 s, <= 400 MB"
+            )
 
 
 def main() -> None:
@@ -82,9 +104,9 @@ def main() -> None:
     import numpy as np
 
     from cubesat_res.analysis import simulate as sm
-    from cubesat_res.numerics.integrate import integrate_dopri853
     from cubesat_res.config import load_scenario
     from cubesat_res.models.frames import euler_from_quat
+    from cubesat_res.numerics.integrate import integrate_dopri853
 
     sc = load_scenario(FIG07)
     setup = sm.build_setup(sc)
@@ -93,10 +115,13 @@ def main() -> None:
     for _ in range(3):
         r = sm.run_setup(setup)
         best = min(best, r.integration_wall_s)
-    print(f"[1] Fig. 7, 86 400 s, dopri853 rtol={setup.rtol:g} atol={setup.atol:g}: integration {best:.3f} s "
-          f"(best of 3), {r.n_steps} steps, {r.n_rejected} rejected, {r.n_rhs} RHS evaluations")
-    ref = integrate_dopri853(setup.params, setup.y0, 0.0, 10000.0, rtol=1e-12, atol=1e-15,
-                             output_step_s=setup.output_step_s)
+    print(
+        f"[1] Fig. 7, 86 400 s, dopri853 rtol={setup.rtol:g} atol={setup.atol:g}: integration {best:.3f} s "
+        f"(best of 3), {r.n_steps} steps, {r.n_rejected} rejected, {r.n_rhs} RHS evaluations"
+    )
+    ref = integrate_dopri853(
+        setup.params, setup.y0, 0.0, 10000.0, rtol=1e-12, atol=1e-15, output_step_s=setup.output_step_s
+    )
     a_ref = euler_from_quat(ref.y[:, :4])[1]
     n = a_ref.size
     err = float(np.max(np.abs(r.alpha_rad[:n] - a_ref)))
@@ -109,8 +134,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, NUMBA_CACHE_DIR=str(Path(tmp) / "numba-cache"))
         cold = _cli(["simulate", str(FIG07), "--out", str(Path(tmp) / "cold"), "--quiet"], env=env)
-        warm = min(_cli(["simulate", str(FIG07), "--out", str(Path(tmp) / "warm"), "--quiet"], env=env)
-                   for _ in range(2))
+        warm = min(
+            _cli(["simulate", str(FIG07), "--out", str(Path(tmp) / "warm"), "--quiet"], env=env) for _ in range(2)
+        )
         print(f"[3] CLI simulate Fig. 7 day (MCAP + 5 PNGs + summary): cold JIT cache {cold:.2f} s, warm {warm:.2f} s")
 
     if not args.skip_decay:
@@ -119,16 +145,20 @@ def main() -> None:
         st = sm.SimulationSetup(**{**st.__dict__, "output_step_s": 60.0})
         t0 = time.perf_counter()
         rd = sm.run_setup(st, keep_history=False)
-        print(f"[4] decay 320 km -> floor {st.floor_altitude_m / 1e3:g} km: stop '{rd.stop_reason}' at "
-              f"t = {rd.t_end_s:.0f} s ({rd.t_end_s / 86400:.1f} d), H = {rd.stats.end_altitude_m / 1e3:.2f} km; "
-              f"integration {rd.integration_wall_s:.1f} s, total {time.perf_counter() - t0:.1f} s, "
-              f"{rd.n_steps} steps")
+        print(
+            f"[4] decay 320 km -> floor {st.floor_altitude_m / 1e3:g} km: stop '{rd.stop_reason}' at "
+            f"t = {rd.t_end_s:.0f} s ({rd.t_end_s / 86400:.1f} d), H = {rd.stats.end_altitude_m / 1e3:.2f} km; "
+            f"integration {rd.integration_wall_s:.1f} s, total {time.perf_counter() - t0:.1f} s, "
+            f"{rd.n_steps} steps"
+        )
 
     st = sm.build_setup(sc, duration_s=1.0e6)  # Fig. 7 with decay: 1e6 s stays above the floor
     r6 = sm.run_setup(st, keep_history=False)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(f"[5] 1e6 s run (output every {st.output_step_s:g} s, {r6.stats.n_samples} samples, streamed): peak RSS "
-          f"of this process {peak_mb:.0f} MB")
+    print(
+        f"[5] 1e6 s run (output every {st.output_step_s:g} s, {r6.stats.n_samples} samples, streamed): peak RSS "
+        f"of this process {peak_mb:.0f} MB"
+    )
     end_to_end(args.skip_lifetime, extra)
 
 

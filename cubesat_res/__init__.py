@@ -19,11 +19,32 @@ __version__ = "0.1.0"
 
 if TYPE_CHECKING:  # type checkers see the functions; at run time they load on first use (__getattr__)
     from cubesat_res.api import (
-        atlas, check, critical_rates, damp, inspect, load_scenario, monitor, montecarlo, planar, reorient, simulate,
+        atlas,
+        check,
+        critical_rates,
+        damp,
+        inspect,
+        load_scenario,
+        monitor,
+        montecarlo,
+        planar,
+        reorient,
+        simulate,
     )
 
-__all__ = ["load_scenario", "critical_rates", "check", "simulate", "montecarlo", "atlas", "monitor", "inspect",
-           "planar", "damp", "reorient"]
+__all__ = [
+    "load_scenario",
+    "critical_rates",
+    "check",
+    "simulate",
+    "montecarlo",
+    "atlas",
+    "monitor",
+    "inspect",
+    "planar",
+    "damp",
+    "reorient",
+]
 
 
 def __getattr__(name: str) -> object:

@@ -15,24 +15,36 @@ from typing import TYPE_CHECKING, Callable, Literal, Optional, Union
 
 if TYPE_CHECKING:
     from cubesat_res.analysis.atlas import AtlasResult
-    from cubesat_res.analysis.detumble import BdotResult
     from cubesat_res.analysis.check import CheckResult
     from cubesat_res.analysis.critical import CriticalResult
+    from cubesat_res.analysis.detumble import BdotResult
     from cubesat_res.analysis.inspect import Inspection
     from cubesat_res.analysis.monitor import MonitorResult
     from cubesat_res.analysis.montecarlo import MonteCarloResult
     from cubesat_res.analysis.passive_design import PassiveResult
     from cubesat_res.analysis.planar import PlanarResult
-    from cubesat_res.analysis.stabilise import RelayResult
     from cubesat_res.analysis.reorient_plan import ReorientResult
     from cubesat_res.analysis.simulate import SimulationResult
+    from cubesat_res.analysis.stabilise import RelayResult
     from cubesat_res.config import Scenario
 
 #: A scenario, or the path of a scenario (or satellite) file.
 ScenarioLike = Union["Scenario", str, Path]
 
-__all__ = ["ScenarioLike", "atlas", "check", "critical_rates", "damp", "inspect", "load_scenario", "monitor",
-           "montecarlo", "planar", "reorient", "simulate"]
+__all__ = [
+    "ScenarioLike",
+    "atlas",
+    "check",
+    "critical_rates",
+    "damp",
+    "inspect",
+    "load_scenario",
+    "monitor",
+    "montecarlo",
+    "planar",
+    "reorient",
+    "simulate",
+]
 
 
 def load_scenario(path: str | Path, *, allow_satellite: bool = True) -> Scenario:
@@ -48,11 +60,17 @@ def _scenario(scenario: Optional[ScenarioLike], *, allow_satellite: bool = True)
 
     if isinstance(scenario, Scenario):
         return scenario
-    return load_scenario(scenario if scenario is not None else default_satellite_path(), allow_satellite=allow_satellite)
+    return load_scenario(
+        scenario if scenario is not None else default_satellite_path(), allow_satellite=allow_satellite
+    )
 
 
-def critical_rates(scenario: Optional[ScenarioLike] = None, altitudes_km: Optional[tuple[float, float]] = None, *,
-                   altitude_step_km: float = 1.0) -> CriticalResult:
+def critical_rates(
+    scenario: Optional[ScenarioLike] = None,
+    altitudes_km: Optional[tuple[float, float]] = None,
+    *,
+    altitude_step_km: float = 1.0,
+) -> CriticalResult:
     """Critical longitudinal spin rates ω_x,kr(H) of every resonant ratio (Barinova et al. 2021, eq. (29)).
 
     Parameters
@@ -81,9 +99,14 @@ def critical_rates(scenario: Optional[ScenarioLike] = None, altitudes_km: Option
     return result
 
 
-def check(scenario: ScenarioLike, *, spin_deg_s: Optional[tuple[float, float]] = None,
-          altitude_km: Optional[tuple[float, float]] = None, margin_pct: Optional[float] = None,
-          precession: Optional[Literal["direct", "reverse", "both"]] = None) -> CheckResult:
+def check(
+    scenario: ScenarioLike,
+    *,
+    spin_deg_s: Optional[tuple[float, float]] = None,
+    altitude_km: Optional[tuple[float, float]] = None,
+    margin_pct: Optional[float] = None,
+    precession: Optional[Literal["direct", "reverse", "both"]] = None,
+) -> CheckResult:
     """The ``check`` gate (eq. (29) margins): the scenario's ``requirements`` overridden by the keywords given.
 
     Returns
@@ -94,15 +117,25 @@ def check(scenario: ScenarioLike, *, spin_deg_s: Optional[tuple[float, float]] =
     from cubesat_res.analysis.check import check_scenario, merge_requirements
 
     sc = _scenario(scenario)
-    settings = merge_requirements(sc.requirements, sc.name, spin_deg_s=spin_deg_s, altitude_km=altitude_km,
-                                  margin_pct=margin_pct, precession=precession)
+    settings = merge_requirements(
+        sc.requirements,
+        sc.name,
+        spin_deg_s=spin_deg_s,
+        altitude_km=altitude_km,
+        margin_pct=margin_pct,
+        precession=precession,
+    )
     result: CheckResult = check_scenario(sc, settings)[1]
     return result
 
 
-def simulate(scenario: ScenarioLike, *, duration_s: Optional[float] = None,
-             integrator: Optional[Literal["dopri853", "scipy"]] = None,
-             progress: Optional[Callable[[float], None]] = None) -> SimulationResult:
+def simulate(
+    scenario: ScenarioLike,
+    *,
+    duration_s: Optional[float] = None,
+    integrator: Optional[Literal["dopri853", "scipy"]] = None,
+    progress: Optional[Callable[[float], None]] = None,
+) -> SimulationResult:
     """Spatial attitude motion with orbital decay (the ``simulate`` command without its files), history kept.
 
     Returns
@@ -117,12 +150,19 @@ def simulate(scenario: ScenarioLike, *, duration_s: Optional[float] = None,
     """
     from cubesat_res.analysis.simulate import simulate as _simulate
 
-    return _simulate(_scenario(scenario, allow_satellite=False), duration_s=duration_s, integrator=integrator,
-                     progress=progress)
+    return _simulate(
+        _scenario(scenario, allow_satellite=False), duration_s=duration_s, integrator=integrator, progress=progress
+    )
 
 
-def montecarlo(scenario: ScenarioLike, *, samples: Optional[int] = None, seed: Optional[int] = None,
-               workers: Optional[int] = None, scheduler: Optional[str] = None) -> MonteCarloResult:
+def montecarlo(
+    scenario: ScenarioLike,
+    *,
+    samples: Optional[int] = None,
+    seed: Optional[int] = None,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+) -> MonteCarloResult:
     """Probability of resonance over the scenario's ``dispersions`` (``montecarlo`` without its files).
 
     Parameters
@@ -147,10 +187,16 @@ def montecarlo(scenario: ScenarioLike, *, samples: Optional[int] = None, seed: O
     return MonteCarloResult(summary=summarise(plan, outcomes), outcomes=tuple(outcomes), paths=plan.paths)
 
 
-def atlas(scenario: ScenarioLike, *, altitude_km: Optional[tuple[float, float, float]] = None,
-          spin_deg_s: Optional[tuple[float, float, float]] = None, duration_s: Optional[float] = None,
-          growth_deg: Optional[float] = None, workers: Optional[int] = None,
-          scheduler: Optional[str] = None) -> AtlasResult:
+def atlas(
+    scenario: ScenarioLike,
+    *,
+    altitude_km: Optional[tuple[float, float, float]] = None,
+    spin_deg_s: Optional[tuple[float, float, float]] = None,
+    duration_s: Optional[float] = None,
+    growth_deg: Optional[float] = None,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+) -> AtlasResult:
     """The full model's resonance map over altitude × spin (``atlas`` without its files).
 
     Parameters
@@ -172,15 +218,22 @@ def atlas(scenario: ScenarioLike, *, altitude_km: Optional[tuple[float, float, f
     from cubesat_res.analysis.atlas import assemble, plan_atlas, run_atlas
 
     sc = _scenario(scenario, allow_satellite=False)
-    plan = plan_atlas(sc, sc.name, altitude_km=altitude_km, spin_deg_s=spin_deg_s, duration_s=duration_s,
-                      growth_deg=growth_deg)
+    plan = plan_atlas(
+        sc, sc.name, altitude_km=altitude_km, spin_deg_s=spin_deg_s, duration_s=duration_s, growth_deg=growth_deg
+    )
     wall0 = time.perf_counter()
     outcomes = run_atlas(plan, workers=workers, scheduler=scheduler)
     return assemble(plan, outcomes, sc, partial=False, wall_s=time.perf_counter() - wall0)
 
 
-def monitor(telemetry: str | Path, satellite: Optional[ScenarioLike] = None, *, margin_pct: float = 10.0,
-            window_days: float = 1.0, horizon_days: float = 30.0) -> MonitorResult:
+def monitor(
+    telemetry: str | Path,
+    satellite: Optional[ScenarioLike] = None,
+    *,
+    margin_pct: float = 10.0,
+    window_days: float = 1.0,
+    horizon_days: float = 30.0,
+) -> MonitorResult:
     """A telemetry track (CSV or a ``simulate`` MCAP) against the satellite's excitable critical curves.
 
     Parameters
@@ -206,8 +259,15 @@ def monitor(telemetry: str | Path, satellite: Optional[ScenarioLike] = None, *, 
     sc = _scenario(satellite)
     atm = sc.environment.atmosphere
     tel = read_telemetry(telemetry, atm.altitude_range_m())
-    return monitor_track(tel, sc.satellite.derived(), atm.density_function(), atm.altitude_range_m(),
-                         margin_pct / 100.0, window_days * DAY_S, horizon_days * DAY_S)
+    return monitor_track(
+        tel,
+        sc.satellite.derived(),
+        atm.density_function(),
+        atm.altitude_range_m(),
+        margin_pct / 100.0,
+        window_days * DAY_S,
+        horizon_days * DAY_S,
+    )
 
 
 def inspect(scenario: Optional[ScenarioLike] = None) -> Inspection:
@@ -249,13 +309,15 @@ def damp(scenario: ScenarioLike, *, design: bool = False) -> Union[PassiveResult
     """
     from cubesat_res.analysis.damp import analyse_damp
 
-    result: Union[PassiveResult, RelayResult, BdotResult] = analyse_damp(_scenario(scenario, allow_satellite=False),
-                                                                        design=design)
+    result: Union[PassiveResult, RelayResult, BdotResult] = analyse_damp(
+        _scenario(scenario, allow_satellite=False), design=design
+    )
     return result
 
 
-def reorient(scenario: ScenarioLike,
-             method: Literal["inverse", "time-optimal", "min-energy", "all"] = "all") -> ReorientResult:
+def reorient(
+    scenario: ScenarioLike, method: Literal["inverse", "time-optimal", "min-energy", "all"] = "all"
+) -> ReorientResult:
     """Planned reorientation: ``inverse``, ``time-optimal``, ``min-energy`` or ``all`` (T §3.3–3.4).
 
     Returns

@@ -33,8 +33,9 @@ class CubesatResError(Exception):
     exit_code = 2
     label = "error"
 
-    def __init__(self, message: str = "", *, source: str | None = None, field: str | None = None,
-                 allowed: str | None = None):
+    def __init__(
+        self, message: str = "", *, source: str | None = None, field: str | None = None, allowed: str | None = None
+    ):
         self.message = message
         self.source = source
         self.field = field
@@ -55,7 +56,11 @@ class CubesatResError(Exception):
     def __str__(self) -> str:
         return self.render()
 
-    def __reduce__(self) -> tuple[Callable[..., "CubesatResError"], tuple[Any, ...]]:  # keep source, field and allowed across processes (ensemble workers)
+    def __reduce__(
+        self,
+    ) -> tuple[
+        Callable[..., "CubesatResError"], tuple[Any, ...]
+    ]:  # keep source, field and allowed across processes (ensemble workers)
         return (_rebuild, (type(self), self.args, self.__dict__))
 
 
@@ -94,8 +99,9 @@ class ParameterError(ScenarioError):
 
     exit_code = 2
 
-    def __init__(self, template: str, *, source: str | None = None, field: str | None = None,
-                 allowed: str | None = None):
+    def __init__(
+        self, template: str, *, source: str | None = None, field: str | None = None, allowed: str | None = None
+    ):
         self.template = template
         self.parameters = tuple(template.split(_MARK)[1::2])
         super().__init__(self.text({}), source=source, field=field, allowed=allowed)
@@ -136,7 +142,6 @@ class InfeasibleError(AnalysisError):
     label = "MISSED"
 
 
-
 def attach_source(name: str, path: str | os.PathLike[str]) -> "_AttachSource":
     """A context in which a domain error about the scenario named ``name`` (``exc.source == name``) is
     re-attributed to its file ``path``: analyses know the scenario, the pipeline knows the file."""
@@ -150,8 +155,9 @@ class _AttachSource:
     def __enter__(self) -> "_AttachSource":
         return self
 
-    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> Literal[False]:
+    def __exit__(
+        self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> Literal[False]:
         if isinstance(exc, CubesatResError) and exc.source == self.name:
             exc.source = self.path
         return False

@@ -59,8 +59,7 @@ def deferred(*, deliver: bool = True) -> Iterator[Held]:
     if threading.current_thread() is not threading.main_thread():
         yield held
         return
-    held._handlers = {s: signal.signal(s, held._record) for s in _SIGNALS
-                      if signal.getsignal(s) is not signal.SIG_IGN}
+    held._handlers = {s: signal.signal(s, held._record) for s in _SIGNALS if signal.getsignal(s) is not signal.SIG_IGN}
     ok = False
     try:
         yield held

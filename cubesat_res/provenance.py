@@ -83,8 +83,7 @@ def command_line(argv: Optional[Sequence[str]] = None) -> str:
     return shlex.join(args)
 
 
-def provenance(scenario_path: Optional[str | Path] = None, *,
-               argv: Optional[Sequence[str]] = None) -> dict[str, Any]:
+def provenance(scenario_path: Optional[str | Path] = None, *, argv: Optional[Sequence[str]] = None) -> dict[str, Any]:
     """The provenance block of a run's files.
 
     Keys: ``tool`` ("cubesat-res"), ``version``, ``command`` (the command line), ``scenario_file`` and

@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cubesat_res.units import deg_to_rad
 from cubesat_res.errors import ScenarioError
+from cubesat_res.units import deg_to_rad
 
 _OPTIONAL = ("omega_y_deg_s", "omega_z_deg_s", "alpha_deg", "phi_deg")
 
@@ -82,8 +82,17 @@ class Telemetry:
 
     def head(self, n: int) -> "Telemetry":
         """The first ``n`` good samples (what an operator had at that time)."""
-        return Telemetry(self.path, self.t_s[:n], self.epoch, self.altitude_m[:n], self.omega_rel_rad_s[:n],
-                         self.alpha_rad[:n], self.phi_rad[:n], self.precession[:n], self.bad_rows)
+        return Telemetry(
+            self.path,
+            self.t_s[:n],
+            self.epoch,
+            self.altitude_m[:n],
+            self.omega_rel_rad_s[:n],
+            self.alpha_rad[:n],
+            self.phi_rad[:n],
+            self.precession[:n],
+            self.bad_rows,
+        )
 
 
 def _parse_time(text: str) -> _dt.datetime:
@@ -122,14 +131,27 @@ class _Collector:
         self.rows: list[tuple] = []
         self.bad: list[BadRow] = []
 
-    def add(self, line: int, t_s: float, altitude_km: float, omega_deg_s: tuple, alpha_deg: float, phi_deg: float,
-            precession) -> None:
+    def add(
+        self,
+        line: int,
+        t_s: float,
+        altitude_km: float,
+        omega_deg_s: tuple,
+        alpha_deg: float,
+        phi_deg: float,
+        precession,
+    ) -> None:
         if self.rows and t_s <= self.rows[-1][0]:
             self.bad.append(BadRow(line, f"time does not increase ({t_s:g} s after {self.rows[-1][0]:g} s)"))
             return
         if not self.lo_m <= altitude_km * 1e3 <= self.hi_m:
-            self.bad.append(BadRow(line, f"altitude_km {altitude_km:g} outside the atmosphere model's range "
-                                         f"{self.lo_m / 1e3:g}..{self.hi_m / 1e3:g} km"))
+            self.bad.append(
+                BadRow(
+                    line,
+                    f"altitude_km {altitude_km:g} outside the atmosphere model's range "
+                    f"{self.lo_m / 1e3:g}..{self.hi_m / 1e3:g} km",
+                )
+            )
             return
         self.rows.append((t_s, altitude_km, *omega_deg_s, alpha_deg, phi_deg, precession))
 
@@ -138,8 +160,17 @@ class _Collector:
             first = f" (line {self.bad[0].line}: {self.bad[0].reason})" if self.bad else ""
             raise ScenarioError(f"{self.path}: no usable telemetry rows{first}")
         a = np.array([r[:7] for r in self.rows], dtype=float)
-        return Telemetry(str(self.path), a[:, 0], epoch, a[:, 1] * 1e3, deg_to_rad(a[:, 2:5]), deg_to_rad(a[:, 5]),
-                         deg_to_rad(a[:, 6]), tuple(r[7] for r in self.rows), tuple(self.bad))
+        return Telemetry(
+            str(self.path),
+            a[:, 0],
+            epoch,
+            a[:, 1] * 1e3,
+            deg_to_rad(a[:, 2:5]),
+            deg_to_rad(a[:, 5]),
+            deg_to_rad(a[:, 6]),
+            tuple(r[7] for r in self.rows),
+            tuple(self.bad),
+        )
 
 
 def _read_csv(path: Path, altitude_range_m) -> Telemetry:
@@ -160,8 +191,9 @@ def _read_csv(path: Path, altitude_range_m) -> Telemetry:
         missing = [k for k in ("altitude_km", "omega_x_deg_s") if k not in header]
         if time_key is None or missing:
             need = ([] if time_key else ["time or t_s"]) + missing
-            raise ScenarioError(f"{path}: header: needs the columns {', '.join(need)} "
-                                f"(got {', '.join(header) or 'none'})")
+            raise ScenarioError(
+                f"{path}: header: needs the columns {', '.join(need)} (got {', '.join(header) or 'none'})"
+            )
         col = _Collector(path, altitude_range_m)
         epoch = None
         try:
@@ -179,8 +211,11 @@ def _read_csv(path: Path, altitude_range_m) -> Telemetry:
                     else:
                         t = _number(row, "t_s")
                     h_km = _number(row, "altitude_km")
-                    w = (_number(row, "omega_x_deg_s"), _optional(row, "omega_y_deg_s"),
-                         _optional(row, "omega_z_deg_s"))
+                    w = (
+                        _number(row, "omega_x_deg_s"),
+                        _optional(row, "omega_y_deg_s"),
+                        _optional(row, "omega_z_deg_s"),
+                    )
                     alpha, phi = _optional(row, "alpha_deg"), _optional(row, "phi_deg")
                 except ValueError as exc:
                     col.bad.append(BadRow(line, str(exc)))
@@ -204,17 +239,30 @@ def _read_mcap(path: Path, altitude_range_m) -> Telemetry:
                 try:
                     body = json.loads(message.data)
                     rel = body["omega_rel_deg_s"]
-                    vals = [float(body["t_s"]), float(body["altitude_km"]), float(rel["x"]), float(rel["y"]),
-                            float(rel["z"]), float(body.get("alpha_deg", math.nan)),
-                            float(body.get("phi_deg", math.nan))]
+                    vals = [
+                        float(body["t_s"]),
+                        float(body["altitude_km"]),
+                        float(rel["x"]),
+                        float(rel["y"]),
+                        float(rel["z"]),
+                        float(body.get("alpha_deg", math.nan)),
+                        float(body.get("phi_deg", math.nan)),
+                    ]
                     if not all(math.isfinite(v) for v in vals[:3]):
                         raise ValueError("non-finite t_s, altitude_km or omega_rel_deg_s.x")
                 except (ValueError, KeyError, TypeError) as exc:
                     col.bad.append(BadRow(n, f"/state message: {exc}"))
                     continue
                 prec = body.get("precession")
-                col.add(n, vals[0], vals[1], tuple(vals[2:5]), vals[5], vals[6],
-                        prec if prec in ("direct", "reverse") else None)
+                col.add(
+                    n,
+                    vals[0],
+                    vals[1],
+                    tuple(vals[2:5]),
+                    vals[5],
+                    vals[6],
+                    prec if prec in ("direct", "reverse") else None,
+                )
     except FileNotFoundError:
         raise ScenarioError(f"{path}: telemetry file not found") from None
     except ScenarioError:
@@ -243,8 +291,11 @@ def mcap_scenario(path: str | Path):
     path = Path(path)
     try:
         with path.open("rb") as fh:
-            found = [a for a in make_reader(fh).iter_attachments()
-                     if a.media_type == SCENARIO_MEDIA_TYPE and a.name.endswith(SCENARIO_SUFFIX)]
+            found = [
+                a
+                for a in make_reader(fh).iter_attachments()
+                if a.media_type == SCENARIO_MEDIA_TYPE and a.name.endswith(SCENARIO_SUFFIX)
+            ]
     except FileNotFoundError:
         raise ScenarioError(f"{path}: telemetry file not found") from None
     except Exception as exc:  # the mcap library raises its own types for a damaged file

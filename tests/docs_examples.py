@@ -97,7 +97,7 @@ def blocks(page: Path) -> list[Block]:
         body = []
         i += 1
         while i < len(lines) and not re.match(rf"^{indent}```\s*$", lines[i]):
-            body.append(lines[i][len(indent):] if lines[i].startswith(indent) else lines[i].lstrip())
+            body.append(lines[i][len(indent) :] if lines[i].startswith(indent) else lines[i].lstrip())
             i += 1
         if i == len(lines):
             raise AssertionError(f"{page}:{start + 1}: unclosed code fence")
@@ -198,15 +198,21 @@ def _bash_lines(text: str) -> list[str]:
 
 def _env() -> dict:
     bindir = str(Path(sys.executable).parent)
-    env = {**os.environ, "PATH": bindir + os.pathsep + os.environ.get("PATH", ""), "MPLBACKEND": "Agg",
-           "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""), "COLUMNS": "200"}
+    env = {
+        **os.environ,
+        "PATH": bindir + os.pathsep + os.environ.get("PATH", ""),
+        "MPLBACKEND": "Agg",
+        "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
+        "COLUMNS": "200",
+    }
     env.pop("CUBESAT_RES_DEBUG", None)
     return env
 
 
 def _sh(cmd: str, work: Path, where: str) -> str:
-    proc = subprocess.run(["bash", "-c", cmd], cwd=work, env=_env(), capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, timeout=900)
+    proc = subprocess.run(
+        ["bash", "-c", cmd], cwd=work, env=_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=900
+    )
     assert proc.returncode == 0, f"{where}: `{cmd}` exited {proc.returncode}\n{proc.stdout}\n{proc.stderr}"
     return proc.stdout
 
@@ -218,7 +224,8 @@ def _run_console(block: Block, work: Path, ns: dict) -> None:
         out = _sh(cmd, work, block.where())
         if expected.strip():
             assert output_matches(out, expected), (
-                f"{block.where()}: `{cmd}` printed\n{out}\n--- the page shows ---\n{expected}")
+                f"{block.where()}: `{cmd}` printed\n{out}\n--- the page shows ---\n{expected}"
+            )
 
 
 def _run_bash(block: Block, work: Path, ns: dict) -> None:
@@ -267,8 +274,9 @@ def _run_yaml(block: Block, work: Path, ns: dict) -> None:
     data = yaml.safe_load(block.text)
     assert isinstance(data, dict), f"{block.where()}: YAML block is not a mapping"
     if "ci-steps" in block.directives:  # a CI file: its scripts run in bash, less the install lines
-        scripts = ["\n".join(line for line in text.splitlines() if not INSTALL.match(line))
-                   for text in _ci_scripts(data)]
+        scripts = [
+            "\n".join(line for line in text.splitlines() if not INSTALL.match(line)) for text in _ci_scripts(data)
+        ]
         assert any("cubesat-res " in s for s in scripts), f"{block.where()}: CI recipe without a cubesat-res step"
         for script in scripts:
             if script.strip():
@@ -319,8 +327,14 @@ def _run_python(block: Block, work: Path, ns: dict) -> None:
         os.chdir(cwd)
 
 
-RUNNERS = {"text": None, "console": _run_console, "bash": _run_bash, "yaml": _run_yaml, "json": _run_json,
-           "python": _run_python}
+RUNNERS = {
+    "text": None,
+    "console": _run_console,
+    "bash": _run_bash,
+    "yaml": _run_yaml,
+    "json": _run_json,
+    "python": _run_python,
+}
 
 
 def _png_size(path: Path) -> tuple[int, int]:
@@ -346,4 +360,5 @@ def run_page(page: Path, work: Path, *, include_slow: bool) -> None:
             assert committed_path.exists(), f"{block.where()}: {committed} not committed"
             assert _png_size(produced_path) == _png_size(committed_path), (
                 f"{block.where()}: {produced} is {_png_size(produced_path)} px, the committed "
-                f"{committed} {_png_size(committed_path)} px: regenerate it")
+                f"{committed} {_png_size(committed_path)} px: regenerate it"
+            )

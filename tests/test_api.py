@@ -25,8 +25,10 @@ def test_unknown_name_raises_attribute_error():
 
 
 def test_import_does_not_load_heavy_libraries():
-    code = ("import sys, cubesat_res; heavy = [m for m in ('numba', 'scipy', 'matplotlib', 'numpy') if m in sys.modules];"
-            "print(heavy)")
+    code = (
+        "import sys, cubesat_res; heavy = [m for m in ('numba', 'scipy', 'matplotlib', 'numpy') if m in sys.modules];"
+        "print(heavy)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"
 
@@ -34,9 +36,17 @@ def test_import_does_not_load_heavy_libraries():
 def test_check_and_critical_match_the_cli_json():
     sc = cubesat_res.load_scenario(ROOT / "scenarios" / "check-samsat-218d.yaml")
     res = cubesat_res.check(sc)
-    cli = subprocess.run([str(Path(sys.executable).with_name("cubesat-res")), "check",
-                          str(ROOT / "scenarios" / "check-samsat-218d.yaml"), "--format", "json"],
-                         capture_output=True, text=True)
+    cli = subprocess.run(
+        [
+            str(Path(sys.executable).with_name("cubesat-res")),
+            "check",
+            str(ROOT / "scenarios" / "check-samsat-218d.yaml"),
+            "--format",
+            "json",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert cli.returncode == (0 if res.passed else 1)
     assert len(json.loads(cli.stdout)["violations"]) == len(res.violations)
     curves = cubesat_res.critical_rates(sc, (300, 302))
@@ -46,8 +56,9 @@ def test_check_and_critical_match_the_cli_json():
 def test_planar_reorient_damp_return_results():
     pl = cubesat_res.planar(cubesat_res.load_scenario(ROOT / "scenarios" / "planar-appendix-a-450km.yaml"))
     assert pl.coefficients.k_a_per_s2 == pytest.approx(1.3e-6)  # given in the scenario's planar_override
-    ro = cubesat_res.reorient(cubesat_res.load_scenario(ROOT / "scenarios" / "reorient-appendix-b-inverse.yaml"),
-                              "inverse")
+    ro = cubesat_res.reorient(
+        cubesat_res.load_scenario(ROOT / "scenarios" / "reorient-appendix-b-inverse.yaml"), "inverse"
+    )
     assert set(ro.methods) == {"inverse"}
     dp = cubesat_res.damp(cubesat_res.load_scenario(ROOT / "scenarios" / "damp-relay.yaml"))
     assert dp.run.switch_times_s.size == 3  # as the CLI reports for this scenario
@@ -61,19 +72,33 @@ import dataclasses  # noqa: E402
 
 import yaml  # noqa: E402
 
-COMMANDS = ("critical_rates", "check", "simulate", "montecarlo", "atlas", "monitor", "inspect", "planar", "damp",
-            "reorient")
+COMMANDS = (
+    "critical_rates",
+    "check",
+    "simulate",
+    "montecarlo",
+    "atlas",
+    "monitor",
+    "inspect",
+    "planar",
+    "damp",
+    "reorient",
+)
 SCEN = ROOT / "scenarios"
 
 
 def _design(tmp_path: Path, name: str, **sections) -> Path:
     """A small scenario (the Fig. 7 attitude at a fixed 312.5 km) with the given sections added."""
-    data = dict(name=name, satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
-                orbit=dict(altitude_km=312.5, inclination_deg=51.6),
-                environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=False),
-                initial_state=dict(alpha_deg=30, psi_deg=0, phi_deg=0, rates_deg_s=dict(x=0.35, y=0, z=0),
-                                   rates_frame="trajectory"),
-                simulation=dict(duration_s=600, output_step_s=5))
+    data = dict(
+        name=name,
+        satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
+        orbit=dict(altitude_km=312.5, inclination_deg=51.6),
+        environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=False),
+        initial_state=dict(
+            alpha_deg=30, psi_deg=0, phi_deg=0, rates_deg_s=dict(x=0.35, y=0, z=0), rates_frame="trajectory"
+        ),
+        simulation=dict(duration_s=600, output_step_s=5),
+    )
     data.update(sections)
     path = tmp_path / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
@@ -84,15 +109,24 @@ def _design(tmp_path: Path, name: str, **sections) -> Path:
 def results(tmp_path_factory):
     """Every API function once, on small inputs."""
     tmp = tmp_path_factory.mktemp("api")
-    mc = _design(tmp, "mc-small", monte_carlo=dict(samples=3, seed=1, duration_s=600),
-                 dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.3, 0.4]}})
+    mc = _design(
+        tmp,
+        "mc-small",
+        monte_carlo=dict(samples=3, seed=1, duration_s=600),
+        dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.3, 0.4]}},
+    )
     return dict(
         critical_rates=cubesat_res.critical_rates(None, (300, 302)),
         check=cubesat_res.check(SCEN / "check-samsat-218d.yaml"),
         simulate=cubesat_res.simulate(SCEN / "fig07-reverse-3-4-fixed.yaml", duration_s=600),
         montecarlo=cubesat_res.montecarlo(mc, workers=1),
-        atlas=cubesat_res.atlas(_design(tmp, "atlas-small"), altitude_km=(310, 320, 10), spin_deg_s=(0.3, 0.32, 0.01),
-                                duration_s=600, workers=1),
+        atlas=cubesat_res.atlas(
+            _design(tmp, "atlas-small"),
+            altitude_km=(310, 320, 10),
+            spin_deg_s=(0.3, 0.32, 0.01),
+            duration_s=600,
+            workers=1,
+        ),
         monitor=cubesat_res.monitor(SCEN / "telemetry-example.csv"),
         inspect=cubesat_res.inspect(),
         planar=cubesat_res.planar(SCEN / "planar-appendix-a-450km.yaml"),
@@ -121,7 +155,7 @@ def test_results_are_frozen_with_a_short_repr(results, name):
 
 
 def test_simulation_history_fields_are_explicit_and_typed(results):
-    from cubesat_res.analysis.simulate import SimulationResult, _HISTORY_FIELDS
+    from cubesat_res.analysis.simulate import _HISTORY_FIELDS, SimulationResult
 
     run = results["simulate"]
     for name in _HISTORY_FIELDS:
@@ -180,8 +214,12 @@ def test_py_typed_is_shipped():
 
 @pytest.mark.slow  # ~30 s; CI runs it
 def test_the_public_api_module_is_mypy_strict_clean():
-    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", "cubesat_res/__init__.py", "cubesat_res/api.py"], capture_output=True,
-                       text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "cubesat_res/__init__.py", "cubesat_res/api.py"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
 
 
@@ -191,17 +229,26 @@ def test_the_public_api_module_is_mypy_strict_clean():
 def _messages(path: Path):
     """Every string literal of a module except docstrings (f-string parts included)."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
-    docs = {id(n.body[0].value) for n in ast.walk(tree)
-            if isinstance(n, (ast.Module, ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)) and n.body
-            and isinstance(n.body[0], ast.Expr) and isinstance(n.body[0].value, ast.Constant)}
+    docs = {
+        id(n.body[0].value)
+        for n in ast.walk(tree)
+        if isinstance(n, (ast.Module, ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))
+        and n.body
+        and isinstance(n.body[0], ast.Expr)
+        and isinstance(n.body[0].value, ast.Constant)
+    }
     for n in ast.walk(tree):
         if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in docs:
             yield n.lineno, n.value
 
 
 def test_no_analysis_message_names_a_command_line_flag():
-    offenders = [f"{p.name}:{line}: {text!r}" for p in sorted((ROOT / "cubesat_res" / "analysis").glob("*.py"))
-                 for line, text in _messages(p) if "--" in text]
+    offenders = [
+        f"{p.name}:{line}: {text!r}"
+        for p in sorted((ROOT / "cubesat_res" / "analysis").glob("*.py"))
+        for line, text in _messages(p)
+        if "--" in text
+    ]
     assert not offenders
 
 
@@ -211,8 +258,12 @@ def test_parameter_errors_name_the_keyword_in_python_and_the_flag_in_the_cli(tmp
     from cubesat_res.cli import app
     from cubesat_res.errors import ParameterError
 
-    mc = _design(tmp_path, "mc", monte_carlo=dict(samples=3, duration_s=600),
-                 dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.3, 0.4]}})
+    mc = _design(
+        tmp_path,
+        "mc",
+        monte_carlo=dict(samples=3, duration_s=600),
+        dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.3, 0.4]}},
+    )
     with pytest.raises(ParameterError) as info:
         cubesat_res.montecarlo(mc, samples=0)
     assert info.value.parameters == ("samples",)
@@ -239,13 +290,13 @@ from cubesat_res.outputs.charts.figures import save_figure
 from cubesat_res.outputs.charts.critical import critical_figure
 from cubesat_res.outputs.charts.montecarlo import alpha_max_figure
 from cubesat_res.analysis.montecarlo import SampleOutcome, MonteCarloSummary
-save_figure(critical_figure(cr.critical_rates(None, (300, 310)), (0.5, 3.0)), {str(tmp_path / 'c.png')!r})
+save_figure(critical_figure(cr.critical_rates(None, (300, 310)), (0.5, 3.0)), {str(tmp_path / "c.png")!r})
 outs = [SampleOutcome(index=i, values={{}}, valid=True, alpha_max_rad=0.1 * i, violated=i > 2) for i in range(5)]
 s = MonteCarloSummary(name="x", samples_planned=5, samples=5, valid=5, invalid=0, violated=2, p_violation=0.4,
                       p_violation_ci95=(0.1, 0.8), partial=False, alpha_limit_rad=0.25, alpha_max_quantiles_rad={{}},
                       resonance_probability={{}}, sensitivity=(), invalid_reasons={{}}, seed=0, sampling="random",
                       fingerprint="", duration_s=1.0)
-save_figure(alpha_max_figure(outs, s), {str(tmp_path / 'm.png')!r}, dpi=100)
+save_figure(alpha_max_figure(outs, s), {str(tmp_path / "m.png")!r}, dpi=100)
 print(matplotlib.get_backend(), plt.get_fignums(), plt.gcf() is mine)
 """
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)

@@ -14,11 +14,11 @@ import pytest
 
 bsk = pytest.importorskip("Basilisk")
 
-from cubesat_res.numerics.integrate import integrate_dopri853  # noqa: E402
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M  # noqa: E402
 from cubesat_res.models import dynamics as dyn  # noqa: E402
 from cubesat_res.models import frames  # noqa: E402
 from cubesat_res.models.satellite import SatelliteParams  # noqa: E402
+from cubesat_res.numerics.integrate import integrate_dopri853  # noqa: E402
 
 pytestmark = [pytest.mark.validation, pytest.mark.slow]
 
@@ -26,8 +26,9 @@ H0 = 312.5e3
 # exponential atmosphere through the USSA76 density at 312.5 km (1.474e-11 kg/m^3) with its local scale
 # height there (48.5 km), so that the motion is the resonant Fig. 7 motion of the simulate runs
 RHO_REF, H_REF, SCALE_H = 1.474e-11, 312.5e3, 48.5e3
-SAT = SatelliteParams("SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]),
-                      np.array([0.05, 0.0, 0.0]))
+SAT = SatelliteParams(
+    "SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]), np.array([0.05, 0.0, 0.0])
+)
 T_END, DT = 5000.0, 0.25
 
 
@@ -40,8 +41,7 @@ def _initial():
 
 
 def _run_basilisk(y0):
-    from Basilisk.simulation import (GravityGradientEffector, exponentialAtmosphere, facetDragDynamicEffector,
-                                     spacecraft)
+    from Basilisk.simulation import GravityGradientEffector, exponentialAtmosphere, facetDragDynamicEffector, spacecraft
     from Basilisk.utilities import RigidBodyKinematics as rbk
     from Basilisk.utilities import SimulationBaseClass, macros, simIncludeGravBody
 
@@ -90,9 +90,14 @@ def _run_basilisk(y0):
     drag.ModelTag = "drag"
     half_l, half_w = 0.5 * SAT.length_m, 0.05
     s_front, s_side = SAT.reference_area_m2, SAT.side_area_ratio * SAT.reference_area_m2
-    for normal, area, loc in (((1, 0, 0), s_front, (half_l, 0, 0)), ((-1, 0, 0), s_front, (-half_l, 0, 0)),
-                              ((0, 1, 0), s_side, (0, half_w, 0)), ((0, -1, 0), s_side, (0, -half_w, 0)),
-                              ((0, 0, 1), s_side, (0, 0, half_w)), ((0, 0, -1), s_side, (0, 0, -half_w))):
+    for normal, area, loc in (
+        ((1, 0, 0), s_front, (half_l, 0, 0)),
+        ((-1, 0, 0), s_front, (-half_l, 0, 0)),
+        ((0, 1, 0), s_side, (0, half_w, 0)),
+        ((0, -1, 0), s_side, (0, -half_w, 0)),
+        ((0, 0, 1), s_side, (0, 0, half_w)),
+        ((0, 0, -1), s_side, (0, 0, -half_w)),
+    ):
         drag.addFacet(area, SAT.drag_coefficient, list(map(float, normal)), list(map(float, loc)))
     drag.atmoDensInMsg.subscribeTo(atmo.envOutMsgs[0])
     sc.addDynamicEffector(drag)
@@ -120,6 +125,8 @@ def test_alpha_agrees_with_basilisk_over_5000_s():
     t_b, a_b = _run_basilisk(y0)
     a_b_i = np.interp(ours.t_s, t_b, a_b)
     diff = np.degrees(np.abs(a_ours - a_b_i))
-    print(f"max |Δα| over {T_END:.0f} s: {diff.max():.4f} deg; α range {np.degrees(a_ours).min():.1f}–"
-          f"{np.degrees(a_ours).max():.1f} deg")
+    print(
+        f"max |Δα| over {T_END:.0f} s: {diff.max():.4f} deg; α range {np.degrees(a_ours).min():.1f}–"
+        f"{np.degrees(a_ours).max():.1f} deg"
+    )
     assert diff.max() < 0.2

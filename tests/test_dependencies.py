@@ -16,8 +16,6 @@ import tomllib
 from importlib import metadata
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "cubesat_res"
 
@@ -42,6 +40,7 @@ def _declared() -> tuple[set[str], dict[str, set[str]]]:
 
 def _imports(tree: ast.AST):
     """(top-level name, node, enclosing Try nodes) of every absolute import."""
+
     def walk(node, tries):
         for child in ast.iter_child_nodes(node):
             inner = tries + [child] if isinstance(child, ast.Try) else tries
@@ -51,6 +50,7 @@ def _imports(tree: ast.AST):
             elif isinstance(child, ast.ImportFrom) and child.level == 0 and child.module:
                 yield child.module.split(".")[0], child, tries
             yield from walk(child, inner)
+
     yield from walk(tree, [])
 
 
@@ -95,25 +95,34 @@ def _problems(package: Path = PACKAGE) -> list[str]:
         if not optional:
             problems.append(f"{where}:{line}: imports {top!r} ({', '.join(sorted(dists))}), not a declared dependency")
         elif not _guarded(node, tries, optional, source):
-            problems.append(f"{where}:{line}: imports {top!r} from the optional extra(s) {sorted(optional)} "
-                            "outside a try/except ImportError that names the extra")
+            problems.append(
+                f"{where}:{line}: imports {top!r} from the optional extra(s) {sorted(optional)} "
+                "outside a try/except ImportError that names the extra"
+            )
+    return problems
+
+
+def test_every_third_party_import_is_declared():
+    problems = _problems()
     assert not problems, "\n".join(problems)
 
 
-def test_the_check_catches_an_undeclared_import(tmp_path, monkeypatch):
-    """The check itself fails when a module imports a package nobody declared (a self-test of the walk)."""
+def test_the_check_catches_undeclared_and_unguarded_imports(tmp_path):
+    """Self-test: the walk flags an undeclared import inside a function and an optional one without a guard."""
     fake = tmp_path / "cubesat_res"
     fake.mkdir()
-    (fake / "m.py").write_text("def f():\n    import orjson_not_declared_anywhere\n", encoding="utf-8")
-    monkeypatch.setattr(sys.modules[__name__], "PACKAGE", fake)
-    monkeypatch.setattr(sys.modules[__name__], "ROOT", ROOT)
-    with pytest.raises(AssertionError, match="orjson_not_declared_anywhere"):
-        # relative_to(ROOT) needs the fake tree under ROOT's view: compare by name only
-        core, extras = _declared()
-        for path in fake.rglob("*.py"):
-            source = path.read_text(encoding="utf-8")
-            for top, node, tries in _imports(ast.parse(source)):
-                assert _norm(top) in core or _norm(top) in extras, f"undeclared {top}"
+    (fake / "m.py").write_text(
+        "import numpy\n"
+        "def f():\n    import some_package_nobody_declared\n"
+        "def g():\n    import dask\n"
+        "def h():\n    try:\n        import dask\n    except ImportError:\n"
+        "        raise SystemExit('pip install cubesat-res[distributed]')\n",
+        encoding="utf-8",
+    )
+    problems = _problems(fake)
+    assert len(problems) == 2, problems
+    assert "some_package_nobody_declared" in problems[0] and "m.py:3" in problems[0]
+    assert "optional extra" in problems[1] and "m.py:5" in problems[1]
 
 
 def test_missing_optional_extra_names_the_extra(monkeypatch):
@@ -134,7 +143,19 @@ def test_missing_optional_extra_names_the_extra(monkeypatch):
     monkeypatch.setattr(builtins, "__import__", no_dask)
     for mod in [m for m in sys.modules if m == "dask" or m.startswith(("dask.", "distributed"))]:
         monkeypatch.delitem(sys.modules, mod)
-    res = CliRunner().invoke(app, ["montecarlo", str(ROOT / "scenarios" / "montecarlo-fig07-omega-x.yaml"),
-                                   "--scheduler", "local", "-n", "2", "--out", "/nonexistent-dir-never-made/x", "-q"])
+    res = CliRunner().invoke(
+        app,
+        [
+            "montecarlo",
+            str(ROOT / "scenarios" / "montecarlo-fig07-omega-x.yaml"),
+            "--scheduler",
+            "local",
+            "-n",
+            "2",
+            "--out",
+            "/nonexistent-dir-never-made/x",
+            "-q",
+        ],
+    )
     assert res.exit_code == 2, res.output
     assert "cubesat-res[distributed]" in res.stderr and res.stderr.count("\n") == 1

@@ -6,7 +6,6 @@ its last printed digit), so a change in the model that moves a printed digit fai
 
 from __future__ import annotations
 
-import math
 import re
 import subprocess
 import sys
@@ -41,7 +40,7 @@ def _table_after(text: str, header_start: str) -> list[list[str]]:
     lines = text.splitlines()
     i = next(k for k, line in enumerate(lines) if line.startswith(header_start))
     rows = []
-    for line in lines[i + 2:]:
+    for line in lines[i + 2 :]:
         if not line.startswith("|"):
             break
         rows.append([c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]])
@@ -68,8 +67,12 @@ def test_critical_rate_table_matches_eq_29(path):
 
 
 REORIENT_HEADER = "| method | T [s] | ∫u² dt [N²m²s] | max \\|u\\| [N·m] | feasible |"
-REORIENT_KEYS = {"inverse": "inverse", "time-optimal (flown)": "time-optimal", "min-energy": "min-energy",
-                 "inverse at T* = 433.95 s": "inverse-at-time-optimal"}
+REORIENT_KEYS = {
+    "inverse": "inverse",
+    "time-optimal (flown)": "time-optimal",
+    "min-energy": "min-energy",
+    "inverse at T* = 433.95 s": "inverse-at-time-optimal",
+}
 
 
 @pytest.fixture(scope="module")
@@ -80,8 +83,9 @@ def appendix_b():
     return ar.run_all(ar.problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml")))
 
 
-@pytest.mark.parametrize("path", [DOCS / "validation.md", DOCS / "commands" / "reorient.md"],
-                         ids=["validation.md", "commands/reorient.md"])
+@pytest.mark.parametrize(
+    "path", [DOCS / "validation.md", DOCS / "commands" / "reorient.md"], ids=["validation.md", "commands/reorient.md"]
+)
 def test_appendix_b_reorientation_table_matches_a_run(path, appendix_b):
     # one run of all four programs (≈ 0.6 s, shared by both files through the module fixture)
     rows = _table_after(path.read_text(encoding="utf-8"), REORIENT_HEADER)
@@ -100,14 +104,20 @@ def test_appendix_b_reorientation_table_matches_a_run(path, appendix_b):
 def _readme_block(command: str) -> str:
     text = README.read_text(encoding="utf-8")
     start = text.index(f"$ {command}\n") + len(f"$ {command}\n")
-    return text[start:text.index("```", start)]
+    return text[start : text.index("```", start)]
 
 
 def test_readme_critical_example_is_the_cli_output():
     exe = Path(sys.executable).with_name("cubesat-res")
     cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "cubesat_res.cli"]
-    out = subprocess.run(cmd + ["critical", "--alt", "300:320"], capture_output=True, text=True, check=True,
-                         cwd=ROOT, env={**__import__("os").environ, "PYTHONPATH": str(ROOT)}).stdout
+    out = subprocess.run(
+        cmd + ["critical", "--alt", "300:320"],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+        env={**__import__("os").environ, "PYTHONPATH": str(ROOT)},
+    ).stdout
     assert _readme_block("cubesat-res critical --alt 300:320") == out
 
 
@@ -220,8 +230,7 @@ def test_readme_exit_code_table_covers_the_domain_errors():
 
     rows = _table_after(README.read_text(encoding="utf-8"), "| exit code | meaning |")
     documented = {int(r[0]) for r in rows}
-    raised = {cls.exit_code for cls in vars(errors).values()
-              if isinstance(cls, type) and hasattr(cls, "exit_code")}
+    raised = {cls.exit_code for cls in vars(errors).values() if isinstance(cls, type) and hasattr(cls, "exit_code")}
     assert raised | {0, 130, 143} <= documented, raised - documented
     assert "CUBESAT_RES_DEBUG=1" in next(r[1] for r in rows if r[0] == "70")
 
@@ -259,11 +268,14 @@ def test_the_dask_cluster_recipe_runs(tmp_path):
 
     pytest.importorskip("distributed")
     text = (DOCS / "dask.md").read_text(encoding="utf-8")
-    block = text[text.index("dask scheduler "):]
-    block = block[:block.index("```")]
+    block = text[text.index("dask scheduler ") :]
+    block = block[: block.index("```")]
     lines = [line.split("#")[0].strip() for line in block.splitlines() if line.strip()]
-    assert [line.split()[:2] for line in lines] == [["dask", "scheduler"], ["dask", "worker"],
-                                                    ["cubesat-res", "montecarlo"]]
+    assert [line.split()[:2] for line in lines] == [
+        ["dask", "scheduler"],
+        ["dask", "worker"],
+        ["cubesat-res", "montecarlo"],
+    ]
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -271,13 +283,22 @@ def test_the_dask_cluster_recipe_runs(tmp_path):
     bindir = Path(sys.executable).parent
     env = {**os.environ, "PATH": f"{bindir}{os.pathsep}{os.environ['PATH']}"}
     sub = lambda line: line.replace("tcp://HEAD:8786", address)  # noqa: E731
-    scheduler = subprocess.Popen(lines[0].split() + ["--host", "127.0.0.1", "--port", str(port),
-                                                     "--no-dashboard"], env=env, cwd=tmp_path,
-                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    scheduler = subprocess.Popen(
+        lines[0].split() + ["--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        env=env,
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     worker = None
     try:
-        worker = subprocess.Popen(sub(lines[1]).split() + ["--no-dashboard"], env=env, cwd=tmp_path,
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        worker = subprocess.Popen(
+            sub(lines[1]).split() + ["--no-dashboard"],
+            env=env,
+            cwd=tmp_path,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         for name in ("scenarios", "configs"):
             (tmp_path / name).symlink_to(ROOT / name)
         cmd = sub(lines[2]).split() + ["--samples", "4", "--quiet", "--no-plots"]

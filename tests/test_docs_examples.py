@@ -10,9 +10,8 @@ right before a fence) are ``file: NAME``, ``png: COMMITTED from PRODUCED``, ``sl
 
 from __future__ import annotations
 
-import pytest
-
 import docs_examples as dx
+import pytest
 
 PAGES = dx.pages()
 
@@ -67,8 +66,7 @@ def test_a_wrong_shown_output_fails(tmp_path):
 
 def test_a_yaml_fragment_that_does_not_validate_fails(tmp_path):
     page = tmp_path / "page.md"
-    page.write_text("```yaml\nrequirements: {spin_deg_s: [3, 0.5], altitude_km: [200, 400]}\n```\n",
-                    encoding="utf-8")
+    page.write_text("```yaml\nrequirements: {spin_deg_s: [3, 0.5], altitude_km: [200, 400]}\n```\n", encoding="utf-8")
     with pytest.raises(AssertionError, match="spin_deg_s"):
         dx.run_page(page, tmp_path / "work", include_slow=False)
 
@@ -109,6 +107,9 @@ def test_inline_commands_name_real_commands_and_options():
             continue
         flags = {o for p in sub.params for o in getattr(p, "opts", []) + getattr(p, "secondary_opts", [])}
         flags |= {"--help", "-h"}
-        bad += [f"{page.name}: {cmd}: no option {w}" for w in words[1:]
-                if w.startswith("-") and w.split("=")[0] not in flags]
+        bad += [
+            f"{page.name}: {cmd}: no option {w}"
+            for w in words[1:]
+            if w.startswith("-") and w.split("=")[0] not in flags
+        ]
     assert not bad, "\n".join(bad)

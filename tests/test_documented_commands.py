@@ -10,7 +10,6 @@ Exit 0 or 1 (a verdict) is fine; an internal error (exit 70, "internal error", a
 
 from __future__ import annotations
 
-import os
 import re
 import shlex
 from pathlib import Path
@@ -56,7 +55,7 @@ def documented_commands() -> list[str]:
     for path in _markdown_files():
         candidates: list[str] = []
         for raw in path.read_text(encoding="utf-8").splitlines():  # fences are not tracked: one left open
-            candidates.append(raw)                                  # must not hide the lines after it
+            candidates.append(raw)  # must not hide the lines after it
             candidates.extend(re.findall(r"`(cubesat-res[^`]*)`", raw))
         for c in candidates:
             line = _clean(c)
@@ -104,7 +103,9 @@ def workdir(tmp_path):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "msis.yaml").write_text(
         "name: msis-moderate\nsatellite: configs/samsat-218d.yaml\n"
-        "environment:\n  atmosphere: {model: nrlmsis, activity: moderate}\n", encoding="utf-8")
+        "environment:\n  atmosphere: {model: nrlmsis, activity: moderate}\n",
+        encoding="utf-8",
+    )
     return tmp_path
 
 

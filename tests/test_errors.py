@@ -10,20 +10,28 @@ from cubesat_res.errors import InfeasibleError, ParameterError, ScenarioError, a
 
 
 def test_the_parts_render_as_one_line_and_survive_a_process_boundary():
-    exc = ScenarioError("must be in 150..1000 km, got 90", source="sat.yaml", field="orbit.altitude_km",
-                        allowed="150..1000")
+    exc = ScenarioError(
+        "must be in 150..1000 km, got 90", source="sat.yaml", field="orbit.altitude_km", allowed="150..1000"
+    )
     assert str(exc) == "sat.yaml: orbit.altitude_km: must be in 150..1000 km, got 90"
     assert exc.render(source="") == "orbit.altitude_km: must be in 150..1000 km, got 90"
     back = pickle.loads(pickle.dumps(exc))  # an ensemble worker's error reaches the parent whole
     assert (type(back), back.source, back.field, back.allowed, str(back)) == (
-        ScenarioError, "sat.yaml", "orbit.altitude_km", "150..1000", str(exc))
+        ScenarioError,
+        "sat.yaml",
+        "orbit.altitude_km",
+        "150..1000",
+        str(exc),
+    )
 
 
 def test_parameters_are_spelled_by_the_caller_in_the_field_and_the_message():
     exc = ParameterError(f"must be > 0 s (or give {param('samples')})", source="mc.yaml", field=param("duration_s"))
     assert str(exc) == "mc.yaml: duration_s: must be > 0 s (or give samples)"
-    assert exc.render({"duration_s": "--duration", "samples": "--samples"}) == \
-        "mc.yaml: --duration: must be > 0 s (or give --samples)"
+    assert (
+        exc.render({"duration_s": "--duration", "samples": "--samples"})
+        == "mc.yaml: --duration: must be > 0 s (or give --samples)"
+    )
     assert exc.parameters == ("samples",)
 
 

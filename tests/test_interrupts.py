@@ -66,8 +66,19 @@ def test_ctrl_c_in_reorient_fly_spatial_exits_130(tmp_path, monkeypatch):
     from cubesat_res.cli import app
 
     _interrupt_after(monkeypatch, 1)
-    r = CliRunner().invoke(app, ["reorient", str(SCEN / "reorient-appendix-b-time-optimal.yaml"),
-                                 "--method", "time-optimal", "--fly", "spatial", "--out", str(tmp_path / "o")])
+    r = CliRunner().invoke(
+        app,
+        [
+            "reorient",
+            str(SCEN / "reorient-appendix-b-time-optimal.yaml"),
+            "--method",
+            "time-optimal",
+            "--fly",
+            "spatial",
+            "--out",
+            str(tmp_path / "o"),
+        ],
+    )
     assert r.exit_code == 130, r.output
 
 
@@ -84,8 +95,17 @@ def test_no_sigterm_flag_survives_a_run(monkeypatch):
     c = sc.control
     _interrupt_after(monkeypatch, 1)
     with pytest.raises(KeyboardInterrupt) as info:
-        run_bdot_spatial(sc.satellite.derived(), sc.environment, sc.orbit, sc.initial_state, c.gain,
-                         c.max_dipole_Am2, c.field.tilt_rad, 1500.0, integrator="compiled")
+        run_bdot_spatial(
+            sc.satellite.derived(),
+            sc.environment,
+            sc.orbit,
+            sc.initial_state,
+            c.gain,
+            c.max_dipole_Am2,
+            c.field.tilt_rad,
+            1500.0,
+            integrator="compiled",
+        )
     assert errors.interrupt_exit_code(info.value) == 130
 
 

@@ -43,14 +43,16 @@ def _half_unit(printed: str) -> float:
 def assert_printed(value: float, printed: str, what: str) -> None:
     """``value`` rounds to ``printed`` (half a unit in its last digit; 1e-9 relative for the float round-off)."""
     p = float(printed)
-    assert abs(value - p) <= _half_unit(printed) * (1 + 1e-9) + 1e-12 * abs(p), f"{what}: computed {value!r}, printed {printed}"
+    assert abs(value - p) <= _half_unit(printed) * (1 + 1e-9) + 1e-12 * abs(p), (
+        f"{what}: computed {value!r}, printed {printed}"
+    )
 
 
 def _table(header_start: str) -> list[list[str]]:
     lines = DOC.splitlines()
     i = next(k for k, line in enumerate(lines) if line.startswith(header_start))
     rows = []
-    for line in lines[i + 2:]:
+    for line in lines[i + 2 :]:
         if not line.startswith("|"):
             break
         rows.append([c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]])
@@ -92,8 +94,10 @@ def _flagged(cell: str) -> list[tuple]:
     common = re.search(r"\((direct|reverse)\)\s*$", cell)
     items = re.findall(r"(\d[\d ]*) s,? ([-−]?\d+(?:/\d+)?)( direct| reverse)?( \(not excitable\))?", cell)
     assert items, cell
-    return [(float(t.replace(" ", "")), ratio.replace("−", "-"), (prec.strip() or common.group(1)), not ne)
-            for t, ratio, prec, ne in items]
+    return [
+        (float(t.replace(" ", "")), ratio.replace("−", "-"), (prec.strip() or common.group(1)), not ne)
+        for t, ratio, prec, ne in items
+    ]
 
 
 def test_every_paper_case_of_the_table_is_checked():
@@ -124,8 +128,10 @@ def test_paper_case_row(name):
 
 
 def test_fig07_alpha_max_milestones():
-    m = _sentence(r"In the Fig\. 7 decay run α max reaches ([\d.]+)° by 2 ks, ([\d.]+)° by 5 ks and ([\d.]+)° by "
-                  r"10 ks")
+    m = _sentence(
+        r"In the Fig\. 7 decay run α max reaches ([\d.]+)° by 2 ks, ([\d.]+)° by 5 ks and ([\d.]+)° by "
+        r"10 ks"
+    )
     r = _case("fig07-reverse-3-4")
     for printed, t in zip(m.groups(), (2000.0, 5000.0, 10000.0)):
         assert_printed(vr.alpha_max_by_deg(r, t), printed, f"Fig. 7 α max by {t:g} s")
@@ -159,7 +165,9 @@ def test_density_table_covers_every_factor():
 # textbook cases: planar model, passive design, B-dot, relay
 # ------------------------------------------------------------------------------------------
 def test_planar_model_numbers():
-    m = _sentence(r"the balancing angle is ([\d.]+)° \(T: ≈ 62–63°\), stiffness ([\d.e-]+) s⁻², frequency ([\d.]+) rad/s")
+    m = _sentence(
+        r"the balancing angle is ([\d.]+)° \(T: ≈ 62–63°\), stiffness ([\d.e-]+) s⁻², frequency ([\d.]+) rad/s"
+    )
     s = vr.planar_summary()
     well = next(e for e in s["equilibria"] if e["kind"] == "balancing")
     assert_printed(s["balancing_angle_deg"], m.group(1), "balancing angle")
@@ -242,8 +250,10 @@ def test_bdot_design_and_relay_numbers():
     assert_printed(d["gain"], m.group(1).replace(" ", ""), "B-dot designed gain")
     assert_printed(d["target"]["time_s"], m.group(2).replace(" ", ""), "B-dot design target time")
     assert_printed(d["time_to_target_s"], m.group(3).replace(" ", ""), "B-dot design time to target")
-    m = _sentence(r"\$M\$ = ([\d.e-]+) N·m \(twice the peak gravity-gradient torque\), (\d+) switches, a sliding "
-                  r"mode, target box entered after ([\d .]+) s")
+    m = _sentence(
+        r"\$M\$ = ([\d.e-]+) N·m \(twice the peak gravity-gradient torque\), (\d+) switches, a sliding "
+        r"mode, target box entered after ([\d .]+) s"
+    )
     r = _damp(vr.RELAY_SCENARIO)
     assert_printed(r["max_torque_Nm"], m.group(1), "relay M")
     assert r["switches"] == int(m.group(2)) and r["sliding_mode"] is True

@@ -30,9 +30,9 @@ def main() -> None:
         phi = (37.0 * i) % 360.0
         wy, wz = 0.25 * math.sin(math.radians(phi)), 0.25 * math.cos(math.radians(phi))  # G stays > R
         rows.append(f"{stamp},{h:.3f},{w:.4f},{wy:.4f},{wz:.4f},{alpha:.2f},{phi:.1f}")
-    rows[20] = rows[20].split(",")[0] + ",329.2,n/a,0,0.25,30,0"              # non-numeric rate
-    rows.insert(41, "2024-05-01T12:00:00Z,329.4,0.70,0,0.25,30,0")           # time going backwards
-    rows[60] = rows[60].split(",")[0] + ",1500.0,0.70,0,0.25,30,0"            # altitude glitch
+    rows[20] = rows[20].split(",")[0] + ",329.2,n/a,0,0.25,30,0"  # non-numeric rate
+    rows.insert(41, "2024-05-01T12:00:00Z,329.4,0.70,0,0.25,30,0")  # time going backwards
+    rows[60] = rows[60].split(",")[0] + ",1500.0,0.70,0,0.25,30,0"  # altitude glitch
     OUT.write_text("\n".join(rows) + "\n", encoding="utf-8")
     print(f"wrote {OUT}")
 

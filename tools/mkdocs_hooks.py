@@ -32,8 +32,7 @@ def cli_reference(command: str) -> str:
     if cmd is None:
         raise ValueError(f"cli-reference: no command {command!r} in cubesat-res (have {sorted(group.commands)})")
     sub_ctx = typer.Context(cmd, info_name=command, parent=ctx)
-    text = typer.cli.get_docs_for_click(obj=cmd, ctx=sub_ctx, indent=1, call_prefix="cubesat-res",
-                                        title="Reference")
+    text = typer.cli.get_docs_for_click(obj=cmd, ctx=sub_ctx, indent=1, call_prefix="cubesat-res", title="Reference")
     # bullets "* `--flag <type>`: help" as a table reads better with 10+ options
     lines, rows = [], []
     for line in text.strip().splitlines():
@@ -102,10 +101,15 @@ def _table(node: dict) -> list[str]:
     required = set(node.get("required", []))
     rows = ["| field | type | default | bounds | description |", "|---|---|---|---|---|"]
     for name, p in props.items():
-        default = "required" if name in required else ("" if "default" not in p or p["default"] is None
-                                                       else f"`{p['default']}`")
-        rows.append(f"| `{name}` | {_cell(_type_of(p))} | {_cell(default)} | {_cell(_bounds(p))} | "
-                    f"{_cell(p.get('description', ''))} |")
+        default = (
+            "required"
+            if name in required
+            else ("" if "default" not in p or p["default"] is None else f"`{p['default']}`")
+        )
+        rows.append(
+            f"| `{name}` | {_cell(_type_of(p))} | {_cell(default)} | {_cell(_bounds(p))} | "
+            f"{_cell(p.get('description', ''))} |"
+        )
     return rows
 
 
@@ -114,7 +118,11 @@ def scenario_reference() -> str:
     from cubesat_res.config import scenario_json_schema
 
     schema = scenario_json_schema()
-    out = ["### Scenario (top level) {#schema-scenario}", "", _cell(schema.get("description", "")), ""] + _table(schema) + [""]
+    out = (
+        ["### Scenario (top level) {#schema-scenario}", "", _cell(schema.get("description", "")), ""]
+        + _table(schema)
+        + [""]
+    )
     for name, node in sorted(schema.get("$defs", {}).items()):
         out += [f"### {name} {{#schema-{name.lower()}}}", ""]
         if node.get("description"):

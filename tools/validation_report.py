@@ -27,10 +27,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from cubesat_res.units import rad_to_deg  # noqa: E402
 from cubesat_res.models import resonance  # noqa: E402
 from cubesat_res.models.atmosphere import ussa76_density  # noqa: E402
 from cubesat_res.models.satellite import SatelliteParams  # noqa: E402
+from cubesat_res.units import rad_to_deg  # noqa: E402
 
 GROWTH_DEG = 3.0  # [deg] rise of α above its first-period maximum that counts as growth
 
@@ -44,11 +44,17 @@ PUBLISHED_CRITICAL = (
 )
 
 FIG_SCENARIOS = (
-    "fig04-lunar-direct", "fig04-lunar-direct-fixed",
-    "fig07-reverse-3-4", "fig07-reverse-3-4-fixed", "fig07-reverse-3-4-fixed-0p5",
-    "fig08-reverse-3-5-dz", "fig08-reverse-3-5-dz-fixed",
-    "fig09-no-dz", "fig09-no-dz-fixed",
-    "fig10-direct-minus-1-3", "fig10-direct-minus-1-3-fixed",
+    "fig04-lunar-direct",
+    "fig04-lunar-direct-fixed",
+    "fig07-reverse-3-4",
+    "fig07-reverse-3-4-fixed",
+    "fig07-reverse-3-4-fixed-0p5",
+    "fig08-reverse-3-5-dz",
+    "fig08-reverse-3-5-dz-fixed",
+    "fig09-no-dz",
+    "fig09-no-dz-fixed",
+    "fig10-direct-minus-1-3",
+    "fig10-direct-minus-1-3-fixed",
 )
 
 DENSITY_FACTORS = (0.70, 0.80, 0.90, 0.95, 1.00, 1.05, 1.10, 1.20, 1.30, 1.50)
@@ -56,12 +62,14 @@ DENSITY_FACTORS = (0.70, 0.80, 0.90, 0.95, 1.00, 1.05, 1.10, 1.20, 1.30, 1.50)
 
 def samsat(iy=0.014, iz=0.014, dy=0.0, dz=0.0) -> SatelliteParams:
     """SamSat-218D (Barinova et al. 2021, §5) with optional inertia / offset overrides, SI units."""
-    return SatelliteParams("SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, iy, iz]),
-                           np.array([0.05, dy, dz]))
+    return SatelliteParams(
+        "SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, iy, iz]), np.array([0.05, dy, dz])
+    )
 
 
-def critical_rate_deg_s(sat: SatelliteParams, k_res: str, precession: str, altitude_km: float,
-                        density_factor: float = 1.0) -> float:
+def critical_rate_deg_s(
+    sat: SatelliteParams, k_res: str, precession: str, altitude_km: float, density_factor: float = 1.0
+) -> float:
     """ω_x,kr of P eq. (29) with USSA76 density × ``density_factor`` [°/s]."""
     h = np.array([altitude_km * 1e3])
     wa = resonance.omega_a_rad_s(h, density_factor * ussa76_density(h), sat)
@@ -97,8 +105,14 @@ def run_case(name: str, density_factor: float = 1.0, duration_s: float | None = 
         floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
         h0 = float(scenario.orbit.altitude_m)
         rng = (max(float(lo), min(floor - 1e3, h0)), h0) if env.orbital_decay else (h0, h0)
-        params = dyn.build_params(setup.sat, scaled, rng, aerodynamics=env.aerodynamics,
-                                  gravity_gradient=env.gravity_gradient, orbital_decay=env.orbital_decay)
+        params = dyn.build_params(
+            setup.sat,
+            scaled,
+            rng,
+            aerodynamics=env.aerodynamics,
+            gravity_gradient=env.gravity_gradient,
+            orbital_decay=env.orbital_decay,
+        )
         setup = dataclasses.replace(setup, params=params, density_fn=scaled)
     return sim.run_setup(setup)
 
@@ -119,8 +133,12 @@ def alpha_max_by_deg(result, t_s: float) -> float:
 
 
 #: (scenario, --design) of the damping rows of docs/validation.md, in the order printed there.
-PASSIVE_SCENARIOS = ("damp-passive-high-16orbits", "damp-passive-high-8orbits", "damp-passive-450km-16orbits",
-                     "damp-passive-450km-8orbits")
+PASSIVE_SCENARIOS = (
+    "damp-passive-high-16orbits",
+    "damp-passive-high-8orbits",
+    "damp-passive-450km-16orbits",
+    "damp-passive-450km-8orbits",
+)
 BDOT_SCENARIO = "damp-bdot-10deg-s"
 BDOT_DESIGN_SCENARIO = "damp-bdot-design-0p5deg-s"
 RELAY_SCENARIO = "damp-relay"
@@ -160,15 +178,24 @@ def section_critical() -> None:
 
 def section_figs() -> None:
     print("## the paper's cases (simulate, USSA76)")
-    print("| scenario | duration [s] | H end [km] | α max first period [deg] | onset [s] | α max [deg] |"
-          " resonances flagged (t [s], ratio, precession) |")
+    print(
+        "| scenario | duration [s] | H end [km] | α max first period [deg] | onset [s] | α max [deg] |"
+        " resonances flagged (t [s], ratio, precession) |"
+    )
     for name in FIG_SCENARIOS:
         r = run_case(name)
         t_on, ref = onset_s(r)
-        ev = ", ".join(f"{e.t_s:.0f} {e.label} {e.precession}" + ("" if e.excitable else " (not excitable)")
-                       for e in r.detection.events) or "—"
-        print(f"| {name} | {r.t_end_s:.0f} | {r.altitude_m[-1] / 1e3:.2f} | {ref:.1f} | {fmt_s(t_on)} |"
-              f" {rad_to_deg(r.alpha_max_rad):.1f} | {ev} |")
+        ev = (
+            ", ".join(
+                f"{e.t_s:.0f} {e.label} {e.precession}" + ("" if e.excitable else " (not excitable)")
+                for e in r.detection.events
+            )
+            or "—"
+        )
+        print(
+            f"| {name} | {r.t_end_s:.0f} | {r.altitude_m[-1] / 1e3:.2f} | {ref:.1f} | {fmt_s(t_on)} |"
+            f" {rad_to_deg(r.alpha_max_rad):.1f} | {ev} |"
+        )
         if name == "fig07-reverse-3-4":
             by = ", ".join(f"{alpha_max_by_deg(r, t):.1f} deg by {t / 1e3:g} ks" for t in (2000.0, 5000.0, 10000.0))
     print(f"fig07-reverse-3-4: alpha max {by}")
@@ -177,15 +204,19 @@ def section_figs() -> None:
 def section_density() -> None:
     sat = samsat()
     print("## density sensitivity of Fig. 7 (3/4 reverse, ω_x = 0.35 °/s)")
-    print("| density × | ω_x,kr at 312.5 km [°/s] | at 311 km [°/s] | onset, decay [s] | onset, fixed [s] |"
-          " α max decay, 86.4 ks [deg] | α max fixed, 40 ks [deg] |")
+    print(
+        "| density × | ω_x,kr at 312.5 km [°/s] | at 311 km [°/s] | onset, decay [s] | onset, fixed [s] |"
+        " α max decay, 86.4 ks [deg] | α max fixed, 40 ks [deg] |"
+    )
     for f in DENSITY_FACTORS:
         c0 = critical_rate_deg_s(sat, "3/4", "reverse", 312.5, f)
         c1 = critical_rate_deg_s(sat, "3/4", "reverse", 311.0, f)
         rd = run_case("fig07-reverse-3-4", f)
         rf = run_case("fig07-reverse-3-4-fixed", f)
-        print(f"| {f:.2f} | {c0:.4f} | {c1:.4f} | {fmt_s(onset_s(rd)[0])} | {fmt_s(onset_s(rf)[0])} |"
-              f" {rad_to_deg(rd.alpha_max_rad):.1f} | {rad_to_deg(rf.alpha_max_rad):.1f} |")
+        print(
+            f"| {f:.2f} | {c0:.4f} | {c1:.4f} | {fmt_s(onset_s(rd)[0])} | {fmt_s(onset_s(rf)[0])} |"
+            f" {rad_to_deg(rd.alpha_max_rad):.1f} | {rad_to_deg(rf.alpha_max_rad):.1f} |"
+        )
 
 
 def section_reorient() -> None:
@@ -196,8 +227,10 @@ def section_reorient() -> None:
     print("## reorientation, T appendix B")
     print("| method | T [s] | ∫u² dt [N²m²s] | max |u| [N·m] | feasible |")
     for key, m in ar.run_all(p).items():
-        print(f"| {key} | {m.duration_s:.2f} | {m.energy_N2m2s:.4g} | {m.max_torque_Nm:.4g} |"
-              f" {'yes' if m.feasible else 'no'} |")
+        print(
+            f"| {key} | {m.duration_s:.2f} | {m.energy_N2m2s:.4g} | {m.max_torque_Nm:.4g} |"
+            f" {'yes' if m.feasible else 'no'} |"
+        )
 
 
 def _ms(milestones: dict, key: str) -> str:
@@ -209,44 +242,64 @@ def section_planar() -> None:
     s = planar_summary()
     well = next(e for e in s["equilibria"] if e["kind"] == "balancing")
     print("## planar model, T appendix A")
-    print(f"balancing angle {s['balancing_angle_deg']:.3f} deg, stiffness {well['stiffness_per_s2']:.4e} 1/s^2, "
-          f"frequency {well['frequency_rad_s']:.6f} rad/s")
+    print(
+        f"balancing angle {s['balancing_angle_deg']:.3f} deg, stiffness {well['stiffness_per_s2']:.4e} 1/s^2, "
+        f"frequency {well['frequency_rad_s']:.6f} rad/s"
+    )
 
 
 def section_damp() -> None:
     print("## passive damping design (damp --design)")
-    print("| scenario | equilibrium [deg], stiffness [1/s^2] | T [s] | k_d [1/s] | amplitude at T | target met |"
-          " 0.9 k_d: amplitude |")
+    print(
+        "| scenario | equilibrium [deg], stiffness [1/s^2] | T [s] | k_d [1/s] | amplitude at T | target met |"
+        " 0.9 k_d: amplitude |"
+    )
     for name in PASSIVE_SCENARIOS:
         s = damp_summary(name, design=True)
         over = 100.0 * (s["angle_ratio_to_target"] - 1.0)
-        print(f"| {name} | {s['equilibrium_deg']:.3f}, {s['stiffness_per_s2']:.4e} | {s['duration_s']:.0f} |"
-              f" {s['damping_per_s']:.4e} | {s['final_angle_amplitude_deg']:.4f} deg,"
-              f" {s['final_rate_amplitude_deg_s']:.5f} deg/s | {'yes' if s['target_met'] else f'no ({over:.2f} % over)'} |"
-              f" {s['reduced_check']['final_angle_amplitude_deg']:.3f} deg |")
+        print(
+            f"| {name} | {s['equilibrium_deg']:.3f}, {s['stiffness_per_s2']:.4e} | {s['duration_s']:.0f} |"
+            f" {s['damping_per_s']:.4e} | {s['final_angle_amplitude_deg']:.4f} deg,"
+            f" {s['final_rate_amplitude_deg_s']:.5f} deg/s | {'yes' if s['target_met'] else f'no ({over:.2f} % over)'} |"
+            f" {s['reduced_check']['final_angle_amplitude_deg']:.3f} deg |"
+        )
     b = damp_summary(BDOT_SCENARIO)
     print("## B-dot detumbling (damp)")
     print("| model | inclination [deg] | to 1 deg/s | to 0.5 | to 0.1 | to target | final rate [deg/s] |")
     for row in b["inclinations"]:
         m, t = row["spatial_milestones_s"], row["spatial_time_to_target_s"]
-        print(f"| spatial | {row['inclination_deg']:g} | {_ms(m, '1')} | {_ms(m, '0.5')} | {_ms(m, '0.1')} |"
-              f" {'not reached' if t is None else f'{t:.0f}'} | {row['spatial_final_rate_deg_s']:.3f} |")
+        print(
+            f"| spatial | {row['inclination_deg']:g} | {_ms(m, '1')} | {_ms(m, '0.5')} | {_ms(m, '0.1')} |"
+            f" {'not reached' if t is None else f'{t:.0f}'} | {row['spatial_final_rate_deg_s']:.3f} |"
+        )
     for row in b["inclinations"]:
         t = row["planar_time_to_target_s"]
-        print(f"| planar | {row['inclination_deg']:g} | | | | {'not reached' if t is None else f'{t:.0f}'} |"
-              f" {row['planar_final_rate_deg_s']:.2g} |")
+        print(
+            f"| planar | {row['inclination_deg']:g} | | | | {'not reached' if t is None else f'{t:.0f}'} |"
+            f" {row['planar_final_rate_deg_s']:.2g} |"
+        )
     m = b["planar_textbook_model"]["milestones_s"]
     print(f"planar at {b['inclination_deg']:g} deg: {_ms(m, '1')} / {_ms(m, '0.5')} / {_ms(m, '0.1')} s")
     d = damp_summary(BDOT_DESIGN_SCENARIO, design=True)
-    print(f"B-dot design: k = {d['gain']:.0f}, reached {d['target']['rate_deg_s']:g} deg/s at "
-          f"{d['time_to_target_s']:.0f} s (target {d['target']['time_s']:.0f} s)")
+    print(
+        f"B-dot design: k = {d['gain']:.0f}, reached {d['target']['rate_deg_s']:g} deg/s at "
+        f"{d['time_to_target_s']:.0f} s (target {d['target']['time_s']:.0f} s)"
+    )
     r = damp_summary(RELAY_SCENARIO)
-    print(f"## relay: M = {r['max_torque_Nm']:.4g} N m, {r['switches']} switches, sliding mode "
-          f"{r['sliding_mode']}, target box entered after {r['time_to_target_s']:.1f} s")
+    print(
+        f"## relay: M = {r['max_torque_Nm']:.4g} N m, {r['switches']} switches, sliding mode "
+        f"{r['sliding_mode']}, target box entered after {r['time_to_target_s']:.1f} s"
+    )
 
 
-SECTIONS = {"critical": section_critical, "figs": section_figs, "density": section_density,
-            "reorient": section_reorient, "planar": section_planar, "damp": section_damp}
+SECTIONS = {
+    "critical": section_critical,
+    "figs": section_figs,
+    "density": section_density,
+    "reorient": section_reorient,
+    "planar": section_planar,
+    "damp": section_damp,
+}
 
 
 def main(argv: list[str]) -> int:

@@ -44,13 +44,14 @@ def parse_activity_range(text: str, flag: str = "activity") -> tuple[str, ...]:
     i, j = SOLAR_ACTIVITY_LEVELS.index(parts[0]), SOLAR_ACTIVITY_LEVELS.index(parts[-1])
     if i > j:
         raise ParameterError(f"{param(flag)}: {text!r}: LO must not be above HI ({allowed}, in increasing order)")
-    return SOLAR_ACTIVITY_LEVELS[i:j + 1]
+    return SOLAR_ACTIVITY_LEVELS[i : j + 1]
 
 
 def scenario_with_activity(scenario, level: str):
     """The scenario with its atmosphere replaced by :func:`activity_atmosphere`."""
-    env = scenario.environment.model_copy(update={"atmosphere": activity_atmosphere(scenario.environment.atmosphere,
-                                                                                     level)})
+    env = scenario.environment.model_copy(
+        update={"atmosphere": activity_atmosphere(scenario.environment.atmosphere, level)}
+    )
     return scenario.model_copy(update={"environment": env})
 
 

@@ -24,8 +24,8 @@ from typing import Any, Iterable, Optional, Sequence
 import numpy as np
 
 from cubesat_res.analysis.results import compact_repr
-from cubesat_res.units import deg_to_rad
 from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
+from cubesat_res.units import deg_to_rad
 
 #: Defaults when neither the flags, the ``atlas`` section nor ``requirements`` give the grid: (lo, hi, step).
 DEFAULT_ALTITUDE_KM = (200.0, 400.0, 10.0)
@@ -150,9 +150,15 @@ def default_grid(scenario) -> tuple[tuple[float, float, float], tuple[float, flo
     return alt, spin
 
 
-def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tuple] = None,
-               spin_deg_s: Optional[tuple] = None, duration_s: Optional[float] = None,
-               growth_deg: Optional[float] = None) -> AtlasPlan:
+def plan_atlas(
+    scenario,
+    source: str = "<scenario>",
+    *,
+    altitude_km: Optional[tuple] = None,
+    spin_deg_s: Optional[tuple] = None,
+    duration_s: Optional[float] = None,
+    growth_deg: Optional[float] = None,
+) -> AtlasPlan:
     """Check a scenario for ``atlas`` and build its plan; arguments override the file.
 
     ``altitude_km`` and ``spin_deg_s`` are (lo, hi, step) in file units. The four corner cells are
@@ -164,9 +170,9 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
         ``<source>: <field>: <what is allowed>``.
     """
     from cubesat_res.analysis.montecarlo import scenario_mapping
-    from cubesat_res.ensemble.sampling import apply_overrides
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.config import Atlas, validate_scenario
+    from cubesat_res.ensemble.sampling import apply_overrides
 
     if scenario.orbit is None or scenario.initial_state is None:
         missing = "orbit" if scenario.orbit is None else "initial_state"
@@ -177,7 +183,9 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
     spin = tuple(spin_deg_s) if spin_deg_s is not None else spin_d
     for name, (lo, hi, step) in (("altitude_km", alt), ("spin_deg_s", spin)):
         if not (lo <= hi and step > 0 and lo >= 0):
-            raise ParameterError(f"{param(name)}: need 0 <= LO <= HI and STEP > 0, got {lo:g}:{hi:g}:{step:g}", source=str(source))
+            raise ParameterError(
+                f"{param(name)}: need 0 <= LO <= HI and STEP > 0, got {lo:g}:{hi:g}:{step:g}", source=str(source)
+            )
         if (hi - lo) / step > 100_000:
             raise ParameterError(f"{param(name)}: STEP {step:g} gives more than 100001 points", source=str(source))
     dur = float(duration_s if duration_s is not None else at.duration_s)
@@ -194,30 +202,43 @@ def plan_atlas(scenario, source: str = "<scenario>", *, altitude_km: Optional[tu
     for h in (alts[0], alts[-1]):
         for w in (spins[0], spins[-1]):
             try:
-                build_setup(validate_scenario(apply_overrides(base, {_ALT_PATH: h, _SPIN_PATH: w}), source),
-                            duration_s=dur)
+                build_setup(
+                    validate_scenario(apply_overrides(base, {_ALT_PATH: h, _SPIN_PATH: w}), source), duration_s=dur
+                )
             except ScenarioError as exc:
                 text = exc.render(source="") if exc.source == source else str(exc)
-                raise ParameterError(f"{param('altitude_km')}/{param('spin_deg_s')}: the cell ({h:g} km, {w:g} deg/s) is invalid "
-                                    f"({text})", source=str(source)) from None
+                raise ParameterError(
+                    f"{param('altitude_km')}/{param('spin_deg_s')}: the cell ({h:g} km, {w:g} deg/s) is invalid "
+                    f"({text})",
+                    source=str(source),
+                ) from None
     ctx = AtlasContext(base=base, duration_s=dur, growth_rad=deg_to_rad(growth))
     ident = dict(base=base, altitudes_km=alts, spins_deg_s=spins, duration_s=dur, growth_deg=growth)
     fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()
     from cubesat_res.models.resonance import static_instability
 
     req = scenario.requirements
-    return AtlasPlan(name=scenario.name, context=ctx, altitudes_km=alts, spins_deg_s=spins, duration_s=dur,
-                     growth_rad=deg_to_rad(growth), spin_band_deg_s=tuple(req.spin_deg_s) if req is not None else None,
-                     fingerprint=fingerprint, unstable=static_instability(scenario.satellite.derived()))
+    return AtlasPlan(
+        name=scenario.name,
+        context=ctx,
+        altitudes_km=alts,
+        spins_deg_s=spins,
+        duration_s=dur,
+        growth_rad=deg_to_rad(growth),
+        spin_band_deg_s=tuple(req.spin_deg_s) if req is not None else None,
+        fingerprint=fingerprint,
+        unstable=static_instability(scenario.satellite.derived()),
+    )
 
 
 def cell_scenario(context: AtlasContext, task: CellTask, source: str = "cell"):
     """The validated scenario of one cell (the template with the cell's altitude and spin, no decay)."""
-    from cubesat_res.ensemble.sampling import overridden
     from cubesat_res.config import validate_scenario
+    from cubesat_res.ensemble.sampling import overridden
 
-    return validate_scenario(overridden(context.base, {_ALT_PATH: task.altitude_km,
-                                                       _SPIN_PATH: task.spin_deg_s}), source)
+    return validate_scenario(
+        overridden(context.base, {_ALT_PATH: task.altitude_km, _SPIN_PATH: task.spin_deg_s}), source
+    )
 
 
 def evaluate_cell(context: AtlasContext, task: CellTask) -> CellOutcome:
@@ -232,8 +253,14 @@ def evaluate_cell(context: AtlasContext, task: CellTask) -> CellOutcome:
     try:
         result = run_setup(build_setup(cell_scenario(context, task), duration_s=context.duration_s))
     except CubesatResError as exc:
-        return CellOutcome(index=task.index, altitude_m=task.altitude_km * 1e3, spin_rad_s=deg_to_rad(task.spin_deg_s),
-                           valid=False, reason=str(exc), wall_s=time.perf_counter() - wall0)
+        return CellOutcome(
+            index=task.index,
+            altitude_m=task.altitude_km * 1e3,
+            spin_rad_s=deg_to_rad(task.spin_deg_s),
+            valid=False,
+            reason=str(exc),
+            wall_s=time.perf_counter() - wall0,
+        )
     return reduce_cell(result, task, context.growth_rad, time.perf_counter() - wall0)
 
 
@@ -260,8 +287,9 @@ def late_growth(windows) -> tuple[float, float]:
     return float(np.median(late) - np.median(early)), float(np.median(np.abs(early - np.median(early))))
 
 
-def is_resonant(growth_rad: float, locked_excitable: bool, late_rad: float, noise_rad: float,
-                threshold_rad: float) -> bool:
+def is_resonant(
+    growth_rad: float, locked_excitable: bool, late_rad: float, noise_rad: float, threshold_rad: float
+) -> bool:
     """A cell is resonant when it has a physical signature (docs/model.md, atlas):
 
     - it is locked to an excitable ratio (a detector event whose ratio the design can drive) and α max
@@ -287,24 +315,40 @@ def reduce_cell(result, task: CellTask, growth_rad: float, wall_s: float) -> Cel
     first = max(det.events, key=lambda e: (e.excitable is True, e.growth_rad)) if det.events else None
     locked = first is not None and first.excitable is True
     late, noise = late_growth(det.windows)
-    return CellOutcome(index=task.index, altitude_m=task.altitude_km * 1e3, spin_rad_s=deg_to_rad(task.spin_deg_s),
-                       alpha_max_rad=amax, alpha_growth_rad=float(growth),
-                       lambda_over_omega=lam / om if om > 0 else math.nan,
-                       locked_ratio=first.label if first else "", locked_precession=first.precession if first else "",
-                       precession=result.precession_start,
-                       resonant=is_resonant(float(growth), locked, late, noise, growth_rad), wall_s=wall_s,
-                       late_growth_rad=late, locked_excitable=locked)
+    return CellOutcome(
+        index=task.index,
+        altitude_m=task.altitude_km * 1e3,
+        spin_rad_s=deg_to_rad(task.spin_deg_s),
+        alpha_max_rad=amax,
+        alpha_growth_rad=float(growth),
+        lambda_over_omega=lam / om if om > 0 else math.nan,
+        locked_ratio=first.label if first else "",
+        locked_precession=first.precession if first else "",
+        precession=result.precession_start,
+        resonant=is_resonant(float(growth), locked, late, noise, growth_rad),
+        wall_s=wall_s,
+        late_growth_rad=late,
+        locked_excitable=locked,
+    )
 
 
-def run_atlas(plan: AtlasPlan, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
-              batch_size: Optional[int] = None, done: Iterable[int] = (), on_batch=None) -> list[CellOutcome]:
+def run_atlas(
+    plan: AtlasPlan,
+    *,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    batch_size: Optional[int] = None,
+    done: Iterable[int] = (),
+    on_batch=None,
+) -> list[CellOutcome]:
     """Run the cells of ``plan`` not in ``done`` on the ensemble engine (same contract as
     :func:`~cubesat_res.analysis.montecarlo.run_montecarlo`); returns the new outcomes by index."""
     from cubesat_res.ensemble.engine import run_ensemble
 
     out: list[CellOutcome] = []
-    for batch in run_ensemble(plan.tasks(skip=done), evaluate_cell, plan.context, workers=workers,
-                              scheduler=scheduler, batch_size=batch_size):
+    for batch in run_ensemble(
+        plan.tasks(skip=done), evaluate_cell, plan.context, workers=workers, scheduler=scheduler, batch_size=batch_size
+    ):
         out.extend(batch.outcomes)
         if on_batch is not None:
             on_batch(batch.outcomes)
@@ -385,22 +429,33 @@ def _band(run: list[CellOutcome], altitude_m: float, sat, density_fn) -> Band:
     if votes:
         best = max(votes.values())
         tied = [k for k, v in votes.items() if v == best]
-        label, prec = (peak.locked_ratio, peak.locked_precession) if (peak.locked_ratio, peak.locked_precession) \
-            in tied else tied[0]
+        label, prec = (
+            (peak.locked_ratio, peak.locked_precession)
+            if (peak.locked_ratio, peak.locked_precession) in tied
+            else tied[0]
+        )
     else:
         label, prec = "", ""
-    return Band(altitude_m=altitude_m, spin_lo_rad_s=run[0].spin_rad_s, spin_hi_rad_s=run[-1].spin_rad_s,
-                cells=len(run), peak_growth_rad=peak.alpha_growth_rad, peak_spin_rad_s=peak.spin_rad_s,
-                ratio=label, precession=prec, eq29_rate_rad_s=eq29_rate_rad_s(label, prec, altitude_m, sat, density_fn)
-                if label else math.nan)
+    return Band(
+        altitude_m=altitude_m,
+        spin_lo_rad_s=run[0].spin_rad_s,
+        spin_hi_rad_s=run[-1].spin_rad_s,
+        cells=len(run),
+        peak_growth_rad=peak.alpha_growth_rad,
+        peak_spin_rad_s=peak.spin_rad_s,
+        ratio=label,
+        precession=prec,
+        eq29_rate_rad_s=eq29_rate_rad_s(label, prec, altitude_m, sat, density_fn) if label else math.nan,
+    )
 
 
 #: The narrowest clear window reported [cells].
 MIN_CLEAR_CELLS = 2
 
 
-def clear_windows(plan: AtlasPlan, outcomes: Sequence[CellOutcome],
-                  bands: Sequence[Band] = ()) -> list[tuple[float, float]]:
+def clear_windows(
+    plan: AtlasPlan, outcomes: Sequence[CellOutcome], bands: Sequence[Band] = ()
+) -> list[tuple[float, float]]:
     """Spin windows [lo, hi] [rad/s] clear of every band over the whole altitude range.
 
     A window is at least :data:`MIN_CLEAR_CELLS` adjacent clear spins. A spin is clear when its cell is run,
@@ -413,8 +468,16 @@ def clear_windows(plan: AtlasPlan, outcomes: Sequence[CellOutcome],
     n_spin = len(plan.spins_deg_s)
     spins = plan.spins_rad_s
     by_index = {o.index: o for o in outcomes}
-    ok = np.array([all((c := by_index.get(i * n_spin + j)) is not None and c.valid and not c.resonant
-                       for i in range(len(plan.altitudes_km))) for j in range(n_spin)], dtype=bool)
+    ok = np.array(
+        [
+            all(
+                (c := by_index.get(i * n_spin + j)) is not None and c.valid and not c.resonant
+                for i in range(len(plan.altitudes_km))
+            )
+            for j in range(n_spin)
+        ],
+        dtype=bool,
+    )
     alts = plan.altitudes_m
     for b1 in bands:
         i = int(np.argmin(np.abs(alts - b1.altitude_m)))
@@ -473,8 +536,15 @@ class AtlasResult:
         return z
 
 
-def assemble(plan: AtlasPlan, outcomes: Sequence[CellOutcome], scenario, *, partial: bool, wall_s: float,
-             extra: Optional[dict] = None) -> AtlasResult:
+def assemble(
+    plan: AtlasPlan,
+    outcomes: Sequence[CellOutcome],
+    scenario,
+    *,
+    partial: bool,
+    wall_s: float,
+    extra: Optional[dict] = None,
+) -> AtlasResult:
     """Bands, clear windows and the eq. (29) curves of the excitable ratios of the start precession types.
 
     A partial map has no clear windows (a spin not run at every altitude is undetermined)."""
@@ -486,10 +556,19 @@ def assemble(plan: AtlasPlan, outcomes: Sequence[CellOutcome], scenario, *, part
     outcomes = tuple(sorted(outcomes, key=lambda o: o.index))
     precs = sorted({o.precession for o in outcomes if o.valid and o.precession}) or ["direct", "reverse"]
     crit = critical_curves(sat, density_fn, plan.altitudes_m, atm.describe())
-    curves = tuple((c.ratio.label, c.precession, c.rate_rad_s) for c in crit.curves
-                   if c.excitable and c.precession in precs and c.has_solution)
+    curves = tuple(
+        (c.ratio.label, c.precession, c.rate_rad_s)
+        for c in crit.curves
+        if c.excitable and c.precession in precs and c.has_solution
+    )
     bands = tuple(find_bands(plan, outcomes, sat, density_fn))
-    return AtlasResult(plan=plan, outcomes=outcomes, bands=bands,
-                       clear_windows_rad_s=() if plan.unstable or partial else tuple(clear_windows(plan, outcomes, bands)),
-                       partial=partial, wall_s=wall_s,
-                       excitable_curves=curves, extra=dict(extra or {}))
+    return AtlasResult(
+        plan=plan,
+        outcomes=outcomes,
+        bands=bands,
+        clear_windows_rad_s=() if plan.unstable or partial else tuple(clear_windows(plan, outcomes, bands)),
+        partial=partial,
+        wall_s=wall_s,
+        excitable_curves=curves,
+        extra=dict(extra or {}),
+    )

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.critical import CriticalCurve, CriticalResult
+from cubesat_res.analysis.results import compact_repr
 
 
 @dataclass(frozen=True)
@@ -106,15 +106,26 @@ def _finding(curve: CriticalCurve, h: np.ndarray, lo: float, hi: float, margin: 
     k = int(np.argmin(masked))
     bad = finite & (dist < margin)
     return MarginFinding(
-        ratio_label=curve.ratio.label, ratio_value=curve.ratio.value, precession=curve.precession,
-        causes=curve.ratio.causes, violated=bool(bad.any()), intervals_m=_intervals(h, bad),
-        closest_altitude_m=float(h[k]), closest_rate_rad_s=float(curve.rate_rad_s[k]),
-        closest_distance=float(masked[k]), inside_band=bool((finite & (dist == 0.0)).any()),
+        ratio_label=curve.ratio.label,
+        ratio_value=curve.ratio.value,
+        precession=curve.precession,
+        causes=curve.ratio.causes,
+        violated=bool(bad.any()),
+        intervals_m=_intervals(h, bad),
+        closest_altitude_m=float(h[k]),
+        closest_rate_rad_s=float(curve.rate_rad_s[k]),
+        closest_distance=float(masked[k]),
+        inside_band=bool((finite & (dist == 0.0)).any()),
     )
 
 
-def check_margins(result: CriticalResult, spin_rad_s: tuple[float, float], precessions: tuple[str, ...],
-                  margin: float, unstable: str | None = None) -> CheckResult:
+def check_margins(
+    result: CriticalResult,
+    spin_rad_s: tuple[float, float],
+    precessions: tuple[str, ...],
+    margin: float,
+    unstable: str | None = None,
+) -> CheckResult:
     """Check every excitable curve of ``result`` against the spin band with a relative ``margin``.
 
     Parameters
@@ -138,9 +149,16 @@ def check_margins(result: CriticalResult, spin_rad_s: tuple[float, float], prece
             if f is not None:
                 findings.append(f)
     findings.sort(key=lambda f: (not f.violated, f.closest_distance))
-    return CheckResult(result.satellite, result.atmosphere, (lo, hi),
-                       (float(result.altitudes_m[0]), float(result.altitudes_m[-1])), tuple(precessions), margin,
-                       tuple(findings), unstable)
+    return CheckResult(
+        result.satellite,
+        result.atmosphere,
+        (lo, hi),
+        (float(result.altitudes_m[0]), float(result.altitudes_m[-1])),
+        tuple(precessions),
+        margin,
+        tuple(findings),
+        unstable,
+    )
 
 
 @dataclass(frozen=True)
@@ -165,8 +183,9 @@ class CheckSettings:
     precessions: tuple[str, ...]
 
 
-def merge_requirements(requirements, where: str, *, spin_deg_s=None, altitude_km=None, margin_pct=None,
-                       precession=None) -> CheckSettings:
+def merge_requirements(
+    requirements, where: str, *, spin_deg_s=None, altitude_km=None, margin_pct=None, precession=None
+) -> CheckSettings:
     """The file's requirements (a :class:`cubesat_res.config.Requirements` or None) with the given overrides.
 
     Raises
@@ -178,8 +197,10 @@ def merge_requirements(requirements, where: str, *, spin_deg_s=None, altitude_km
 
     req = requirements
     if req is None and (spin_deg_s is None or altitude_km is None):
-        raise ParameterError(f"requirements: section missing (or give {param('spin_deg_s')} and "
-                             f"{param('altitude_km')})", source=str(where))
+        raise ParameterError(
+            f"requirements: section missing (or give {param('spin_deg_s')} and {param('altitude_km')})",
+            source=str(where),
+        )
     spin = tuple(spin_deg_s) if spin_deg_s is not None else tuple(req.spin_deg_s)
     alt = tuple(altitude_km) if altitude_km is not None else (float(req.altitude_km[0]), float(req.altitude_km[1]))
     margin = margin_pct if margin_pct is not None else (req.margin_pct if req is not None else 10.0)
@@ -206,8 +227,13 @@ def check_scenario(scenario, settings: CheckSettings, flag: str = "altitude_km")
     step_km = min(0.1, (hi - lo) / 1000.0) if hi > lo else 1.0
     curves = critical_rates(scenario, altitude_grid_m(scenario, lo, hi, step_km, flag))
     spin = (deg_to_rad(settings.spin_deg_s[0]), deg_to_rad(settings.spin_deg_s[1]))
-    return curves, check_margins(curves, spin, settings.precessions, settings.margin_pct / 100.0,
-                                 static_instability(scenario.satellite.derived()))
+    return curves, check_margins(
+        curves,
+        spin,
+        settings.precessions,
+        settings.margin_pct / 100.0,
+        static_instability(scenario.satellite.derived()),
+    )
 
 
 @dataclass(frozen=True)
@@ -229,6 +255,11 @@ class ProbabilityCheck:
 
 def check_probability(summary, max_probability: float) -> ProbabilityCheck:
     """Gate a :class:`~cubesat_res.analysis.montecarlo.MonteCarloSummary` on ``max_probability`` [-]."""
-    return ProbabilityCheck(p_violation=summary.p_violation, ci95=tuple(summary.p_violation_ci95),
-                            max_probability=float(max_probability), samples=summary.samples, valid=summary.valid,
-                            violated=summary.violated)
+    return ProbabilityCheck(
+        p_violation=summary.p_violation,
+        ci95=tuple(summary.p_violation_ci95),
+        max_probability=float(max_probability),
+        samples=summary.samples,
+        valid=summary.valid,
+        violated=summary.violated,
+    )

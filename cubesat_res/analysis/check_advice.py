@@ -41,8 +41,9 @@ class CheckAdvice:
     crossings: tuple[BandCrossing, ...]
 
 
-def clear_spin_windows(result: CriticalResult, precessions: tuple[str, ...], margin: float
-                       ) -> tuple[tuple[float, float], ...]:
+def clear_spin_windows(
+    result: CriticalResult, precessions: tuple[str, ...], margin: float
+) -> tuple[tuple[float, float], ...]:
     """Spin intervals [rad/s] that keep the relative ``margin`` from every excitable curve at every altitude.
 
     Parameters
@@ -70,8 +71,9 @@ def clear_spin_windows(result: CriticalResult, precessions: tuple[str, ...], mar
     return tuple((a * (1.0 + _EDGE), b * (1.0 - _EDGE)) for a, b in windows if b * (1.0 - _EDGE) > a * (1.0 + _EDGE))
 
 
-def advise(result: CriticalResult, spin_rad_s: tuple[float, float], precessions: tuple[str, ...],
-           margin: float) -> CheckAdvice:
+def advise(
+    result: CriticalResult, spin_rad_s: tuple[float, float], precessions: tuple[str, ...], margin: float
+) -> CheckAdvice:
     """Clear windows, the clear parts of the requested band [lo, hi] [rad/s], and its crossings."""
     lo, hi = spin_rad_s
     windows = clear_spin_windows(result, precessions, margin)

@@ -62,8 +62,12 @@ class CriticalResult:
                 yield float(h), c, float(c.rate_rad_s[i])
 
 
-def critical_curves(sat: SatelliteParams, density_function: Callable[[np.ndarray], np.ndarray],
-                    altitudes_m: np.ndarray, atmosphere: dict | None = None) -> CriticalResult:
+def critical_curves(
+    sat: SatelliteParams,
+    density_function: Callable[[np.ndarray], np.ndarray],
+    altitudes_m: np.ndarray,
+    atmosphere: dict | None = None,
+) -> CriticalResult:
     """Critical rates for all 19 direct and 7 reverse ratios over ``altitudes_m``.
 
     Parameters
@@ -112,11 +116,15 @@ def altitude_grid_m(scenario, lo_km: float, hi_km: float, step_km: float, flag: 
     lo, hi, step = lo_km, hi_km, step_km
     a, b = scenario.environment.atmosphere.altitude_range_m()
     if lo * 1e3 < a or hi * 1e3 > b:
-        raise ParameterError(f"{param(flag)}: {lo:g}:{hi:g} km is outside the {scenario.environment.atmosphere.model} "
-                            f"range {a / 1e3:g}..{b / 1e3:g} km")
+        raise ParameterError(
+            f"{param(flag)}: {lo:g}:{hi:g} km is outside the {scenario.environment.atmosphere.model} "
+            f"range {a / 1e3:g}..{b / 1e3:g} km"
+        )
     count = (hi - lo) / step
     if not np.isfinite(count) or count > 200_000:
-        raise ParameterError(f"{param(flag)}: STEP {step:g} km gives too many altitudes (at most 200001); use a larger STEP")
+        raise ParameterError(
+            f"{param(flag)}: STEP {step:g} km gives too many altitudes (at most 200001); use a larger STEP"
+        )
     n = int(np.floor(count + 1e-9)) + 1
     grid = lo + step * np.arange(n)
     if grid[-1] < hi - 1e-9:
@@ -127,5 +135,6 @@ def altitude_grid_m(scenario, lo_km: float, hi_km: float, step_km: float, flag: 
 def critical_rates(scenario, altitudes_m) -> CriticalResult:
     """Critical rates of the scenario's satellite in its atmosphere at ``altitudes_m`` [m] (eq. (29))."""
     atm = scenario.environment.atmosphere
-    return critical_curves(scenario.satellite.derived(), atm.density_function(), np.asarray(altitudes_m, dtype=float),
-                           atm.describe())
+    return critical_curves(
+        scenario.satellite.derived(), atm.density_function(), np.asarray(altitudes_m, dtype=float), atm.describe()
+    )

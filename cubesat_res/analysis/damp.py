@@ -31,7 +31,9 @@ def analyse_damp(scenario, design: bool = False, on_phase=None):
     if mode not in DAMP_MODES:
         raise ScenarioError(f"control.mode: damp needs one of {sorted(DAMP_MODES)}, got {mode!r}", source=scenario.name)
     if design and mode == "relay":
-        raise ParameterError(f"{param('design')} is for passive and bdot; relay takes its gains from the file", source=scenario.name)
+        raise ParameterError(
+            f"{param('design')} is for passive and bdot; relay takes its gains from the file", source=scenario.name
+        )
     return DAMP_MODES[mode](scenario, design=design, on_phase=on_phase)
 
 
@@ -48,8 +50,12 @@ def damp_verdict(result) -> str | None:
     if hasattr(result, "gain"):
         t = result.run.time_to_target_s
         when = "is never reached for good" if t is None else f"is reached for good only at {t:.0f} s"
-        return (f"{result.scenario_name}: design k = {result.gain:.5g} A m^2 s/T missed the target: "
-                f"{rad_to_deg(result.target_rate_rad_s):g} °/s {when}, the target time is {result.target_time_s:g} s")
-    return (f"{result.scenario_name}: design k_d = {result.damping_per_s:.5g} 1/s missed the target on the nonlinear "
-            f"model: {rad_to_deg(result.run.final_angle_amplitude_rad):.4g}° / "
-            f"{rad_to_deg(result.run.final_rate_amplitude_rad_s):.4g} °/s after {result.duration_s:.0f} s")
+        return (
+            f"{result.scenario_name}: design k = {result.gain:.5g} A m^2 s/T missed the target: "
+            f"{rad_to_deg(result.target_rate_rad_s):g} °/s {when}, the target time is {result.target_time_s:g} s"
+        )
+    return (
+        f"{result.scenario_name}: design k_d = {result.damping_per_s:.5g} 1/s missed the target on the nonlinear "
+        f"model: {rad_to_deg(result.run.final_angle_amplitude_rad):.4g}° / "
+        f"{rad_to_deg(result.run.final_rate_amplitude_rad_s):.4g} °/s after {result.duration_s:.0f} s"
+    )

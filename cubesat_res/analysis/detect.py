@@ -132,7 +132,7 @@ def _growth(t, a, idx, tc) -> float:
     if idx.size < 3:
         return 0.0
     # per-period maxima over a[idx[j] : idx[j+1] + 1]: the maxima of [idx[j], idx[j+1]) and the end sample
-    seg = np.maximum.reduceat(a[:idx[-1] + 1], idx)[:-1]
+    seg = np.maximum.reduceat(a[: idx[-1] + 1], idx)[:-1]
     maxima = np.maximum(seg, a[idx[1:]])
     mid = 0.5 * (tc[:-1] + tc[1:])
     tm = mid - mid.mean()
@@ -242,11 +242,27 @@ def _nearest(ratio: float, precession: str):
     return rs[i]
 
 
-def window_stats(t_start_s: float, t_end_s: float, altitude_m: float, precession: str, lambda_rad_s: float,
-                 omega_rad_s: float, ratio_sigma: float, omega_x_rad_s: float, alpha_max_rad: float,
-                 alpha_min_rad: float, alpha_growth_rad: float, sat: SatelliteParams, density_kg_m3: float, *,
-                 ratio_tol: float = 0.03, max_sigma: float = 0.1, ix_bar: float | None = None,
-                 causes: frozenset | None = None, omega_a_rad_s: float | None = None) -> WindowStats:
+def window_stats(
+    t_start_s: float,
+    t_end_s: float,
+    altitude_m: float,
+    precession: str,
+    lambda_rad_s: float,
+    omega_rad_s: float,
+    ratio_sigma: float,
+    omega_x_rad_s: float,
+    alpha_max_rad: float,
+    alpha_min_rad: float,
+    alpha_growth_rad: float,
+    sat: SatelliteParams,
+    density_kg_m3: float,
+    *,
+    ratio_tol: float = 0.03,
+    max_sigma: float = 0.1,
+    ix_bar: float | None = None,
+    causes: frozenset | None = None,
+    omega_a_rad_s: float | None = None,
+) -> WindowStats:
     """A window's :class:`WindowStats` from its measurements: λ/ω, the locking tolerance, the nearest ratio of
     the table for ``precession``, its critical rate at the window's altitude (P eq. (29), ``density_kg_m3``
     the density there) and whether λ/ω is locked to it (module docstring). ``ix_bar`` and ``causes``
@@ -268,16 +284,42 @@ def window_stats(t_start_s: float, t_end_s: float, altitude_m: float, precession
     else:
         label, value, crit = "", float("nan"), float("nan")
     return WindowStats(
-        t_start_s=t_start_s, t_end_s=t_end_s, altitude_m=altitude_m, precession=precession, lambda_rad_s=lambda_rad_s,
-        omega_rad_s=om, ratio=ratio, nearest_label=label, nearest_value=value, critical_rate_rad_s=crit,
-        omega_x_rad_s=omega_x_rad_s, alpha_max_rad=alpha_max_rad, alpha_min_rad=alpha_min_rad,
-        alpha_growth_rad=alpha_growth_rad, ratio_sigma=ratio_sigma, ratio_tol=tol, matched_label=matched,
-        excitable=excitable)
+        t_start_s=t_start_s,
+        t_end_s=t_end_s,
+        altitude_m=altitude_m,
+        precession=precession,
+        lambda_rad_s=lambda_rad_s,
+        omega_rad_s=om,
+        ratio=ratio,
+        nearest_label=label,
+        nearest_value=value,
+        critical_rate_rad_s=crit,
+        omega_x_rad_s=omega_x_rad_s,
+        alpha_max_rad=alpha_max_rad,
+        alpha_min_rad=alpha_min_rad,
+        alpha_growth_rad=alpha_growth_rad,
+        ratio_sigma=ratio_sigma,
+        ratio_tol=tol,
+        matched_label=matched,
+        excitable=excitable,
+    )
 
 
-def detect_resonances(t_s, alpha_rad, phi_rad, altitude_m, omega_rel_rad_s, precession, sat: SatelliteParams,
-                      density_fn, window_s: float, *, ratio_tol: float = 0.03,
-                      growth_threshold_rad: float = math.radians(3.0), max_sigma: float = 0.1) -> Detection:
+def detect_resonances(
+    t_s,
+    alpha_rad,
+    phi_rad,
+    altitude_m,
+    omega_rel_rad_s,
+    precession,
+    sat: SatelliteParams,
+    density_fn,
+    window_s: float,
+    *,
+    ratio_tol: float = 0.03,
+    growth_threshold_rad: float = math.radians(3.0),
+    max_sigma: float = 0.1,
+) -> Detection:
     """Measure λ, ω per window and flag resonances.
 
     Parameters
@@ -331,14 +373,33 @@ def detect_resonances(t_s, alpha_rad, phi_rad, altitude_m, omega_rel_rad_s, prec
             prec = "direct" if np.count_nonzero(prec_w == "direct") * 2 > prec_w.size else "reverse"
             ph = np.unwrap(np.ascontiguousarray(phi_rad[m], dtype=float))
             idx, tc = _upward_crossings(tw, aw)
-            windows.append(window_stats(
-                float(a), float(b), alt, prec, _slope(tw, ph), _frequency(tc), _ratio_sigma(tw, tc, ph),
-                float(np.mean(np.ascontiguousarray(omega_rel_rad_s[m, 0]))), float(np.max(aw)), float(np.min(aw)),
-                _growth(tw, aw, idx, tc), sat, float(np.asarray(density_fn(np.array([alt])), dtype=float).ravel()[0]),
-                ratio_tol=ratio_tol, max_sigma=max_sigma, ix_bar=ix_bar, causes=present))
+            windows.append(
+                window_stats(
+                    float(a),
+                    float(b),
+                    alt,
+                    prec,
+                    _slope(tw, ph),
+                    _frequency(tc),
+                    _ratio_sigma(tw, tc, ph),
+                    float(np.mean(np.ascontiguousarray(omega_rel_rad_s[m, 0]))),
+                    float(np.max(aw)),
+                    float(np.min(aw)),
+                    _growth(tw, aw, idx, tc),
+                    sat,
+                    float(np.asarray(density_fn(np.array([alt])), dtype=float).ravel()[0]),
+                    ratio_tol=ratio_tol,
+                    max_sigma=max_sigma,
+                    ix_bar=ix_bar,
+                    causes=present,
+                )
+            )
     initial = first_period_alpha_max(t, alpha_rad, windows, window_s)
-    return Detection(window_s=float(window_s), windows=tuple(windows),
-                     events=tuple(_flag(windows, ratio_tol, growth_threshold_rad, initial)))
+    return Detection(
+        window_s=float(window_s),
+        windows=tuple(windows),
+        events=tuple(_flag(windows, ratio_tol, growth_threshold_rad, initial)),
+    )
 
 
 def first_period_alpha_max(t_s, alpha_rad, windows, window_s: float) -> float:
@@ -403,8 +464,13 @@ class IncrementalFlagger:
         Windows that only set the record.
     """
 
-    def __init__(self, initial_alpha_max_rad: float, ratio_tol: float = 0.03,
-                 growth_threshold_rad: float = math.radians(3.0), baseline_windows: int = 1):
+    def __init__(
+        self,
+        initial_alpha_max_rad: float,
+        ratio_tol: float = 0.03,
+        growth_threshold_rad: float = math.radians(3.0),
+        baseline_windows: int = 1,
+    ):
         x = float(initial_alpha_max_rad)
         self.record = x if math.isfinite(x) else float("-inf")
         self.ratio_tol = float(ratio_tol)
@@ -432,8 +498,7 @@ class IncrementalFlagger:
             if run is None and self._seed is not None:
                 run = self._run = _Run(self._seed, w, w, w.alpha_max_rad, [self._seed.ratio_tol])
                 self._seed = None
-            if run is not None and (w.precession != run.lock.precession
-                                    or run.unresolved >= MAX_UNRESOLVED_WINDOWS):
+            if run is not None and (w.precession != run.lock.precession or run.unresolved >= MAX_UNRESOLVED_WINDOWS):
                 if run.kept is not None:  # end the run before the unresolved stretch
                     run.last, run.peak_rad = run.kept
                 self._close()
@@ -470,11 +535,21 @@ class IncrementalFlagger:
             f, lock = run.first, run.lock
             assert lock.matched_label is not None  # a run is opened only on a locked window
             tols = [x for x in run.tols if math.isfinite(x)]
-            self.events.append(ResonanceEvent(
-                t_s=f.t_start_s, t_end_s=run.last.t_end_s, altitude_m=f.altitude_m, label=lock.matched_label,
-                value=lock.nearest_value, precession=lock.precession, alpha_max_start_rad=self.record,
-                alpha_max_peak_rad=run.peak_rad, growth_rad=run.peak_rad - self.record, excitable=lock.excitable,
-                ratio_tol=max(tols) if tols else self.ratio_tol))
+            self.events.append(
+                ResonanceEvent(
+                    t_s=f.t_start_s,
+                    t_end_s=run.last.t_end_s,
+                    altitude_m=f.altitude_m,
+                    label=lock.matched_label,
+                    value=lock.nearest_value,
+                    precession=lock.precession,
+                    alpha_max_start_rad=self.record,
+                    alpha_max_peak_rad=run.peak_rad,
+                    growth_rad=run.peak_rad - self.record,
+                    excitable=lock.excitable,
+                    ratio_tol=max(tols) if tols else self.ratio_tol,
+                )
+            )
         self.record = max(self.record, run.peak_rad)
         self._run = None
 

@@ -42,8 +42,16 @@ class StreamingDetector:
         Window length [s].
     """
 
-    def __init__(self, sat, density_fn, window_s: float, *, ratio_tol: float = 0.03,
-                 growth_threshold_rad: float = math.radians(3.0), max_sigma: float = 0.1):
+    def __init__(
+        self,
+        sat,
+        density_fn,
+        window_s: float,
+        *,
+        ratio_tol: float = 0.03,
+        growth_threshold_rad: float = math.radians(3.0),
+        max_sigma: float = 0.1,
+    ):
         self.sat, self.density_fn, self.window_s = sat, density_fn, float(window_s)
         self.ratio_tol, self.threshold, self.max_sigma = ratio_tol, growth_threshold_rad, max_sigma
         self._ix_bar, self._causes = res.relative_axial_inertia(sat), res.design_causes(sat)
@@ -125,8 +133,9 @@ class StreamingDetector:
         sel = np.flatnonzero(hi - lo >= 10)
         new = []
         if sel.size:
-            meas = rk.window_measures_nb(t, buf["alpha"], buf["phi"], buf["altitude"], buf["omega_x"],
-                                         buf["direct"], lo[sel], hi[sel])
+            meas = rk.window_measures_nb(
+                t, buf["alpha"], buf["phi"], buf["altitude"], buf["omega_x"], buf["direct"], lo[sel], hi[sel]
+            )
             alts = np.ascontiguousarray(meas[:, rk.W_ALT])
             rho_arr = np.asarray(self.density_fn(alts), dtype=float).ravel()
             om_a = np.asarray(res.omega_a_rad_s(alts, rho_arr, self.sat), dtype=float).ravel().tolist()
@@ -134,12 +143,27 @@ class StreamingDetector:
             axis = buf.get("axis")
             for j, (i, m) in enumerate(zip(sel.tolist(), meas.tolist())):
                 stats = window_stats(
-                    float(starts[i]), float(ends[i]), m[rk.W_ALT], "direct" if m[rk.W_NDIRECT] * 2 > m[rk.W_N] else "reverse",
-                    m[rk.W_LAMBDA], m[rk.W_OMEGA], math.hypot(m[rk.W_SIGMA_LAMBDA], m[rk.W_SIGMA_OMEGA]), m[rk.W_OMX],
-                    m[rk.W_AMAX], m[rk.W_AMIN], m[rk.W_GROWTH], self.sat, rho[j], ratio_tol=self.ratio_tol,
-                    max_sigma=self.max_sigma, ix_bar=self._ix_bar, causes=self._causes, omega_a_rad_s=om_a[j])
+                    float(starts[i]),
+                    float(ends[i]),
+                    m[rk.W_ALT],
+                    "direct" if m[rk.W_NDIRECT] * 2 > m[rk.W_N] else "reverse",
+                    m[rk.W_LAMBDA],
+                    m[rk.W_OMEGA],
+                    math.hypot(m[rk.W_SIGMA_LAMBDA], m[rk.W_SIGMA_OMEGA]),
+                    m[rk.W_OMX],
+                    m[rk.W_AMAX],
+                    m[rk.W_AMIN],
+                    m[rk.W_GROWTH],
+                    self.sat,
+                    rho[j],
+                    ratio_tol=self.ratio_tol,
+                    max_sigma=self.max_sigma,
+                    ix_bar=self._ix_bar,
+                    causes=self._causes,
+                    omega_a_rad_s=om_a[j],
+                )
                 if axis is not None:
-                    self._hodograph(stats, axis[lo[i]:hi[i]].copy())
+                    self._hodograph(stats, axis[lo[i] : hi[i]].copy())
                 new.append(stats)
         self._buf = {k: v[keep:] for k, v in buf.items()}
         self.windows.extend(new)
@@ -150,7 +174,9 @@ class StreamingDetector:
         if self.first_window is None:
             self.first_window = (stats, axis)
         wid = stats.alpha_max_rad - stats.alpha_min_rad
-        if self.widest_window is None or wid > (self.widest_window[0].alpha_max_rad - self.widest_window[0].alpha_min_rad):
+        if self.widest_window is None or wid > (
+            self.widest_window[0].alpha_max_rad - self.widest_window[0].alpha_min_rad
+        ):
             self.widest_window = (stats, axis)
 
     def _settle_initial(self, final: bool) -> list[tuple[WindowStats, bool]]:

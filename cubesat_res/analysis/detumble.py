@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cubesat_res import defaults
-from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import planar_coefficients
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.constants import R_EARTH_M
 from cubesat_res.errors import InfeasibleError, IntegrationError, ParameterError, ScenarioError, param
 from cubesat_res.models import planar
@@ -94,11 +94,27 @@ def _milestone_times(t_s, rate_rad_s) -> dict:
     return {m: settle_time_s(t_s, rate_rad_s, m) for m in BDOT_MILESTONES_RAD_S}
 
 
-def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am2, tilt_rad, duration_s, *,
-                     target_rate_rad_s=0.0, output_step_s=defaults.OUTPUT_STEP_S, rtol=defaults.BDOT_RTOL,
-                     atol=defaults.BDOT_ATOL, ideal=False,
-                     integrator="auto", inclination_rad=None, field_model="dipole", epoch=None,
-                     raan_rad=None) -> BdotRun:
+def run_bdot_spatial(
+    sat,
+    environment,
+    orbit,
+    initial_state,
+    gain,
+    max_dipole_Am2,
+    tilt_rad,
+    duration_s,
+    *,
+    target_rate_rad_s=0.0,
+    output_step_s=defaults.OUTPUT_STEP_S,
+    rtol=defaults.BDOT_RTOL,
+    atol=defaults.BDOT_ATOL,
+    ideal=False,
+    integrator="auto",
+    inclination_rad=None,
+    field_model="dipole",
+    epoch=None,
+    raan_rad=None,
+) -> BdotRun:
     """B-dot on the spatial dynamics (:mod:`cubesat_res.models.dynamics`) with the dipole field along the orbit.
 
     Parameters
@@ -137,9 +153,9 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
         Right ascension of the ascending node Ω [rad]; default ``orbit.raan_rad`` (0 when the orbit has none).
     """
     from cubesat_res.models import dynamics
-    from cubesat_res.models.frames import body_to_traj_nb
     from cubesat_res.models.control_laws.bdot import bdot_dipole_nb, bdot_params
     from cubesat_res.models.control_laws.registry import CONTROL_LAWS
+    from cubesat_res.models.frames import body_to_traj_nb
 
     incl = orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
     raan = float(getattr(orbit, "raan_rad", 0.0)) if raan_rad is None else float(raan_rad)
@@ -155,8 +171,9 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
         except ValueError as exc:
             raise ScenarioError(f"epoch: {exc} (control.field.model igrf needs an epoch the IGRF covers)") from None
         earth_angle0 = gmst_rad(julian_date(epoch))
-    cp = bdot_params(gain, max_dipole_Am2, incl, raan, tilt_rad, ideal=ideal, field_model=field_model,
-                     earth_angle0_rad=earth_angle0)
+    cp = bdot_params(
+        gain, max_dipole_Am2, incl, raan, tilt_rad, ideal=ideal, field_model=field_model, earth_angle0_rad=earth_angle0
+    )
     use_compiled = integrator in ("compiled", "auto")
     from cubesat_res.analysis.simulate import spatial_params
 
@@ -165,16 +182,22 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
         from cubesat_res.models.control_laws.bdot import append_igrf_table
 
         p = append_igrf_table(p, dynamics.P_CONTROL, coefs.table(), coefs.nmax)
-    cp = p[dynamics.P_CONTROL:].copy()
+    cp = p[dynamics.P_CONTROL :].copy()
     if not use_compiled:
         p = p.copy()
         p[dynamics.P_CONTROL_LAW] = CONTROL_LAWS["none"]
     from cubesat_res.analysis.simulate import check_spatial_alpha
 
     check_spatial_alpha(initial_state)
-    y0 = dynamics.initial_state(initial_state.psi_rad, initial_state.alpha_rad, initial_state.phi_rad,
-                                initial_state.rates_rad_s, orbit.altitude_m, rates_frame=initial_state.rates_frame,
-                                u0_rad=orbit.argument_of_latitude_rad)
+    y0 = dynamics.initial_state(
+        initial_state.psi_rad,
+        initial_state.alpha_rad,
+        initial_state.phi_rad,
+        initial_state.rates_rad_s,
+        orbit.altitude_m,
+        rates_frame=initial_state.rates_frame,
+        u0_rad=orbit.argument_of_latitude_rad,
+    )
     inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
     inv = np.linalg.inv(inertia)
     re = p[dynamics.P_RE]
@@ -182,7 +205,7 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
 
     def control(t, y):
         rad = re + y[dynamics.IDX_ALT]
-        w0 = math.sqrt(mu / rad ** 3)
+        w0 = math.sqrt(mu / rad**3)
         r = body_to_traj_nb(y[0], y[1], y[2], y[3])
         wr = (y[4] - w0 * r[3], y[5] - w0 * r[4], y[6] - w0 * r[5])
         m1, m2, m3, bx, by, bz = bdot_dipole_nb(t, y[8], y[7], cp, r, y[4], y[5], y[6], wr[0], wr[1], wr[2], w0)
@@ -220,17 +243,49 @@ def run_bdot_spatial(sat, environment, orbit, initial_state, gain, max_dipole_Am
     energy = 0.5 * np.einsum("ni,ij,nj->n", w, inertia, w)
     rate = np.linalg.norm(w, axis=1)
     peak = float(np.max(np.abs(dip))) if n else 0.0
-    sat_frac = float(np.mean(np.any(np.abs(dip) >= max_dipole_Am2 * (1 - 1e-9), axis=1))) \
-        if max_dipole_Am2 is not None and n else 0.0
-    return BdotRun(float(gain), t_s, rate, np.linalg.norm(wrel, axis=1), energy, dip, tq,
-                   settle_time_s(t_s, rate, target_rate_rad_s), float(rate[-1]), peak, sat_frac, "spatial", name, ys,
-                   _milestone_times(t_s, rate))
+    sat_frac = (
+        float(np.mean(np.any(np.abs(dip) >= max_dipole_Am2 * (1 - 1e-9), axis=1)))
+        if max_dipole_Am2 is not None and n
+        else 0.0
+    )
+    return BdotRun(
+        float(gain),
+        t_s,
+        rate,
+        np.linalg.norm(wrel, axis=1),
+        energy,
+        dip,
+        tq,
+        settle_time_s(t_s, rate, target_rate_rad_s),
+        float(rate[-1]),
+        peak,
+        sat_frac,
+        "spatial",
+        name,
+        ys,
+        _milestone_times(t_s, rate),
+    )
 
 
-def run_bdot_planar(k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2, radius_m, orbital_rate_rad_s, inclination_rad,
-                    alpha0_rad, rate0_rad_s, gain, duration_s, *, u0_rad=0.0, max_dipole_Am2=None,
-                    target_rate_rad_s=0.0, output_step_s=defaults.OUTPUT_STEP_S, rtol=defaults.CONTROL_RTOL,
-                    atol=defaults.CONTROL_ATOL) -> BdotRun:
+def run_bdot_planar(
+    k_a_per_s2,
+    k_g_per_s2,
+    transverse_inertia_kg_m2,
+    radius_m,
+    orbital_rate_rad_s,
+    inclination_rad,
+    alpha0_rad,
+    rate0_rad_s,
+    gain,
+    duration_s,
+    *,
+    u0_rad=0.0,
+    max_dipole_Am2=None,
+    target_rate_rad_s=0.0,
+    output_step_s=defaults.OUTPUT_STEP_S,
+    rtol=defaults.CONTROL_RTOL,
+    atol=defaults.CONTROL_ATOL,
+) -> BdotRun:
     """The textbook's planar B-dot model (T 3.1 with the ideal law and the aligned dipole): a time-varying damping.
 
     Rotation α' about the orbit normal with m = k ω × B gives M = −k α' |B_⊥(u)|² about the normal
@@ -279,14 +334,18 @@ def run_bdot_planar(k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2, radius_m, 
         return planar.planar_rhs(t, y, k_a_per_s2, k_g_per_s2, kd_of(t, y[1]))
 
     t_eval = np.arange(0.0, duration_s + 1e-9, output_step_s)
-    sol = solve_ivp(fun, (0.0, duration_s), [alpha0_rad, rate0_rad_s], method="DOP853", rtol=rtol, atol=atol,
-                    t_eval=t_eval)
+    sol = solve_ivp(
+        fun, (0.0, duration_s), [alpha0_rad, rate0_rad_s], method="DOP853", rtol=rtol, atol=atol, t_eval=t_eval
+    )
     if not sol.success:
         raise IntegrationError(f"planar B-dot run failed: {sol.message}")
     a, r = sol.y
     eqs = [e for e in planar.equilibria(k_a_per_s2, k_g_per_s2) if e.stable]
-    e_min = min(float(planar.planar_energy(e.alpha_rad, 0.0, k_a_per_s2, k_g_per_s2)) for e in eqs) if eqs else \
-        float(np.min(planar.planar_energy(np.linspace(0, 2 * np.pi, 721), 0.0, k_a_per_s2, k_g_per_s2)))
+    e_min = (
+        min(float(planar.planar_energy(e.alpha_rad, 0.0, k_a_per_s2, k_g_per_s2)) for e in eqs)
+        if eqs
+        else float(np.min(planar.planar_energy(np.linspace(0, 2 * np.pi, 721), 0.0, k_a_per_s2, k_g_per_s2)))
+    )
     de = np.maximum(planar.planar_energy(a, r, k_a_per_s2, k_g_per_s2) - e_min, 0.0)
     amp = np.sqrt(2.0 * de)
     kd = np.array([kd_of(t, rr) for t, rr in zip(sol.t, r)])
@@ -300,8 +359,23 @@ def run_bdot_planar(k_a_per_s2, k_g_per_s2, transverse_inertia_kg_m2, radius_m, 
     ttt = float(sol.t[first[0]]) if first.size else None  # dE/dt = −k_d α'² ≤ 0: amplitude never grows back
     peak = float(np.max(dip[:, 0]))
     sat_frac = float(np.mean(dip[:, 0] >= max_dipole_Am2 * (1 - 1e-9))) if max_dipole_Am2 is not None else 0.0
-    return BdotRun(float(gain), sol.t, amp, np.abs(r), jn * de, dip, tq, ttt, float(amp[-1]), peak, sat_frac,
-                   "planar", "scipy", np.stack([a, r], axis=1), _milestone_times(sol.t, amp))
+    return BdotRun(
+        float(gain),
+        sol.t,
+        amp,
+        np.abs(r),
+        jn * de,
+        dip,
+        tq,
+        ttt,
+        float(amp[-1]),
+        peak,
+        sat_frac,
+        "planar",
+        "scipy",
+        np.stack([a, r], axis=1),
+        _milestone_times(sol.t, amp),
+    )
 
 
 #: Inclinations [deg] of the B-dot comparison (the textbook does not give its inclination).
@@ -372,8 +446,10 @@ def is_textbook_example(gain, initial_rates_rad_s, target_rate_rad_s, rel=1e-9) 
         return False
     if not math.isclose(float(target_rate_rad_s), TEXTBOOK_TARGET_RATE_RAD_S, rel_tol=rel):
         return False
-    return all(math.isclose(float(a), b, rel_tol=rel, abs_tol=1e-12)
-               for a, b in zip(initial_rates_rad_s, TEXTBOOK_INITIAL_RATES_RAD_S))
+    return all(
+        math.isclose(float(a), b, rel_tol=rel, abs_tol=1e-12)
+        for a, b in zip(initial_rates_rad_s, TEXTBOOK_INITIAL_RATES_RAD_S)
+    )
 
 
 def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
@@ -382,10 +458,23 @@ def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
     sim = scenario.simulation
     incl = scenario.orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
     try:
-        sp = run_bdot_spatial(scenario.satellite.derived(), scenario.environment, scenario.orbit,
-                              scenario.initial_state, gain, ctl.max_dipole_Am2, ctl.field.tilt_rad, duration_s,
-                              target_rate_rad_s=target_rate, output_step_s=sim.output_step_s, rtol=sim.rtol,
-                              atol=sim.atol, inclination_rad=incl, field_model=ctl.field.model, epoch=scenario.epoch)
+        sp = run_bdot_spatial(
+            scenario.satellite.derived(),
+            scenario.environment,
+            scenario.orbit,
+            scenario.initial_state,
+            gain,
+            ctl.max_dipole_Am2,
+            ctl.field.tilt_rad,
+            duration_s,
+            target_rate_rad_s=target_rate,
+            output_step_s=sim.output_step_s,
+            rtol=sim.rtol,
+            atol=sim.atol,
+            inclination_rad=incl,
+            field_model=ctl.field.model,
+            epoch=scenario.epoch,
+        )
     except ScenarioError as exc:  # name the scenario (the CLI shows its file) in a field error
         if exc.source is None:
             exc.source = scenario.name
@@ -398,11 +487,22 @@ def _bdot_planar(scenario, inclination_rad, gain, duration_s, target_rate):
     ist = scenario.initial_state
     w_ref = float(np.linalg.norm(ist.rates_rad_s))
     rate0 = float(ist.rates_rad_s[1]) if abs(ist.rates_rad_s[1]) > 0 else w_ref
-    return run_bdot_planar(c.k_a_per_s2, c.k_g_per_s2, c.transverse_inertia_kg_m2,
-                           R_EARTH_M + c.altitude_m,
-                           c.orbital_rate_rad_s, inclination_rad, ist.alpha_rad, rate0, gain, duration_s,
-                           u0_rad=scenario.orbit.argument_of_latitude_rad, max_dipole_Am2=scenario.control.max_dipole_Am2,
-                           target_rate_rad_s=target_rate, output_step_s=scenario.simulation.output_step_s)
+    return run_bdot_planar(
+        c.k_a_per_s2,
+        c.k_g_per_s2,
+        c.transverse_inertia_kg_m2,
+        R_EARTH_M + c.altitude_m,
+        c.orbital_rate_rad_s,
+        inclination_rad,
+        ist.alpha_rad,
+        rate0,
+        gain,
+        duration_s,
+        u0_rad=scenario.orbit.argument_of_latitude_rad,
+        max_dipole_Am2=scenario.control.max_dipole_Am2,
+        target_rate_rad_s=target_rate,
+        output_step_s=scenario.simulation.output_step_s,
+    )
 
 
 def design_bdot_gain(scenario, gains=None, refine=6):
@@ -490,7 +590,9 @@ def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATI
         if scenario.simulation.duration_s < tg.time_s:
             raise ParameterError(
                 f"simulation.duration_s: must be >= control.target.time_s = {tg.time_s:g} s for "
-                f"{param('design')} (the design is verified on the run that reports it), got {scenario.simulation.duration_s:g}", source=scenario.name)
+                f"{param('design')} (the design is verified on the run that reports it), got {scenario.simulation.duration_s:g}",
+                source=scenario.name,
+            )
         gain, trials, verified_run = design_bdot_gain(scenario)
         if gain is None:
             best = min(trials, key=lambda x: x[2])
@@ -500,7 +602,9 @@ def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATI
                 f"{rad_to_deg(best[2]):.3g} °/s at k = {best[0]:.3g}. Larger gains saturate the dipole, so the "
                 "torque, not the gain, limits the decay; and B-dot cannot bring |ω| below the rotation of the field "
                 "along the orbit (of the order of the orbital rate, 0.06–0.2 °/s here), around which the "
-                "gravity-gradient and aerodynamic torques keep the body oscillating", source=scenario.name)
+                "gravity-gradient and aerodynamic torques keep the body oscillating",
+                source=scenario.name,
+            )
     else:
         if ctl.gain is None:
             raise ParameterError(f"control.gain is missing (or run with {param('design')})", source=scenario.name)
@@ -519,10 +623,21 @@ def analyse_bdot(scenario, design: bool = False, inclinations_rad=BDOT_INCLINATI
     for i_rad in inclinations_rad:
         sp, _ = _bdot_runs(scenario, gain, i_rad, duration, target)
         sweep.append((i_rad, sp, _bdot_planar(scenario, i_rad, gain, duration, target)))
-    return BdotResult(scenario.name, gain, ctl.max_dipole_Am2, ctl.field.tilt_rad, scenario.orbit.inclination_rad,
-                      None if tg is None else tg.rate_rad_s, None if tg is None else tg.time_s, run, planar_run,
-                      tuple(sweep), design, trials, ctl.field.model,
-                      scenario.epoch.isoformat() if ctl.field.model == "igrf" else None,
-                      None if tg is None else target_met(run, tg.time_s),
-                      is_textbook_example(gain, scenario.initial_state.rates_rad_s,
-                                          None if tg is None else tg.rate_rad_s))
+    return BdotResult(
+        scenario.name,
+        gain,
+        ctl.max_dipole_Am2,
+        ctl.field.tilt_rad,
+        scenario.orbit.inclination_rad,
+        None if tg is None else tg.rate_rad_s,
+        None if tg is None else tg.time_s,
+        run,
+        planar_run,
+        tuple(sweep),
+        design,
+        trials,
+        ctl.field.model,
+        scenario.epoch.isoformat() if ctl.field.model == "igrf" else None,
+        None if tg is None else target_met(run, tg.time_s),
+        is_textbook_example(gain, scenario.initial_state.rates_rad_s, None if tg is None else tg.rate_rad_s),
+    )

@@ -63,8 +63,16 @@ def planar_coefficients(scenario) -> PlanarCoefficients:
     k_a = 0.0
     if env.aerodynamics:
         q = float(resonance.dynamic_pressure_pa(h, rho))
-        k_a = float(planar.aerodynamic_coefficient_per_s2(q, sat.drag_coefficient, sat.reference_area_m2,
-                                                          float(sat.com_offset_m[0]), resonance.m_nk(sat.side_area_ratio), jn))
+        k_a = float(
+            planar.aerodynamic_coefficient_per_s2(
+                q,
+                sat.drag_coefficient,
+                sat.reference_area_m2,
+                float(sat.com_offset_m[0]),
+                resonance.m_nk(sat.side_area_ratio),
+                jn,
+            )
+        )
     k_g = float(planar.gravity_coefficient_per_s2(w0, jn, jx)) if env.gravity_gradient else 0.0
     overridden = []
     ov = env.planar_override

@@ -73,7 +73,7 @@ def parse_shc(text: str) -> tuple[np.ndarray, list[tuple[int, int]], np.ndarray,
     hv: list[list[float]] = []
     for r in rows[2:]:
         n, m = int(r[0]), int(r[1])
-        values = [float(x) for x in r[2:2 + n_times]]
+        values = [float(x) for x in r[2 : 2 + n_times]]
         if m >= 0:
             gcols.append((n, m))
             gv.append(values)

@@ -75,12 +75,24 @@ def inspect_scenario(scenario, altitudes_m=(200e3, 250e3, 300e3, 350e3, 400e3, 4
         r, g = resonance.rg_from_rates(w, st.alpha_rad, st.phi_rad, ix_bar)
         initial = InitialMotion(w, float(r), float(g), str(resonance.precession_type(r, g)))
     return Inspection(
-        name=sat.name, mass_kg=sat.mass_kg, com_offset_m=sat.com_offset_m, inertia_kg_m2=sat.inertia_kg_m2,
-        principal_moments_kg_m2=np.linalg.eigvalsh(sat.inertia_kg_m2), ix_bar=ix_bar,
-        delta_i=float(sat.inertia_kg_m2[2, 2] - sat.inertia_kg_m2[1, 1]) / in_, side_area_ratio=sat.side_area_ratio,
-        m_nk=resonance.m_nk(sat.side_area_ratio), causes_present=resonance.design_causes(sat), altitudes_m=h,
-        omega_a_rad_s=wa, density_kg_m3=rho, initial=initial, atmosphere=atm.describe(),
-        length_m=sat.length_m, reference_area_m2=sat.reference_area_m2, drag_coefficient=sat.drag_coefficient,
+        name=sat.name,
+        mass_kg=sat.mass_kg,
+        com_offset_m=sat.com_offset_m,
+        inertia_kg_m2=sat.inertia_kg_m2,
+        principal_moments_kg_m2=np.linalg.eigvalsh(sat.inertia_kg_m2),
+        ix_bar=ix_bar,
+        delta_i=float(sat.inertia_kg_m2[2, 2] - sat.inertia_kg_m2[1, 1]) / in_,
+        side_area_ratio=sat.side_area_ratio,
+        m_nk=resonance.m_nk(sat.side_area_ratio),
+        causes_present=resonance.design_causes(sat),
+        altitudes_m=h,
+        omega_a_rad_s=wa,
+        density_kg_m3=rho,
+        initial=initial,
+        atmosphere=atm.describe(),
+        length_m=sat.length_m,
+        reference_area_m2=sat.reference_area_m2,
+        drag_coefficient=sat.drag_coefficient,
         box_extent_m=_box_extent_m(scenario.satellite),
     )
 
@@ -92,5 +104,8 @@ def _box_extent_m(satellite) -> np.ndarray | None:
     from cubesat_res.models.satellite import composite_box_properties
 
     c = satellite.components
-    return composite_box_properties(np.array([x.mass_kg for x in c]), np.array([x.size_m.as_array() for x in c]),
-                                    np.array([x.position_m.as_array() for x in c]))[4]
+    return composite_box_properties(
+        np.array([x.mass_kg for x in c]),
+        np.array([x.size_m.as_array() for x in c]),
+        np.array([x.position_m.as_array() for x in c]),
+    )[4]

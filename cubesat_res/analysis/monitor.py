@@ -20,8 +20,8 @@ from typing import Callable
 
 import numpy as np
 
-from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.check import band_distance
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.models import resonance
 from cubesat_res.models.resonance import PRECESSIONS
 from cubesat_res.models.satellite import SatelliteParams
@@ -97,7 +97,7 @@ class Trend:
 
     @property
     def poor_fits(self) -> tuple[str, ...]:
-        """"altitude" and/or "omega_x" when that line fits poorly (see :data:`POOR_FIT_R2`)."""
+        """ "altitude" and/or "omega_x" when that line fits poorly (see :data:`POOR_FIT_R2`)."""
         return tuple(n for n, q in (("altitude", self.altitude_fit), ("omega_x", self.omega_x_fit)) if q.poor)
 
 
@@ -179,8 +179,17 @@ def fit_trend(t_s: np.ndarray, altitude_m: np.ndarray, omega_x_rad_s: np.ndarray
         return Trend(window_s, int(tt.size), 0.0, float(hh[-1]), float(ww[-1]), 0.0, 0.0)
     a = np.vstack([tt, np.ones_like(tt)]).T
     (vh, h0), (vw, w0) = np.linalg.lstsq(a, np.vstack([hh, ww]).T, rcond=None)[0].T
-    return Trend(window_s, int(tt.size), float(-tt[0]), float(hh[-1]), float(ww[-1]), float(vh), float(vw),
-                 _quality(tt, hh, float(vh), float(h0)), _quality(tt, ww, float(vw), float(w0)))
+    return Trend(
+        window_s,
+        int(tt.size),
+        float(-tt[0]),
+        float(hh[-1]),
+        float(ww[-1]),
+        float(vh),
+        float(vw),
+        _quality(tt, hh, float(vh), float(h0)),
+        _quality(tt, ww, float(vw), float(w0)),
+    )
 
 
 def sample_precession(omega_rel_rad_s: np.ndarray, alpha_rad: float, phi_rad: float, ix_bar: float) -> str | None:
@@ -220,8 +229,9 @@ def _excitable(sat: SatelliteParams, precessions: tuple[str, ...]):
                 yield prec, r
 
 
-def curve_distances(sat: SatelliteParams, omega_a_rad_s: float, omega_x_rad_s: float,
-                    precessions: tuple[str, ...]) -> list[CurveDistance]:
+def curve_distances(
+    sat: SatelliteParams, omega_a_rad_s: float, omega_x_rad_s: float, precessions: tuple[str, ...]
+) -> list[CurveDistance]:
     """Distance of |ω_x| from every excitable curve with a solution, at one altitude.
 
     Parameters
@@ -243,9 +253,15 @@ def curve_distances(sat: SatelliteParams, omega_a_rad_s: float, omega_x_rad_s: f
     return out
 
 
-def predict_crossings(sat: SatelliteParams, density_function: Callable[[np.ndarray], np.ndarray], trend: Trend,
-                      horizon_s: float, floor_m: float, ceiling_m: float, precessions: tuple[str, ...]
-                      ) -> tuple[tuple[Crossing, ...], np.ndarray, np.ndarray, np.ndarray, str]:
+def predict_crossings(
+    sat: SatelliteParams,
+    density_function: Callable[[np.ndarray], np.ndarray],
+    trend: Trend,
+    horizon_s: float,
+    floor_m: float,
+    ceiling_m: float,
+    precessions: tuple[str, ...],
+) -> tuple[tuple[Crossing, ...], np.ndarray, np.ndarray, np.ndarray, str]:
     """First meeting of the extrapolated track with each excitable curve within ``horizon_s``.
 
     The track is H(t) = H0 + H' t, ω_x(t) = |ω0 + ω' t| from the latest sample (t = 0) with the fit's slopes; it
@@ -259,7 +275,7 @@ def predict_crossings(sat: SatelliteParams, density_function: Callable[[np.ndarr
     stop = "horizon"
     if not inside.all():
         n = int(np.argmin(inside))  # the first point outside
-        t, h, stop = t[:max(n, 1)], h[:max(n, 1)], "altitude range"
+        t, h, stop = t[: max(n, 1)], h[: max(n, 1)], "altitude range"
     w = np.abs(trend.omega_x_rad_s + trend.omega_x_rate_rad_s2 * t)
     rho = np.asarray(density_function(h), dtype=float)
     wa = resonance.omega_a_rad_s(h, rho, sat)
@@ -283,8 +299,15 @@ def predict_crossings(sat: SatelliteParams, density_function: Callable[[np.ndarr
         if not cands:
             continue
         tc = min(cands)
-        out.append(Crossing(r.label, prec, float(tc), float(trend.altitude_m + trend.altitude_rate_m_s * tc),
-                            float(abs(trend.omega_x_rad_s + trend.omega_x_rate_rad_s2 * tc))))
+        out.append(
+            Crossing(
+                r.label,
+                prec,
+                float(tc),
+                float(trend.altitude_m + trend.altitude_rate_m_s * tc),
+                float(abs(trend.omega_x_rad_s + trend.omega_x_rate_rad_s2 * tc)),
+            )
+        )
     out.sort(key=lambda c: c.t_from_last_s)
     return tuple(out), t, h, w, stop
 
@@ -306,9 +329,15 @@ def check_monitor_parameters(margin_pct: float, window_days: float, horizon_days
             raise ParameterError(f"{param(name)}: must be in (0, 3650] days, got {value:g}")
 
 
-def monitor_track(tel: Telemetry, sat: SatelliteParams, density_function: Callable[[np.ndarray], np.ndarray],
-                  altitude_range_m: tuple[float, float], margin: float, window_s: float,
-                  horizon_s: float) -> MonitorResult:
+def monitor_track(
+    tel: Telemetry,
+    sat: SatelliteParams,
+    density_function: Callable[[np.ndarray], np.ndarray],
+    altitude_range_m: tuple[float, float],
+    margin: float,
+    window_s: float,
+    horizon_s: float,
+) -> MonitorResult:
     """Watch a telemetry track against the satellite's excitable critical curves.
 
     Parameters
@@ -328,8 +357,9 @@ def monitor_track(tel: Telemetry, sat: SatelliteParams, density_function: Callab
     ix_bar = resonance.relative_axial_inertia(sat)
     h_last = float(tel.altitude_m[-1])
     w_last = float(abs(tel.omega_rel_rad_s[-1, 0]))
-    prec = tel.precession[-1] or sample_precession(tel.omega_rel_rad_s[-1], float(tel.alpha_rad[-1]),
-                                                   float(tel.phi_rad[-1]), ix_bar)
+    prec = tel.precession[-1] or sample_precession(
+        tel.omega_rel_rad_s[-1], float(tel.alpha_rad[-1]), float(tel.phi_rad[-1]), ix_bar
+    )
     watched = (prec,) if prec is not None else PRECESSIONS
     wa = float(resonance.omega_a_rad_s(np.array([h_last]), np.asarray(density_function(np.array([h_last]))), sat)[0])
     dists = curve_distances(sat, wa, w_last, PRECESSIONS)
@@ -337,15 +367,32 @@ def monitor_track(tel: Telemetry, sat: SatelliteParams, density_function: Callab
     for p in PRECESSIONS:
         mine = [d for d in dists if d.precession == p]
         nearest[p] = min(mine, key=lambda d: d.distance) if mine else None
-    within = tuple(sorted((d for d in dists if d.precession in watched and d.distance < margin),
-                          key=lambda d: d.distance))
+    within = tuple(
+        sorted((d for d in dists if d.precession in watched and d.distance < margin), key=lambda d: d.distance)
+    )
     trend = fit_trend(tel.t_s, tel.altitude_m, np.abs(tel.omega_rel_rad_s[:, 0]), window_s)
-    crossings, t_pred, _, _, stop = predict_crossings(sat, density_function, trend, horizon_s, altitude_range_m[0],
-                                                      altitude_range_m[1], watched)
+    crossings, t_pred, _, _, stop = predict_crossings(
+        sat, density_function, trend, horizon_s, altitude_range_m[0], altitude_range_m[1], watched
+    )
     return MonitorResult(
-        satellite=sat.name, source=tel.path, t_last_s=float(tel.t_s[-1]), time_last_iso=tel.time_iso(tel.t_s[-1]),
-        altitude_m=h_last, omega_x_rad_s=w_last, precession=prec, watched=tuple(watched), margin=margin,
-        horizon_s=horizon_s, nearest=nearest, within_margin=within, trend=trend, crossings=crossings,
-        prediction_end_s=float(t_pred[-1]), prediction_stop=stop, track_t_s=tel.t_s, track_altitude_m=tel.altitude_m,
-        track_omega_x_rad_s=np.abs(tel.omega_rel_rad_s[:, 0]), bad_rows=tel.bad_rows,
+        satellite=sat.name,
+        source=tel.path,
+        t_last_s=float(tel.t_s[-1]),
+        time_last_iso=tel.time_iso(tel.t_s[-1]),
+        altitude_m=h_last,
+        omega_x_rad_s=w_last,
+        precession=prec,
+        watched=tuple(watched),
+        margin=margin,
+        horizon_s=horizon_s,
+        nearest=nearest,
+        within_margin=within,
+        trend=trend,
+        crossings=crossings,
+        prediction_end_s=float(t_pred[-1]),
+        prediction_stop=stop,
+        track_t_s=tel.t_s,
+        track_altitude_m=tel.altitude_m,
+        track_omega_x_rad_s=np.abs(tel.omega_rel_rad_s[:, 0]),
+        bad_rows=tel.bad_rows,
     )

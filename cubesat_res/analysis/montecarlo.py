@@ -16,14 +16,14 @@ import hashlib
 import json
 import math
 import time
-from dataclasses import dataclass, field
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any, Iterable, Optional
 
 import numpy as np
 
-from cubesat_res.ensemble import sampling
 from cubesat_res.analysis.results import compact_repr
+from cubesat_res.ensemble import sampling
 from cubesat_res.ensemble.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
 from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
 
@@ -146,8 +146,9 @@ def scenario_mapping(scenario) -> dict:
     return scenario.model_dump(mode="json", by_alias=True, exclude_none=True)
 
 
-def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[int] = None,
-                    seed: Optional[int] = None) -> MonteCarloPlan:
+def plan_montecarlo(
+    scenario, source: str = "<scenario>", *, samples: Optional[int] = None, seed: Optional[int] = None
+) -> MonteCarloPlan:
     """Check a scenario for ``montecarlo`` and build its plan.
 
     Each dispersion is probed at both ends of its support (a large magnitude for an unbounded
@@ -186,22 +187,41 @@ def plan_montecarlo(scenario, source: str = "<scenario>", *, samples: Optional[i
             if d.kind == "lognormal" and end == 0.0:
                 probe = 1e-12 * d.params.median
             try:
-                build_setup(validate_scenario(sampling.apply_overrides(base, {path: probe}), source),
-                            duration_s=mc.duration_s)
+                build_setup(
+                    validate_scenario(sampling.apply_overrides(base, {path: probe}), source), duration_s=mc.duration_s
+                )
             except ScenarioError as exc:
-                raise ScenarioError(f"dispersions.{path}: the {d.kind} distribution can give {probe:g}, "
-                                    f"which gives an invalid scenario ({_reason(exc, source)}); narrow its support "
-                                    "(uniform, truncnormal, lognormal or choice)", source=str(source)) from None
+                raise ScenarioError(
+                    f"dispersions.{path}: the {d.kind} distribution can give {probe:g}, "
+                    f"which gives an invalid scenario ({_reason(exc, source)}); narrow its support "
+                    "(uniform, truncnormal, lognormal or choice)",
+                    source=str(source),
+                ) from None
     ctx = SampleContext(base=base, alpha_limit_rad=mc.alpha_limit_rad, duration_s=mc.duration_s)
-    ident = dict(base=base, dispersions={p: d.model_dump(mode="json", exclude_none=True) for p, d in disp},
-                 seed=s, sampling=mc.sampling, alpha_limit_deg=mc.alpha_limit_deg, duration_s=setup.duration_s)
+    ident = dict(
+        base=base,
+        dispersions={p: d.model_dump(mode="json", exclude_none=True) for p, d in disp},
+        seed=s,
+        sampling=mc.sampling,
+        alpha_limit_deg=mc.alpha_limit_deg,
+        duration_s=setup.duration_s,
+    )
     fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()
     from cubesat_res.models.resonance import static_instability
 
-    return MonteCarloPlan(name=scenario.name, context=ctx, dispersions=disp, samples=n, seed=s, sampling=mc.sampling,
-                          alpha_limit_rad=mc.alpha_limit_rad, duration_s=setup.duration_s,
-                          start_altitude_m=float(scenario.orbit.altitude_m), fingerprint=fingerprint,
-                          unstable=static_instability(scenario.satellite.derived()))
+    return MonteCarloPlan(
+        name=scenario.name,
+        context=ctx,
+        dispersions=disp,
+        samples=n,
+        seed=s,
+        sampling=mc.sampling,
+        alpha_limit_rad=mc.alpha_limit_rad,
+        duration_s=setup.duration_s,
+        start_altitude_m=float(scenario.orbit.altitude_m),
+        fingerprint=fingerprint,
+        unstable=static_instability(scenario.satellite.derived()),
+    )
 
 
 def sample_scenario(plan: MonteCarloPlan, index: int) -> tuple[dict, dict]:
@@ -216,8 +236,9 @@ def sample_scenario(plan: MonteCarloPlan, index: int) -> tuple[dict, dict]:
         ``index`` outside the plan's samples.
     """
     if not 0 <= index < plan.samples:
-        raise ScenarioError(f"sample index: must be in [0, {plan.samples - 1}] (the plan's samples), "
-                            f"got {index}", source=plan.name)
+        raise ScenarioError(
+            f"sample index: must be in [0, {plan.samples - 1}] (the plan's samples), got {index}", source=plan.name
+        )
     task = plan.tasks(index, index + 1)[0]
     mapping = sampling.apply_overrides(plan.context.base, task.values)
     mapping["name"] = f"{plan.name}-sample-{index}"
@@ -246,11 +267,21 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
     wall0 = time.perf_counter()
     try:
         sc = validate_scenario(sampling.overridden(context.base, task.values), "sample")
-        result = run_setup(build_setup(sc, duration_s=context.duration_s), keep_history=False, reduced=True,
-                           alpha_limit_rad=context.alpha_limit_rad, chunk_s=SAMPLE_CHUNK_S)
+        result = run_setup(
+            build_setup(sc, duration_s=context.duration_s),
+            keep_history=False,
+            reduced=True,
+            alpha_limit_rad=context.alpha_limit_rad,
+            chunk_s=SAMPLE_CHUNK_S,
+        )
     except CubesatResError as exc:
-        return SampleOutcome(index=task.index, values=task.values, valid=False, reason=_reason(exc, "sample"),
-                             wall_s=time.perf_counter() - wall0)
+        return SampleOutcome(
+            index=task.index,
+            values=task.values,
+            valid=False,
+            reason=_reason(exc, "sample"),
+            wall_s=time.perf_counter() - wall0,
+        )
     out = reduce_result(result, task, context.alpha_limit_rad, time.perf_counter() - wall0)
     return replace(out, violated=True) if static_instability(sc.satellite.derived()) is not None else out
 
@@ -266,11 +297,19 @@ def reduce_result(result, task: SampleTask, alpha_limit_rad: float, wall_s: floa
     events = result.detection.events
     first = events[0] if events else None
     return SampleOutcome(
-        index=task.index, values=task.values, valid=True, alpha_max_rad=result.alpha_max_rad,
-        t_exceed_s=t_exceed, violated=not math.isnan(t_exceed),
-        precession_start=result.precession_start, resonances=tuple((e.label, e.precession) for e in events),
-        resonance_t_s=first.t_s if first else math.nan, resonance_altitude_m=first.altitude_m if first else math.nan,
-        end_altitude_m=float(result.stats.end_altitude_m) if result.stats.n_samples else math.nan, wall_s=wall_s)
+        index=task.index,
+        values=task.values,
+        valid=True,
+        alpha_max_rad=result.alpha_max_rad,
+        t_exceed_s=t_exceed,
+        violated=not math.isnan(t_exceed),
+        precession_start=result.precession_start,
+        resonances=tuple((e.label, e.precession) for e in events),
+        resonance_t_s=first.t_s if first else math.nan,
+        resonance_altitude_m=first.altitude_m if first else math.nan,
+        end_altitude_m=float(result.stats.end_altitude_m) if result.stats.n_samples else math.nan,
+        wall_s=wall_s,
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -348,8 +387,9 @@ class MonteCarloResult:
         return frame
 
 
-def summarise(plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partial: bool = False,
-              wall_s: float = 0.0) -> MonteCarloSummary:
+def summarise(
+    plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partial: bool = False, wall_s: float = 0.0
+) -> MonteCarloSummary:
     """Counts, P(violation) with its 95 % Wilson interval, ratio probabilities, quantiles, sensitivity."""
     valid = [o for o in outcomes if o.valid]
     n_valid = len(valid)
@@ -370,21 +410,48 @@ def summarise(plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partia
     for path, disp in plan.dispersions:
         x = np.array([o.values[path] for o in valid], dtype=float)
         by_value = getattr(disp, "kind", None) == "choice"  # a list of values: a bin per value, not quartiles
-        sens.append(Sensitivity(path=path, spearman_alpha_max=spearman_rho(x, amax) if n_valid else math.nan,
-                                quartiles=(value_rates if by_value else quartile_rates)(x, viol), by_value=by_value))
+        sens.append(
+            Sensitivity(
+                path=path,
+                spearman_alpha_max=spearman_rho(x, amax) if n_valid else math.nan,
+                quartiles=(value_rates if by_value else quartile_rates)(x, viol),
+                by_value=by_value,
+            )
+        )
     return MonteCarloSummary(
-        name=plan.name, samples_planned=plan.samples, samples=len(outcomes), valid=n_valid,
-        invalid=len(outcomes) - n_valid, violated=int(k), p_violation=(k / n_valid if n_valid else math.nan),
-        p_violation_ci95=(lo, hi), partial=partial, alpha_limit_rad=plan.alpha_limit_rad,
+        name=plan.name,
+        samples_planned=plan.samples,
+        samples=len(outcomes),
+        valid=n_valid,
+        invalid=len(outcomes) - n_valid,
+        violated=int(k),
+        p_violation=(k / n_valid if n_valid else math.nan),
+        p_violation_ci95=(lo, hi),
+        partial=partial,
+        alpha_limit_rad=plan.alpha_limit_rad,
         alpha_max_quantiles_rad=quant,
         resonance_probability={r: c / n_valid for r, c in sorted(ratios.items(), key=lambda kv: -kv[1])},
-        sensitivity=tuple(sens), invalid_reasons=reasons, seed=plan.seed, sampling=plan.sampling,
-        fingerprint=plan.fingerprint, duration_s=plan.duration_s, start_altitude_m=plan.start_altitude_m,
-        wall_s=wall_s, unstable=plan.unstable)
+        sensitivity=tuple(sens),
+        invalid_reasons=reasons,
+        seed=plan.seed,
+        sampling=plan.sampling,
+        fingerprint=plan.fingerprint,
+        duration_s=plan.duration_s,
+        start_altitude_m=plan.start_altitude_m,
+        wall_s=wall_s,
+        unstable=plan.unstable,
+    )
 
 
-def run_montecarlo(plan: MonteCarloPlan, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
-                   batch_size: Optional[int] = None, done: Iterable[int] = (), on_batch=None):
+def run_montecarlo(
+    plan: MonteCarloPlan,
+    *,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    batch_size: Optional[int] = None,
+    done: Iterable[int] = (),
+    on_batch=None,
+):
     """Run the samples of ``plan`` not in ``done`` on the ensemble engine.
 
     ``on_batch(outcomes)`` is called with each finished batch (in completion order), e.g. to
@@ -396,8 +463,9 @@ def run_montecarlo(plan: MonteCarloPlan, *, workers: Optional[int] = None, sched
 
     tasks = plan.tasks(0, plan.samples, skip=done)
     out: list[SampleOutcome] = []
-    for batch in run_ensemble(tasks, evaluate_sample, plan.context, workers=workers, scheduler=scheduler,
-                              batch_size=batch_size):
+    for batch in run_ensemble(
+        tasks, evaluate_sample, plan.context, workers=workers, scheduler=scheduler, batch_size=batch_size
+    ):
         out.extend(batch.outcomes)
         if on_batch is not None:
             on_batch(batch.outcomes)
@@ -410,7 +478,11 @@ def critical_rates_at_start(plan: MonteCarloPlan, scenario) -> list[tuple[str, s
     from cubesat_res.analysis.critical import critical_curves
 
     atm = scenario.environment.atmosphere
-    res = critical_curves(scenario.satellite.derived(), atm.density_function(), np.array([plan.start_altitude_m]),
-                          atm.describe())
-    return [(c.ratio.label, c.precession, float(c.rate_rad_s[0])) for c in res.curves
-            if c.excitable and math.isfinite(float(c.rate_rad_s[0]))]
+    res = critical_curves(
+        scenario.satellite.derived(), atm.density_function(), np.array([plan.start_altitude_m]), atm.describe()
+    )
+    return [
+        (c.ratio.label, c.precession, float(c.rate_rad_s[0]))
+        for c in res.curves
+        if c.excitable and math.isfinite(float(c.rate_rad_s[0]))
+    ]

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from cubesat_res import defaults
-from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.analysis.planar import Well, oscillation_amplitudes, well_of, wrap_angle_rad
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.errors import InfeasibleError, IntegrationError, ParameterError, ScenarioError, param
 from cubesat_res.models import passive_damping as damping_model
 from cubesat_res.models import planar
@@ -31,7 +31,6 @@ def _planar_settings(scenario):
     atol = sim.atol if sim is not None else 1e-12
     step = sim.output_step_s if sim is not None else None
     return rtol, atol, step
-
 
 
 @dataclass(frozen=True)
@@ -111,7 +110,9 @@ class PassiveResult:
 
 
 def _meets(run: PassiveRun, angle_target_rad: float, rate_target_rad_s: float) -> bool:
-    return bool(run.final_angle_amplitude_rad <= angle_target_rad and run.final_rate_amplitude_rad_s <= rate_target_rad_s)
+    return bool(
+        run.final_angle_amplitude_rad <= angle_target_rad and run.final_rate_amplitude_rad_s <= rate_target_rad_s
+    )
 
 
 def verified_damping(linear_kd, verify, angle_target_rad, rate_target_rad_s, critical_kd, refine=20):
@@ -161,8 +162,18 @@ def verified_damping(linear_kd, verify, angle_target_rad, rate_target_rad_s, cri
     return hi, hit
 
 
-def run_passive(k_a_per_s2, k_g_per_s2, well: Well, alpha0_rad, rate0_rad_s, damping_per_s, duration_s,
-                output_step_s=None, rtol=defaults.CONTROL_RTOL, atol=defaults.CONTROL_ATOL) -> PassiveRun:
+def run_passive(
+    k_a_per_s2,
+    k_g_per_s2,
+    well: Well,
+    alpha0_rad,
+    rate0_rad_s,
+    damping_per_s,
+    duration_s,
+    output_step_s=None,
+    rtol=defaults.CONTROL_RTOL,
+    atol=defaults.CONTROL_ATOL,
+) -> PassiveRun:
     """Integrate the nonlinear planar model with damping −k_d α' (T 2.8, 2.13) and measure the final amplitudes.
 
     Parameters
@@ -189,16 +200,32 @@ def run_passive(k_a_per_s2, k_g_per_s2, well: Well, alpha0_rad, rate0_rad_s, dam
     step = output_step_s if output_step_s is not None else period / 40.0
     n = max(2, int(math.ceil(duration_s / step)) + 1)
     t_eval = np.linspace(0.0, duration_s, n)
-    sol = solve_ivp(planar.planar_rhs, (0.0, duration_s), [alpha0_rad, rate0_rad_s], method="DOP853", rtol=rtol,
-                    atol=atol, t_eval=t_eval, args=(k_a_per_s2, k_g_per_s2, damping_per_s))
+    sol = solve_ivp(
+        planar.planar_rhs,
+        (0.0, duration_s),
+        [alpha0_rad, rate0_rad_s],
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
+        t_eval=t_eval,
+        args=(k_a_per_s2, k_g_per_s2, damping_per_s),
+    )
     if not sol.success:
         raise IntegrationError(f"passive damping run failed: {sol.message}")
     a, r = sol.y
     e0 = float(planar.planar_energy(well.equilibrium.alpha_rad, 0.0, k_a_per_s2, k_g_per_s2))
     de = np.maximum(planar.planar_energy(a, r, k_a_per_s2, k_g_per_s2) - e0, 0.0)
     fa, fr = oscillation_amplitudes(float(a[-1]), float(r[-1]), well, k_a_per_s2, k_g_per_s2)
-    return PassiveRun(float(damping_per_s), sol.t, a, r, np.sqrt(2.0 * de / well.equilibrium.stiffness_per_s2),
-                      np.sqrt(2.0 * de), fa, fr)
+    return PassiveRun(
+        float(damping_per_s),
+        sol.t,
+        a,
+        r,
+        np.sqrt(2.0 * de / well.equilibrium.stiffness_per_s2),
+        np.sqrt(2.0 * de),
+        fa,
+        fr,
+    )
 
 
 def analyse_passive(scenario, design: bool = False) -> PassiveResult:
@@ -229,7 +256,9 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     a0 = eq.alpha_rad + d0
     tgt = ctl.target
     if design and tgt is None:
-        raise ParameterError(f"{param('design')} needs control.target (angle_deg, rate_deg_s, orbits or time_s)", source=scenario.name)
+        raise ParameterError(
+            f"{param('design')} needs control.target (angle_deg, rate_deg_s, orbits or time_s)", source=scenario.name
+        )
     if tgt is not None:
         duration = tgt.duration_s(c.orbital_period_s)
     elif scenario.simulation is not None:
@@ -244,21 +273,28 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     linear_kd = None
     run = None
     if design:
-        linear_kd = damping_model.design_damping_per_s(d0, r0, eq.stiffness_per_s2, duration, tgt.angle_rad,
-                                                       tgt.rate_rad_s)
+        linear_kd = damping_model.design_damping_per_s(
+            d0, r0, eq.stiffness_per_s2, duration, tgt.angle_rad, tgt.rate_rad_s
+        )
         if linear_kd is None:
             raise InfeasibleError(
                 f"no underdamped k_d < 2 sqrt(Δk) = {2 * eq.frequency_rad_s:.4g} 1/s brings the "
-                f"amplitudes to {tgt.angle_deg:g}° / {tgt.rate_deg_s:g} °/s within {duration:.0f} s", source=scenario.name)
+                f"amplitudes to {tgt.angle_deg:g}° / {tgt.rate_deg_s:g} °/s within {duration:.0f} s",
+                source=scenario.name,
+            )
         kd, run = verified_damping(linear_kd, verify, tgt.angle_rad, tgt.rate_rad_s, 2.0 * eq.frequency_rad_s)
         if run is None:
             raise InfeasibleError(
                 f"the linear design k_d = {linear_kd:.5g} 1/s and every k_d up to critical damping "
                 f"2 sqrt(Δk) = {2 * eq.frequency_rad_s:.4g} 1/s miss {tgt.angle_deg:g}° / {tgt.rate_deg_s:g} °/s "
-                f"after {duration:.0f} s on the nonlinear planar model", source=scenario.name)
+                f"after {duration:.0f} s on the nonlinear planar model",
+                source=scenario.name,
+            )
     else:
         if ctl.damping_per_s is None:
-            raise ParameterError(f"control.damping_per_s is missing (or run with {param('design')})", source=scenario.name)
+            raise ParameterError(
+                f"control.damping_per_s is missing (or run with {param('design')})", source=scenario.name
+            )
         kd = float(ctl.damping_per_s)
     la: float | None
     lr: float | None
@@ -273,11 +309,26 @@ def analyse_passive(scenario, design: bool = False) -> PassiveResult:
     if tgt is not None:
         met = _meets(run, tgt.angle_rad, tgt.rate_rad_s)
         f = 1.0 + VERIFICATION_TOLERANCE
-        within = bool(run.final_angle_amplitude_rad <= f * tgt.angle_rad
-                      and run.final_rate_amplitude_rad_s <= f * tgt.rate_rad_s)
+        within = bool(
+            run.final_angle_amplitude_rad <= f * tgt.angle_rad and run.final_rate_amplitude_rad_s <= f * tgt.rate_rad_s
+        )
     reduced = None
     if design and kd > 0.0:
         reduced = verify(0.9 * kd)
-    return PassiveResult(scenario.name, c, well, design, kd, duration,
-                         None if tgt is None else tgt.angle_rad, None if tgt is None else tgt.rate_rad_s,
-                         la, lr, run, met, within, reduced, linear_kd)
+    return PassiveResult(
+        scenario.name,
+        c,
+        well,
+        design,
+        kd,
+        duration,
+        None if tgt is None else tgt.angle_rad,
+        None if tgt is None else tgt.rate_rad_s,
+        la,
+        lr,
+        run,
+        met,
+        within,
+        reduced,
+        linear_kd,
+    )

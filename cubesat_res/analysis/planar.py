@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.errors import AnalysisError
 from cubesat_res.models import planar
 
@@ -66,8 +66,12 @@ def wells(k_a_per_s2: float, k_g_per_s2: float) -> list[Well]:
             pos = [o for o in offs if o > 0] or [o + 2 * math.pi for o in offs]
             neg = [o for o in offs if o < 0] or [o - 2 * math.pi for o in offs]
             up, lo = c + min(pos), c + max(neg)
-            esc = float(min(planar.planar_energy(up, 0.0, k_a_per_s2, k_g_per_s2),
-                            planar.planar_energy(lo, 0.0, k_a_per_s2, k_g_per_s2)))
+            esc = float(
+                min(
+                    planar.planar_energy(up, 0.0, k_a_per_s2, k_g_per_s2),
+                    planar.planar_energy(lo, 0.0, k_a_per_s2, k_g_per_s2),
+                )
+            )
         else:
             up, lo, esc = c + math.pi, c - math.pi, math.inf
         eq = planar.Equilibrium(c, e.stable, e.stiffness_per_s2, e.frequency_rad_s, e.kind)
@@ -85,8 +89,10 @@ def well_of(alpha_rad: float, k_a_per_s2: float, k_g_per_s2: float) -> Well:
     """
     ws = wells(k_a_per_s2, k_g_per_s2)
     if not ws:
-        raise AnalysisError("the planar model has no stable equilibrium with these coefficients "
-                            f"(k_a = {k_a_per_s2:.3g}, |k_g| = {k_g_per_s2:.3g} 1/s^2)")
+        raise AnalysisError(
+            "the planar model has no stable equilibrium with these coefficients "
+            f"(k_a = {k_a_per_s2:.3g}, |k_g| = {k_g_per_s2:.3g} 1/s^2)"
+        )
     return min(ws, key=lambda w: abs(float(wrap_angle_rad(alpha_rad - w.equilibrium.alpha_rad))))
 
 
@@ -186,8 +192,14 @@ class PlanarResult:
     portrait: PhasePortrait
 
 
-def phase_portrait(k_a_per_s2: float, k_g_per_s2: float, initial_alpha_rad: float = 0.0,
-                   initial_rate_rad_s: float = 0.0, n_family: int = 5, grid=(721, 401)) -> PhasePortrait:
+def phase_portrait(
+    k_a_per_s2: float,
+    k_g_per_s2: float,
+    initial_alpha_rad: float = 0.0,
+    initial_rate_rad_s: float = 0.0,
+    n_family: int = 5,
+    grid=(721, 401),
+) -> PhasePortrait:
     """Energy grid, separatrix and family levels, and the trajectory through the initial point.
 
     Parameters
@@ -205,11 +217,20 @@ def phase_portrait(k_a_per_s2: float, k_g_per_s2: float, initial_alpha_rad: floa
 
     ws = wells(k_a_per_s2, k_g_per_s2)
     if not ws:
-        raise AnalysisError("the planar model has no stable equilibrium: nothing to draw "
-                            f"(k_a = {k_a_per_s2:.3g}, |k_g| = {k_g_per_s2:.3g} 1/s^2)")
+        raise AnalysisError(
+            "the planar model has no stable equilibrium: nothing to draw "
+            f"(k_a = {k_a_per_s2:.3g}, |k_g| = {k_g_per_s2:.3g} 1/s^2)"
+        )
     eqs = planar.equilibria(k_a_per_s2, k_g_per_s2)
-    sep = tuple(sorted({round(float(planar.planar_energy(e.alpha_rad, 0.0, k_a_per_s2, k_g_per_s2)), 30)
-                        for e in eqs if not e.stable}))
+    sep = tuple(
+        sorted(
+            {
+                round(float(planar.planar_energy(e.alpha_rad, 0.0, k_a_per_s2, k_g_per_s2)), 30)
+                for e in eqs
+                if not e.stable
+            }
+        )
+    )
     family = []
     for w in ws:
         e0 = float(planar.planar_energy(w.equilibrium.alpha_rad, 0.0, k_a_per_s2, k_g_per_s2))
@@ -229,12 +250,21 @@ def phase_portrait(k_a_per_s2: float, k_g_per_s2: float, initial_alpha_rad: floa
     w = well_of(a0, k_a_per_s2, k_g_per_s2)
     assert w.equilibrium.frequency_rad_s is not None  # a well's equilibrium is stable
     period = 2.0 * math.pi / w.equilibrium.frequency_rad_s
-    sol = solve_ivp(planar.planar_rhs, (0.0, 1.2 * period), [a0, initial_rate_rad_s], method="DOP853",
-                    rtol=1e-10, atol=1e-12, args=(k_a_per_s2, k_g_per_s2), dense_output=True)
+    sol = solve_ivp(
+        planar.planar_rhs,
+        (0.0, 1.2 * period),
+        [a0, initial_rate_rad_s],
+        method="DOP853",
+        rtol=1e-10,
+        atol=1e-12,
+        args=(k_a_per_s2, k_g_per_s2),
+        dense_output=True,
+    )
     t = np.linspace(0.0, sol.t[-1], 1500)
     track = sol.sol(t)
-    return PhasePortrait(alpha, rate, energy, sep, tuple(sorted(family)), a0, float(initial_rate_rad_s),
-                         track[0], track[1])
+    return PhasePortrait(
+        alpha, rate, energy, sep, tuple(sorted(family)), a0, float(initial_rate_rad_s), track[0], track[1]
+    )
 
 
 def analyse_planar(scenario) -> PlanarResult:
@@ -246,11 +276,18 @@ def analyse_planar(scenario) -> PlanarResult:
     """
     c = planar_coefficients(scenario)
     if c.k_a_per_s2 == 0.0 and c.k_g_per_s2 == 0.0:
-        raise AnalysisError(f"k_a = |k_g| = 0 (aerodynamics and gravity gradient both off): "
-                            "the planar model has no restoring torque", source=scenario.name)
+        raise AnalysisError(
+            "k_a = |k_g| = 0 (aerodynamics and gravity gradient both off): the planar model has no restoring torque",
+            source=scenario.name,
+        )
     ist = scenario.initial_state
     a0 = ist.alpha_rad if ist is not None else 0.0
     r0 = ist.alpha_rate_rad_s if ist is not None else 0.0
     portrait = phase_portrait(c.k_a_per_s2, c.k_g_per_s2, a0, r0)
-    return PlanarResult(scenario.name, c, planar.equilibria(c.k_a_per_s2, c.k_g_per_s2),
-                        planar.balancing_angle_rad(c.k_a_per_s2, c.k_g_per_s2), portrait)
+    return PlanarResult(
+        scenario.name,
+        c,
+        planar.equilibria(c.k_a_per_s2, c.k_g_per_s2),
+        planar.balancing_angle_rad(c.k_a_per_s2, c.k_g_per_s2),
+        portrait,
+    )

@@ -73,7 +73,7 @@ def _pw(a, lo, n):
     s_lo[0], s_n[0], s_join[0] = lo, n, False
     while sp > 0:
         sp -= 1
-        l, m, join = s_lo[sp], s_n[sp], s_join[sp]
+        l, m, join = s_lo[sp], s_n[sp], s_join[sp]  # noqa: E741 - l, m: the pairwise-sum stack entry
         if join:
             vals[vp - 2] = vals[vp - 2] + vals[vp - 1]
             vp -= 1
@@ -234,9 +234,15 @@ def window_measures_nb(t, alpha, phi, alt, omx, direct, starts, stops):
     out = np.empty((k, N_MEASURES))
     for w in range(k):
         lo, hi = starts[w], stops[w]
-        _measure(np.ascontiguousarray(t[lo:hi]), np.ascontiguousarray(alpha[lo:hi]),
-                 np.ascontiguousarray(phi[lo:hi]), np.ascontiguousarray(alt[lo:hi]),
-                 np.ascontiguousarray(omx[lo:hi]), direct[lo:hi], out[w])
+        _measure(
+            np.ascontiguousarray(t[lo:hi]),
+            np.ascontiguousarray(alpha[lo:hi]),
+            np.ascontiguousarray(phi[lo:hi]),
+            np.ascontiguousarray(alt[lo:hi]),
+            np.ascontiguousarray(omx[lo:hi]),
+            direct[lo:hi],
+            out[w],
+        )
     return out
 
 

@@ -31,9 +31,9 @@ from cubesat_res import defaults
 from cubesat_res.analysis.reorient_plan import MethodResult, ReorientProblem, ReorientResult
 from cubesat_res.errors import ScenarioError
 from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import reorient as rm
 from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models.control_laws.registry import CONTROL_LAWS
-from cubesat_res.models import reorient as rm
 
 if TYPE_CHECKING:
     from cubesat_res.config.schema_environment import Environment
@@ -189,8 +189,9 @@ def setup_from_scenario(scenario, spin_rad_s: float | None = None) -> SpatialSet
         spin, transverse = float(w[0]), float(w[2])
     if spin_rad_s is not None:
         spin = float(spin_rad_s)
-    return SpatialSetup(scenario.satellite.derived(), scenario.environment, float(scenario.orbit.altitude_m), box,
-                        spin, transverse)
+    return SpatialSetup(
+        scenario.satellite.derived(), scenario.environment, float(scenario.orbit.altitude_m), box, spin, transverse
+    )
 
 
 def _torque_table(p: ReorientProblem, r: MethodResult):
@@ -209,14 +210,33 @@ def _params(setup: SpatialSetup, p: ReorientProblem, r: MethodResult):
     from cubesat_res.analysis.simulate import spatial_params
 
     if r.method in CLOSED_LOOP:
-        prog = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s,
-                                       p.max_torque_Nm, p.transverse_inertia_kg_m2)
-        cp = pc.bang_bang_params(p.alpha_target_rad, p.rate_target_rad_s, p.max_torque_Nm,
-                                 p.transverse_inertia_kg_m2, prog, BOUNDARY_LAYER_RAD, math.inf)
-        return "pitch-bang-bang", spatial_params(setup.sat, setup.environment, setup.altitude_m,
-                                                 control_law="pitch-bang-bang", control_params=cp)
-    base = spatial_params(setup.sat, setup.environment, setup.altitude_m, control_law="pitch-table",
-                          control_params=np.zeros(pc.N_TABLE_PARAMS))
+        prog = rm.time_optimal_program(
+            p.alpha0_rad,
+            p.rate0_rad_s,
+            p.alpha_target_rad,
+            p.rate_target_rad_s,
+            p.max_torque_Nm,
+            p.transverse_inertia_kg_m2,
+        )
+        cp = pc.bang_bang_params(
+            p.alpha_target_rad,
+            p.rate_target_rad_s,
+            p.max_torque_Nm,
+            p.transverse_inertia_kg_m2,
+            prog,
+            BOUNDARY_LAYER_RAD,
+            math.inf,
+        )
+        return "pitch-bang-bang", spatial_params(
+            setup.sat, setup.environment, setup.altitude_m, control_law="pitch-bang-bang", control_params=cp
+        )
+    base = spatial_params(
+        setup.sat,
+        setup.environment,
+        setup.altitude_m,
+        control_law="pitch-table",
+        control_params=np.zeros(pc.N_TABLE_PARAMS),
+    )
     u, t0, dt = _torque_table(p, r)
     return "pitch-table", pc.append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
 
@@ -226,7 +246,7 @@ def _control_torque(law_code, t_s, y, params):
     from cubesat_res.models.frames import body_to_traj_nb
 
     out = np.empty((t_s.size, 3))
-    cp = params[dyn.P_CONTROL:]
+    cp = params[dyn.P_CONTROL :]
     for i in range(t_s.size):
         q = y[i, 0:4] / np.linalg.norm(y[i, 0:4])
         r = body_to_traj_nb(q[0], q[1], q[2], q[3])
@@ -238,27 +258,30 @@ def _control_torque(law_code, t_s, y, params):
     return out
 
 
-def fly_method(setup: SpatialSetup, p: ReorientProblem, r: MethodResult, *, spin_rad_s: float | None = None,
-               samples: int = OUTPUT_SAMPLES) -> SpatialFlight:
+def fly_method(
+    setup: SpatialSetup,
+    p: ReorientProblem,
+    r: MethodResult,
+    *,
+    spin_rad_s: float | None = None,
+    samples: int = OUTPUT_SAMPLES,
+) -> SpatialFlight:
     """Fly one planar method's torque about body y on the spatial model for the method's duration.
 
     Initial attitude ψ = φ = 0, α = α0 (the planar start); relative rates (ω_x, α'0, ω_z) in body axes with
     ω_x the spin and ω_z the transverse rate of ``setup`` (``spin_rad_s`` overrides the spin).
     """
-    from cubesat_res.numerics.integrate import integrate_dopri853
     from cubesat_res.analysis.simulate import derive_outputs
+    from cubesat_res.numerics.integrate import integrate_dopri853
 
     spin = setup.spin_rad_s if spin_rad_s is None else float(spin_rad_s)
     law, params = _params(setup, p, r)
     T = float(r.duration_s)
-    y0 = dyn.initial_state(0.0, p.alpha0_rad, 0.0, [spin, p.rate0_rad_s, setup.transverse_rate_rad_s],
-                           setup.altitude_m)
-    out = integrate_dopri853(params, y0, 0.0, T, rtol=RTOL, atol=ATOL, output_step_s=T / samples,
-                             chunk_s=max(T, 1.0))
+    y0 = dyn.initial_state(0.0, p.alpha0_rad, 0.0, [spin, p.rate0_rad_s, setup.transverse_rate_rad_s], setup.altitude_m)
+    out = integrate_dopri853(params, y0, 0.0, T, rtol=RTOL, atol=ATOL, output_step_s=T / samples, chunk_s=max(T, 1.0))
     t, y = out.t_s, out.y
     if t[-1] < T * (1.0 - 1e-9):  # the grid stopped one rounding short of T: add the end state
-        extra = integrate_dopri853(params, y[-1], float(t[-1]), T, rtol=RTOL, atol=ATOL,
-                                   output_step_s=T - float(t[-1]))
+        extra = integrate_dopri853(params, y[-1], float(t[-1]), T, rtol=RTOL, atol=ATOL, output_step_s=T - float(t[-1]))
         t, y = np.append(t, T), np.vstack([y, extra.y[-1:]])
     d = derive_outputs(t, y, setup.sat)
     b = d["dcm"]
@@ -278,15 +301,41 @@ def fly_method(setup: SpatialSetup, p: ReorientProblem, r: MethodResult, *, spin
     reached = abs(ea) <= box.alpha_rad and abs(et) <= box.alpha_rad and abs(er) <= box.rate_rad_s
     tr = r.trajectory
     return SpatialFlight(
-        method=r.method, law=law, duration_s=T, t_s=t, y=y, pitch_rad=theta, pitch_rate_rad_s=rate, tilt_rad=tilt,
-        torque_Nm=torque, planned_t_s=tr.time_s, planned_alpha_rad=tr.alpha_rad, planned_rate_rad_s=tr.rate_rad_s,
-        quaternion=d["quaternion"], omega_body_rad_s=d["omega_body"], omega_rel_rad_s=w, alpha_rad=d["alpha"],
-        psi_rad=d["psi"], phi_rad=d["phi"], r_rad_s=d["R"], g_rad_s=d["G"], precession=d["precession"],
-        altitude_m=y[:, dyn.IDX_ALT].copy(), final_alpha_error_rad=ea, final_rate_error_rad_s=er, final_tilt_rad=et,
+        method=r.method,
+        law=law,
+        duration_s=T,
+        t_s=t,
+        y=y,
+        pitch_rad=theta,
+        pitch_rate_rad_s=rate,
+        tilt_rad=tilt,
+        torque_Nm=torque,
+        planned_t_s=tr.time_s,
+        planned_alpha_rad=tr.alpha_rad,
+        planned_rate_rad_s=tr.rate_rad_s,
+        quaternion=d["quaternion"],
+        omega_body_rad_s=d["omega_body"],
+        omega_rel_rad_s=w,
+        alpha_rad=d["alpha"],
+        psi_rad=d["psi"],
+        phi_rad=d["phi"],
+        r_rad_s=d["R"],
+        g_rad_s=d["G"],
+        precession=d["precession"],
+        altitude_m=y[:, dyn.IDX_ALT].copy(),
+        final_alpha_error_rad=ea,
+        final_rate_error_rad_s=er,
+        final_tilt_rad=et,
         planar_final_alpha_error_rad=float(r.final_alpha_error_rad),
-        planar_final_rate_error_rad_s=float(r.final_rate_error_rad_s), reached=bool(reached),
-        energy_N2m2s=float(np.trapezoid(np.sum(torque * torque, axis=1), t)), work_J=float(np.trapezoid(power, t)),
-        spin_rad_s=spin, transverse_rate_rad_s=setup.transverse_rate_rad_s, n_steps=out.n_steps, n_rhs=out.n_rhs)
+        planar_final_rate_error_rad_s=float(r.final_rate_error_rad_s),
+        reached=bool(reached),
+        energy_N2m2s=float(np.trapezoid(np.sum(torque * torque, axis=1), t)),
+        work_J=float(np.trapezoid(power, t)),
+        spin_rad_s=spin,
+        transverse_rate_rad_s=setup.transverse_rate_rad_s,
+        n_steps=out.n_steps,
+        n_rhs=out.n_rhs,
+    )
 
 
 def fly(setup: SpatialSetup, planar: ReorientResult) -> SpatialReorientResult:
@@ -309,14 +358,24 @@ def missed_lines(result: SpatialReorientResult, method: str) -> list[str]:
     if not missed or len(missed) < len(keys):
         return []
     deg = 180.0 / math.pi
-    return [f"MISSED: {result.problem.name}: {f.method} flown on the spatial model misses the target box "
-            f"(alpha error {f.final_alpha_error_rad * deg:+.4g} deg, rate error {f.final_rate_error_rad_s * deg:+.4g} "
-            f"deg/s, tilt {f.final_tilt_rad * deg:+.4g} deg; box {result.box.alpha_rad * deg:g} deg, "
-            f"{result.box.rate_rad_s * deg:g} deg/s)" for f in missed]
+    return [
+        f"MISSED: {result.problem.name}: {f.method} flown on the spatial model misses the target box "
+        f"(alpha error {f.final_alpha_error_rad * deg:+.4g} deg, rate error {f.final_rate_error_rad_s * deg:+.4g} "
+        f"deg/s, tilt {f.final_tilt_rad * deg:+.4g} deg; box {result.box.alpha_rad * deg:g} deg, "
+        f"{result.box.rate_rad_s * deg:g} deg/s)"
+        for f in missed
+    ]
 
 
-def largest_spin(setup: SpatialSetup, p: ReorientProblem, r: MethodResult, *, max_spin_rad_s: float,
-                 grid_points: int = 11, tolerance_rad_s: float | None = None) -> SpinScan:
+def largest_spin(
+    setup: SpatialSetup,
+    p: ReorientProblem,
+    r: MethodResult,
+    *,
+    max_spin_rad_s: float,
+    grid_points: int = 11,
+    tolerance_rad_s: float | None = None,
+) -> SpinScan:
     """Largest ω_x ∈ [0, max_spin_rad_s] for which ``r`` flown spatially still lands in the target box.
 
     A coarse uniform grid of ``grid_points`` spins (from 0), then bisection between the last reached grid

@@ -26,11 +26,11 @@ import numpy as np
 
 from cubesat_res import defaults
 from cubesat_res.analysis.results import compact_repr
-from cubesat_res.numerics.switched import Plant, PerArcSamples, Target, integrate_switched
-from cubesat_res.numerics.switching_laws import TimeOptimalSwitchingCurve
 from cubesat_res.errors import InfeasibleError, ParameterError, ScenarioError, param
 from cubesat_res.models import reorient as rm
 from cubesat_res.models.planar import planar_rhs, restoring_acceleration
+from cubesat_res.numerics.switched import PerArcSamples, Plant, Target, integrate_switched
+from cubesat_res.numerics.switching_laws import TimeOptimalSwitchingCurve
 from cubesat_res.units import rad_to_deg
 
 DENSE_POINTS = 20001  # grid for max |u| and the energy quadrature (Simpson); u is smooth on it
@@ -165,16 +165,24 @@ def problem_from_scenario(scenario) -> ReorientProblem:
 
     ctl = scenario.control
     if getattr(ctl, "mode", None) != "reorient":
-        raise ScenarioError(f"reorient needs control.mode: reorient "
-                            f"(got control.mode: {getattr(ctl, 'mode', None)})", source=scenario.name)
+        raise ScenarioError(
+            f"reorient needs control.mode: reorient (got control.mode: {getattr(ctl, 'mode', None)})",
+            source=scenario.name,
+        )
     coeff = planar_coefficients(scenario)
     p = ReorientProblem(
-        alpha0_rad=ctl.from_.alpha_rad, rate0_rad_s=ctl.from_.rate_rad_s,
-        alpha_target_rad=ctl.to.alpha_rad, rate_target_rad_s=ctl.to.rate_rad_s,
-        max_torque_Nm=float(ctl.max_torque_Nm), transverse_inertia_kg_m2=float(coeff.transverse_inertia_kg_m2),
-        k_a_per_s2=float(coeff.k_a_per_s2), k_g_per_s2=float(coeff.k_g_per_s2),
+        alpha0_rad=ctl.from_.alpha_rad,
+        rate0_rad_s=ctl.from_.rate_rad_s,
+        alpha_target_rad=ctl.to.alpha_rad,
+        rate_target_rad_s=ctl.to.rate_rad_s,
+        max_torque_Nm=float(ctl.max_torque_Nm),
+        transverse_inertia_kg_m2=float(coeff.transverse_inertia_kg_m2),
+        k_a_per_s2=float(coeff.k_a_per_s2),
+        k_g_per_s2=float(coeff.k_g_per_s2),
         duration_s=None if ctl.duration_s is None else float(ctl.duration_s),
-        name=scenario.name, altitude_m=float(coeff.altitude_m))
+        name=scenario.name,
+        altitude_m=float(coeff.altitude_m),
+    )
     return nearest_equivalent_target(p) if ctl.target_turns == "nearest" else p
 
 
@@ -194,8 +202,14 @@ def nearest_equivalent_target(p: ReorientProblem) -> ReorientProblem:
     ks = sorted({c + d for c in centres for d in (-1, 0, 1)}, key=abs)
 
     def t_star(k: int) -> float:
-        return rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad + two_pi * k,
-                                       p.rate_target_rad_s, p.max_torque_Nm, p.transverse_inertia_kg_m2).duration_s
+        return rm.time_optimal_program(
+            p.alpha0_rad,
+            p.rate0_rad_s,
+            p.alpha_target_rad + two_pi * k,
+            p.rate_target_rad_s,
+            p.max_torque_Nm,
+            p.transverse_inertia_kg_m2,
+        ).duration_s
 
     best = min(ks, key=lambda k: (t_star(k), abs(k)))
     if best == 0:
@@ -227,8 +241,9 @@ def _fly_open_loop(p: ReorientProblem, torque_of_t: Callable[[float], float], du
     def rhs(t, y):
         return planar_rhs(t, y, p.k_a_per_s2, p.k_g_per_s2, 0.0, torque_of_t(t), p.transverse_inertia_kg_m2)
 
-    sol = solve_ivp(rhs, (0.0, duration_s), [p.alpha0_rad, p.rate0_rad_s], method="DOP853",
-                    rtol=FLIGHT_RTOL, atol=FLIGHT_ATOL)
+    sol = solve_ivp(
+        rhs, (0.0, duration_s), [p.alpha0_rad, p.rate0_rad_s], method="DOP853", rtol=FLIGHT_RTOL, atol=FLIGHT_ATOL
+    )
     if not sol.success or not np.all(np.isfinite(sol.y[:, -1])):
         from cubesat_res.errors import IntegrationError
 
@@ -247,8 +262,9 @@ def inverse_max_torque_Nm(p: ReorientProblem, duration_s: float) -> float:
     return float(np.max(np.abs(_cubic_torque(p, coeffs, t))))
 
 
-def shortest_feasible_inverse_duration(p: ReorientProblem, lower_s: float | None = None,
-                                       upper_s: float | None = None) -> float:
+def shortest_feasible_inverse_duration(
+    p: ReorientProblem, lower_s: float | None = None, upper_s: float | None = None
+) -> float:
     """Shortest T for which the inverse-dynamics program keeps |u| ≤ u_max [s].
 
     Scans T upwards on a geometric grid (ratio 1.02) from ``lower_s`` (default: half the double-integrator
@@ -261,8 +277,14 @@ def shortest_feasible_inverse_duration(p: ReorientProblem, lower_s: float | None
     InfeasibleError
         When no T in the range is feasible.
     """
-    t_star = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s,
-                                     p.max_torque_Nm, p.transverse_inertia_kg_m2).duration_s
+    t_star = rm.time_optimal_program(
+        p.alpha0_rad,
+        p.rate0_rad_s,
+        p.alpha_target_rad,
+        p.rate_target_rad_s,
+        p.max_torque_Nm,
+        p.transverse_inertia_kg_m2,
+    ).duration_s
     base = max(t_star, 1.0)
     lo = 0.5 * base if lower_s is None else lower_s
     hi = 200.0 * base if upper_s is None else upper_s
@@ -280,8 +302,10 @@ def shortest_feasible_inverse_duration(p: ReorientProblem, lower_s: float | None
         if ok(T):
             break
         if T >= hi:
-            raise InfeasibleError(f"inverse dynamics: no duration in [{lo:.6g}, {hi:.6g}] s keeps "
-                                  f"|u| <= {p.max_torque_Nm:g} N m", source=p.name)
+            raise InfeasibleError(
+                f"inverse dynamics: no duration in [{lo:.6g}, {hi:.6g}] s keeps |u| <= {p.max_torque_Nm:g} N m",
+                source=p.name,
+            )
         prev = T
     a, b = prev, T
     while b - a > 1e-6 * b:
@@ -293,8 +317,9 @@ def shortest_feasible_inverse_duration(p: ReorientProblem, lower_s: float | None
 # ------------------------------------------------------------------------------------------
 # Methods
 # ------------------------------------------------------------------------------------------
-def run_inverse(p: ReorientProblem, duration_s: float | None = None, key: str = "inverse",
-                search: bool = True) -> MethodResult:
+def run_inverse(
+    p: ReorientProblem, duration_s: float | None = None, key: str = "inverse", search: bool = True
+) -> MethodResult:
     """Inverse-dynamics program (Belokonov & Kramlikh 2022, eqs (3.13)–(3.16)) of duration T.
 
     ``duration_s`` defaults to ``p.duration_s``. When max |u| > u_max and ``search`` is set, the
@@ -316,8 +341,18 @@ def run_inverse(p: ReorientProblem, duration_s: float | None = None, key: str = 
             details["shortest_feasible_duration_s"] = None
     step = max(1, (DENSE_POINTS - 1) // 2000)
     traj = Trajectory(t[::step], alpha[::step], rate[::step], u[::step])
-    return MethodResult(key, T, _energy(t, u), umax, aT - p.alpha_target_rad, vT - p.rate_target_rad_s,
-                        bool(feasible), traj, None, details)
+    return MethodResult(
+        key,
+        T,
+        _energy(t, u),
+        umax,
+        aT - p.alpha_target_rad,
+        vT - p.rate_target_rad_s,
+        bool(feasible),
+        traj,
+        None,
+        details,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -330,8 +365,14 @@ class _Flight:
     final_state: tuple[float, float]
 
 
-def fly_bang_bang(p: ReorientProblem, t_max_s: float, tolerance_rad: float = 1e-7,
-                  tolerance_rad_s: float = 1e-9, max_switches: int = 2000, samples: int = 2000) -> _Flight:
+def fly_bang_bang(
+    p: ReorientProblem,
+    t_max_s: float,
+    tolerance_rad: float = 1e-7,
+    tolerance_rad_s: float = 1e-9,
+    max_switches: int = 2000,
+    samples: int = 2000,
+) -> _Flight:
     """Fly u = −u_max sign(s(α − α^T, α')) closed-loop on the full planar model (T 3.28, docs/model.md#planar-model).
 
     The flight is :func:`cubesat_res.numerics.switched.integrate_switched` on the switching curve
@@ -354,15 +395,30 @@ def fly_bang_bang(p: ReorientProblem, t_max_s: float, tolerance_rad: float = 1e-
         return abs(alpha - xT) <= tolerance_rad and abs(rate - vT) <= tolerance_rad_s
 
     curve = TimeOptimalSwitchingCurve(xT, vT, p.control_accel_rad_s2)
-    run = integrate_switched(Plant(restoring, p.transverse_inertia_kg_m2), curve, p.max_torque_Nm, p.alpha0_rad,
-                             p.rate0_rad_s, t_max_s, sampling=PerArcSamples(samples, max(t_max_s, 1.0)),
-                             target=Target(lambda alpha, rate: rate - vT, close), rtol=FLIGHT_RTOL, atol=FLIGHT_ATOL,
-                             max_switches=max_switches)
+    run = integrate_switched(
+        Plant(restoring, p.transverse_inertia_kg_m2),
+        curve,
+        p.max_torque_Nm,
+        p.alpha0_rad,
+        p.rate0_rad_s,
+        t_max_s,
+        sampling=PerArcSamples(samples, max(t_max_s, 1.0)),
+        target=Target(lambda alpha, rate: rate - vT, close),
+        rtol=FLIGHT_RTOL,
+        atol=FLIGHT_ATOL,
+        max_switches=max_switches,
+    )
     slides = run.sliding_intervals_s
     entries = len(slides) - (1 if run.segments and run.segments[0].kind == "sliding" else 0)
     traj = Trajectory(run.t_s, run.alpha_rad, run.rate_rad_s, run.torque_Nm)
-    return _Flight(traj, run.reached, run.end_time_s, int(run.switch_times_s.size) + entries + run.sliding_exits,
-                   float(sum(b - a for a, b in slides)), run.final_state)
+    return _Flight(
+        traj,
+        run.reached,
+        run.end_time_s,
+        int(run.switch_times_s.size) + entries + run.sliding_exits,
+        float(sum(b - a for a, b in slides)),
+        run.final_state,
+    )
 
 
 def run_time_optimal(p: ReorientProblem, key: str = "time-optimal") -> MethodResult:
@@ -378,8 +434,14 @@ def run_time_optimal(p: ReorientProblem, key: str = "time-optimal") -> MethodRes
     on the next pass, and the flight may not reach it within its time limit (``reached: False``,
     ``feasible: False``); with α'^T = 0 the misses shrink and the target is reached.
     """
-    prog = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, p.alpha_target_rad, p.rate_target_rad_s,
-                                   p.max_torque_Nm, p.transverse_inertia_kg_m2)
+    prog = rm.time_optimal_program(
+        p.alpha0_rad,
+        p.rate0_rad_s,
+        p.alpha_target_rad,
+        p.rate_target_rad_s,
+        p.max_torque_Nm,
+        p.transverse_inertia_kg_m2,
+    )
     t_max = 5.0 * prog.duration_s + 1000.0
     flight = fly_bang_bang(p, t_max)
     aT, vT = flight.final_state
@@ -396,9 +458,18 @@ def run_time_optimal(p: ReorientProblem, key: str = "time-optimal") -> MethodRes
         "sliding_time_s": flight.sliding_time_s,
         "flight_time_limit_s": t_max,
     }
-    return MethodResult(key, flight.end_time_s, p.max_torque_Nm**2 * flight.end_time_s, p.max_torque_Nm,
-                        aT - p.alpha_target_rad, vT - p.rate_target_rad_s, flight.reached, flight.trajectory,
-                        None, details)
+    return MethodResult(
+        key,
+        flight.end_time_s,
+        p.max_torque_Nm**2 * flight.end_time_s,
+        p.max_torque_Nm,
+        aT - p.alpha_target_rad,
+        vT - p.rate_target_rad_s,
+        flight.reached,
+        flight.trajectory,
+        None,
+        details,
+    )
 
 
 def _bvp_energy(sol, p: ReorientProblem, T: float) -> float:
@@ -512,9 +583,18 @@ def run_min_energy(p: ReorientProblem, duration_s: float | None = None, key: str
     if start == "none" or not sol.success:  # reported, not raised: ``all`` keeps the other methods
         nan = float("nan")
         start_point = Trajectory(np.array([0.0]), np.array([p.alpha0_rad]), np.array([p.rate0_rad_s]), np.array([0.0]))
-        return MethodResult(key, T, nan, nan, nan, nan, False, start_point, False,
-                            {"bvp_start": "none", "bvp_nodes": int(sol.x.size),
-                             "bvp_message": " ".join(str(sol.message).split())})
+        return MethodResult(
+            key,
+            T,
+            nan,
+            nan,
+            nan,
+            nan,
+            False,
+            start_point,
+            False,
+            {"bvp_start": "none", "bvp_nodes": int(sol.x.size), "bvp_message": " ".join(str(sol.message).split())},
+        )
     J = p.transverse_inertia_kg_m2
     tau = np.linspace(0.0, 1.0, DENSE_POINTS)
     z = sol.sol(tau)
@@ -524,10 +604,25 @@ def run_min_energy(p: ReorientProblem, duration_s: float | None = None, key: str
     aT, vT = _fly_open_loop(p, lambda tt: float(J * sol.sol(tt / T)[2] / T**2), T)
     step = max(1, (DENSE_POINTS - 1) // 2000)
     traj = Trajectory(t[::step], z[0][::step], z[1][::step] / T, u[::step])
-    details = {"bvp_start": start, "bvp_tolerance": tol, "bvp_nodes": int(sol.x.size), "bvp_max_rms_residual": float(np.max(sol.rms_residuals)),
-               "bvp_message": str(sol.message)}
-    return MethodResult(key, T, _energy(t, u), umax, aT - p.alpha_target_rad, vT - p.rate_target_rad_s,
-                        bool(umax <= p.max_torque_Nm * (1.0 + FEASIBILITY_RTOL)), traj, True, details)
+    details = {
+        "bvp_start": start,
+        "bvp_tolerance": tol,
+        "bvp_nodes": int(sol.x.size),
+        "bvp_max_rms_residual": float(np.max(sol.rms_residuals)),
+        "bvp_message": str(sol.message),
+    }
+    return MethodResult(
+        key,
+        T,
+        _energy(t, u),
+        umax,
+        aT - p.alpha_target_rad,
+        vT - p.rate_target_rad_s,
+        bool(umax <= p.max_torque_Nm * (1.0 + FEASIBILITY_RTOL)),
+        traj,
+        True,
+        details,
+    )
 
 
 def _single(fn):
@@ -586,21 +681,30 @@ def method_failure(p: ReorientProblem, r: MethodResult) -> str | None:
     - otherwise max |u| > u_max (``inverse`` adds the shortest feasible duration found by search).
     """
     if r.converged is False:
-        return (f"{r.method}: solve_bvp did not converge for T = {r.duration_s:g} s "
-                f"({r.details.get('bvp_message', '')}; {r.details.get('bvp_nodes', 0)} nodes)")
+        return (
+            f"{r.method}: solve_bvp did not converge for T = {r.duration_s:g} s "
+            f"({r.details.get('bvp_message', '')}; {r.details.get('bvp_nodes', 0)} nodes)"
+        )
     if r.feasible:
         return None
     if "flight_time_limit_s" in r.details:
-        return (f"{r.method}: the closed-loop flight did not reach the target within "
-                f"{r.details['flight_time_limit_s']:.6g} s (final errors {rad_to_deg(r.final_alpha_error_rad):.3g} deg, "
-                f"{rad_to_deg(r.final_rate_error_rad_s):.3g} deg/s)")
+        return (
+            f"{r.method}: the closed-loop flight did not reach the target within "
+            f"{r.details['flight_time_limit_s']:.6g} s (final errors {rad_to_deg(r.final_alpha_error_rad):.3g} deg, "
+            f"{rad_to_deg(r.final_rate_error_rad_s):.3g} deg/s)"
+        )
     hint = ""
     if "shortest_feasible_duration_s" in r.details:
         best = r.details["shortest_feasible_duration_s"]
-        hint = (f"; the shortest feasible duration is {best:.6g} s" if best is not None
-                else "; no feasible duration was found by search")
-    return (f"{r.method} over T = {r.duration_s:g} s needs max |u| = {r.max_torque_Nm:.4g} N m > "
-            f"u_max = {p.max_torque_Nm:.4g} N m{hint}")
+        hint = (
+            f"; the shortest feasible duration is {best:.6g} s"
+            if best is not None
+            else "; no feasible duration was found by search"
+        )
+    return (
+        f"{r.method} over T = {r.duration_s:g} s needs max |u| = {r.max_torque_Nm:.4g} N m > "
+        f"u_max = {p.max_torque_Nm:.4g} N m{hint}"
+    )
 
 
 def verdict(result: ReorientResult) -> str | None:

@@ -65,5 +65,5 @@ def compact_repr(cls: type[T]) -> type[T]:
         return compact(self)
 
     method: Callable[[Any], str] = __repr__
-    setattr(cls, "__repr__", method)
+    setattr(cls, "__repr__", method)  # noqa: B010 - mypy refuses assigning a method
     return cls

@@ -19,10 +19,10 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
-from cubesat_res.analysis.detect import Detection, default_window_s
-from cubesat_res.analysis.results import compact_repr
-from cubesat_res.analysis.detect_stream import StreamingDetector
 from cubesat_res import defaults
+from cubesat_res.analysis.detect import Detection, default_window_s
+from cubesat_res.analysis.detect_stream import StreamingDetector
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.errors import ParameterError, ScenarioError, param
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
@@ -80,8 +80,20 @@ class StateChunk:
 
 
 #: Fields of :class:`StateChunk` that a kept history concatenates.
-_HISTORY_FIELDS = ("t_s", "altitude_m", "u_rad", "quaternion", "omega_body_rad_s", "omega_rel_rad_s", "alpha_rad",
-                   "psi_rad", "phi_rad", "r_rad_s", "g_rad_s", "precession")
+_HISTORY_FIELDS = (
+    "t_s",
+    "altitude_m",
+    "u_rad",
+    "quaternion",
+    "omega_body_rad_s",
+    "omega_rel_rad_s",
+    "alpha_rad",
+    "psi_rad",
+    "phi_rad",
+    "r_rad_s",
+    "g_rad_s",
+    "precession",
+)
 
 
 @dataclass(frozen=True)
@@ -202,8 +214,12 @@ def check_spatial_alpha(state, name: str | None = None) -> None:
     planar analyses, whose α is an angle in the orbit plane). Raises ScenarioError naming the field."""
     lo, hi = SPATIAL_ALPHA_RANGE_DEG
     if not lo <= state.alpha_deg <= hi:
-        raise ScenarioError(f"the spatial model takes {lo:g}..{hi:g} deg (the Euler angle between the long axis and "
-                            f"the velocity), got {state.alpha_deg:g}", source=name or None, field="initial_state.alpha_deg")
+        raise ScenarioError(
+            f"the spatial model takes {lo:g}..{hi:g} deg (the Euler angle between the long axis and "
+            f"the velocity), got {state.alpha_deg:g}",
+            source=name or None,
+            field="initial_state.alpha_deg",
+        )
 
 
 def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Optional[str] = None) -> SimulationSetup:
@@ -219,14 +235,17 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     scenario.require("orbit", "initial_state")
     sim = scenario.simulation
     if sim is None and duration_s is None:
-        raise ParameterError(f"simulate needs the 'simulation' section (or {param('duration_s')})", source=scenario.name)
+        raise ParameterError(
+            f"simulate needs the 'simulation' section (or {param('duration_s')})", source=scenario.name
+        )
     dur = float(duration_s if duration_s is not None else sim.duration_s)
     if not (dur > 0 and math.isfinite(dur)):
         raise ParameterError(f"{param('duration_s')}: must be > 0 s, got {dur:g}", source=scenario.name)
     out_step = float(sim.output_step_s) if sim is not None else defaults.OUTPUT_STEP_S
     if out_step > dur:
-        raise ScenarioError(f"simulation.output_step_s ({out_step:g} s) must not exceed the "
-                            f"duration ({dur:g} s)", source=scenario.name)
+        raise ScenarioError(
+            f"simulation.output_step_s ({out_step:g} s) must not exceed the duration ({dur:g} s)", source=scenario.name
+        )
     name = integrator or (sim.integrator if sim is not None else "dopri853")
     if name not in INTEGRATORS:
         raise ScenarioError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {name!r}", source=scenario.name)
@@ -237,8 +256,9 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
     h0 = float(scenario.orbit.altitude_m)
     floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
     if env.orbital_decay and h0 <= floor:
-        raise ScenarioError(f"orbit.altitude_km ({h0 / 1e3:g}) must be above the floor "
-                            f"({floor / 1e3:g} km)", source=scenario.name)
+        raise ScenarioError(
+            f"orbit.altitude_km ({h0 / 1e3:g}) must be above the floor ({floor / 1e3:g} km)", source=scenario.name
+        )
     params = spatial_params(sat, env, h0)
     st = scenario.initial_state
     rates = np.array(st.rates_rad_s, dtype=float)
@@ -246,16 +266,32 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
         # α' given separately adds its share of ω_rel (P eq. (4) with ψ' = φ' = 0)
         rates = rates + frames.euler_rates_to_omega_rel(0.0, st.alpha_rate_rad_s, 0.0, st.alpha_rad, st.phi_rad)
     check_spatial_alpha(st, scenario.name)
-    y0 = dyn.initial_state(st.psi_rad, st.alpha_rad, st.phi_rad, rates, h0, rates_frame=st.rates_frame,
-                           u0_rad=float(scenario.orbit.argument_of_latitude_rad))
+    y0 = dyn.initial_state(
+        st.psi_rad,
+        st.alpha_rad,
+        st.phi_rad,
+        rates,
+        h0,
+        rates_frame=st.rates_frame,
+        u0_rad=float(scenario.orbit.argument_of_latitude_rad),
+    )
     return SimulationSetup(
-        name=scenario.name, sat=sat, params=params, y0=y0, duration_s=dur, output_step_s=out_step,
+        name=scenario.name,
+        sat=sat,
+        params=params,
+        y0=y0,
+        duration_s=dur,
+        output_step_s=out_step,
         rtol=float(sim.rtol) if sim is not None else defaults.RTOL,
         atol=float(sim.atol) if sim is not None else defaults.ATOL,
-        integrator=name, floor_altitude_m=floor if env.orbital_decay else -math.inf,
+        integrator=name,
+        floor_altitude_m=floor if env.orbital_decay else -math.inf,
         window_s=(float(sim.window_s) if sim is not None and sim.window_s is not None else None),
-        density_fn=density_fn, orbital_decay=bool(env.orbital_decay),
-        inclination_rad=float(scenario.orbit.inclination_rad), atmosphere_range_m=(float(lo), float(hi)))
+        density_fn=density_fn,
+        orbital_decay=bool(env.orbital_decay),
+        inclination_rad=float(scenario.orbit.inclination_rad),
+        atmosphere_range_m=(float(lo), float(hi)),
+    )
 
 
 def continuous_quaternions(q, q_prev=None):
@@ -315,8 +351,19 @@ def derive_outputs(t_s, y, sat: SatelliteParams, q_prev=None):
     ix_bar = res.relative_axial_inertia(sat)
     r, g = res.rg_from_rates(w_rel, alpha, phi, ix_bar)
     prec = res.precession_type(r, g)
-    return dict(quaternion=q, dcm=b, psi=psi, alpha=alpha, phi=phi, omega_body=w, omega_rel=w_rel, R=r, G=g,
-                precession=prec, quaternion_norm_drift=float(np.max(np.abs(norm - 1.0))) if norm.size else 0.0)
+    return dict(
+        quaternion=q,
+        dcm=b,
+        psi=psi,
+        alpha=alpha,
+        phi=phi,
+        omega_body=w,
+        omega_rel=w_rel,
+        R=r,
+        G=g,
+        precession=prec,
+        quaternion_norm_drift=float(np.max(np.abs(norm - 1.0))) if norm.size else 0.0,
+    )
 
 
 def derive_block(y, sat: SatelliteParams, q_prev=None, *, full: bool = True) -> dict:
@@ -335,10 +382,32 @@ def derive_block(y, sat: SatelliteParams, q_prev=None, *, full: bool = True) -> 
     w_rel = np.empty((n, 3))
     direct = np.empty(n, dtype=np.bool_)
     has_prev = q_prev is not None
-    drift = derive_block_nb(y, res.relative_axial_inertia(sat), np.asarray(q_prev if has_prev else np.zeros(4), float),
-                            has_prev, full, q, axis, psi, alpha, phi, w_rel, r, g, direct)
-    out = dict(alpha=alpha, phi=phi, omega_body=y[:, 4:7], omega_rel=w_rel, R=r, G=g if full else g[:1], direct=direct,
-               quaternion_norm_drift=float(drift) if n else 0.0)
+    drift = derive_block_nb(
+        y,
+        res.relative_axial_inertia(sat),
+        np.asarray(q_prev if has_prev else np.zeros(4), float),
+        has_prev,
+        full,
+        q,
+        axis,
+        psi,
+        alpha,
+        phi,
+        w_rel,
+        r,
+        g,
+        direct,
+    )
+    out = dict(
+        alpha=alpha,
+        phi=phi,
+        omega_body=y[:, 4:7],
+        omega_rel=w_rel,
+        R=r,
+        G=g if full else g[:1],
+        direct=direct,
+        quaternion_norm_drift=float(drift) if n else 0.0,
+    )
     if full:
         out.update(quaternion=q, long_axis=axis, psi=psi, precession=np.where(direct, "direct", "reverse"))
     return out
@@ -346,10 +415,21 @@ def derive_block(y, sat: SatelliteParams, q_prev=None, *, full: bool = True) -> 
 
 def _chunk(t_s, y, d) -> StateChunk:
     axis = d["long_axis"] if "long_axis" in d else np.ascontiguousarray(d["dcm"][:, 0, :])
-    return StateChunk(t_s=t_s, altitude_m=y[:, dyn.IDX_ALT].copy(), u_rad=y[:, dyn.IDX_U].copy(),
-                      quaternion=d["quaternion"], long_axis=axis,
-                      omega_body_rad_s=d["omega_body"].copy(), omega_rel_rad_s=d["omega_rel"], alpha_rad=d["alpha"],
-                      psi_rad=d["psi"], phi_rad=d["phi"], r_rad_s=d["R"], g_rad_s=d["G"], precession=d["precession"])
+    return StateChunk(
+        t_s=t_s,
+        altitude_m=y[:, dyn.IDX_ALT].copy(),
+        u_rad=y[:, dyn.IDX_U].copy(),
+        quaternion=d["quaternion"],
+        long_axis=axis,
+        omega_body_rad_s=d["omega_body"].copy(),
+        omega_rel_rad_s=d["omega_rel"],
+        alpha_rad=d["alpha"],
+        psi_rad=d["psi"],
+        phi_rad=d["phi"],
+        r_rad_s=d["R"],
+        g_rad_s=d["G"],
+        precession=d["precession"],
+    )
 
 
 def state_chunk(t_s, y, sat: SatelliteParams, q_prev=None) -> StateChunk:
@@ -366,16 +446,21 @@ def _window_s(setup: SimulationSetup, r0_rad_s: float, g0_rad_s: float) -> float
     h0 = float(setup.y0[dyn.IDX_ALT])
     rho0 = float(np.asarray(setup.density_fn(np.array([h0])), dtype=float).ravel()[0])
     om_a = float(res.omega_a_rad_s(h0, rho0, setup.sat))
-    _, om = res.lambda_omega(float(r0_rad_s), float(g0_rad_s), om_a,
-                             res.relative_axial_inertia(setup.sat))
+    _, om = res.lambda_omega(float(r0_rad_s), float(g0_rad_s), om_a, res.relative_axial_inertia(setup.sat))
     return default_window_s(float(om), setup.output_step_s)
 
 
 class _Accumulator:
     """Everything :func:`run_setup` reduces from the stream: detector, chart series, extremes, history."""
 
-    def __init__(self, setup: SimulationSetup, on_block, keep_history: bool, series: bool = True,
-                 alpha_limit_rad: Optional[float] = None):
+    def __init__(
+        self,
+        setup: SimulationSetup,
+        on_block,
+        keep_history: bool,
+        series: bool = True,
+        alpha_limit_rad: Optional[float] = None,
+    ):
         from cubesat_res.analysis.run_series import SeriesReducer
 
         self.setup, self.on_block = setup, on_block
@@ -383,16 +468,24 @@ class _Accumulator:
         self.with_series = series
         self.alpha_limit = alpha_limit_rad
         self.t_exceed = math.nan
-        self.series = None if not series else SeriesReducer(0.0, setup.duration_s, ("alpha_deg", "altitude_km", "phi_unwrapped_deg",
-                                                            "omega_x_deg_s"))
+        self.series = (
+            None
+            if not series
+            else SeriesReducer(
+                0.0, setup.duration_s, ("alpha_deg", "altitude_km", "phi_unwrapped_deg", "omega_x_deg_s")
+            )
+        )
         # ω_x against altitude: binned by altitude when the orbit decays (the last hours of a descent
         # cross more altitude than the first weeks), else by time
         h0 = float(setup.y0[dyn.IDX_ALT])
-        self.by_altitude = setup.orbital_decay and math.isfinite(setup.floor_altitude_m) \
-            and setup.floor_altitude_m < h0
-        self.omega_x = None if not series else \
-            SeriesReducer(setup.floor_altitude_m - 1.0, h0 + 1.0, ("omega_x_deg_s", "altitude_km")) \
-            if self.by_altitude else SeriesReducer(0.0, setup.duration_s, ("omega_x_deg_s", "altitude_km"))
+        self.by_altitude = setup.orbital_decay and math.isfinite(setup.floor_altitude_m) and setup.floor_altitude_m < h0
+        self.omega_x = (
+            None
+            if not series
+            else SeriesReducer(setup.floor_altitude_m - 1.0, h0 + 1.0, ("omega_x_deg_s", "altitude_km"))
+            if self.by_altitude
+            else SeriesReducer(0.0, setup.duration_s, ("omega_x_deg_s", "altitude_km"))
+        )
         self.history: Optional[list] = [] if keep_history else None
         self.q_last = None
         self.phi_last: float | None = None  # last unwrapped φ [rad]
@@ -421,8 +514,9 @@ class _Accumulator:
         c = _chunk(t_s, y, d) if full else None
         alpha, alt = d["alpha"], y[:, dyn.IDX_ALT]
         if self.detector is None:
-            self.detector = StreamingDetector(self.setup.sat, self.setup.density_fn,
-                                              _window_s(self.setup, d["R"][0], d["G"][0]))
+            self.detector = StreamingDetector(
+                self.setup.sat, self.setup.density_fn, _window_s(self.setup, d["R"][0], d["G"][0])
+            )
             self.h_first = float(alt[0])
             self.prec_first = "direct" if d["direct"][0] else "reverse"
         if c is not None:  # the full path (history, series or quaternion continuity)
@@ -447,23 +541,42 @@ class _Accumulator:
             self._add_series(c)
         if self.history is not None:
             self.history.append(c)
-        done = self.detector.feed(dict(t=t_s, alpha=alpha, phi=d["phi"], altitude=np.ascontiguousarray(alt),
-                                       omega_x=np.ascontiguousarray(d["omega_rel"][:, 0]), direct=direct,
-                                       axis=c.long_axis if c is not None else None))
+        done = self.detector.feed(
+            dict(
+                t=t_s,
+                alpha=alpha,
+                phi=d["phi"],
+                altitude=np.ascontiguousarray(alt),
+                omega_x=np.ascontiguousarray(d["omega_rel"][:, 0]),
+                direct=direct,
+                axis=c.long_axis if c is not None else None,
+            )
+        )
         if self.on_block is not None:
             self.on_block(c, done)
 
     def _add_series(self, c: StateChunk) -> None:
         assert self.series is not None and self.omega_x is not None  # made when with_series
         # φ unwrapped across blocks: unwrap after the previous block's last unwrapped value
-        ph = np.unwrap(c.phi_rad) if self.phi_last is None else \
-            np.unwrap(np.concatenate([[self.phi_last], c.phi_rad]))[1:]
+        ph = (
+            np.unwrap(c.phi_rad)
+            if self.phi_last is None
+            else np.unwrap(np.concatenate([[self.phi_last], c.phi_rad]))[1:]
+        )
         self.phi_last = float(ph[-1])
         wx = np.degrees(c.omega_rel_rad_s[:, 0])
-        self.series.add(c.t_s, {"alpha_deg": np.degrees(c.alpha_rad), "altitude_km": c.altitude_m / 1e3,
-                                "phi_unwrapped_deg": np.degrees(ph), "omega_x_deg_s": wx})
-        self.omega_x.add(c.altitude_m if self.by_altitude else c.t_s,
-                         {"omega_x_deg_s": wx, "altitude_km": c.altitude_m / 1e3})
+        self.series.add(
+            c.t_s,
+            {
+                "alpha_deg": np.degrees(c.alpha_rad),
+                "altitude_km": c.altitude_m / 1e3,
+                "phi_unwrapped_deg": np.degrees(ph),
+                "omega_x_deg_s": wx,
+            },
+        )
+        self.omega_x.add(
+            c.altitude_m if self.by_altitude else c.t_s, {"omega_x_deg_s": wx, "altitude_km": c.altitude_m / 1e3}
+        )
 
     def finish(self):
         """Close the detector (windows that end with the run go to ``on_block`` with an empty chunk)."""
@@ -481,15 +594,29 @@ class _Accumulator:
             for key, (w, axis) in (("start", det.first_window), ("widest amplitude", det.widest_window)):
                 hod[key] = (w.t_start_s, w.t_end_s, axis)
         names = ("alpha_deg", "altitude_km", "phi_unwrapped_deg", "omega_x_deg_s")
-        series = {} if not self.with_series or self.series is None or self.omega_x is None else \
-            {**{k: self.series.series(k) for k in names},
-             "omega_x_vs_altitude_deg_s": self.omega_x.series("omega_x_deg_s"),
-             "omega_x_vs_altitude_km": self.omega_x.series("altitude_km")}
+        series = (
+            {}
+            if not self.with_series or self.series is None or self.omega_x is None
+            else {
+                **{k: self.series.series(k) for k in names},
+                "omega_x_vs_altitude_deg_s": self.omega_x.series("omega_x_deg_s"),
+                "omega_x_vs_altitude_km": self.omega_x.series("altitude_km"),
+            }
+        )
         return RunStatistics(
-            n_samples=self.n, alpha_max_rad=self.alpha_max if self.n else math.nan, start_altitude_m=self.h_first,
-            end_altitude_m=self.h_last, min_altitude_m=self.h_min, max_altitude_m=self.h_max,
-            precession_start=self.prec_first, precessions=tuple(sorted(self.precessions)),
-            quaternion_norm_drift=self.drift, series=series, hodograph=hod, t_exceed_s=self.t_exceed)
+            n_samples=self.n,
+            alpha_max_rad=self.alpha_max if self.n else math.nan,
+            start_altitude_m=self.h_first,
+            end_altitude_m=self.h_last,
+            min_altitude_m=self.h_min,
+            max_altitude_m=self.h_max,
+            precession_start=self.prec_first,
+            precessions=tuple(sorted(self.precessions)),
+            quaternion_norm_drift=self.drift,
+            series=series,
+            hodograph=hod,
+            t_exceed_s=self.t_exceed,
+        )
 
     def history_dict(self) -> Optional[dict]:
         if self.history is None:
@@ -510,10 +637,16 @@ def critical_over_run(setup: SimulationSetup, lo_m: float, hi_m: float, n: int =
     return critical_curves(setup.sat, setup.density_fn, grid)
 
 
-def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], None]] = None,
-              chunk_s: float = defaults.CHUNK_S, on_block: Optional[Callable] = None,
-              keep_history: bool = True, reduced: bool = False,
-              alpha_limit_rad: Optional[float] = None) -> SimulationResult:
+def run_setup(
+    setup: SimulationSetup,
+    *,
+    progress: Optional[Callable[[float], None]] = None,
+    chunk_s: float = defaults.CHUNK_S,
+    on_block: Optional[Callable] = None,
+    keep_history: bool = True,
+    reduced: bool = False,
+    alpha_limit_rad: Optional[float] = None,
+) -> SimulationResult:
     """Integrate a :class:`SimulationSetup`, streaming the samples through the reductions.
 
     Parameters
@@ -546,9 +679,18 @@ def run_setup(setup: SimulationSetup, *, progress: Optional[Callable[[float], No
     acc = _Accumulator(setup, on_block, keep_history, series=not reduced, alpha_limit_rad=alpha_limit_rad)
     try:
         out = INTEGRATORS[setup.integrator](
-            setup.params, setup.y0, 0.0, setup.duration_s, rtol=setup.rtol, atol=setup.atol,
-            output_step_s=setup.output_step_s, floor_altitude_m=setup.floor_altitude_m, chunk_s=chunk_s,
-            progress=progress, on_output=acc)
+            setup.params,
+            setup.y0,
+            0.0,
+            setup.duration_s,
+            rtol=setup.rtol,
+            atol=setup.atol,
+            output_step_s=setup.output_step_s,
+            floor_altitude_m=setup.floor_altitude_m,
+            chunk_s=chunk_s,
+            progress=progress,
+            on_output=acc,
+        )
     except Interrupted as exc:
         raise Interrupted(_result(setup, acc, exc.partial, reduced), exc.exit_code) from exc
     return _result(setup, acc, out, reduced)
@@ -558,14 +700,30 @@ def _result(setup: SimulationSetup, acc: _Accumulator, out, reduced: bool) -> Si
     """The :class:`SimulationResult` of an integration ``out`` whose samples ``acc`` reduced."""
     det, flags = acc.finish()
     stats = acc.statistics()
-    crit = critical_over_run(setup, stats.min_altitude_m, stats.max_altitude_m) \
-        if stats.n_samples and not reduced else None
+    crit = (
+        critical_over_run(setup, stats.min_altitude_m, stats.max_altitude_m)
+        if stats.n_samples and not reduced
+        else None
+    )
     return SimulationResult(
-        name=setup.name, integrator=setup.integrator, n_steps=out.n_steps, n_rejected=out.n_rejected,
-        n_rhs=out.n_rhs, integration_wall_s=out.wall_s - acc.consumer_wall_s, stop_reason=out.stop_reason,
-        duration_requested_s=setup.duration_s, t_end_s=out.t_end_s, floor_altitude_m=setup.floor_altitude_m,
-        detection=det, resonance_flags=flags, stats=stats, critical=crit, sat=setup.sat,
-        density_fn=setup.density_fn, history=acc.history_dict())
+        name=setup.name,
+        integrator=setup.integrator,
+        n_steps=out.n_steps,
+        n_rejected=out.n_rejected,
+        n_rhs=out.n_rhs,
+        integration_wall_s=out.wall_s - acc.consumer_wall_s,
+        stop_reason=out.stop_reason,
+        duration_requested_s=setup.duration_s,
+        t_end_s=out.t_end_s,
+        floor_altitude_m=setup.floor_altitude_m,
+        detection=det,
+        resonance_flags=flags,
+        stats=stats,
+        critical=crit,
+        sat=setup.sat,
+        density_fn=setup.density_fn,
+        history=acc.history_dict(),
+    )
 
 
 def spatial_params(sat, env, altitude_m: float, *, control_law: str = "none", control_params=None):
@@ -588,13 +746,29 @@ def spatial_params(sat, env, altitude_m: float, *, control_law: str = "none", co
     floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
     table_lo = max(float(lo), min(floor - 1e3, altitude_m))
     h = float(altitude_m)
-    return dyn.build_params(sat, env.atmosphere.density_function(), (table_lo, h) if env.orbital_decay else (h, h),
-                            aerodynamics=env.aerodynamics, gravity_gradient=env.gravity_gradient,
-                            orbital_decay=env.orbital_decay, control_law=control_law, control_params=control_params)
+    return dyn.build_params(
+        sat,
+        env.atmosphere.density_function(),
+        (table_lo, h) if env.orbital_decay else (h, h),
+        aerodynamics=env.aerodynamics,
+        gravity_gradient=env.gravity_gradient,
+        orbital_decay=env.orbital_decay,
+        control_law=control_law,
+        control_params=control_params,
+    )
 
 
-def simulate(scenario, *, duration_s: Optional[float] = None, integrator: Optional[str] = None,
-             progress: Optional[Callable[[float], None]] = None, keep_history: bool = True) -> SimulationResult:
+def simulate(
+    scenario,
+    *,
+    duration_s: Optional[float] = None,
+    integrator: Optional[str] = None,
+    progress: Optional[Callable[[float], None]] = None,
+    keep_history: bool = True,
+) -> SimulationResult:
     """Simulate a scenario: :func:`build_setup` then :func:`run_setup` (the history kept by default)."""
-    return run_setup(build_setup(scenario, duration_s=duration_s, integrator=integrator), progress=progress,
-                     keep_history=keep_history)
+    return run_setup(
+        build_setup(scenario, duration_s=duration_s, integrator=integrator),
+        progress=progress,
+        keep_history=keep_history,
+    )

@@ -12,14 +12,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from cubesat_res import defaults
-from cubesat_res.analysis.results import compact_repr
 from cubesat_res.analysis.environment import PlanarCoefficients, planar_coefficients
 from cubesat_res.analysis.planar import well_of
-from cubesat_res.numerics.switched import OutputGrid, Plant, integrate_switched
-from cubesat_res.numerics.switching_laws import RelaySwitchingLine
+from cubesat_res.analysis.results import compact_repr
 from cubesat_res.errors import IntegrationError, ScenarioError
 from cubesat_res.models import planar
 from cubesat_res.models.control_laws import relay as relay_model
+from cubesat_res.numerics.switched import OutputGrid, Plant, integrate_switched
+from cubesat_res.numerics.switching_laws import RelaySwitchingLine
 
 
 def _nonlinear_restoring(k_a_per_s2, k_g_per_s2):
@@ -73,12 +73,29 @@ class RelayRun:
     first_entry_s: float | None = None
 
 
-def integrate_relay(alpha0_rad, rate0_rad_s, max_torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad,
-                    target_alpha_rad, target_rate_rad_s, tolerance_rad, tolerance_rad_s, duration_s, *,
-                    k_a_per_s2=0.0, k_g_per_s2=0.0, transverse_inertia_kg_m2=1.0, model="nonlinear",
-                    equilibrium_rad=None, stiffness_per_s2=None, output_step_s=defaults.OUTPUT_STEP_S,
-                    rtol=defaults.CONTROL_RTOL, atol=defaults.CONTROL_ATOL,
-                    max_switches=100000) -> RelayRun:
+def integrate_relay(
+    alpha0_rad,
+    rate0_rad_s,
+    max_torque_Nm,
+    gain_angle_per_rad,
+    gain_rate_s_per_rad,
+    target_alpha_rad,
+    target_rate_rad_s,
+    tolerance_rad,
+    tolerance_rad_s,
+    duration_s,
+    *,
+    k_a_per_s2=0.0,
+    k_g_per_s2=0.0,
+    transverse_inertia_kg_m2=1.0,
+    model="nonlinear",
+    equilibrium_rad=None,
+    stiffness_per_s2=None,
+    output_step_s=defaults.OUTPUT_STEP_S,
+    rtol=defaults.CONTROL_RTOL,
+    atol=defaults.CONTROL_ATOL,
+    max_switches=100000,
+) -> RelayRun:
     """Integrate α'' = f(α) + u/J_n, u = −M sign(s) (T 3.6–3.7), with events at s = 0 and Filippov sliding.
 
     The run is :func:`cubesat_res.numerics.switched.integrate_switched` on the switching line
@@ -120,19 +137,40 @@ def integrate_relay(alpha0_rad, rate0_rad_s, max_torque_Nm, gain_angle_per_rad, 
     else:
         raise ValueError(f"model must be 'nonlinear' or 'linearised', got {model!r}")
     line = RelaySwitchingLine(gain_angle_per_rad, gain_rate_s_per_rad, target_alpha_rad, target_rate_rad_s)
-    run = integrate_switched(Plant(restoring, transverse_inertia_kg_m2), line, max_torque_Nm, alpha0_rad, rate0_rad_s,
-                             duration_s, sampling=OutputGrid(output_step_s), rtol=rtol, atol=atol,
-                             max_switches=max_switches)
+    run = integrate_switched(
+        Plant(restoring, transverse_inertia_kg_m2),
+        line,
+        max_torque_Nm,
+        alpha0_rad,
+        rate0_rad_s,
+        duration_s,
+        sampling=OutputGrid(output_step_s),
+        rtol=rtol,
+        atol=atol,
+        max_switches=max_switches,
+    )
     if run.stop_reason == "max_switches":
         raise IntegrationError(f"relay run exceeded {max_switches} switches by t = {run.end_time_s:.1f} s")
     first_entry, entry = _target_box_entries(run, target_alpha_rad, target_rate_rad_s, tolerance_rad, tolerance_rad_s)
     a, r = run.final_state
-    in_box_at_end = max(abs(a - target_alpha_rad) / tolerance_rad,
-                        abs(r - target_rate_rad_s) / tolerance_rad_s) <= 1.0 + 1e-9
+    in_box_at_end = (
+        max(abs(a - target_alpha_rad) / tolerance_rad, abs(r - target_rate_rad_s) / tolerance_rad_s) <= 1.0 + 1e-9
+    )
     remains = entry is not None and in_box_at_end
-    return RelayRun(run.t_s, run.alpha_rad, run.rate_rad_s, run.torque_Nm, run.sliding, run.switch_times_s,
-                    run.switch_alpha_rad, run.switch_rate_rad_s, run.sliding_intervals_s, entry if remains else None,
-                    bool(remains), first_entry)
+    return RelayRun(
+        run.t_s,
+        run.alpha_rad,
+        run.rate_rad_s,
+        run.torque_Nm,
+        run.sliding,
+        run.switch_times_s,
+        run.switch_alpha_rad,
+        run.switch_rate_rad_s,
+        run.sliding_intervals_s,
+        entry if remains else None,
+        bool(remains),
+        first_entry,
+    )
 
 
 def _target_box_entries(run, target_alpha_rad, target_rate_rad_s, tolerance_rad, tolerance_rad_s):
@@ -141,8 +179,12 @@ def _target_box_entries(run, target_alpha_rad, target_rate_rad_s, tolerance_rad,
     for seg in run.segments:
         fine = np.linspace(seg.t0_s, seg.t1_s, 200 if seg.kind == "sliding" else 400)
         ya = seg.state(fine)
-        inside = np.maximum(np.abs(ya[0] - target_alpha_rad) / tolerance_rad,
-                            np.abs(ya[1] - target_rate_rad_s) / tolerance_rad_s) <= 1.0
+        inside = (
+            np.maximum(
+                np.abs(ya[0] - target_alpha_rad) / tolerance_rad, np.abs(ya[1] - target_rate_rad_s) / tolerance_rad_s
+            )
+            <= 1.0
+        )
         for tt, ins in zip(fine, inside):
             if ins and not inside_prev:
                 entry = float(tt)
@@ -211,24 +253,61 @@ def analyse_relay(scenario) -> RelayResult:
     default = ctl.max_torque_Nm is None
     M = default_relay_torque_Nm(c) if default else float(ctl.max_torque_Nm)
     if M <= 0.0:
-        raise ScenarioError(f"control.max_torque_Nm defaults to twice the gravity-gradient "
-                            "torque, which is zero here (gravity_gradient off); give it explicitly", source=scenario.name)
+        raise ScenarioError(
+            "control.max_torque_Nm defaults to twice the gravity-gradient "
+            "torque, which is zero here (gravity_gradient off); give it explicitly",
+            source=scenario.name,
+        )
     tg = ctl.target
     a0, r0 = scenario.initial_state.alpha_rad, scenario.initial_state.alpha_rate_rad_s
     sim = scenario.simulation
-    run = integrate_relay(a0, r0, M, ctl.gains.angle, ctl.gains.rate, tg.alpha_rad, tg.rate_rad_s, tg.tolerance_rad,
-                          tg.tolerance_rad_s, sim.duration_s, k_a_per_s2=c.k_a_per_s2, k_g_per_s2=c.k_g_per_s2,
-                          transverse_inertia_kg_m2=c.transverse_inertia_kg_m2, output_step_s=sim.output_step_s,
-                          rtol=min(sim.rtol, 1e-9), atol=min(sim.atol, 1e-12))
+    run = integrate_relay(
+        a0,
+        r0,
+        M,
+        ctl.gains.angle,
+        ctl.gains.rate,
+        tg.alpha_rad,
+        tg.rate_rad_s,
+        tg.tolerance_rad,
+        tg.tolerance_rad_s,
+        sim.duration_s,
+        k_a_per_s2=c.k_a_per_s2,
+        k_g_per_s2=c.k_g_per_s2,
+        transverse_inertia_kg_m2=c.transverse_inertia_kg_m2,
+        output_step_s=sim.output_step_s,
+        rtol=min(sim.rtol, 1e-9),
+        atol=min(sim.atol, 1e-12),
+    )
     cf, err, n_cmp = None, None, 0
     if c.k_a_per_s2 == 0.0 and c.k_g_per_s2 > 0.0:
         w = well_of(a0, 0.0, c.k_g_per_s2)
-        cf = relay_model.linear_relay_arcs(a0, r0, w.equilibrium.alpha_rad, w.equilibrium.stiffness_per_s2,
-                                           c.transverse_inertia_kg_m2, M, ctl.gains.angle, ctl.gains.rate,
-                                           tg.alpha_rad, tg.rate_rad_s, sim.duration_s)
+        cf = relay_model.linear_relay_arcs(
+            a0,
+            r0,
+            w.equilibrium.alpha_rad,
+            w.equilibrium.stiffness_per_s2,
+            c.transverse_inertia_kg_m2,
+            M,
+            ctl.gains.angle,
+            ctl.gains.rate,
+            tg.alpha_rad,
+            tg.rate_rad_s,
+            sim.duration_s,
+        )
         n_cmp = int(min(cf.switch_times_s.size, run.switch_times_s.size))
         if n_cmp:
             err = float(np.max(np.abs(cf.switch_times_s[:n_cmp] - run.switch_times_s[:n_cmp])))
-    return RelayResult(scenario.name, c, M, default, (ctl.gains.angle, ctl.gains.rate),
-                       (tg.alpha_rad, tg.rate_rad_s, tg.tolerance_rad, tg.tolerance_rad_s), sim.duration_s, run, cf,
-                       err, n_cmp)
+    return RelayResult(
+        scenario.name,
+        c,
+        M,
+        default,
+        (ctl.gains.angle, ctl.gains.rate),
+        (tg.alpha_rad, tg.rate_rad_s, tg.tolerance_rad, tg.tolerance_rad_s),
+        sim.duration_s,
+        run,
+        cf,
+        err,
+        n_cmp,
+    )

@@ -15,7 +15,7 @@ this package registers every command; the import order below is their order in
 
 from __future__ import annotations
 
+from cubesat_res.cli import control, design, ensemble, monitor, simulate  # noqa: F401 - registers the commands
 from cubesat_res.cli.core import app, main
-from cubesat_res.cli import design, simulate, control, monitor, ensemble  # noqa: F401 - registers the commands
 
 __all__ = ["app", "main"]

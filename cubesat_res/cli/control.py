@@ -16,8 +16,12 @@ from cubesat_res.cli.core import ReportFormat, _console, _domain_errors, _exit, 
 @app.command("damp")
 @_domain_errors
 def damp_cmd(
-    scenario_file: Path = typer.Argument(..., metavar="SCENARIO", help="scenario YAML with control.mode passive | bdot | relay"),
-    design: bool = typer.Option(False, "--design", help="design k_d (passive) or the gain k (bdot) from control.target"),
+    scenario_file: Path = typer.Argument(
+        ..., metavar="SCENARIO", help="scenario YAML with control.mode passive | bdot | relay"
+    ),
+    design: bool = typer.Option(
+        False, "--design", help="design k_d (passive) or the gain k (bdot) from control.target"
+    ),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<scenario name>/)"),
     no_plots: bool = typer.Option(False, "--no-plots", help="skip the PNG charts"),
 ) -> None:
@@ -46,23 +50,40 @@ class FlyModel(str, Enum):
 @app.command("reorient")
 @_domain_errors
 def reorient_cmd(
-    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="scenario YAML with orbit and control.mode: reorient"),
-    method: ReorientMethod = typer.Option(..., "--method", "-m", help="program: inverse | time-optimal | min-energy | all"),
+    scenario: Path = typer.Argument(
+        ..., metavar="SCENARIO", help="scenario YAML with orbit and control.mode: reorient"
+    ),
+    method: ReorientMethod = typer.Option(
+        ..., "--method", "-m", help="program: inverse | time-optimal | min-energy | all"
+    ),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<scenario name>/)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="console report format"),
-    fly: Optional[FlyModel] = typer.Option(None, "--fly", help="planar | spatial: also fly the programs on the spatial "
-                                      "model (default: control.verify)"),
-    spin: Optional[float] = typer.Option(None, "--spin", metavar="DEG_S",
-                                         help="initial spin w_x [deg/s] of the spatial flight "
-                                         "(default: initial_state.rates_deg_s.x or 0)"),
-    spin_scan: Optional[float] = typer.Option(None, "--spin-scan", metavar="MAX",
-                                              help="with --fly spatial: largest w_x in [0, MAX] [deg/s] that "
-                                              "still lands in the target box"),
+    fly: Optional[FlyModel] = typer.Option(
+        None, "--fly", help="planar | spatial: also fly the programs on the spatial model (default: control.verify)"
+    ),
+    spin: Optional[float] = typer.Option(
+        None,
+        "--spin",
+        metavar="DEG_S",
+        help="initial spin w_x [deg/s] of the spatial flight (default: initial_state.rates_deg_s.x or 0)",
+    ),
+    spin_scan: Optional[float] = typer.Option(
+        None,
+        "--spin-scan",
+        metavar="MAX",
+        help="with --fly spatial: largest w_x in [0, MAX] [deg/s] that still lands in the target box",
+    ),
 ) -> None:
     """Planned reorientation in the orbit plane: inverse dynamics, time-optimal, minimum energy (textbook §3.3–3.4)."""
     from cubesat_res.cli.parsing import output_folder
     from cubesat_res.pipelines.reorient import ReorientOptions, run_reorient
 
-    opts = ReorientOptions(method=method.value, out=output_folder(out), fmt=fmt.value,  # every flag before any work
-                           fly=fly.value if fly is not None else None, spin_deg_s=spin, spin_scan_deg_s=spin_scan)
+    opts = ReorientOptions(
+        method=method.value,
+        out=output_folder(out),
+        fmt=fmt.value,  # every flag before any work
+        fly=fly.value if fly is not None else None,
+        spin_deg_s=spin,
+        spin_scan_deg_s=spin_scan,
+    )
     _exit(run_reorient(_load(scenario, allow_satellite=False), scenario, opts, _console()))

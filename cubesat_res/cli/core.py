@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import functools
 import sys
+from enum import Enum
 from pathlib import Path
 from typing import Optional
 
-from enum import Enum
 import typer
 
 app = typer.Typer(
@@ -37,8 +37,9 @@ def _print_version(value: bool) -> None:
 
 @app.callback()
 def _root(
-    version: bool = typer.Option(False, "--version", callback=_print_version, is_eager=True,
-                                 help="print the version and exit"),
+    version: bool = typer.Option(
+        False, "--version", callback=_print_version, is_eager=True, help="print the version and exit"
+    ),
 ) -> None:
     """Resonance analysis, simulation, damping and reorientation of aerodynamically stabilised CubeSats in low
     orbit (200–500 km). Units at the edges: km, degrees, °/s; SI inside."""
@@ -76,16 +77,28 @@ def _internal_error(exc: BaseException) -> None:
     if os.environ.get("CUBESAT_RES_DEBUG"):
         raise exc
     message = " ".join(str(exc).split())
-    typer.echo(f"cubesat-res: internal error (a bug in cubesat-res, not in your input): {type(exc).__name__}: "
-               f"{message} (set CUBESAT_RES_DEBUG=1 for the traceback, and please report it)", err=True)
+    typer.echo(
+        f"cubesat-res: internal error (a bug in cubesat-res, not in your input): {type(exc).__name__}: "
+        f"{message} (set CUBESAT_RES_DEBUG=1 for the traceback, and please report it)",
+        err=True,
+    )
     raise typer.Exit(EXIT_INTERNAL)
 
 
 #: The flag that sets each analysis parameter (:class:`~cubesat_res.errors.ParameterError` names parameters).
 PARAMETER_FLAGS = {
-    "samples": "--samples", "seed": "--seed", "duration_s": "--duration", "altitude_km": "--alt",
-    "spin_deg_s": "--spin", "method": "--method", "design": "--design", "margin_pct": "--margin",
-    "growth_deg": "--growth-deg", "scheduler": "--scheduler", "activity": "--activity", "window_days": "--window",
+    "samples": "--samples",
+    "seed": "--seed",
+    "duration_s": "--duration",
+    "altitude_km": "--alt",
+    "spin_deg_s": "--spin",
+    "method": "--method",
+    "design": "--design",
+    "margin_pct": "--margin",
+    "growth_deg": "--growth-deg",
+    "scheduler": "--scheduler",
+    "activity": "--activity",
+    "window_days": "--window",
     "horizon_days": "--horizon-days",
 }
 
@@ -118,7 +131,7 @@ def _domain_errors(fn):
 
             during = getattr(exc, "stopped_during", None)  # set by a pipeline's staged outputs
             typer.echo("cubesat-res: interrupted" + (f" during {during}" if during else ""), err=True)
-            raise typer.Exit(interrupt_exit_code(exc))
+            raise typer.Exit(interrupt_exit_code(exc)) from None
         except Exception as exc:  # noqa: BLE001 - a bug, not bad input: exit 70
             _internal_error(exc)
 

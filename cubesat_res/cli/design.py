@@ -8,9 +8,19 @@ from typing import Optional
 
 import typer
 
-from cubesat_res.cli.core import (PrecessionChoice, ReportFormat, TableFormat, _console, _domain_errors, _emit, _exit,
-                                  _load, _source, _spin_band, app)
-
+from cubesat_res.cli.core import (
+    PrecessionChoice,
+    ReportFormat,
+    TableFormat,
+    _console,
+    _domain_errors,
+    _emit,
+    _exit,
+    _load,
+    _source,
+    _spin_band,
+    app,
+)
 
 _ALT_HELP = "altitude range LO:HI[:STEP] [km] (LO = HI for one altitude); default step 10 km (text) or 1 km (csv/json)"
 
@@ -19,19 +29,31 @@ _ALT_HELP = "altitude range LO:HI[:STEP] [km] (LO = HI for one altitude); defaul
 @app.command("critical-speeds", help="Alias of `critical`.")
 @_domain_errors
 def critical(
-    file: Optional[Path] = typer.Argument(None, metavar="FILE",
-                                          help="satellite config or scenario (default: embedded SamSat-218D)"),
-    alt: Optional[str] = typer.Option(None, "--alt", metavar="LO:HI[:STEP]",
-                                      help=_ALT_HELP + "; default 200:400 or the file's requirements"),
+    file: Optional[Path] = typer.Argument(
+        None, metavar="FILE", help="satellite config or scenario (default: embedded SamSat-218D)"
+    ),
+    alt: Optional[str] = typer.Option(
+        None, "--alt", metavar="LO:HI[:STEP]", help=_ALT_HELP + "; default 200:400 or the file's requirements"
+    ),
     fmt: TableFormat = typer.Option(TableFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the critical curves to this file (.png, .pdf or .svg)"),
-    spin: Optional[str] = typer.Option(None, "--spin", metavar="LO:HI",
-                                       help="spin band LO:HI [°/s]: shaded on the plot; in the text table rates "
-                                       "inside the band are marked '!', in csv/json the rows get in_spin_band"),
+    plot: Optional[Path] = typer.Option(
+        None, "--plot", help="also draw the critical curves to this file (.png, .pdf or .svg)"
+    ),
+    spin: Optional[str] = typer.Option(
+        None,
+        "--spin",
+        metavar="LO:HI",
+        help="spin band LO:HI [°/s]: shaded on the plot; in the text table rates "
+        "inside the band are marked '!', in csv/json the rows get in_spin_band",
+    ),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="write the table to this file"),
-    activity_band: bool = typer.Option(False, "--activity-band", help="NRLMSIS at low/moderate/high solar activity "
-                                       "(ECSS-E-ST-10-04C): moderate in the table, low/high edges in JSON/CSV and "
-                                       "as bands on the plot"),
+    activity_band: bool = typer.Option(
+        False,
+        "--activity-band",
+        help="NRLMSIS at low/moderate/high solar activity "
+        "(ECSS-E-ST-10-04C): moderate in the table, low/high edges in JSON/CSV and "
+        "as bands on the plot",
+    ),
 ) -> None:
     """Critical longitudinal spin rates against altitude for every resonant ratio (Barinova et al. 2021, eq. (29))."""
     from cubesat_res.cli.parsing import output_file, parse_range
@@ -39,9 +61,14 @@ def critical(
 
     plot, output = output_file(plot, "--plot", figure=True), output_file(output, "--output")
     scenario = _load(file)
-    opts = CriticalOptions(altitude_km=parse_range(alt, "--alt", allow_step=True) if alt is not None else None,
-                           fmt=fmt.value, plot=plot, spin_deg_s=_spin_band(spin), output=output,
-                           activity_band=activity_band)
+    opts = CriticalOptions(
+        altitude_km=parse_range(alt, "--alt", allow_step=True) if alt is not None else None,
+        fmt=fmt.value,
+        plot=plot,
+        spin_deg_s=_spin_band(spin),
+        output=output,
+        activity_band=activity_band,
+    )
     _exit(run_critical(scenario, _source(file), opts, _console()))
 
 
@@ -64,24 +91,49 @@ class CheckFormat(str, Enum):
 @_domain_errors
 def check(
     design: Path = typer.Argument(..., metavar="DESIGN", help="design file: a satellite plus `requirements:`"),
-    spin: Optional[str] = typer.Option(None, "--spin", metavar="LO:HI",
-                                       help="override requirements.spin_deg_s, LO:HI [°/s]"),
-    alt: Optional[str] = typer.Option(None, "--alt", metavar="LO:HI",
-                                      help="override requirements.altitude_km, LO:HI [km]"),
-    margin: Optional[float] = typer.Option(None, "--margin", metavar="PCT",
-                                           help="override requirements.margin_pct [%]"),
-    precession: Optional[PrecessionChoice] = typer.Option(None, "--precession", help="override requirements.precession"),
-    fmt: CheckFormat = typer.Option(CheckFormat.text, "--format", "-f", help="output format; github: the text "
-                                    "report after GitHub Actions ::error annotations at the requirement's line"),
-    junit_xml: Optional[Path] = typer.Option(None, "--junit-xml", metavar="PATH", help="also write the verdict as "
-                                             "JUnit XML (a test case per requirement, a failure per violation)"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the curves and the spin band to this file (.png, .pdf or .svg)"),
-    activity: Optional[str] = typer.Option(None, "--activity", metavar="LO:HI", help="LO:HI solar-activity levels (low | moderate | "
-                                           "high, NRLMSIS presets of ECSS-E-ST-10-04C); passes only when clear at "
-                                           "every level in the range"),
-    method: CheckMethod = typer.Option(CheckMethod.formula, "--method", help="formula: eq. (29) margins; "
-                                       "monte-carlo: P(violation) of the design's dispersions; atlas: no resonant "
-                                       "cell of the full model over the altitudes x the widened spin band"),
+    spin: Optional[str] = typer.Option(
+        None, "--spin", metavar="LO:HI", help="override requirements.spin_deg_s, LO:HI [°/s]"
+    ),
+    alt: Optional[str] = typer.Option(
+        None, "--alt", metavar="LO:HI", help="override requirements.altitude_km, LO:HI [km]"
+    ),
+    margin: Optional[float] = typer.Option(
+        None, "--margin", metavar="PCT", help="override requirements.margin_pct [%]"
+    ),
+    precession: Optional[PrecessionChoice] = typer.Option(
+        None, "--precession", help="override requirements.precession"
+    ),
+    fmt: CheckFormat = typer.Option(
+        CheckFormat.text,
+        "--format",
+        "-f",
+        help="output format; github: the text "
+        "report after GitHub Actions ::error annotations at the requirement's line",
+    ),
+    junit_xml: Optional[Path] = typer.Option(
+        None,
+        "--junit-xml",
+        metavar="PATH",
+        help="also write the verdict as JUnit XML (a test case per requirement, a failure per violation)",
+    ),
+    plot: Optional[Path] = typer.Option(
+        None, "--plot", help="also draw the curves and the spin band to this file (.png, .pdf or .svg)"
+    ),
+    activity: Optional[str] = typer.Option(
+        None,
+        "--activity",
+        metavar="LO:HI",
+        help="LO:HI solar-activity levels (low | moderate | "
+        "high, NRLMSIS presets of ECSS-E-ST-10-04C); passes only when clear at "
+        "every level in the range",
+    ),
+    method: CheckMethod = typer.Option(
+        CheckMethod.formula,
+        "--method",
+        help="formula: eq. (29) margins; "
+        "monte-carlo: P(violation) of the design's dispersions; atlas: no resonant "
+        "cell of the full model over the altitudes x the widened spin band",
+    ),
 ) -> None:
     """CI gate: exit 0 when no excitable critical curve comes within the margin of the spin band, 1 when one does."""
     from cubesat_res.cli.ensemble import _progress  # here: the ensemble commands follow in --help
@@ -93,11 +145,16 @@ def check(
     formula = method is CheckMethod.formula
     scenario = _load(design, allow_satellite=formula)
     bands = method is not CheckMethod.monte_carlo  # monte-carlo takes its ranges from the dispersions
-    opts = CheckOptions(spin_deg_s=_spin_band(spin) if bands else None,
-                        altitude_km=parse_pair(alt, "--alt") if bands and alt is not None else None,
-                        margin_pct=margin, precession=precession.value if precession is not None else None,
-                        activity=activity if formula else None, fmt=fmt.value, junit_xml=junit_xml,
-                        plot=plot if formula else None)
+    opts = CheckOptions(
+        spin_deg_s=_spin_band(spin) if bands else None,
+        altitude_km=parse_pair(alt, "--alt") if bands and alt is not None else None,
+        margin_pct=margin,
+        precession=precession.value if precession is not None else None,
+        activity=activity if formula else None,
+        fmt=fmt.value,
+        junit_xml=junit_xml,
+        plot=plot if formula else None,
+    )
     _exit(run_check(scenario, design, method.value, opts, _console(), progress=_progress))
 
 
@@ -107,8 +164,9 @@ def check(
 @app.command("inspect")
 @_domain_errors
 def inspect(
-    file: Optional[Path] = typer.Argument(None, metavar="FILE",
-                                          help="satellite config or scenario (default: embedded SamSat-218D)"),
+    file: Optional[Path] = typer.Argument(
+        None, metavar="FILE", help="satellite config or scenario (default: embedded SamSat-218D)"
+    ),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="output format"),
 ) -> None:
     """Derived properties: mass, centre of mass, principal moments, Īx, Δi, k_s, m_nk, ω_a(H), R, G, precession."""

@@ -26,9 +26,15 @@ def _ensemble_progress(label: str, total: int, quiet: bool, counter: str, count)
             from rich.console import Console
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-            bar = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(),
-                           TextColumn(f"{counter} {{task.fields[n]}}"), TimeRemainingColumn(),
-                           console=Console(stderr=True), transient=True)
+            bar = Progress(
+                TextColumn(label),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn(f"{counter} {{task.fields[n]}}"),
+                TimeRemainingColumn(),
+                console=Console(stderr=True),
+                transient=True,
+            )
             bar.start()
             state.update(bar=bar, task=bar.add_task("run", total=total, n=0))
         state["n"] += count(outcomes)
@@ -62,7 +68,9 @@ def _check_engine_flags(workers, batch_size, scheduler, out=None) -> None:
     if batch_size is not None and batch_size < 1:
         raise ScenarioError(f"--batch-size: must be >= 1, got {batch_size}")
     if scheduler is not None and scheduler != "local" and ":" not in scheduler:
-        raise ScenarioError(f"--scheduler: 'local' or a dask scheduler address such as tcp://HOST:8786, got {scheduler!r}")
+        raise ScenarioError(
+            f"--scheduler: 'local' or a dask scheduler address such as tcp://HOST:8786, got {scheduler!r}"
+        )
     from cubesat_res.ensemble.engine import check_scheduler
 
     check_scheduler(scheduler)
@@ -75,32 +83,62 @@ def montecarlo_cmd(
     scenario: Path = typer.Argument(..., help="scenario YAML with monte_carlo and dispersions sections"),
     samples: Optional[int] = typer.Option(None, "--samples", "-n", help="override monte_carlo.samples"),
     seed: Optional[int] = typer.Option(None, "--seed", help="override monte_carlo.seed"),
-    workers: Optional[int] = typer.Option(None, "--workers", "-j", help="local worker processes (default: all cores); "
-                                          "with --scheduler local the LocalCluster's workers"),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="dask.distributed: 'local' (a LocalCluster) "
-                                            "or a scheduler address tcp://HOST:PORT"),
+    workers: Optional[int] = typer.Option(
+        None,
+        "--workers",
+        "-j",
+        help="local worker processes (default: all cores); with --scheduler local the LocalCluster's workers",
+    ),
+    scheduler: Optional[str] = typer.Option(
+        None, "--scheduler", help="dask.distributed: 'local' (a LocalCluster) or a scheduler address tcp://HOST:PORT"
+    ),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<name>-mc/)"),
-    resume: bool = typer.Option(False, "--resume", help="continue the run in --out (same scenario and seed; "
-                                "keeps every finished sample, extends to --samples or the run's count)"),
-    overwrite: bool = typer.Option(False, "--overwrite", help="replace an earlier run in --out (without it, "
-                                   "an earlier run there is refused)"),
+    resume: bool = typer.Option(
+        False,
+        "--resume",
+        help="continue the run in --out (same scenario and seed; "
+        "keeps every finished sample, extends to --samples or the run's count)",
+    ),
+    overwrite: bool = typer.Option(
+        False, "--overwrite", help="replace an earlier run in --out (without it, an earlier run there is refused)"
+    ),
     no_plots: bool = typer.Option(False, "--no-plots", help="do not draw the PNG charts"),
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="samples per task (default: automatic)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
-    export_sample: Optional[int] = typer.Option(None, "--export-sample", metavar="I", help="write sample I as a "
-                                                "scenario YAML (<out>/<name>-sample-I.yaml) for simulate, run "
-                                                "nothing"),
+    export_sample: Optional[int] = typer.Option(
+        None,
+        "--export-sample",
+        metavar="I",
+        help="write sample I as a scenario YAML (<out>/<name>-sample-I.yaml) for simulate, run nothing",
+    ),
 ) -> None:
     """Probability of resonance over dispersed initial conditions and parameters: samples.csv, summary.json, PNGs."""
     from cubesat_res.pipelines.montecarlo import MonteCarloOptions, run_montecarlo_command
 
     _check_engine_flags(workers, batch_size, scheduler, out)
-    opts = MonteCarloOptions(samples=samples, seed=seed, workers=workers, scheduler=scheduler, out=out,
-                             resume=resume, overwrite=overwrite, plots=not no_plots, batch_size=batch_size,
-                             fmt=fmt.value, export_sample=export_sample)
-    _exit(run_montecarlo_command(_load(scenario, allow_satellite=False), scenario, opts, _console(),
-                                 progress=lambda total: _mc_progress(total, quiet)))
+    opts = MonteCarloOptions(
+        samples=samples,
+        seed=seed,
+        workers=workers,
+        scheduler=scheduler,
+        out=out,
+        resume=resume,
+        overwrite=overwrite,
+        plots=not no_plots,
+        batch_size=batch_size,
+        fmt=fmt.value,
+        export_sample=export_sample,
+    )
+    _exit(
+        run_montecarlo_command(
+            _load(scenario, allow_satellite=False),
+            scenario,
+            opts,
+            _console(),
+            progress=lambda total: _mc_progress(total, quiet),
+        )
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -127,19 +165,31 @@ def _atlas_progress(total: int, quiet: bool):
 @_domain_errors
 def atlas_cmd(
     scenario: Path = typer.Argument(..., help="scenario YAML: satellite, environment, orbit, initial_state template"),
-    alt: Optional[str] = typer.Option(None, "--alt", help="altitudes LO:HI[:STEP] in km (default: atlas section, "
-                                      "else requirements.altitude_km at 10 km, else 200:400:10)"),
-    spin: Optional[str] = typer.Option(None, "--spin", help="spins ω_x LO:HI[:STEP] [°/s] (default: atlas section, "
-                                       "else requirements.spin_deg_s at 0.01, else 0.1:3.0:0.01)"),
+    alt: Optional[str] = typer.Option(
+        None,
+        "--alt",
+        help="altitudes LO:HI[:STEP] in km (default: atlas section, "
+        "else requirements.altitude_km at 10 km, else 200:400:10)",
+    ),
+    spin: Optional[str] = typer.Option(
+        None,
+        "--spin",
+        help="spins ω_x LO:HI[:STEP] [°/s] (default: atlas section, "
+        "else requirements.spin_deg_s at 0.01, else 0.1:3.0:0.01)",
+    ),
     duration: Optional[float] = typer.Option(None, "--duration", help="simulated time per cell in s (default 30000)"),
-    growth_deg: Optional[float] = typer.Option(None, "--growth-deg", help="resonant when α max grows more than "
-                                               "this above the first period's, in deg (default 20)"),
+    growth_deg: Optional[float] = typer.Option(
+        None,
+        "--growth-deg",
+        help="resonant when α max grows more than this above the first period's, in deg (default 20)",
+    ),
     workers: Optional[int] = typer.Option(None, "--workers", "-j", help="local worker processes (default: all cores)"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="dask.distributed: 'local' or tcp://HOST:PORT"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<name>-atlas/)"),
     resume: bool = typer.Option(False, "--resume", help="continue the atlas in --out (same scenario and grid)"),
-    overwrite: bool = typer.Option(False, "--overwrite", help="replace an earlier atlas in --out (without it, "
-                                   "an earlier run there is refused)"),
+    overwrite: bool = typer.Option(
+        False, "--overwrite", help="replace an earlier atlas in --out (without it, an earlier run there is refused)"
+    ),
     no_plots: bool = typer.Option(False, "--no-plots", help="do not draw atlas.png"),
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="cells per task (default: automatic)"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
@@ -150,8 +200,18 @@ def atlas_cmd(
 
     _check_engine_flags(workers, batch_size, scheduler, out)
     sc = _load(scenario, allow_satellite=False)
-    opts = AtlasOptions(altitude_km=_grid_flag(alt, "--alt", 10.0), spin_deg_s=_grid_flag(spin, "--spin", 0.01),
-                        duration_s=duration, growth_deg=growth_deg, workers=workers, scheduler=scheduler, out=out,
-                        resume=resume, overwrite=overwrite, plots=not no_plots, batch_size=batch_size,
-                        fmt=fmt.value)
+    opts = AtlasOptions(
+        altitude_km=_grid_flag(alt, "--alt", 10.0),
+        spin_deg_s=_grid_flag(spin, "--spin", 0.01),
+        duration_s=duration,
+        growth_deg=growth_deg,
+        workers=workers,
+        scheduler=scheduler,
+        out=out,
+        resume=resume,
+        overwrite=overwrite,
+        plots=not no_plots,
+        batch_size=batch_size,
+        fmt=fmt.value,
+    )
     _exit(run_atlas_command(sc, scenario, opts, _console(), progress=lambda total: _atlas_progress(total, quiet)))

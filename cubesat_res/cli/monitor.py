@@ -15,21 +15,34 @@ from cubesat_res.cli.core import ReportFormat, _console, _domain_errors, _exit, 
 @app.command("monitor")
 @_domain_errors
 def monitor_cmd(
-    telemetry: Path = typer.Argument(..., metavar="TELEMETRY", help="telemetry CSV (time|t_s, altitude_km, omega_x_deg_s, ...) or a simulate MCAP"),
-    satellite: Optional[Path] = typer.Option(None, "--satellite", help="satellite config or scenario (default: for a simulate MCAP the scenario attached to it; "
-                                             "for a CSV the embedded SamSat-218D)"),
+    telemetry: Path = typer.Argument(
+        ..., metavar="TELEMETRY", help="telemetry CSV (time|t_s, altitude_km, omega_x_deg_s, ...) or a simulate MCAP"
+    ),
+    satellite: Optional[Path] = typer.Option(
+        None,
+        "--satellite",
+        help="satellite config or scenario (default: for a simulate MCAP the scenario attached to it; "
+        "for a CSV the embedded SamSat-218D)",
+    ),
     margin: float = typer.Option(10.0, "--margin", help="warning margin [%] (as `check` defines the distance)"),
     window: float = typer.Option(1.0, "--window", help="trend window over the latest samples [days]"),
     horizon: float = typer.Option(30.0, "--horizon-days", help="how far ahead the trend is extrapolated [days]"),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="output format"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="also draw the track over the critical curves to this file (.png, .pdf or .svg)"),
+    plot: Optional[Path] = typer.Option(
+        None, "--plot", help="also draw the track over the critical curves to this file (.png, .pdf or .svg)"
+    ),
 ) -> None:
     """Operations: telemetry against the excitable critical curves; exit 1 when inside the margin or a crossing is near."""
     from cubesat_res.cli.parsing import output_file
     from cubesat_res.pipelines.monitor import MonitorOptions, attached_scenario, run_monitor
 
-    opts = MonitorOptions(margin_pct=margin, window_days=window, horizon_days=horizon, fmt=fmt.value,
-                          plot=output_file(plot, "--plot", figure=True))
+    opts = MonitorOptions(
+        margin_pct=margin,
+        window_days=window,
+        horizon_days=horizon,
+        fmt=fmt.value,
+        plot=output_file(plot, "--plot", figure=True),
+    )
     # --satellite, else the scenario attached to a simulate MCAP, else the default satellite
     from_mcap = satellite is None and telemetry.suffix.lower() == ".mcap"
     scenario = attached_scenario(telemetry) if from_mcap else _load(satellite)

@@ -46,14 +46,18 @@ def output_file(path, flag: str, *, figure: bool = False):
         from cubesat_res.outputs.charts.figures import FIGURE_FORMATS
 
         if path.suffix.lower() not in FIGURE_FORMATS:
-            raise ScenarioError(f"{flag}: {path}: the figure format is taken from the name; allowed endings "
-                                f"{kinds}, got {path.suffix or 'none'!r}")
+            raise ScenarioError(
+                f"{flag}: {path}: the figure format is taken from the name; allowed endings "
+                f"{kinds}, got {path.suffix or 'none'!r}"
+            )
     return path
 
 
 def output_folder(path, flag: str = "--out"):
     """Check an output folder flag before any work: an existing file there is refused. Returns ``path``."""
     if path is not None and path.exists() and not path.is_dir():
-        raise ScenarioError(f"{flag}: {path} is an existing file, not a directory (the run's files go into a "
-                            "folder: give a new or existing directory)")
+        raise ScenarioError(
+            f"{flag}: {path} is an existing file, not a directory (the run's files go into a "
+            "folder: give a new or existing directory)"
+        )
     return path

@@ -21,34 +21,61 @@ class IntegratorChoice(str, Enum):
 @app.command("simulate")
 @_domain_errors
 def simulate_cmd(
-    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="scenario YAML (needs orbit, initial_state, simulation)"),
+    scenario: Path = typer.Argument(
+        ..., metavar="SCENARIO", help="scenario YAML (needs orbit, initial_state, simulation)"
+    ),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory (default runs/<scenario name>/)"),
     duration: Optional[float] = typer.Option(None, "--duration", help="simulated time [s], overrides the scenario"),
-    log_step: Optional[float] = typer.Option(None, "--log-step", help="MCAP sampling step [s], a multiple of "
-                                             "simulation.output_step_s (default: that step)"),
+    log_step: Optional[float] = typer.Option(
+        None, "--log-step", help="MCAP sampling step [s], a multiple of simulation.output_step_s (default: that step)"
+    ),
     no_plots: bool = typer.Option(False, "--no-plots", help="do not draw the PNG charts"),
     summary_only: bool = typer.Option(False, "--summary-only", help="only summary.json: no MCAP, no PNGs"),
-    fail_above_alpha: Optional[float] = typer.Option(None, "--fail-above-alpha", help="exit 1 when alpha max "
-                                                     "exceeds this angle [deg] (overrides requirements.alpha_max_deg)"),
+    fail_above_alpha: Optional[float] = typer.Option(
+        None,
+        "--fail-above-alpha",
+        help="exit 1 when alpha max exceeds this angle [deg] (overrides requirements.alpha_max_deg)",
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar, no console report"),
     integrator: Optional[IntegratorChoice] = typer.Option(None, "--integrator", help="override simulation.integrator"),
-    csv: bool = typer.Option(False, "--csv", help="also write the time history as <name>.csv beside the MCAP "
-                             "(the /state fields, at the --log-step)"),
-    worker_processes: bool = typer.Option(False, "--worker-processes", help="Linux only: write the MCAP and draw "
-                                          "the charts in two forked helper processes (same files; about 5-8% "
-                                          "faster where measured)"),
+    csv: bool = typer.Option(
+        False,
+        "--csv",
+        help="also write the time history as <name>.csv beside the MCAP (the /state fields, at the --log-step)",
+    ),
+    worker_processes: bool = typer.Option(
+        False,
+        "--worker-processes",
+        help="Linux only: write the MCAP and draw "
+        "the charts in two forked helper processes (same files; about 5-8% "
+        "faster where measured)",
+    ),
 ) -> None:
     """Spatial attitude motion with orbital decay: MCAP log (Foxglove), PNG charts, summary.json, resonances."""
     from cubesat_res.cli.parsing import output_folder
     from cubesat_res.pipelines.simulate_command import SimulateCommandOptions, run_simulate
 
-    opts = SimulateCommandOptions(out=output_folder(out), duration_s=duration, log_step_s=log_step,
-                                  plots=not no_plots, summary_only=summary_only,
-                                  fail_above_alpha_deg=fail_above_alpha, quiet=quiet,
-                                  integrator=integrator.value if integrator else None, csv=csv,
-                                  worker_processes=worker_processes)
-    _exit(run_simulate(_load(scenario, allow_satellite=False), scenario, opts, _console(),
-                       progress=lambda total_s: _progress_bar(total_s, quiet)))
+    opts = SimulateCommandOptions(
+        out=output_folder(out),
+        duration_s=duration,
+        log_step_s=log_step,
+        plots=not no_plots,
+        summary_only=summary_only,
+        fail_above_alpha_deg=fail_above_alpha,
+        quiet=quiet,
+        integrator=integrator.value if integrator else None,
+        csv=csv,
+        worker_processes=worker_processes,
+    )
+    _exit(
+        run_simulate(
+            _load(scenario, allow_satellite=False),
+            scenario,
+            opts,
+            _console(),
+            progress=lambda total_s: _progress_bar(total_s, quiet),
+        )
+    )
 
 
 def _progress_bar(total_s: float, quiet: bool):
@@ -68,8 +95,14 @@ def _progress_bar(total_s: float, quiet: bool):
             from rich.console import Console
             from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-            bar = Progress(TextColumn("simulate"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
-                           TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+            bar = Progress(
+                TextColumn("simulate"),
+                BarColumn(),
+                TextColumn("{task.completed:.0f}/{task.total:.0f} s"),
+                TimeRemainingColumn(),
+                console=Console(stderr=True),
+                transient=True,
+            )
             bar.start()
             state["bar"] = bar
             state["task"] = bar.add_task("run", total=total_s)
@@ -87,9 +120,12 @@ def _progress_bar(total_s: float, quiet: bool):
 @app.command("planar")
 @_domain_errors
 def planar_cmd(
-    scenario_file: Path = typer.Argument(..., metavar="SCENARIO",
-                                         help="scenario YAML (orbit; initial_state.alpha_deg/alpha_rate_deg_s optional)"),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory for the PNG (default runs/<scenario name>/)"),
+    scenario_file: Path = typer.Argument(
+        ..., metavar="SCENARIO", help="scenario YAML (orbit; initial_state.alpha_deg/alpha_rate_deg_s optional)"
+    ),
+    out: Optional[Path] = typer.Option(
+        None, "--out", "-o", help="output directory for the PNG (default runs/<scenario name>/)"
+    ),
     fmt: ReportFormat = typer.Option(ReportFormat.text, "--format", "-f", help="report format"),
     no_plots: bool = typer.Option(False, "--no-plots", help="skip the phase-portrait PNG"),
 ) -> None:

@@ -31,8 +31,10 @@ def cubesat_bound(upper: float, unit: str, *, signed: bool = False) -> Any:
 
     def check(value: float) -> float:
         if abs(value) > upper:
-            raise ValueError(f"beyond the CubeSat-class bound {'±' if signed else ''}{upper:g} {unit} "
-                             f"(a unit slip? the field is in {unit})")
+            raise ValueError(
+                f"beyond the CubeSat-class bound {'±' if signed else ''}{upper:g} {unit} "
+                f"(a unit slip? the field is in {unit})"
+            )
         return value
 
     base = Number if signed else PositiveFloat
@@ -42,8 +44,7 @@ def cubesat_bound(upper: float, unit: str, *, signed: bool = False) -> Any:
 #: Plausibility bounds of the satellite fields (a 27U CubeSat is 0.34 m a side and ≤ 54 kg, with
 #: principal moments ≈ 1 kg m²): generous enough for custom buses of up to 100 kg and 1 m, tight enough
 #: to reject millimetres for metres, grams for kilograms and g cm² for kg m².
-CUBESAT_BOUNDS = {"length_m": 1.0, "mass_kg": 100.0, "area_m2": 1.0, "side_area_ratio": 20.0,
-                  "inertia_kg_m2": 10.0}
+CUBESAT_BOUNDS = {"length_m": 1.0, "mass_kg": 100.0, "area_m2": 1.0, "side_area_ratio": 20.0, "inertia_kg_m2": 10.0}
 
 
 def model_candidates(ann: Any) -> list[type[Any]]:

@@ -61,20 +61,26 @@ def _read_yaml(path: Path, what: str = "file") -> Any:
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
     if b"\0" in data:
-        raise ScenarioError(f"{path}: not a YAML text file (binary data: it holds NUL bytes); "
-                            f"expected a UTF-8 YAML {what}")
+        raise ScenarioError(
+            f"{path}: not a YAML text file (binary data: it holds NUL bytes); expected a UTF-8 YAML {what}"
+        )
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ScenarioError(f"{path}: not a UTF-8 text file (byte {exc.start} cannot be decoded); "
-                            f"expected a UTF-8 YAML {what}") from None
+        raise ScenarioError(
+            f"{path}: not a UTF-8 text file (byte {exc.start} cannot be decoded); expected a UTF-8 YAML {what}"
+        ) from None
     try:
         return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
     except _DuplicateKey as exc:
-        where = (f"on line {exc.first_line}" if exc.first_line == exc.second_line
-                 else f"at lines {exc.first_line} and {exc.second_line}")
-        raise ScenarioError(f"{path}: key {exc.key!r} given twice, {where} (a key may appear once per "
-                            "mapping)") from None
+        where = (
+            f"on line {exc.first_line}"
+            if exc.first_line == exc.second_line
+            else f"at lines {exc.first_line} and {exc.second_line}"
+        )
+        raise ScenarioError(
+            f"{path}: key {exc.key!r} given twice, {where} (a key may appear once per mapping)"
+        ) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
@@ -205,5 +211,3 @@ def default_satellite_path() -> Path:
     from importlib.resources import files
 
     return Path(str(files("cubesat_res") / "data" / "samsat-218d.yaml"))
-
-

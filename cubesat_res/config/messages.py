@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
 from cubesat_res.config.fields import model_candidates as _model_candidates
 
@@ -90,8 +90,6 @@ def _close_match(key: str, allowed: list[str]) -> str | None:
     return low[near[0]] if near else None
 
 
-
-
 def _format_validation_error(path: Path, exc: ValidationError, data: Any = None) -> str:
     return str(validation_error(path, exc, data))
 
@@ -110,7 +108,7 @@ def validation_error(path: Path, exc: ValidationError, data: Any = None) -> Scen
     loc = ".".join(str(p) for p in loc_t)
     msg = first["msg"]
     if msg.startswith("Value error, "):
-        msg = msg[len("Value error, "):]
+        msg = msg[len("Value error, ") :]
     if first["type"] == "extra_forbidden":
         allowed = None
         try:
@@ -129,18 +127,30 @@ def validation_error(path: Path, exc: ValidationError, data: Any = None) -> Scen
             keys = None
         if keys:
             got = type(first.get("input")).__name__
-            got = {"list": "a list", "tuple": "a list", "str": "a string", "int": "a number", "float": "a number",
-                   "bool": "a boolean", "NoneType": "nothing"}.get(got, got)
+            got = {
+                "list": "a list",
+                "tuple": "a list",
+                "str": "a string",
+                "int": "a number",
+                "float": "a number",
+                "bool": "a boolean",
+                "NoneType": "nothing",
+            }.get(got, got)
             msg = f"expected a mapping {{{', '.join(k + ': ..' for k in keys)}}}, got {got}"
     value = first.get("input")
     shown = ""
-    if first["type"] not in ("missing", "extra_forbidden") and isinstance(value, (int, float, str)) \
-            and not isinstance(value, bool) and len(repr(value)) < 80:
+    if (
+        first["type"] not in ("missing", "extra_forbidden")
+        and isinstance(value, (int, float, str))
+        and not isinstance(value, bool)
+        and len(repr(value)) < 80
+    ):
         shown = f" (got {value!r})"
     more = f" [and {len(errors) - 1} more error(s)]" if len(errors) > 1 else ""
     named = not loc and re.match(r"[A-Za-z_][\w\[\]]*(\.[\w\[\]]+)+( =|:) ", msg)  # names its own field
-    return ScenarioError(_one_line(f"{msg}{shown}{more}"), source=_one_line(str(path)),
-                         field=None if named else _one_line(loc or "(top level)"),
-                         allowed=", ".join(allowed) if first["type"] == "extra_forbidden" and allowed else None)
-
-
+    return ScenarioError(
+        _one_line(f"{msg}{shown}{more}"),
+        source=_one_line(str(path)),
+        field=None if named else _one_line(loc or "(top level)"),
+        allowed=", ".join(allowed) if first["type"] == "extra_forbidden" and allowed else None,
+    )

@@ -57,10 +57,13 @@ class FieldModel(_Model):
     """Geomagnetic field model along the orbit."""
 
     model: Literal["dipole", "igrf"] = Field(
-        "dipole", description="dipole: centred dipole with IGRF-13 (2020) strength; igrf: IGRF-14 spherical "
-        "harmonics to degree 13 at the scenario epoch, with the orbit's RAAN and the Earth's rotation")
-    tilt_deg: Number = Field(0.0, ge=0.0, le=180.0, description="dipole axis tilt from Earth's spin axis [deg] "
-                             "(dipole only)")
+        "dipole",
+        description="dipole: centred dipole with IGRF-13 (2020) strength; igrf: IGRF-14 spherical "
+        "harmonics to degree 13 at the scenario epoch, with the orbit's RAAN and the Earth's rotation",
+    )
+    tilt_deg: Number = Field(
+        0.0, ge=0.0, le=180.0, description="dipole axis tilt from Earth's spin axis [deg] (dipole only)"
+    )
 
     @model_validator(mode="after")
     def _tilt_only_for_dipole(self) -> "FieldModel":
@@ -130,7 +133,9 @@ class ControlRelay(_Model):
     """Relay law M = −M_max sign(k_α (α − α_k) + k_α' (α' − α'_k)) (Belokonov & Kramlikh 2022, eq. (3.6))."""
 
     mode: Literal["relay"]
-    max_torque_Nm: PositiveFloat | None = Field(None, description="M_max [N m]; default twice the peak gravity-gradient torque")
+    max_torque_Nm: PositiveFloat | None = Field(
+        None, description="M_max [N m]; default twice the peak gravity-gradient torque"
+    )
     gains: RelayGains = Field(description="switching-function gains")
     target: RelayTarget = Field(description="target state")
 
@@ -174,15 +179,18 @@ class ControlReorient(_Model):
     to: BoundaryState = Field(description="final state")
     duration_s: PositiveFloat | None = Field(None, description="manoeuvre time T [s] (inverse and min-energy)")
     target_turns: Literal["nearest", "as_written"] = Field(
-        "nearest", description="nearest: α is modulo 360°, plan every method to the equivalent α^T + k·360° the "
-        "time-optimal program reaches first; as_written: exactly α^T as given (no wrapping)")
+        "nearest",
+        description="nearest: α is modulo 360°, plan every method to the equivalent α^T + k·360° the "
+        "time-optimal program reaches first; as_written: exactly α^T as given (no wrapping)",
+    )
     verify: Literal["planar", "spatial"] = Field(
-        "planar", description="spatial: also fly the programs on the spatial model of simulate (reorient --fly spatial)")
-    target_box: ReorientTargetBox = Field(default_factory=ReorientTargetBox,
-                                          description="arrival tolerances of the spatial flight")
+        "planar", description="spatial: also fly the programs on the spatial model of simulate (reorient --fly spatial)"
+    )
+    target_box: ReorientTargetBox = Field(
+        default_factory=ReorientTargetBox, description="arrival tolerances of the spatial flight"
+    )
 
 
 Control = Annotated[
     Union[ControlNone, ControlPassive, ControlBdot, ControlRelay, ControlReorient], Field(discriminator="mode")
 ]
-

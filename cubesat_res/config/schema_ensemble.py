@@ -23,9 +23,12 @@ class MonteCarlo(_Model):
     samples: int = Field(1000, ge=1, le=10_000_000, description="number of samples")
     seed: int = Field(0, ge=0, description="seed; sample i depends only on (seed, i)")
     sampling: Literal["random", "sobol"] = Field(
-        "random", description="independent pseudo-random draws or a scrambled Sobol sequence (scipy.stats.qmc)")
+        "random", description="independent pseudo-random draws or a scrambled Sobol sequence (scipy.stats.qmc)"
+    )
     alpha_limit_deg: Number = Field(90.0, gt=0.0, le=180.0, description="a sample violates when α exceeds this [deg]")
-    duration_s: PositiveFloat | None = Field(None, description="simulated time per sample [s]; default simulation.duration_s")
+    duration_s: PositiveFloat | None = Field(
+        None, description="simulated time per sample [s]; default simulation.duration_s"
+    )
 
     @property
     def alpha_limit_rad(self) -> float:
@@ -134,8 +137,10 @@ def _leaf_types(ann: Any) -> list[Any]:
 def _check_dispersion_paths(value: dict[str, Dispersion]) -> dict[str, Dispersion]:
     for path in value:
         if path.split(".")[0] in ("monte_carlo", "dispersions", "name") or not numeric_field_exists(path):
-            raise ValueError(f"{path!r} is not a numeric field of the scenario (a dotted path such as "
-                             "initial_state.rates_deg_s.x or environment.atmosphere.density_scale)")
+            raise ValueError(
+                f"{path!r} is not a numeric field of the scenario (a dotted path such as "
+                "initial_state.rates_deg_s.x or environment.atmosphere.density_scale)"
+            )
     return value
 
 
@@ -163,13 +168,19 @@ class Atlas(_Model):
     """Grid and per-cell settings of the atlas (the CLI flags of the same names override them)."""
 
     altitude_km: tuple[Number, Number, PositiveFloat] | None = Field(
-        None, description="[lo, hi, step] altitudes [km]; default requirements.altitude_km at 10 km, else 200..400:10")
+        None, description="[lo, hi, step] altitudes [km]; default requirements.altitude_km at 10 km, else 200..400:10"
+    )
     spin_deg_s: tuple[Number, Number, PositiveFloat] | None = Field(
-        None, description="[lo, hi, step] longitudinal spins ω_x [deg/s]; default requirements.spin_deg_s at "
-        "0.01 deg/s, else 0.1..3.0:0.01")
+        None,
+        description="[lo, hi, step] longitudinal spins ω_x [deg/s]; default requirements.spin_deg_s at "
+        "0.01 deg/s, else 0.1..3.0:0.01",
+    )
     duration_s: PositiveFloat = Field(30_000.0, description="simulated time per cell, at fixed altitude [s]")
-    growth_deg: PositiveFloat = Field(20.0, description="a cell is resonant when α max exceeds the α max of the "
-                                      "first attack-angle period by more than this [deg]")
+    growth_deg: PositiveFloat = Field(
+        20.0,
+        description="a cell is resonant when α max exceeds the α max of the "
+        "first attack-angle period by more than this [deg]",
+    )
 
     _alt = field_validator("altitude_km")(_grid_axis("altitude_km", 0.0))
     _spin = field_validator("spin_deg_s")(_grid_axis("spin_deg_s", 0.0))

@@ -17,7 +17,9 @@ class _Atmosphere(_Model):
     if TYPE_CHECKING:  # every model declares its own Literal tag (declared here it would reorder the fields)
         model: str
 
-    density_scale: PositiveFloat = Field(1.0, description="multiplier on the model's density [-] (atmosphere uncertainty)")
+    density_scale: PositiveFloat = Field(
+        1.0, description="multiplier on the model's density [-] (atmosphere uncertainty)"
+    )
 
     def model_kwargs(self) -> dict[str, Any]:
         """Keyword arguments (SI) of the model function in ``models.atmosphere.ATMOSPHERE_MODELS``."""
@@ -27,8 +29,9 @@ class _Atmosphere(_Model):
         """callable(altitude_m) -> density [kg/m^3], looked up in the one model table."""
         from cubesat_res.models.atmosphere import scaled_density
 
-        return functools.partial(scaled_density, model=self.model, density_scale=self.density_scale,
-                                 **self.model_kwargs())
+        return functools.partial(
+            scaled_density, model=self.model, density_scale=self.density_scale, **self.model_kwargs()
+        )
 
     def altitude_range_m(self) -> tuple[float, float]:
         """Valid altitude range of the model [m]."""
@@ -56,8 +59,11 @@ class ExponentialAtmosphere(_Atmosphere):
     scale_height_km: PositiveFloat = Field(description="H_s [km]")
 
     def model_kwargs(self) -> dict[str, Any]:
-        return dict(reference_density_kg_m3=self.reference_density_kg_m3,
-                    reference_altitude_m=self.reference_altitude_km * _KM, scale_height_m=self.scale_height_km * _KM)
+        return dict(
+            reference_density_kg_m3=self.reference_density_kg_m3,
+            reference_altitude_m=self.reference_altitude_km * _KM,
+            scale_height_m=self.scale_height_km * _KM,
+        )
 
 
 class NrlmsisAtmosphere(_Atmosphere):
@@ -65,13 +71,17 @@ class NrlmsisAtmosphere(_Atmosphere):
 
     model: Literal["nrlmsis"]
     activity: Literal["low", "moderate", "high"] | None = Field(
-        None, description="solar-activity preset (ECSS-E-ST-10-04C Table 6-3: F10.7 = F10.7a = 65/140/250 sfu, "
-        "Ap = 0/15/45), instead of f107, f107a, ap")
+        None,
+        description="solar-activity preset (ECSS-E-ST-10-04C Table 6-3: F10.7 = F10.7a = 65/140/250 sfu, "
+        "Ap = 0/15/45), instead of f107, f107a, ap",
+    )
     f107: PositiveFloat | None = Field(None, description="daily F10.7 of the previous day [sfu]")
     f107a: PositiveFloat | None = Field(None, description="81-day average F10.7 [sfu]")
     ap: NonNegativeFloat | None = Field(None, description="daily Ap index [-]")
-    date: _dt.datetime = Field(_dt.datetime(2026, 1, 1, tzinfo=_dt.timezone.utc),
-                               description="UTC date and time, ISO 8601 (default 2026-01-01T00:00:00Z)")
+    date: _dt.datetime = Field(
+        _dt.datetime(2026, 1, 1, tzinfo=_dt.timezone.utc),
+        description="UTC date and time, ISO 8601 (default 2026-01-01T00:00:00Z)",
+    )
     latitude_deg: Number = Field(0.0, ge=-90, le=90, description="geodetic latitude [deg]")
     longitude_deg: Number = Field(0.0, ge=-180, le=360, description="longitude [deg]")
 
@@ -98,15 +108,32 @@ class NrlmsisAtmosphere(_Atmosphere):
 
     def with_activity(self, level: str) -> "NrlmsisAtmosphere":
         """The same date and place with the ``level`` preset."""
-        return NrlmsisAtmosphere.model_validate({"model": "nrlmsis", "activity": level, "date": self.date,
-                                                 "latitude_deg": self.latitude_deg, "longitude_deg": self.longitude_deg,
-                                                 "density_scale": self.density_scale})
+        return NrlmsisAtmosphere.model_validate(
+            {
+                "model": "nrlmsis",
+                "activity": level,
+                "date": self.date,
+                "latitude_deg": self.latitude_deg,
+                "longitude_deg": self.longitude_deg,
+                "density_scale": self.density_scale,
+            }
+        )
 
     def model_kwargs(self) -> dict[str, Any]:
-        t = self.date.replace(tzinfo=None) if self.date.tzinfo is None else self.date.astimezone(_dt.timezone.utc).replace(tzinfo=None)
+        t = (
+            self.date.replace(tzinfo=None)
+            if self.date.tzinfo is None
+            else self.date.astimezone(_dt.timezone.utc).replace(tzinfo=None)
+        )
         f107, f107a, ap = self.indices()
-        return dict(f107_sfu=f107, f107a_sfu=f107a, ap=ap, time_utc=np.datetime64(t, "s"),
-                    latitude_rad=deg_to_rad(self.latitude_deg), longitude_rad=deg_to_rad(self.longitude_deg))
+        return dict(
+            f107_sfu=f107,
+            f107a_sfu=f107a,
+            ap=ap,
+            time_utc=np.datetime64(t, "s"),
+            latitude_rad=deg_to_rad(self.latitude_deg),
+            longitude_rad=deg_to_rad(self.longitude_deg),
+        )
 
 
 class TableAtmosphere(_Atmosphere):
@@ -116,8 +143,9 @@ class TableAtmosphere(_Atmosphere):
     model: Literal["table"]
     file: str | None = Field(None, description="CSV path with header altitude_km,density_kg_m3")
     altitude_km: tuple[Number, ...] = Field(description="altitudes, strictly increasing [km]")
-    density_kg_m3: tuple[PositiveFloat, ...] = Field(description="densities, strictly decreasing with altitude "
-                                                     "[kg/m^3]")
+    density_kg_m3: tuple[PositiveFloat, ...] = Field(
+        description="densities, strictly decreasing with altitude [kg/m^3]"
+    )
 
     @model_validator(mode="after")
     def _check(self) -> "TableAtmosphere":
@@ -125,17 +153,21 @@ class TableAtmosphere(_Atmosphere):
             raise ValueError("altitude_km and density_kg_m3 need the same length, at least 2")
         if any(b <= a for a, b in zip(self.altitude_km, self.altitude_km[1:])):
             raise ValueError("altitude_km must be strictly increasing")
-        rising = next((i for i in range(1, len(self.density_kg_m3))
-                       if self.density_kg_m3[i] >= self.density_kg_m3[i - 1]), None)
+        rising = next(
+            (i for i in range(1, len(self.density_kg_m3)) if self.density_kg_m3[i] >= self.density_kg_m3[i - 1]), None
+        )
         if rising is not None:
             raise ValueError(
                 f"density_kg_m3 must decrease strictly with altitude, but it rises from "
                 f"{self.density_kg_m3[rising - 1]:g} at {self.altitude_km[rising - 1]:g} km to "
-                f"{self.density_kg_m3[rising]:g} at {self.altitude_km[rising]:g} km (row {rising + 1})")
+                f"{self.density_kg_m3[rising]:g} at {self.altitude_km[rising]:g} km (row {rising + 1})"
+            )
         return self
 
     def model_kwargs(self) -> dict[str, Any]:
-        return dict(table_altitude_m=np.asarray(self.altitude_km) * _KM, table_density_kg_m3=np.asarray(self.density_kg_m3))
+        return dict(
+            table_altitude_m=np.asarray(self.altitude_km) * _KM, table_density_kg_m3=np.asarray(self.density_kg_m3)
+        )
 
     def altitude_range_m(self) -> tuple[float, float]:
         return (self.altitude_km[0] * _KM, self.altitude_km[-1] * _KM)

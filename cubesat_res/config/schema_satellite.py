@@ -10,7 +10,7 @@ import numpy.typing as npt
 from pydantic import Field, model_validator
 
 from cubesat_res.config.fields import CUBESAT_BOUNDS as _B
-from cubesat_res.config.fields import Number, PositiveFloat, _Model, cubesat_bound
+from cubesat_res.config.fields import Number, _Model, cubesat_bound
 
 if TYPE_CHECKING:  # the bounded numbers are floats to a type checker; pydantic sees the validators
     _Length: TypeAlias = float
@@ -67,7 +67,8 @@ class Inertia(_Model):
 
     def tensor(self) -> npt.NDArray[np.float64]:
         return np.array(
-            [[self.xx, -self.xy, -self.xz], [-self.xy, self.yy, -self.yz], [-self.xz, -self.yz, self.zz]], dtype=np.float64
+            [[self.xx, -self.xy, -self.xz], [-self.xy, self.yy, -self.yz], [-self.xz, -self.yz, self.zz]],
+            dtype=np.float64,
         )
 
 
@@ -83,7 +84,9 @@ class Component(_Model):
 def _check_tensor(tensor: npt.NDArray[np.float64]) -> None:
     principal = np.linalg.eigvalsh(tensor)
     if principal[0] <= 0.0:
-        raise ValueError(f"inertia_kg_m2: the tensor is not positive definite (principal moments {principal.tolist()} kg m^2)")
+        raise ValueError(
+            f"inertia_kg_m2: the tensor is not positive definite (principal moments {principal.tolist()} kg m^2)"
+        )
     a, b, c = principal
     if a + b < c * (1.0 - 1e-9):
         raise ValueError(
@@ -95,12 +98,12 @@ class Satellite(_Model):
     """A box-shaped CubeSat. Either ``mass_kg`` + ``inertia_kg_m2`` (+ ``com_offset_m``) or ``components``."""
 
     name: str = Field("satellite", description="display name")
-    mass_kg: _Mass | None = Field(None, description="mass m [kg], at most 100 (CubeSat class); derived from "
-                                  "components when omitted")
+    mass_kg: _Mass | None = Field(
+        None, description="mass m [kg], at most 100 (CubeSat class); derived from components when omitted"
+    )
     length_m: _Length | None = Field(None, description="length l of the long (x) edge [m], at most 1")
     reference_area_m2: _Area | None = Field(None, description="S, area of the front (+x) face [m^2], at most 1")
-    side_area_ratio: _Ratio | None = Field(
-        None, description="k_s = side-face area / S [-], at most 20")
+    side_area_ratio: _Ratio | None = Field(None, description="k_s = side-face area / S [-], at most 20")
     drag_coefficient: Number = Field(2.2, ge=2.0, le=3.0, description="c0, free-molecular drag factor, 2..3 [-]")
     inertia_kg_m2: Inertia | None = Field(None, description="inertia tensor about the centre of mass [kg m^2]")
     com_offset_m: Vector3 | None = Field(
@@ -118,8 +121,11 @@ class Satellite(_Model):
             if len(self.components) == 0:
                 raise ValueError("components: at least one box is needed")
         else:
-            missing = [n for n in ("mass_kg", "inertia_kg_m2", "length_m", "reference_area_m2", "side_area_ratio")
-                       if getattr(self, n) is None]
+            missing = [
+                n
+                for n in ("mass_kg", "inertia_kg_m2", "length_m", "reference_area_m2", "side_area_ratio")
+                if getattr(self, n) is None
+            ]
             if missing:
                 raise ValueError(f"missing {', '.join(missing)} (or give components)")
         with np.errstate(all="ignore"):  # absurd inputs end in the clean tensor error below
@@ -138,15 +144,18 @@ class Satellite(_Model):
         return self._derived
 
 
-
 def _derive(sat: Satellite) -> SatelliteParams:
     if sat.components is None:  # _complete checked the five fields are given
         assert sat.mass_kg is not None and sat.length_m is not None and sat.reference_area_m2 is not None
         assert sat.side_area_ratio is not None and sat.inertia_kg_m2 is not None
         return SatelliteParams(
-            name=sat.name, mass_kg=float(sat.mass_kg), length_m=float(sat.length_m),
-            reference_area_m2=float(sat.reference_area_m2), side_area_ratio=float(sat.side_area_ratio),
-            drag_coefficient=sat.drag_coefficient, inertia_kg_m2=sat.inertia_kg_m2.tensor(),
+            name=sat.name,
+            mass_kg=float(sat.mass_kg),
+            length_m=float(sat.length_m),
+            reference_area_m2=float(sat.reference_area_m2),
+            side_area_ratio=float(sat.side_area_ratio),
+            drag_coefficient=sat.drag_coefficient,
+            inertia_kg_m2=sat.inertia_kg_m2.tensor(),
             com_offset_m=(sat.com_offset_m or Vector3()).as_array(),
         )
     mass, com, tensor, centre, extent = composite_box_properties(
@@ -156,10 +165,12 @@ def _derive(sat: Satellite) -> SatelliteParams:
     )
     front, side = box_face_areas_m2(extent)
     return SatelliteParams(
-        name=sat.name, mass_kg=mass,
+        name=sat.name,
+        mass_kg=mass,
         length_m=float(sat.length_m if sat.length_m is not None else extent[0]),
         reference_area_m2=float(sat.reference_area_m2 if sat.reference_area_m2 is not None else front),
         side_area_ratio=float(sat.side_area_ratio if sat.side_area_ratio is not None else side / front),
-        drag_coefficient=sat.drag_coefficient, inertia_kg_m2=tensor,
+        drag_coefficient=sat.drag_coefficient,
+        inertia_kg_m2=tensor,
         com_offset_m=(sat.com_offset_m.as_array() if sat.com_offset_m is not None else com - centre),
     )

@@ -9,13 +9,12 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
+from cubesat_res import defaults
 from cubesat_res.config.fields import _KM, Number, PositiveFloat, _Model
 from cubesat_res.config.schema_control import Control, ControlNone
 from cubesat_res.config.schema_ensemble import Atlas, Dispersions, MonteCarlo
 from cubesat_res.config.schema_environment import Environment
 from cubesat_res.config.schema_satellite import Satellite, Vector3
-from cubesat_res import defaults
-from cubesat_res.units import deg_to_rad
 from cubesat_res.errors import ScenarioError
 from cubesat_res.units import deg_to_rad
 
@@ -25,9 +24,15 @@ class Orbit(_Model):
 
     altitude_km: PositiveFloat = Field(description="initial altitude above the mean Earth radius [km]")
     inclination_deg: Number = Field(51.6, ge=0.0, le=180.0, description="inclination [deg]")
-    argument_of_latitude_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="initial argument of latitude u0 [deg]")
-    raan_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="right ascension of the ascending node Ω [deg] "
-                             "(from the vernal equinox; used by the IGRF field)")
+    argument_of_latitude_deg: Number = Field(
+        0.0, ge=-360.0, le=360.0, description="initial argument of latitude u0 [deg]"
+    )
+    raan_deg: Number = Field(
+        0.0,
+        ge=-360.0,
+        le=360.0,
+        description="right ascension of the ascending node Ω [deg] (from the vernal equinox; used by the IGRF field)",
+    )
 
     @property
     def raan_rad(self) -> float:
@@ -49,9 +54,14 @@ class Orbit(_Model):
 class InitialState(_Model):
     """Initial attitude: Euler angles ψ, α, φ (docs/model.md#frames-and-angles) and body rates, or α, α' for planar analyses."""
 
-    alpha_deg: Number = Field(0.0, ge=-180.0, le=360.0, description="angle of attack α [deg], in [-180, 360] "
-                              "(an angle in the orbit plane for planar analyses); the spatial model (simulate, "
-                              "montecarlo, atlas, B-dot damping) refuses a value outside 0..180")
+    alpha_deg: Number = Field(
+        0.0,
+        ge=-180.0,
+        le=360.0,
+        description="angle of attack α [deg], in [-180, 360] "
+        "(an angle in the orbit plane for planar analyses); the spatial model (simulate, "
+        "montecarlo, atlas, B-dot damping) refuses a value outside 0..180",
+    )
     psi_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="precession angle ψ [deg]")
     phi_deg: Number = Field(0.0, ge=-360.0, le=360.0, description="proper-rotation angle φ [deg]")
     rates_deg_s: Vector3 = Field(Vector3(), description="body rates ω_x, ω_y, ω_z [deg/s], body axes")
@@ -94,7 +104,9 @@ class Simulation(_Model):
     @model_validator(mode="after")
     def _check(self) -> "Simulation":
         if self.output_step_s > self.duration_s:
-            raise ValueError(f"output_step_s ({self.output_step_s:g} s) must not exceed duration_s ({self.duration_s:g} s)")
+            raise ValueError(
+                f"output_step_s ({self.output_step_s:g} s) must not exceed duration_s ({self.duration_s:g} s)"
+            )
         return self
 
 
@@ -113,17 +125,23 @@ def _range(name: str, lo_min: float | None = None) -> Callable[[tuple[float, flo
 class Requirements(_Model):
     """Resonance-margin requirements checked by ``cubesat-res check``."""
 
-    spin_deg_s: tuple[Number, Number] = Field(description="[lo, hi] longitudinal spin range the deployer can give [deg/s]")
+    spin_deg_s: tuple[Number, Number] = Field(
+        description="[lo, hi] longitudinal spin range the deployer can give [deg/s]"
+    )
     altitude_km: tuple[Number, Number] = Field(description="[lo, hi] altitude range of the mission [km]")
     precession: Literal["direct", "reverse", "both"] = Field("both", description="precession types to check")
-    margin_pct: Number = Field(10.0, ge=0.0, lt=100.0, description="required margin between spin band and critical rates [%]")
-    alpha_max_deg: PositiveFloat | None = Field(None, description="simulate gate: exit 1 when the largest angle of attack exceeds this [deg]")
+    margin_pct: Number = Field(
+        10.0, ge=0.0, lt=100.0, description="required margin between spin band and critical rates [%]"
+    )
+    alpha_max_deg: PositiveFloat | None = Field(
+        None, description="simulate gate: exit 1 when the largest angle of attack exceeds this [deg]"
+    )
     max_violation_probability: Number | None = Field(
-        None, ge=0.0, le=1.0, description="check --method monte-carlo: largest allowed upper 95 % bound of P(violation)")
+        None, ge=0.0, le=1.0, description="check --method monte-carlo: largest allowed upper 95 % bound of P(violation)"
+    )
 
     _spin = field_validator("spin_deg_s")(_range("spin_deg_s", 0.0))
     _alt = field_validator("altitude_km")(_range("altitude_km", 0.0))
-
 
 
 class Scenario(_Model):
@@ -139,11 +157,15 @@ class Scenario(_Model):
     requirements: Requirements | None = Field(None, description="resonance-margin requirements for check")
     monte_carlo: MonteCarlo | None = Field(None, description="ensemble settings for montecarlo")
     dispersions: Dispersions | None = Field(None, description="dotted field path -> distribution, for montecarlo")
-    atlas: Atlas | None = Field(None, description="altitude x spin grid of the resonance atlas (atlas, check --method atlas)")
-    epoch: datetime = Field(datetime(2026, 1, 1, tzinfo=timezone.utc),
-                            description="UTC time of t = 0 (ISO 8601, e.g. 2026-01-01T00:00:00Z; no offset = UTC): "
-                                        "MCAP log times are epoch + t; the IGRF coefficients and the Earth's rotation "
-                                        "are taken at it")
+    atlas: Atlas | None = Field(
+        None, description="altitude x spin grid of the resonance atlas (atlas, check --method atlas)"
+    )
+    epoch: datetime = Field(
+        datetime(2026, 1, 1, tzinfo=timezone.utc),
+        description="UTC time of t = 0 (ISO 8601, e.g. 2026-01-01T00:00:00Z; no offset = UTC): "
+        "MCAP log times are epoch + t; the IGRF coefficients and the Earth's rotation "
+        "are taken at it",
+    )
 
     @field_validator("epoch")
     @classmethod
@@ -181,25 +203,31 @@ class Scenario(_Model):
                 raise ScenarioError(f"this command needs the '{s}' section, which the scenario lacks", source=self.name)
 
 
-
 def scenario_json_schema() -> dict[str, Any]:
     """JSON Schema of the scenario file (for yaml-language-server); ``satellite`` may be a path."""
     schema = Scenario.model_json_schema(by_alias=True, mode="validation")
     sat = schema["properties"]["satellite"]
     schema["properties"]["satellite"] = {
         "description": sat.get("description", ""),
-        "anyOf": [{k: v for k, v in sat.items() if k != "description"},
-                  {"type": "string", "description": "path of a satellite config, relative to this file"},
-                  {"type": "object", "description": "{base: PATH, ...overrides}",
-                   "properties": {"base": {"type": "string"}}, "required": ["base"]}],
+        "anyOf": [
+            {k: v for k, v in sat.items() if k != "description"},
+            {"type": "string", "description": "path of a satellite config, relative to this file"},
+            {
+                "type": "object",
+                "description": "{base: PATH, ...overrides}",
+                "properties": {"base": {"type": "string"}},
+                "required": ["base"],
+            },
+        ],
     }
     env = schema["properties"]["environment"]
     schema["properties"]["environment"] = {
         "description": env.get("description", ""),
-        "anyOf": [{k: v for k, v in env.items() if k != "description"},
-                  {"type": "string", "description": "path of an environment config, relative to this file"}],
+        "anyOf": [
+            {k: v for k, v in env.items() if k != "description"},
+            {"type": "string", "description": "path of an environment config, relative to this file"},
+        ],
     }
     schema["title"] = "cubesat-res scenario"
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return schema
-

@@ -95,8 +95,10 @@ def check_scheduler(address: Optional[str], timeout_s: float = 3.0) -> None:
         socket.create_connection((host, port), timeout=timeout_s).close()
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
-        raise ParameterError(f"{param('scheduler')}: no Dask scheduler answers at {address} ({reason}); start one "
-                             f"(`dask scheduler`) or use {param('scheduler')} local") from None
+        raise ParameterError(
+            f"{param('scheduler')}: no Dask scheduler answers at {address} ({reason}); start one "
+            f"(`dask scheduler`) or use {param('scheduler')} local"
+        ) from None
 
 
 def run_batch(evaluate: Callable, context: Any, start: int, tasks: Sequence) -> Batch:
@@ -104,8 +106,15 @@ def run_batch(evaluate: Callable, context: Any, start: int, tasks: Sequence) -> 
     return Batch(start=start, outcomes=tuple(evaluate(context, t) for t in tasks))
 
 
-def run_ensemble(tasks: Sequence, evaluate: Callable, context: Any = None, *, workers: Optional[int] = None,
-                 scheduler: Optional[str] = None, batch_size: Optional[int] = None) -> Iterator[Batch]:
+def run_ensemble(
+    tasks: Sequence,
+    evaluate: Callable,
+    context: Any = None,
+    *,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    batch_size: Optional[int] = None,
+) -> Iterator[Batch]:
     """Evaluate ``evaluate(context, task)`` for every task; yield batches as they finish.
 
     Parameters
@@ -156,7 +165,7 @@ class _Batches:
 
     def __iter__(self):
         for i in range(0, len(self.tasks), self.size):
-            yield i, tuple(self.tasks[i:i + self.size])
+            yield i, tuple(self.tasks[i : i + self.size])
 
 
 def _serial(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
@@ -191,8 +200,12 @@ def _processes(batches, evaluate, context, workers, scheduler) -> Iterator[Batch
 
     # concurrent.futures (not multiprocessing.Pool): a worker that dies (OOM kill, failed start)
     # raises BrokenProcessPool here instead of hanging the ensemble
-    pool = ProcessPoolExecutor(min(workers, len(batches)), mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_init_process_worker, initargs=(evaluate, context))
+    pool = ProcessPoolExecutor(
+        min(workers, len(batches)),
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_init_process_worker,
+        initargs=(evaluate, context),
+    )
     ok = False
     try:
         pending = iter(batches)
@@ -219,14 +232,17 @@ def _dask(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
     except ImportError:
         from cubesat_res.errors import ParameterError, param
 
-        raise ParameterError(f"{param('scheduler')}: needs dask.distributed (pip install 'cubesat-res[distributed]')") from None
+        raise ParameterError(
+            f"{param('scheduler')}: needs dask.distributed (pip install 'cubesat-res[distributed]')"
+        ) from None
 
     cluster = None
     if scheduler == "local":
         import logging
 
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        )
         client = Client(cluster)
     else:
         try:
@@ -234,8 +250,10 @@ def _dask(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
         except (OSError, TimeoutError) as exc:
             from cubesat_res.errors import ParameterError, param
 
-            raise ParameterError(f"{param('scheduler')}: cannot connect to the Dask scheduler at {scheduler} "
-                                 f"({' '.join(str(exc).split()) or type(exc).__name__})") from None
+            raise ParameterError(
+                f"{param('scheduler')}: cannot connect to the Dask scheduler at {scheduler} "
+                f"({' '.join(str(exc).split()) or type(exc).__name__})"
+            ) from None
     live: set = set()  # in-flight futures only: a finished batch's result is released once yielded
     try:
         ctx = client.scatter(context, broadcast=True)

@@ -21,7 +21,7 @@ from typing import Any, Callable
 import numpy as np
 
 #: Smallest and largest unit coordinate fed to an inverse CDF (keeps ±∞ out of normal tails).
-_U_MIN = 2.0 ** -53
+_U_MIN = 2.0**-53
 
 
 def unit_points(sampling: str, seed: int, n_dims: int, start: int, stop: int) -> np.ndarray:
@@ -46,8 +46,12 @@ def unit_points(sampling: str, seed: int, n_dims: int, start: int, stop: int) ->
     if n_dims == 0 or n == 0:
         return np.zeros((n, n_dims))
     if sampling == "random":
-        return np.array([np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(i,))))
-                         .random(n_dims) for i in range(start, stop)])
+        return np.array(
+            [
+                np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(i,)))).random(n_dims)
+                for i in range(start, stop)
+            ]
+        )
     if sampling == "sobol":
         import warnings
 
@@ -99,16 +103,24 @@ def _choice(u, p):
 
 #: Distribution kind -> inverse CDF ``(u, params) -> x`` (x in the unit of the dispersed field).
 DISTRIBUTIONS: dict[str, Callable[[Any, Any], np.ndarray]] = {
-    "uniform": _uniform, "normal": _normal, "truncnormal": _truncnormal, "lognormal": _lognormal, "choice": _choice,
+    "uniform": _uniform,
+    "normal": _normal,
+    "truncnormal": _truncnormal,
+    "lognormal": _lognormal,
+    "choice": _choice,
 }
 
 
 def support(dispersion) -> tuple[float, float]:
     """The range of values a distribution can give, in the field's unit (±inf when unbounded)."""
     p = dispersion.params
-    return {"uniform": lambda: (float(p[0]), float(p[1])), "normal": lambda: (-math.inf, math.inf),
-            "truncnormal": lambda: (float(p.lo), float(p.hi)), "lognormal": lambda: (0.0, math.inf),
-            "choice": lambda: (float(min(p)), float(max(p)))}[dispersion.kind]()
+    return {
+        "uniform": lambda: (float(p[0]), float(p[1])),
+        "normal": lambda: (-math.inf, math.inf),
+        "truncnormal": lambda: (float(p.lo), float(p.hi)),
+        "lognormal": lambda: (0.0, math.inf),
+        "choice": lambda: (float(min(p)), float(max(p))),
+    }[dispersion.kind]()
 
 
 def sample_values(dispersions, sampling: str, seed: int, start: int, stop: int) -> list[dict[str, float]]:

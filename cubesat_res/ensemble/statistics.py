@@ -66,7 +66,7 @@ def ranks(x) -> np.ndarray:
         j = i
         while j + 1 < x.size and xs[j + 1] == xs[i]:
             j += 1
-        r[order[i:j + 1]] = 0.5 * (i + j) + 1.0
+        r[order[i : j + 1]] = 0.5 * (i + j) + 1.0
         i = j + 1
     return r
 

@@ -32,11 +32,12 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any
 from importlib import resources
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
 from cubesat_res.models.arrays import Floats
 from cubesat_res.units import rad_to_deg
 
@@ -90,9 +91,7 @@ def _shape_like(values: np.ndarray, altitude_m: np.ndarray) -> Floats:
     return out[()] if out.ndim == 0 else out
 
 
-def _log_interp(
-    altitude_m: np.ndarray, table_altitude_m: np.ndarray, ln_density: np.ndarray
-) -> np.ndarray:
+def _log_interp(altitude_m: np.ndarray, table_altitude_m: np.ndarray, ln_density: np.ndarray) -> np.ndarray:
     """exp of ln(rho) interpolated linearly in altitude (callers check the range first)."""
     return np.exp(np.interp(altitude_m, table_altitude_m, ln_density))
 

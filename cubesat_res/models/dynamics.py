@@ -44,12 +44,18 @@ import math
 import numpy as np
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
+from cubesat_res.models.control_laws.registry import (  # noqa: F401 - the seam's names, re-exported
+    CONTROL_BDOT,
+    CONTROL_LAWS,
+    CONTROL_NONE,
+    CONTROL_PITCH_BANG_BANG,
+    CONTROL_PITCH_TABLE,
+    LAWS_BY_NAME,
+    control_torque_nb,
+)
 from cubesat_res.models.frames import body_to_traj_nb, dcm_from_euler, njit, quat_from_dcm
 from cubesat_res.models.satellite import SatelliteParams
 from cubesat_res.models.torques import aerodynamic_torque_signed_nb, gravity_gradient_torque_nb
-from cubesat_res.models.control_laws.registry import (  # noqa: F401 - the seam's names, re-exported
-    CONTROL_BDOT, CONTROL_LAWS, CONTROL_NONE, CONTROL_PITCH_BANG_BANG, CONTROL_PITCH_TABLE, LAWS_BY_NAME,
-    control_torque_nb)
 
 N_STATE = 9
 IDX_Q = 0
@@ -75,7 +81,6 @@ P_RHO_H0 = P_CONTROL + N_CONTROL  # altitude of the first density node [m]
 P_RHO_DH = P_RHO_H0 + 1  # node spacing [m]
 P_RHO_N = P_RHO_H0 + 2  # number of nodes
 P_RHO_TABLE = P_RHO_H0 + 3  # ln ρ [ln(kg/m^3)] at the nodes follow
-
 
 
 @njit(cache=True)
@@ -209,8 +214,9 @@ def _rhs_core(t, y, p, frozen, sx, sy, sz, dydt):
             sx = math.copysign(1.0, r[0])
             sy = math.copysign(1.0, r[1])
             sz = math.copysign(1.0, r[2])
-        ax, ay, az, s_tilde = aerodynamic_torque_signed_nb(r[0], r[1], r[2], sx, sy, sz, qdyn, p[P_C0S], p[P_KS],
-                                                           p[P_DELTA], p[P_DELTA + 1], p[P_DELTA + 2])
+        ax, ay, az, s_tilde = aerodynamic_torque_signed_nb(
+            r[0], r[1], r[2], sx, sy, sz, qdyn, p[P_C0S], p[P_KS], p[P_DELTA], p[P_DELTA + 1], p[P_DELTA + 2]
+        )
         if aero:
             mx += ax
             my += ay
@@ -224,7 +230,7 @@ def _rhs_core(t, y, p, frozen, sx, sy, sz, dydt):
     else:
         dydt[7] = 0.0
     if p[P_GG_ON] != 0.0:
-        gx, gy, gz = gravity_gradient_torque_nb(r[6], r[7], r[8], p[P_INERTIA:P_INERTIA + 9], omega0_sq)
+        gx, gy, gz = gravity_gradient_torque_nb(r[6], r[7], r[8], p[P_INERTIA : P_INERTIA + 9], omega0_sq)
         mx += gx
         my += gy
         mz += gz
@@ -282,9 +288,18 @@ def orbital_rate_rad_s(altitude_m):
     return np.sqrt(MU_EARTH_M3_S2 / (R_EARTH_M + np.asarray(altitude_m, dtype=float)) ** 3)
 
 
-def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodynamics=True,
-                 gravity_gradient=True, orbital_decay=True, control_law="none", control_params=None,
-                 table_step_m=50.0):
+def build_params(
+    sat: SatelliteParams,
+    density_fn,
+    altitude_range_m,
+    *,
+    aerodynamics=True,
+    gravity_gradient=True,
+    orbital_decay=True,
+    control_law="none",
+    control_params=None,
+    table_step_m=50.0,
+):
     """Assemble the parameter vector of :func:`rhs_nb`.
 
     Parameters
@@ -318,8 +333,10 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
     lo, hi = float(altitude_range_m[0]), float(altitude_range_m[1])
     if not orbital_decay and lo != hi:
-        raise ValueError("with orbital_decay False the density is taken at one altitude: "
-                         "give altitude_range_m = (H, H) with the fixed altitude H")
+        raise ValueError(
+            "with orbital_decay False the density is taken at one altitude: "
+            "give altitude_range_m = (H, H) with the fixed altitude H"
+        )
     if orbital_decay and hi > lo:
         n = int(math.ceil((hi - lo) / table_step_m)) + 1
         nodes = lo + table_step_m * np.arange(n)
@@ -331,9 +348,9 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     if not np.all(np.isfinite(rho)) or np.any(rho <= 0.0):
         raise ValueError("the density model returned a non-positive or non-finite density")
     p = np.zeros(P_RHO_TABLE + nodes.size)
-    p[P_INERTIA:P_INERTIA + 9] = inertia.ravel()
-    p[P_INERTIA_INV:P_INERTIA_INV + 9] = np.linalg.inv(inertia).ravel()
-    p[P_DELTA:P_DELTA + 3] = np.asarray(sat.com_offset_m, dtype=float)
+    p[P_INERTIA : P_INERTIA + 9] = inertia.ravel()
+    p[P_INERTIA_INV : P_INERTIA_INV + 9] = np.linalg.inv(inertia).ravel()
+    p[P_DELTA : P_DELTA + 3] = np.asarray(sat.com_offset_m, dtype=float)
     p[P_C0S] = sat.drag_coefficient * sat.reference_area_m2
     p[P_KS] = sat.side_area_ratio
     p[P_MASS] = sat.mass_kg
@@ -344,13 +361,16 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     p[P_RE] = R_EARTH_M
     p[P_CONTROL_LAW] = law.law_id
     if control_params is not None:
-        cp = np.asarray(tuple(control_params) if isinstance(control_params, tuple) else control_params,
-                        dtype=float).ravel()
+        cp = np.asarray(
+            tuple(control_params) if isinstance(control_params, tuple) else control_params, dtype=float
+        ).ravel()
         n_block = len(law.params._fields)
         if cp.size > n_block:
-            raise ValueError(f"the {control_law!r} law has {n_block} parameters "
-                             f"({', '.join(law.params._fields) or 'none'}), got {cp.size}")
-        p[P_CONTROL:P_CONTROL + cp.size] = cp
+            raise ValueError(
+                f"the {control_law!r} law has {n_block} parameters "
+                f"({', '.join(law.params._fields) or 'none'}), got {cp.size}"
+            )
+        p[P_CONTROL : P_CONTROL + cp.size] = cp
     p[P_RHO_H0] = nodes[0]
     p[P_RHO_DH] = dh
     p[P_RHO_N] = nodes.size
@@ -358,8 +378,7 @@ def build_params(sat: SatelliteParams, density_fn, altitude_range_m, *, aerodyna
     return p
 
 
-def initial_state(psi_rad, alpha_rad, phi_rad, rates_rad_s, altitude_m, *, rates_frame="trajectory",
-                  u0_rad=0.0):
+def initial_state(psi_rad, alpha_rad, phi_rad, rates_rad_s, altitude_m, *, rates_frame="trajectory", u0_rad=0.0):
     """Initial state vector from the Euler angles and the body rates.
 
     Parameters

@@ -35,11 +35,13 @@ from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
 _F = TypeVar("_F", bound=Callable[..., Any])
 
 if TYPE_CHECKING:  # numba ships no annotations: to mypy a compiled function keeps its Python signature
+
     def njit(*, cache: bool = ...) -> Callable[[_F], _F]: ...
 else:
     try:  # numba is a hard dependency; the guard only keeps this module importable without it
         from numba import njit
     except ImportError:  # pragma: no cover
+
         def njit(*args, **kwargs):
             if args and callable(args[0]):
                 return args[0]
@@ -63,9 +65,7 @@ def rot_x(angle_rad: ArrayLike) -> FloatArray:
     a = np.asarray(angle_rad, dtype=np.float64)
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([one, zero, zero], -1),
-                     np.stack([zero, c, s], -1),
-                     np.stack([zero, -s, c], -1)], -2)
+    return np.stack([np.stack([one, zero, zero], -1), np.stack([zero, c, s], -1), np.stack([zero, -s, c], -1)], -2)
 
 
 def rot_y(angle_rad: ArrayLike) -> FloatArray:
@@ -83,9 +83,7 @@ def rot_y(angle_rad: ArrayLike) -> FloatArray:
     a = np.asarray(angle_rad, dtype=np.float64)
     c, s = np.cos(a), np.sin(a)
     one, zero = np.ones_like(a), np.zeros_like(a)
-    return np.stack([np.stack([c, zero, -s], -1),
-                     np.stack([zero, one, zero], -1),
-                     np.stack([s, zero, c], -1)], -2)
+    return np.stack([np.stack([c, zero, -s], -1), np.stack([zero, one, zero], -1), np.stack([s, zero, c], -1)], -2)
 
 
 def dcm_from_euler(psi_rad: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike) -> FloatArray:
@@ -105,8 +103,9 @@ def dcm_from_euler(psi_rad: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike)
     numpy.ndarray, shape (..., 3, 3)
         ``B`` with ``v_body = B @ v_traj``; entries ``b_ij`` exactly as printed in docs/model.md#frames-and-angles.
     """
-    psi, alpha, phi = np.broadcast_arrays(np.asarray(psi_rad, np.float64), np.asarray(alpha_rad, np.float64),
-                                          np.asarray(phi_rad, np.float64))
+    psi, alpha, phi = np.broadcast_arrays(
+        np.asarray(psi_rad, np.float64), np.asarray(alpha_rad, np.float64), np.asarray(phi_rad, np.float64)
+    )
     ca, sa = np.cos(alpha), np.sin(alpha)
     cp, sp = np.cos(psi), np.sin(psi)
     cf, sf = np.cos(phi), np.sin(phi)
@@ -212,20 +211,48 @@ def quat_from_dcm(dcm: ArrayLike) -> FloatArray:
         rr = r[m]
         if i == 0:
             s = 2.0 * np.sqrt(1.0 + tr[m])
-            q[m] = np.stack([0.25 * s, (rr[:, 2, 1] - rr[:, 1, 2]) / s, (rr[:, 0, 2] - rr[:, 2, 0]) / s,
-                             (rr[:, 1, 0] - rr[:, 0, 1]) / s], -1)
+            q[m] = np.stack(
+                [
+                    0.25 * s,
+                    (rr[:, 2, 1] - rr[:, 1, 2]) / s,
+                    (rr[:, 0, 2] - rr[:, 2, 0]) / s,
+                    (rr[:, 1, 0] - rr[:, 0, 1]) / s,
+                ],
+                -1,
+            )
         elif i == 1:
             s = 2.0 * np.sqrt(max_(1.0 + rr[:, 0, 0] - rr[:, 1, 1] - rr[:, 2, 2]))
-            q[m] = np.stack([(rr[:, 2, 1] - rr[:, 1, 2]) / s, 0.25 * s, (rr[:, 0, 1] + rr[:, 1, 0]) / s,
-                             (rr[:, 0, 2] + rr[:, 2, 0]) / s], -1)
+            q[m] = np.stack(
+                [
+                    (rr[:, 2, 1] - rr[:, 1, 2]) / s,
+                    0.25 * s,
+                    (rr[:, 0, 1] + rr[:, 1, 0]) / s,
+                    (rr[:, 0, 2] + rr[:, 2, 0]) / s,
+                ],
+                -1,
+            )
         elif i == 2:
             s = 2.0 * np.sqrt(max_(1.0 + rr[:, 1, 1] - rr[:, 0, 0] - rr[:, 2, 2]))
-            q[m] = np.stack([(rr[:, 0, 2] - rr[:, 2, 0]) / s, (rr[:, 0, 1] + rr[:, 1, 0]) / s, 0.25 * s,
-                             (rr[:, 1, 2] + rr[:, 2, 1]) / s], -1)
+            q[m] = np.stack(
+                [
+                    (rr[:, 0, 2] - rr[:, 2, 0]) / s,
+                    (rr[:, 0, 1] + rr[:, 1, 0]) / s,
+                    0.25 * s,
+                    (rr[:, 1, 2] + rr[:, 2, 1]) / s,
+                ],
+                -1,
+            )
         else:
             s = 2.0 * np.sqrt(max_(1.0 + rr[:, 2, 2] - rr[:, 0, 0] - rr[:, 1, 1]))
-            q[m] = np.stack([(rr[:, 1, 0] - rr[:, 0, 1]) / s, (rr[:, 0, 2] + rr[:, 2, 0]) / s,
-                             (rr[:, 1, 2] + rr[:, 2, 1]) / s, 0.25 * s], -1)
+            q[m] = np.stack(
+                [
+                    (rr[:, 1, 0] - rr[:, 0, 1]) / s,
+                    (rr[:, 0, 2] + rr[:, 2, 0]) / s,
+                    (rr[:, 1, 2] + rr[:, 2, 1]) / s,
+                    0.25 * s,
+                ],
+                -1,
+            )
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     q = np.where(q[:, :1] < 0.0, -q, q)
     return q.reshape(shape + (4,))
@@ -298,7 +325,9 @@ def omega_absolute_from_rel(omega_rel_rad_s: ArrayLike, dcm: ArrayLike, omega0_r
     return np.asarray(omega_rel_rad_s, np.float64) + np.asarray(omega0_rad_s, np.float64)[..., None] * b[..., :, 1]
 
 
-def euler_rates_to_omega_rel(psi_dot: Floats, alpha_dot: Floats, phi_dot: Floats, alpha_rad: Floats, phi_rad: Floats) -> FloatArray:
+def euler_rates_to_omega_rel(
+    psi_dot: Floats, alpha_dot: Floats, phi_dot: Floats, alpha_rad: Floats, phi_rad: Floats
+) -> FloatArray:
     """ω_rel in body axes from the Euler-angle rates (Barinova et al. 2021, eq. (4), corrected in docs/model.md#kinematics).
 
     Parameters
@@ -315,13 +344,15 @@ def euler_rates_to_omega_rel(psi_dot: Floats, alpha_dot: Floats, phi_dot: Floats
     """
     ca, sa = np.cos(alpha_rad), np.sin(alpha_rad)
     cf, sf = np.cos(phi_rad), np.sin(phi_rad)
-    return np.stack([psi_dot * ca + phi_dot,
-                     psi_dot * sa * sf + alpha_dot * cf,
-                     psi_dot * sa * cf - alpha_dot * sf], -1)
+    return np.stack(
+        [psi_dot * ca + phi_dot, psi_dot * sa * sf + alpha_dot * cf, psi_dot * sa * cf - alpha_dot * sf], -1
+    )
 
 
 @njit(cache=True)
-def body_to_traj_nb(qw: float, qx: float, qy: float, qz: float) -> tuple[float, float, float, float, float, float, float, float, float]:
+def body_to_traj_nb(
+    qw: float, qx: float, qy: float, qz: float
+) -> tuple[float, float, float, float, float, float, float, float, float]:
     """Rotation matrix ``R(q)`` body → trajectory (= ``B^T``), scalar numba version.
 
     Parameters

@@ -156,7 +156,9 @@ def igrf_ecef_nb(x: float, y: float, z: float, gh: FloatArray, nmax: int, a: flo
 
 
 @njit(cache=True)
-def igrf_eci_nb(px: float, py: float, pz: float, earth_angle_rad: float, gh: FloatArray, nmax: int, a: float) -> tuple[float, float, float]:
+def igrf_eci_nb(
+    px: float, py: float, pz: float, earth_angle_rad: float, gh: FloatArray, nmax: int, a: float
+) -> tuple[float, float, float]:
     """IGRF field at an ECI position when the Earth has turned by ``earth_angle_rad``, ECI components [T].
 
     Parameters
@@ -173,7 +175,9 @@ def igrf_eci_nb(px: float, py: float, pz: float, earth_angle_rad: float, gh: Flo
     return c * bx - s * by, s * bx + c * by, bz
 
 
-def igrf_ecef_T(position_ecef_m: ArrayLike, gh: FloatArray, nmax: int, reference_radius_m: float=IGRF_REFERENCE_RADIUS_M) -> FloatArray:
+def igrf_ecef_T(
+    position_ecef_m: ArrayLike, gh: FloatArray, nmax: int, reference_radius_m: float = IGRF_REFERENCE_RADIUS_M
+) -> FloatArray:
     """Vectorised :func:`igrf_ecef_nb`: IGRF field at Earth-fixed positions [T].
 
     Parameters

@@ -27,11 +27,11 @@ import math
 
 import numpy as np
 
-from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.constants import DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, EARTH_ROTATION_RAD_S, R_EARTH_M
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 
 
-def orbit_axes_eci(u_rad: ArrayLike, inclination_rad: float, raan_rad: float=0.0) -> FloatArray:
+def orbit_axes_eci(u_rad: ArrayLike, inclination_rad: float, raan_rad: float = 0.0) -> FloatArray:
     """Trajectory-frame axes (X_k = v̂, Y_k = ĥ, Z_k = r̂) in ECI along a circular orbit.
 
     Parameters
@@ -61,7 +61,12 @@ def orbit_axes_eci(u_rad: ArrayLike, inclination_rad: float, raan_rad: float=0.0
     return np.stack([v_hat, h_hat, r_hat], axis=-1)
 
 
-def dipole_axis_eci(t_s: ArrayLike, tilt_rad: float, longitude0_rad: float=DIPOLE_LONGITUDE_RAD, earth_rate_rad_s: float=EARTH_ROTATION_RAD_S) -> FloatArray:
+def dipole_axis_eci(
+    t_s: ArrayLike,
+    tilt_rad: float,
+    longitude0_rad: float = DIPOLE_LONGITUDE_RAD,
+    earth_rate_rad_s: float = EARTH_ROTATION_RAD_S,
+) -> FloatArray:
     """Unit dipole moment d̂ in ECI, turning with the Earth (module docstring; IGRF-13 degree 1).
 
     Parameters
@@ -85,7 +90,9 @@ def dipole_axis_eci(t_s: ArrayLike, tilt_rad: float, longitude0_rad: float=DIPOL
     return np.stack([st * np.cos(lam), st * np.sin(lam), np.full_like(lam, -ct)], axis=-1)
 
 
-def dipole_field_eci_T(position_m: ArrayLike, dipole_axis: ArrayLike, b0_T: float=DIPOLE_B0_T, reference_radius_m: float=R_EARTH_M) -> FloatArray:
+def dipole_field_eci_T(
+    position_m: ArrayLike, dipole_axis: ArrayLike, b0_T: float = DIPOLE_B0_T, reference_radius_m: float = R_EARTH_M
+) -> FloatArray:
     """Centred-dipole field B = B0 (R/r)³ [3 (d̂·r̂) r̂ − d̂] [T], ECI.
 
     Parameters
@@ -107,10 +114,19 @@ def dipole_field_eci_T(position_m: ArrayLike, dipole_axis: ArrayLike, b0_T: floa
     return k * (3.0 * np.sum(d * rh, axis=-1, keepdims=True) * rh - d)
 
 
-def field_trajectory_frame_T(t_s: ArrayLike, radius_m: float, orbital_rate_rad_s: float, inclination_rad: float, u0_rad: float=0.0, raan_rad: float=0.0,
-                             tilt_rad: float=0.0, longitude0_rad: float=DIPOLE_LONGITUDE_RAD,
-                             earth_rate_rad_s: float=EARTH_ROTATION_RAD_S, b0_T: float=DIPOLE_B0_T,
-                             reference_radius_m: float=R_EARTH_M) -> tuple[FloatArray, FloatArray]:
+def field_trajectory_frame_T(
+    t_s: ArrayLike,
+    radius_m: float,
+    orbital_rate_rad_s: float,
+    inclination_rad: float,
+    u0_rad: float = 0.0,
+    raan_rad: float = 0.0,
+    tilt_rad: float = 0.0,
+    longitude0_rad: float = DIPOLE_LONGITUDE_RAD,
+    earth_rate_rad_s: float = EARTH_ROTATION_RAD_S,
+    b0_T: float = DIPOLE_B0_T,
+    reference_radius_m: float = R_EARTH_M,
+) -> tuple[FloatArray, FloatArray]:
     """Dipole field and the rate of its components in the trajectory frame along a circular orbit.
 
     u = u0 + ω0 t. Ḃ_t = E^T Ḃ_eci − Ω_t × B_t with Ω_t = (0, ω0, 0) the frame's rotation, and
@@ -156,7 +172,9 @@ def field_trajectory_frame_T(t_s: ArrayLike, radius_m: float, orbital_rate_rad_s
     return b_t, b_t_dot
 
 
-def field_rate_body_T_s(field_rate_traj_in_body_T_s: ArrayLike, field_body_T: FloatArray, omega_rel_rad_s: FloatArray) -> FloatArray:
+def field_rate_body_T_s(
+    field_rate_traj_in_body_T_s: ArrayLike, field_body_T: FloatArray, omega_rel_rad_s: FloatArray
+) -> FloatArray:
     """Rate of the body-axis field components, Ḃ_b = B_tb Ḃ_t − ω_rel × B_b [T/s].
 
     Parameters
@@ -170,7 +188,14 @@ def field_rate_body_T_s(field_rate_traj_in_body_T_s: ArrayLike, field_body_T: Fl
     """
     return np.asarray(field_rate_traj_in_body_T_s, float) - np.cross(omega_rel_rad_s, field_body_T)
 
-def planar_field_rate_coefficient(u_rad: ArrayLike, radius_m: float, inclination_rad: float, b0_T: float=DIPOLE_B0_T, reference_radius_m: float=R_EARTH_M) -> FloatArray:
+
+def planar_field_rate_coefficient(
+    u_rad: ArrayLike,
+    radius_m: float,
+    inclination_rad: float,
+    b0_T: float = DIPOLE_B0_T,
+    reference_radius_m: float = R_EARTH_M,
+) -> FloatArray:
     """|B_⊥|² = B_x² + B_z² of the aligned dipole in the orbit plane [T^2] (for the planar B-dot model).
 
     For rotation α' about the orbit normal, the ideal law gives the torque about the normal

@@ -25,7 +25,9 @@ import numpy as np
 from cubesat_res.models.arrays import ArrayLike, FloatArray
 
 
-def damped_linear_constants(delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, damping_per_s: float) -> tuple[float, float, float, float]:
+def damped_linear_constants(
+    delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, damping_per_s: float
+) -> tuple[float, float, float, float]:
     """λ, β, C1, C2 of the damped linear solution (Belokonov & Kramlikh 2022, eq. (2.10) and after).
 
     Parameters
@@ -61,7 +63,9 @@ def damped_linear_constants(delta_alpha0_rad: float, delta_rate0_rad_s: float, s
     return lam, beta, c1, c2
 
 
-def damped_linear_solution(t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, damping_per_s: float) -> tuple[FloatArray, FloatArray]:
+def damped_linear_solution(
+    t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, damping_per_s: float
+) -> tuple[FloatArray, FloatArray]:
     """Δα(t), Δα'(t) of Δα'' + k_d Δα' + Δk Δα = 0 (Belokonov & Kramlikh 2022, eq. (2.10)).
 
     Parameters
@@ -89,7 +93,9 @@ def damped_linear_solution(t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0_
     return angle, rate
 
 
-def damped_linear_envelopes(t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, damping_per_s: float) -> tuple[FloatArray, FloatArray]:
+def damped_linear_envelopes(
+    t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, damping_per_s: float
+) -> tuple[FloatArray, FloatArray]:
     """Angle and rate envelopes of the damped linear solution (Belokonov & Kramlikh 2022, eq. (2.11), corrected).
 
     A(t) = e^{−λt} sqrt(C1² + C2²),   A'(t) = sqrt(Δk) A(t)  (see the module docstring for the correction).
@@ -115,8 +121,15 @@ def damped_linear_envelopes(t_s: ArrayLike, delta_alpha0_rad: float, delta_rate0
     return a, math.sqrt(stiffness_per_s2) * a
 
 
-def design_damping_per_s(delta_alpha0_rad: float, delta_rate0_rad_s: float, stiffness_per_s2: float, duration_s: float, angle_target_rad: float,
-                         rate_target_rad_s: float, grid_points: int=400) -> float | None:
+def design_damping_per_s(
+    delta_alpha0_rad: float,
+    delta_rate0_rad_s: float,
+    stiffness_per_s2: float,
+    duration_s: float,
+    angle_target_rad: float,
+    rate_target_rad_s: float,
+    grid_points: int = 400,
+) -> float | None:
     """Smallest k_d whose linear envelopes at T meet both targets (Belokonov & Kramlikh 2022, eqs (2.11)–(2.12)).
 
     Solves max(A(T)/A*, A'(T)/A'*) = 1 for the smallest k_d in [0, 2 sqrt(Δk)) (underdamped range): a grid
@@ -140,6 +153,7 @@ def design_damping_per_s(delta_alpha0_rad: float, delta_rate0_rad_s: float, stif
     float or None
         k_d [1/s]; 0.0 when the undamped motion already meets the targets; None when no underdamped k_d does.
     """
+
     def ratio(kd: float) -> float:
         a, r = damped_linear_envelopes(duration_s, delta_alpha0_rad, delta_rate0_rad_s, stiffness_per_s2, kd)
         return max(float(a) / angle_target_rad, float(r) / rate_target_rad_s)

@@ -17,8 +17,14 @@ import numpy as np
 from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
 
 
-def aerodynamic_coefficient_per_s2(dynamic_pressure_pa: ArrayLike, drag_coefficient: float, reference_area_m2: float, com_offset_x_m: float,
-                                   m_nk_value: float, transverse_inertia_kg_m2: float) -> FloatArray:
+def aerodynamic_coefficient_per_s2(
+    dynamic_pressure_pa: ArrayLike,
+    drag_coefficient: float,
+    reference_area_m2: float,
+    com_offset_x_m: float,
+    m_nk_value: float,
+    transverse_inertia_kg_m2: float,
+) -> FloatArray:
     """k_a = c0 m_nk q S Δx / J_n [1/s^2] (Belokonov & Kramlikh 2022, eq. (1.14); docs/model.md#planar-model).
 
     Parameters
@@ -36,11 +42,19 @@ def aerodynamic_coefficient_per_s2(dynamic_pressure_pa: ArrayLike, drag_coeffici
     transverse_inertia_kg_m2 : float
         J_n [kg m^2].
     """
-    return (drag_coefficient * m_nk_value * np.asarray(dynamic_pressure_pa, dtype=np.float64) * reference_area_m2
-            * com_offset_x_m / transverse_inertia_kg_m2)
+    return (
+        drag_coefficient
+        * m_nk_value
+        * np.asarray(dynamic_pressure_pa, dtype=np.float64)
+        * reference_area_m2
+        * com_offset_x_m
+        / transverse_inertia_kg_m2
+    )
 
 
-def gravity_coefficient_per_s2(orbital_rate_rad_s: ArrayLike, transverse_inertia_kg_m2: float, axial_inertia_kg_m2: float) -> FloatArray:
+def gravity_coefficient_per_s2(
+    orbital_rate_rad_s: ArrayLike, transverse_inertia_kg_m2: float, axial_inertia_kg_m2: float
+) -> FloatArray:
     """|k_g| = 3 ω0² (J_n − J_x) / J_n [1/s^2] (Belokonov & Kramlikh 2022, eq. (1.15); docs/model.md#planar-model).
 
     Parameters
@@ -82,7 +96,15 @@ def restoring_slope(alpha_rad: ArrayLike, k_a_per_s2: Floats, k_g_per_s2: Floats
     return -k_a_per_s2 * np.cos(a) + k_g_per_s2 * np.cos(2.0 * a)
 
 
-def planar_rhs(t: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: float, damping_per_s: float=0.0, torque_Nm: float=0.0, transverse_inertia_kg_m2: float=1.0) -> FloatArray:
+def planar_rhs(
+    t: float,
+    y: FloatArray,
+    k_a_per_s2: float,
+    k_g_per_s2: float,
+    damping_per_s: float = 0.0,
+    torque_Nm: float = 0.0,
+    transverse_inertia_kg_m2: float = 1.0,
+) -> FloatArray:
     """Right-hand side of the planar model, y = (α, α') (docs/model.md#planar-model; Belokonov & Kramlikh 2022, eq. (2.8)).
 
     α'' = −k_a sin α + |k_g| sin α cos α − k_d α' + u / J_n
@@ -108,7 +130,11 @@ def planar_rhs(t: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: float, da
         (α', α'').
     """
     alpha, rate = y[0], y[1]
-    acc = restoring_acceleration(alpha, k_a_per_s2, k_g_per_s2) - damping_per_s * rate + torque_Nm / transverse_inertia_kg_m2
+    acc = (
+        restoring_acceleration(alpha, k_a_per_s2, k_g_per_s2)
+        - damping_per_s * rate
+        + torque_Nm / transverse_inertia_kg_m2
+    )
     return np.array([rate, acc])
 
 

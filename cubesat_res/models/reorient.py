@@ -26,7 +26,9 @@ from cubesat_res.models.planar import restoring_acceleration, restoring_slope
 # ------------------------------------------------------------------------------------------
 # Inverse dynamics (T 3.10–3.16)
 # ------------------------------------------------------------------------------------------
-def cubic_coefficients(alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, duration_s: float) -> FloatArray:
+def cubic_coefficients(
+    alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, duration_s: float
+) -> FloatArray:
     """Coefficients (c1, c2, c3, c4) of α̃(t) = c1 + c2 t + c3 t² + c4 t³ (Belokonov & Kramlikh 2022, eqs (3.13)–(3.15)).
 
     The cubic meets the four boundary conditions (T 3.12) α̃(0) = α⁰, α̃'(0) = α'⁰, α̃(T) = α^T,
@@ -82,7 +84,9 @@ def cubic_state(time_s: Floats, coefficients: FloatArray) -> tuple[FloatArray, F
     return alpha, rate, acc, jerk
 
 
-def inverse_dynamics_torque(time_s: Floats, coefficients: FloatArray, k_a_per_s2: Floats, k_g_per_s2: Floats, transverse_inertia_kg_m2: Floats) -> FloatArray:
+def inverse_dynamics_torque(
+    time_s: Floats, coefficients: FloatArray, k_a_per_s2: Floats, k_g_per_s2: Floats, transverse_inertia_kg_m2: Floats
+) -> FloatArray:
     """u(t) = J_n (α̃'' − f(α̃)) [N m] (Belokonov & Kramlikh 2022, eq. (3.16), signs of docs/model.md#planar-model).
 
     Parameters
@@ -108,7 +112,9 @@ def inverse_dynamics_torque(time_s: Floats, coefficients: FloatArray, k_a_per_s2
 # ------------------------------------------------------------------------------------------
 # Time-optimal, double integrator (T 3.17–3.28)
 # ------------------------------------------------------------------------------------------
-def switching_function(alpha_error_rad: Floats, rate_rad_s: Floats, rate_target_rad_s: Floats, control_accel_rad_s2: Floats) -> FloatArray:
+def switching_function(
+    alpha_error_rad: Floats, rate_rad_s: Floats, rate_target_rad_s: Floats, control_accel_rad_s2: Floats
+) -> FloatArray:
     """Switching function s of the time-optimal double integrator [rad] (Belokonov & Kramlikh 2022, eq. (3.28)).
 
     s = α1 + |α2 − α'^T| (α2 + α'^T) / (2 a),  α1 = α − α^T,  α2 = α',  a = u_max / J_n.
@@ -130,11 +136,14 @@ def switching_function(alpha_error_rad: Floats, rate_rad_s: Floats, rate_target_
         a = u_max / J_n > 0 [rad/s²].
     """
     v = np.asarray(rate_rad_s, dtype=np.float64)
-    return (np.asarray(alpha_error_rad, dtype=np.float64)
-            + np.abs(v - rate_target_rad_s) * (v + rate_target_rad_s) / (2.0 * control_accel_rad_s2))
+    return np.asarray(alpha_error_rad, dtype=np.float64) + np.abs(v - rate_target_rad_s) * (v + rate_target_rad_s) / (
+        2.0 * control_accel_rad_s2
+    )
 
 
-def switching_function_rate_derivative(rate_rad_s: Floats, rate_target_rad_s: Floats, control_accel_rad_s2: Floats) -> FloatArray:
+def switching_function_rate_derivative(
+    rate_rad_s: Floats, rate_target_rad_s: Floats, control_accel_rad_s2: Floats
+) -> FloatArray:
     """∂s/∂α2 = sign(α2 − α'^T) α2 / a [s] of :func:`switching_function` (∂s/∂α1 = 1).
 
     Parameters
@@ -150,7 +159,13 @@ def switching_function_rate_derivative(rate_rad_s: Floats, rate_target_rad_s: Fl
     return np.sign(v - rate_target_rad_s) * v / control_accel_rad_s2
 
 
-def bang_bang_torque(alpha_error_rad: Floats, rate_rad_s: Floats, rate_target_rad_s: Floats, max_torque_Nm: Floats, transverse_inertia_kg_m2: Floats) -> FloatArray:
+def bang_bang_torque(
+    alpha_error_rad: Floats,
+    rate_rad_s: Floats,
+    rate_target_rad_s: Floats,
+    max_torque_Nm: Floats,
+    transverse_inertia_kg_m2: Floats,
+) -> FloatArray:
     """Time-optimal feedback u = −u_max sign(s) [N m] (Belokonov & Kramlikh 2022, eqs (3.26)–(3.28); docs/model.md#planar-model).
 
     On the switching curve (s = 0) the torque of the last arc is returned, −u_max sign(α2 − α'^T),
@@ -205,8 +220,14 @@ class TimeOptimalProgram:
     control_accel_rad_s2: float
 
 
-def time_optimal_program(alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, max_torque_Nm: float,
-                         transverse_inertia_kg_m2: float) -> TimeOptimalProgram:
+def time_optimal_program(
+    alpha0_rad: float,
+    rate0_rad_s: float,
+    alpha_target_rad: float,
+    rate_target_rad_s: float,
+    max_torque_Nm: float,
+    transverse_inertia_kg_m2: float,
+) -> TimeOptimalProgram:
     """Analytic switching time and minimum duration of the double integrator α'' = u/J_n, |u| ≤ u_max.
 
     Belokonov & Kramlikh 2022, eqs (3.17)–(3.28): the optimal control is bang-bang with at most one
@@ -263,15 +284,25 @@ def time_optimal_state(time_s: Floats, program: TimeOptimalProgram) -> tuple[Flo
     a, s, ts = program.control_accel_rad_s2, program.first_sign, program.switch_time_s
     first = t < ts
     t2 = t - ts
-    alpha = np.where(first, program.alpha0_rad + program.rate0_rad_s * t + 0.5 * s * a * t * t,
-                     program.switch_alpha_rad + program.switch_rate_rad_s * t2 - 0.5 * s * a * t2 * t2)
+    alpha = np.where(
+        first,
+        program.alpha0_rad + program.rate0_rad_s * t + 0.5 * s * a * t * t,
+        program.switch_alpha_rad + program.switch_rate_rad_s * t2 - 0.5 * s * a * t2 * t2,
+    )
     rate = np.where(first, program.rate0_rad_s + s * a * t, program.switch_rate_rad_s - s * a * t2)
     sign = np.where(first, float(s), float(-s))
     return alpha, rate, sign
 
 
-def sliding_torque(alpha_rad: Floats, rate_rad_s: Floats, branch_sign: Floats, k_a_per_s2: Floats, k_g_per_s2: Floats, max_torque_Nm: Floats,
-                   transverse_inertia_kg_m2: Floats) -> FloatArray:
+def sliding_torque(
+    alpha_rad: Floats,
+    rate_rad_s: Floats,
+    branch_sign: Floats,
+    k_a_per_s2: Floats,
+    k_g_per_s2: Floats,
+    max_torque_Nm: Floats,
+    transverse_inertia_kg_m2: Floats,
+) -> FloatArray:
     """Equivalent (Filippov) torque that keeps ds/dt = 0 on the switching curve [N m].
 
     From ds/dt = α2 + (∂s/∂α2)(f(α) + u/J_n) = 0 with ∂s/∂α2 = b α2 / a, b = sign(α2 − α'^T):
@@ -296,13 +327,16 @@ def sliding_torque(alpha_rad: Floats, rate_rad_s: Floats, branch_sign: Floats, k
     """
     del rate_rad_s  # the equivalent control does not depend on α' beyond its branch
     return -branch_sign * max_torque_Nm - transverse_inertia_kg_m2 * restoring_acceleration(
-        alpha_rad, k_a_per_s2, k_g_per_s2)
+        alpha_rad, k_a_per_s2, k_g_per_s2
+    )
 
 
 # ------------------------------------------------------------------------------------------
 # Minimum energy, Pontryagin (T 3.29–3.35)
 # ------------------------------------------------------------------------------------------
-def min_energy_rhs(time_s: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: float, transverse_inertia_kg_m2: float) -> FloatArray:
+def min_energy_rhs(
+    time_s: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: float, transverse_inertia_kg_m2: float
+) -> FloatArray:
     """Canonical system of the minimum-energy problem (Belokonov & Kramlikh 2022, eqs (3.31)–(3.35)).
 
     With H = ψ1 α2 + ψ2 (f(α1) + u/J_n) − u²/2, the maximum over u is at u = ψ2 / J_n (T 3.33), and
@@ -326,13 +360,19 @@ def min_energy_rhs(time_s: float, y: FloatArray, k_a_per_s2: float, k_g_per_s2: 
     del time_s
     alpha, rate, psi1, psi2 = y[0], y[1], y[2], y[3]
     jn = transverse_inertia_kg_m2
-    return np.array([rate,
-                     restoring_acceleration(alpha, k_a_per_s2, k_g_per_s2) + psi2 / jn**2,
-                     -psi2 * restoring_slope(alpha, k_a_per_s2, k_g_per_s2),
-                     -psi1])
+    return np.array(
+        [
+            rate,
+            restoring_acceleration(alpha, k_a_per_s2, k_g_per_s2) + psi2 / jn**2,
+            -psi2 * restoring_slope(alpha, k_a_per_s2, k_g_per_s2),
+            -psi1,
+        ]
+    )
 
 
-def min_energy_rhs_scaled(tau: float, z: FloatArray, duration_s: float, k_a_per_s2: float, k_g_per_s2: float) -> FloatArray:
+def min_energy_rhs_scaled(
+    tau: float, z: FloatArray, duration_s: float, k_a_per_s2: float, k_g_per_s2: float
+) -> FloatArray:
     """The canonical system (T 3.35) in dimensionless time τ = t/T, as solved numerically.
 
     Variables z = (α, T α', T² w, T³ μ) with w = u/J_n = ψ2/J_n² [rad/s²] and μ = ψ1/J_n² [rad/s³];
@@ -353,13 +393,25 @@ def min_energy_rhs_scaled(tau: float, z: FloatArray, duration_s: float, k_a_per_
     """
     del tau
     t2 = float(duration_s) ** 2
-    return np.array([z[1],
-                     t2 * restoring_acceleration(z[0], k_a_per_s2, k_g_per_s2) + z[2],
-                     -z[3],
-                     -t2 * restoring_slope(z[0], k_a_per_s2, k_g_per_s2) * z[2]])
+    return np.array(
+        [
+            z[1],
+            t2 * restoring_acceleration(z[0], k_a_per_s2, k_g_per_s2) + z[2],
+            -z[3],
+            -t2 * restoring_slope(z[0], k_a_per_s2, k_g_per_s2) * z[2],
+        ]
+    )
 
 
-def min_energy_bc(z_start: FloatArray, z_end: FloatArray, alpha0_rad: float, rate0_rad_s: float, alpha_target_rad: float, rate_target_rad_s: float, duration_s: float) -> FloatArray:
+def min_energy_bc(
+    z_start: FloatArray,
+    z_end: FloatArray,
+    alpha0_rad: float,
+    rate0_rad_s: float,
+    alpha_target_rad: float,
+    rate_target_rad_s: float,
+    duration_s: float,
+) -> FloatArray:
     """Residuals of the boundary conditions (Belokonov & Kramlikh 2022, eq. (3.30)) for the scaled state.
 
     Parameters
@@ -379,11 +431,19 @@ def min_energy_bc(z_start: FloatArray, z_end: FloatArray, alpha0_rad: float, rat
         Residuals [rad] (rates multiplied by T).
     """
     T = float(duration_s)
-    return np.array([z_start[0] - alpha0_rad, z_start[1] - T * rate0_rad_s,
-                     z_end[0] - alpha_target_rad, z_end[1] - T * rate_target_rad_s])
+    return np.array(
+        [
+            z_start[0] - alpha0_rad,
+            z_start[1] - T * rate0_rad_s,
+            z_end[0] - alpha_target_rad,
+            z_end[1] - T * rate_target_rad_s,
+        ]
+    )
 
 
-def inverse_dynamics_costates(time_s: Floats, coefficients: FloatArray, k_a_per_s2: Floats, k_g_per_s2: Floats) -> tuple[FloatArray, FloatArray]:
+def inverse_dynamics_costates(
+    time_s: Floats, coefficients: FloatArray, k_a_per_s2: Floats, k_g_per_s2: Floats
+) -> tuple[FloatArray, FloatArray]:
     """w = u/J_n and μ = −w' along the cubic, the inverse-dynamics guess for the costates (T 3.16, 3.33).
 
     w = α̃'' − f(α̃) [rad/s²]; μ = −(α̃''' − f'(α̃) α̃') [rad/s³], so that ψ2 = J_n² w and ψ1 = J_n² μ

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
-from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.satellite import SatelliteParams
 
 #: Causes of a resonance (Barinova et al. 2021, table of resonant ratios).
@@ -248,7 +248,9 @@ def omega_a_rad_s(altitude_m: ArrayLike, density_kg_m3: ArrayLike, sat: Satellit
         return np.where(arg > 0, np.sqrt(np.where(arg > 0, arg, 0.0)), np.nan)
 
 
-def rg_from_rates(omega_rel_rad_s: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike, ix_bar: float) -> tuple[FloatArray, FloatArray]:
+def rg_from_rates(
+    omega_rel_rad_s: ArrayLike, alpha_rad: ArrayLike, phi_rad: ArrayLike, ix_bar: float
+) -> tuple[FloatArray, FloatArray]:
     """R and G of Barinova et al. 2021, eq. (6) [rad/s].
 
     Parameters
@@ -276,7 +278,7 @@ def rg_from_rates(omega_rel_rad_s: ArrayLike, alpha_rad: ArrayLike, phi_rad: Arr
 
 
 def precession_type(r: ArrayLike, g: ArrayLike) -> npt.NDArray[np.str_]:
-    """"direct" where G > R, else "reverse" (Barinova et al. 2021, after eq. (6)); vectorised."""
+    """ "direct" where G > R, else "reverse" (Barinova et al. 2021, after eq. (6)); vectorised."""
     return np.where(np.asarray(g) > np.asarray(r), "direct", "reverse")
 
 

@@ -32,8 +32,9 @@ def projected_area_ratio(flow_dir_body, side_area_ratio):
     return e[..., 0] + side_area_ratio * (e[..., 1] + e[..., 2])
 
 
-def aerodynamic_torque_Nm(flow_dir_body, dynamic_pressure_pa, drag_coefficient, reference_area_m2,
-                          side_area_ratio, com_offset_m):
+def aerodynamic_torque_Nm(
+    flow_dir_body, dynamic_pressure_pa, drag_coefficient, reference_area_m2, side_area_ratio, com_offset_m
+):
     """Aerodynamic torque about the centre of mass, ``M_a = c0 q S S̃ (Δ × e_v)`` (Barinova et al. 2021, eq. (2)).
 
     Free-molecular flow with fully inelastic impact: the drag ``−c0 q S S̃ e_v`` acts at the
@@ -111,14 +112,24 @@ def aerodynamic_torque_nb(evx, evy, evz, dynamic_pressure_pa, c0_s_m2, side_area
     tuple
         (M_x, M_y, M_z) [N m], S̃ [-].
     """
-    return aerodynamic_torque_signed_nb(evx, evy, evz, math.copysign(1.0, evx), math.copysign(1.0, evy),
-                                        math.copysign(1.0, evz), dynamic_pressure_pa, c0_s_m2, side_area_ratio,
-                                        dx, dy, dz)
+    return aerodynamic_torque_signed_nb(
+        evx,
+        evy,
+        evz,
+        math.copysign(1.0, evx),
+        math.copysign(1.0, evy),
+        math.copysign(1.0, evz),
+        dynamic_pressure_pa,
+        c0_s_m2,
+        side_area_ratio,
+        dx,
+        dy,
+        dz,
+    )
 
 
 @njit(cache=True)
-def aerodynamic_torque_signed_nb(evx, evy, evz, sx, sy, sz, dynamic_pressure_pa, c0_s_m2, side_area_ratio,
-                                 dx, dy, dz):
+def aerodynamic_torque_signed_nb(evx, evy, evz, sx, sy, sz, dynamic_pressure_pa, c0_s_m2, side_area_ratio, dx, dy, dz):
     """:func:`aerodynamic_torque_nb` with the signs of the ``e_v`` components given (Barinova et al. 2021, eq. (2)).
 
     ``S̃ = sx b11 + k_s (sy b21 + sz b31)``: with ``s = sign(e_v)`` this is eq. (2) exactly (``|x| = sign(x) x``);

@@ -129,8 +129,33 @@ def _stage(t, y, p, signs, locate, out):
 
 
 @njit(cache=True)
-def _dop853_chunk(state, y, f, t_stop, t_end, p, rtol, atol, max_step, t_grid0, dt_out, out_y, floor_alt,
-                  A, B, C, E3, E5, D, K, F, counters, step_log, signs, locate):
+def _dop853_chunk(
+    state,
+    y,
+    f,
+    t_stop,
+    t_end,
+    p,
+    rtol,
+    atol,
+    max_step,
+    t_grid0,
+    dt_out,
+    out_y,
+    floor_alt,
+    A,
+    B,
+    C,
+    E3,
+    E5,
+    D,
+    K,
+    F,
+    counters,
+    step_log,
+    signs,
+    locate,
+):
     """Advance DOP853 until ``t ≥ t_stop`` (or the end, the floor, a failure); all results in place.
 
     ``state = [t, h_abs, t_event]``; ``y``, ``f`` the current state and derivative; ``counters``

@@ -33,11 +33,22 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from cubesat_res.numerics.dop853_loop import (C_KINKS, C_KOUT, C_NFEV, C_REJECTED, C_STATUS, C_STEPS, _DONE, _FLOOR,
-                                              _NONFINITE, _RUNNING, _TOO_SMALL, _dop853_chunk)
 from cubesat_res import defaults
 from cubesat_res.errors import IntegrationError, Interrupted
 from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs, switching_nb
+from cubesat_res.numerics.dop853_loop import (
+    _FLOOR,
+    _NONFINITE,
+    _RUNNING,
+    _TOO_SMALL,
+    C_KINKS,
+    C_KOUT,
+    C_NFEV,
+    C_REJECTED,
+    C_STATUS,
+    C_STEPS,
+    _dop853_chunk,
+)
 
 #: Stop reasons of :class:`IntegrationResult`.
 STOP_COMPLETED = "completed"
@@ -50,7 +61,6 @@ STOP_INTERRUPTED = "interrupted"
 #: accuracy either state needs (the relative term rtol·H ≈ 3e-4 m dominates for H anyway).
 ATOL_ALTITUDE_M = 1e-6
 ATOL_ARG_LATITUDE_RAD = 1e-9
-
 
 
 @dataclass(frozen=True)
@@ -94,11 +104,15 @@ def _tableau():
     from cubesat_res.numerics import dop853_coefficients as c
 
     n = c.N_STAGES
-    return (np.ascontiguousarray(c.A, dtype=float), np.ascontiguousarray(c.B, dtype=float),
-            np.ascontiguousarray(c.C, dtype=float), np.ascontiguousarray(c.E3, dtype=float),
-            np.ascontiguousarray(c.E5, dtype=float), np.ascontiguousarray(c.D, dtype=float), n)
-
-
+    return (
+        np.ascontiguousarray(c.A, dtype=float),
+        np.ascontiguousarray(c.B, dtype=float),
+        np.ascontiguousarray(c.C, dtype=float),
+        np.ascontiguousarray(c.E3, dtype=float),
+        np.ascontiguousarray(c.E5, dtype=float),
+        np.ascontiguousarray(c.D, dtype=float),
+        n,
+    )
 
 
 def _rms(x):
@@ -149,13 +163,24 @@ def _check_args(t0, t_end, output_step_s, rtol, atol):
         raise IntegrationError("rtol and atol must be > 0")
 
 
-def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=defaults.ATOL,
-                       output_step_s=defaults.OUTPUT_STEP_S, floor_altitude_m=-np.inf, max_step_s=np.inf,
-                       chunk_s=defaults.CHUNK_S,
-                       progress: Optional[Callable[[float], None]] = None, record_steps=False,
-                       first_step_s: Optional[float] = None,
-                       on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None,
-                       locate_kinks: bool = True):
+def integrate_dopri853(
+    p,
+    y0,
+    t0_s,
+    t_end_s,
+    *,
+    rtol=defaults.RTOL,
+    atol=defaults.ATOL,
+    output_step_s=defaults.OUTPUT_STEP_S,
+    floor_altitude_m=-np.inf,
+    max_step_s=np.inf,
+    chunk_s=defaults.CHUNK_S,
+    progress: Optional[Callable[[float], None]] = None,
+    record_steps=False,
+    first_step_s: Optional[float] = None,
+    on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None,
+    locate_kinks: bool = True,
+):
     """Integrate :func:`rhs_nb` with the compiled DOP853 loop.
 
     Parameters
@@ -252,9 +277,33 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=default
                 t_stop = min(t_stop + chunk_s, t_end_s)
             if on_output is not None and out_y.shape[0] < state[1] / output_step_s + 8:
                 out_y = np.empty((int(state[1] / output_step_s) + 64, N_STATE))  # a step longer than a chunk
-            _dop853_chunk(state, y, f, t_stop, float(t_end_s), p, float(rtol), atol_v, float(max_step_s),
-                          float(t0_s) + output_step_s * k_base, float(output_step_s), out_y, float(floor_altitude_m),
-                          A, B, C, E3, E5, D, K, F, counters, step_log, signs, bool(locate_kinks))
+            _dop853_chunk(
+                state,
+                y,
+                f,
+                t_stop,
+                float(t_end_s),
+                p,
+                float(rtol),
+                atol_v,
+                float(max_step_s),
+                float(t0_s) + output_step_s * k_base,
+                float(output_step_s),
+                out_y,
+                float(floor_altitude_m),
+                A,
+                B,
+                C,
+                E3,
+                E5,
+                D,
+                K,
+                F,
+                counters,
+                step_log,
+                signs,
+                bool(locate_kinks),
+            )
             if record_steps and counters[C_STEPS] >= step_log.size:  # full: the loop returned early
                 step_log = np.concatenate([step_log, np.empty(step_log.size)])
             drain()
@@ -275,11 +324,21 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=default
         if t_last > emitted_s:  # the event or interruption sample
             on_output(np.array([t_last]), y[None, :].copy())
         steps = int(counters[C_STEPS])
-        return _finished(IntegrationResult(
-            t_s=np.array([t_last]), y=y[None, :].copy(), n_steps=steps, n_rejected=int(counters[C_REJECTED]),
-            n_rhs=int(counters[C_NFEV]), stop_reason=STOP_FLOOR if status == _FLOOR else stop,
-            t_end_s=float(state[0]), wall_s=wall, n_kinks=int(counters[C_KINKS]),
-            step_times_s=step_log[:steps].copy() if record_steps else None), interrupt)
+        return _finished(
+            IntegrationResult(
+                t_s=np.array([t_last]),
+                y=y[None, :].copy(),
+                n_steps=steps,
+                n_rejected=int(counters[C_REJECTED]),
+                n_rhs=int(counters[C_NFEV]),
+                stop_reason=STOP_FLOOR if status == _FLOOR else stop,
+                t_end_s=float(state[0]),
+                wall_s=wall,
+                n_kinks=int(counters[C_KINKS]),
+                step_times_s=step_log[:steps].copy() if record_steps else None,
+            ),
+            interrupt,
+        )
     k = int(counters[C_KOUT])
     t_out = t0_s + output_step_s * np.arange(k)
     y_out = out_y[:k]
@@ -295,10 +354,21 @@ def integrate_dopri853(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=default
     else:
         y_out = y_out.copy()
     steps = int(counters[C_STEPS])
-    return _finished(IntegrationResult(
-        t_s=t_out, y=y_out, n_steps=steps, n_rejected=int(counters[C_REJECTED]), n_rhs=int(counters[C_NFEV]),
-        stop_reason=stop, t_end_s=float(state[0]), wall_s=wall, n_kinks=int(counters[C_KINKS]),
-        step_times_s=step_log[:steps].copy() if record_steps else None), interrupt)
+    return _finished(
+        IntegrationResult(
+            t_s=t_out,
+            y=y_out,
+            n_steps=steps,
+            n_rejected=int(counters[C_REJECTED]),
+            n_rhs=int(counters[C_NFEV]),
+            stop_reason=stop,
+            t_end_s=float(state[0]),
+            wall_s=wall,
+            n_kinks=int(counters[C_KINKS]),
+            step_times_s=step_log[:steps].copy() if record_steps else None,
+        ),
+        interrupt,
+    )
 
 
 def _finished(result: IntegrationResult, interrupt: Optional[BaseException]) -> IntegrationResult:
@@ -308,12 +378,23 @@ def _finished(result: IntegrationResult, interrupt: Optional[BaseException]) -> 
     return result
 
 
-def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=defaults.ATOL,
-                    output_step_s=defaults.OUTPUT_STEP_S, floor_altitude_m=-np.inf, max_step_s=np.inf,
-                    chunk_s=defaults.CHUNK_S,
-                    progress: Optional[Callable[[float], None]] = None, record_steps=False,
-                    first_step_s: Optional[float] = None,
-                    on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None):
+def integrate_scipy(
+    p,
+    y0,
+    t0_s,
+    t_end_s,
+    *,
+    rtol=defaults.RTOL,
+    atol=defaults.ATOL,
+    output_step_s=defaults.OUTPUT_STEP_S,
+    floor_altitude_m=-np.inf,
+    max_step_s=np.inf,
+    chunk_s=defaults.CHUNK_S,
+    progress: Optional[Callable[[float], None]] = None,
+    record_steps=False,
+    first_step_s: Optional[float] = None,
+    on_output: Optional[Callable[[np.ndarray, np.ndarray], None]] = None,
+):
     """Integrate the same right-hand side with scipy's ``DOP853`` (``solve_ivp``'s solver), stepped from Python.
 
     Same parameters and result as :func:`integrate_dopri853`. Slow (a Python call per stage);
@@ -327,8 +408,16 @@ def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=defaults.A
     y0 = np.array(y0, dtype=float)
     if not np.all(np.isfinite(y0)):
         raise IntegrationError(f"non-finite initial state at t = {t0_s:.6g} s")
-    solver = DOP853(lambda t, yy: rhs(t, yy, p), float(t0_s), y0, float(t_end_s), rtol=rtol, atol=atol_vector(atol),
-                    max_step=max_step_s, first_step=first_step_s)
+    solver = DOP853(
+        lambda t, yy: rhs(t, yy, p),
+        float(t0_s),
+        y0,
+        float(t_end_s),
+        rtol=rtol,
+        atol=atol_vector(atol),
+        max_step=max_step_s,
+        first_step=first_step_s,
+    )
     n_out = _grid_size(t0_s, t_end_s, output_step_s)
     out_y = np.empty((n_out, N_STATE))
     k = 0
@@ -393,9 +482,20 @@ def integrate_scipy(p, y0, t0_s, t_end_s, *, rtol=defaults.RTOL, atol=defaults.A
         if t_out.size:
             on_output(t_out, y_out)
         t_out, y_out = t_out[-1:], y_out[-1:]
-    return _finished(IntegrationResult(t_s=t_out, y=y_out, n_steps=n_steps, n_rejected=-1, n_rhs=int(solver.nfev),
-                                       stop_reason=stop, t_end_s=t_reached, wall_s=wall,
-                                       step_times_s=np.array(steps) if record_steps else None), interrupt)
+    return _finished(
+        IntegrationResult(
+            t_s=t_out,
+            y=y_out,
+            n_steps=n_steps,
+            n_rejected=-1,
+            n_rhs=int(solver.nfev),
+            stop_reason=stop,
+            t_end_s=t_reached,
+            wall_s=wall,
+            step_times_s=np.array(steps) if record_steps else None,
+        ),
+        interrupt,
+    )
 
 
 #: Integrators by name (scenario ``simulation.integrator``, CLI ``--integrator``).

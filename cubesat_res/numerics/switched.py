@@ -188,9 +188,20 @@ class SwitchedRun:
     stop_reason: str
 
 
-def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm: float, alpha0_rad: float,
-                       rate0_rad_s: float, end_time_s: float, *, sampling, target: Target | None = None,
-                       rtol: float = defaults.CONTROL_RTOL, atol: float = defaults.CONTROL_ATOL, max_switches: int = 100000) -> SwitchedRun:
+def integrate_switched(
+    plant: Plant,
+    switching: SwitchingFunction,
+    max_torque_Nm: float,
+    alpha0_rad: float,
+    rate0_rad_s: float,
+    end_time_s: float,
+    *,
+    sampling,
+    target: Target | None = None,
+    rtol: float = defaults.CONTROL_RTOL,
+    atol: float = defaults.CONTROL_ATOL,
+    max_switches: int = 100000,
+) -> SwitchedRun:
     """Integrate α'' = f(α) + u/J_n, u = −M sign(s), in arcs and Filippov sliding segments (module docstring).
 
     Parameters
@@ -277,8 +288,10 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
         y_start = (float(y[0]), float(y[1]))
         target_events = []
         if target is not None:
+
             def ev_target(tt, yy):
                 return target.event(yy[0], yy[1])
+
             target_events = [ev_target]
         if kind == ARC:
             u = sign * M
@@ -296,8 +309,16 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
 
             ev_cross.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
             ev_cross.direction = 1.0 if sign == 1 else -1.0  # type: ignore[attr-defined]
-            sol = solve_ivp(rhs, (t, end_time_s), y, method="DOP853", rtol=rtol, atol=atol,
-                            events=[ev_cross] + target_events, dense_output=True)
+            sol = solve_ivp(
+                rhs,
+                (t, end_time_s),
+                y,
+                method="DOP853",
+                rtol=rtol,
+                atol=atol,
+                events=[ev_cross] + target_events,
+                dense_output=True,
+            )
             if sol.status < 0:
                 raise IntegrationError(f"switched-control arc failed at t = {t:.6g} s: {sol.message}")
             end_t, end_y, hit = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float), sol.status == 1
@@ -324,22 +345,31 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
             piece = sw.branch(y[0], y[1])  # fixed: the acceleration of the piece, not re-decided at its end
 
             def rhs_line(tt, yy):
-                return [yy[1], sw.sliding_acceleration(yy[0], yy[1], piece)]
+                return [yy[1], sw.sliding_acceleration(yy[0], yy[1], piece)]  # noqa: B023 - used in this iteration
 
             def ev_exit(tt, yy):
-                return M * (1.0 + TANGENCY_RTOL) - abs(u_eq(yy[0], yy[1], piece))
+                return M * (1.0 + TANGENCY_RTOL) - abs(u_eq(yy[0], yy[1], piece))  # noqa: B023 - used in this iteration
 
             ev_exit.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
             ev_exit.direction = -1.0  # type: ignore[attr-defined]
             events = [ev_exit]
             if sw.branch_event is not None:
+
                 def ev_branch(tt, yy):
                     return sw.branch_event(yy[0], yy[1])
 
                 ev_branch.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
                 events.append(ev_branch)
-            sol = solve_ivp(rhs_line, (t, end_time_s), y, method="DOP853", rtol=rtol, atol=atol,
-                            events=events + target_events, dense_output=True)
+            sol = solve_ivp(
+                rhs_line,
+                (t, end_time_s),
+                y,
+                method="DOP853",
+                rtol=rtol,
+                atol=atol,
+                events=events + target_events,
+                dense_output=True,
+            )
             if sol.status < 0:
                 raise IntegrationError(f"switched-control sliding segment failed at t = {t:.6g} s: {sol.message}")
             end_t, end_y = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
@@ -348,7 +378,7 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
                 (end_t, end_y), reached = found, True
 
             def torque_line(yy):
-                return np.clip([u_eq(yy[0, i], yy[1, i], piece) for i in range(yy.shape[1])], -M, M)
+                return np.clip([u_eq(yy[0, i], yy[1, i], piece) for i in range(yy.shape[1])], -M, M)  # noqa: B023
 
             record(Segment(t, end_t, kind, sign, y_start, sol.sol), torque_line)
             if kind == SLIDING:
@@ -375,6 +405,20 @@ def integrate_switched(plant: Plant, switching: SwitchingFunction, max_torque_Nm
     else:
         t_arr, y_arr = np.array([t]), y[:, None]
         u_arr, sl_arr = np.array([0.0]), np.array([False])
-    return SwitchedRun(t_arr, y_arr[0], y_arr[1], u_arr, sl_arr.astype(bool), np.asarray(sw_t), np.asarray(sw_a),
-                       np.asarray(sw_r), slide_iv, exits, tuple(segments), float(t), (float(y[0]), float(y[1])),
-                       bool(reached), stop)
+    return SwitchedRun(
+        t_arr,
+        y_arr[0],
+        y_arr[1],
+        u_arr,
+        sl_arr.astype(bool),
+        np.asarray(sw_t),
+        np.asarray(sw_a),
+        np.asarray(sw_r),
+        slide_iv,
+        exits,
+        tuple(segments),
+        float(t),
+        (float(y[0]), float(y[1])),
+        bool(reached),
+        stop,
+    )

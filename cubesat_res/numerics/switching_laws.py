@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cubesat_res.models.control_laws import relay as relay_model
 from cubesat_res.models import reorient as reorient_model
+from cubesat_res.models.control_laws import relay as relay_model
 
 
 @dataclass(frozen=True)
@@ -40,9 +40,16 @@ class RelaySwitchingLine:
     branch_event = None
 
     def value(self, alpha_rad, rate_rad_s):
-        return float(relay_model.switching_function(alpha_rad, rate_rad_s, self.gain_angle_per_rad,
-                                                    self.gain_rate_s_per_rad, self.target_alpha_rad,
-                                                    self.target_rate_rad_s))
+        return float(
+            relay_model.switching_function(
+                alpha_rad,
+                rate_rad_s,
+                self.gain_angle_per_rad,
+                self.gain_rate_s_per_rad,
+                self.target_alpha_rad,
+                self.target_rate_rad_s,
+            )
+        )
 
     def gradient(self, alpha_rad, rate_rad_s):
         return self.gain_angle_per_rad, self.gain_rate_s_per_rad
@@ -78,12 +85,18 @@ class TimeOptimalSwitchingCurve:
     control_accel_rad_s2: float
 
     def value(self, alpha_rad, rate_rad_s):
-        return float(reorient_model.switching_function(alpha_rad - self.target_alpha_rad, rate_rad_s,
-                                                       self.target_rate_rad_s, self.control_accel_rad_s2))
+        return float(
+            reorient_model.switching_function(
+                alpha_rad - self.target_alpha_rad, rate_rad_s, self.target_rate_rad_s, self.control_accel_rad_s2
+            )
+        )
 
     def gradient(self, alpha_rad, rate_rad_s):
-        return 1.0, float(reorient_model.switching_function_rate_derivative(rate_rad_s, self.target_rate_rad_s,
-                                                                            self.control_accel_rad_s2))
+        return 1.0, float(
+            reorient_model.switching_function_rate_derivative(
+                rate_rad_s, self.target_rate_rad_s, self.control_accel_rad_s2
+            )
+        )
 
     def branch(self, alpha_rad, rate_rad_s):
         """b = sign(α2 − α'^T): +1 the branch of the last arc u = −u_max, −1 that of u = +u_max."""

@@ -15,12 +15,13 @@ from typing import Callable, Optional
 
 from cubesat_res.analysis.atlas import AtlasPlan, AtlasResult, assemble, run_atlas
 from cubesat_res.errors import ScenarioError
-from cubesat_res.outputs.reports import atlas as af
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
-from cubesat_res.provenance import with_provenance
+from cubesat_res.outputs.reports import atlas as af
 from cubesat_res.outputs.reports.montecarlo import read_manifest
+from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX
+from cubesat_res.pipelines.run_set import RunSet
 from cubesat_res.pipelines.run_store import open_table, run_appending
-from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX, RunSet
+from cubesat_res.provenance import with_provenance
 
 
 @dataclass(frozen=True)
@@ -47,17 +48,27 @@ def previous_cells(plan: AtlasPlan, folder: Path) -> list:
     if manifest is None or not csv_path.exists():
         raise ScenarioError(f"--resume: {folder} holds no earlier atlas (manifest.json and atlas.csv)")
     if manifest.get("fingerprint") != plan.fingerprint:
-        raise ScenarioError(f"--resume: {folder} was run with a different scenario, grid, duration or growth "
-                            "threshold; refusing to mix the cells")
+        raise ScenarioError(
+            f"--resume: {folder} was run with a different scenario, grid, duration or growth "
+            "threshold; refusing to mix the cells"
+        )
     try:
         return af.AtlasCsv(csv_path).read(plan)
     except ValueError as exc:
         raise ScenarioError(f"--resume: {exc}") from None
 
 
-def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[int] = None,
-                  scheduler: Optional[str] = None, resume: bool = False, batch_size: Optional[int] = None,
-                  progress: Optional[Callable[[list], None]] = None) -> AtlasRun:
+def execute_atlas(
+    plan: AtlasPlan,
+    scenario,
+    folder: Path,
+    *,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    resume: bool = False,
+    batch_size: Optional[int] = None,
+    progress: Optional[Callable[[list], None]] = None,
+) -> AtlasRun:
     """Run the plan's missing cells into ``folder``; write ``bands.csv`` and ``atlas.json``.
 
     ``progress(outcomes)`` is called with each finished batch (after it is on disk). An interrupt
@@ -68,16 +79,25 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
     created = not folder.exists()
     files = RunSet(folder, "atlas", resume=resume)
     csv_file = af.AtlasCsv(folder / "atlas.csv")
-    old = open_table(folder, csv_file, resume=resume, previous=lambda: previous_cells(plan, folder),
-                     write_manifest=lambda: files.commit(af.write_manifest(folder, plan)))
+    old = open_table(
+        folder,
+        csv_file,
+        resume=resume,
+        previous=lambda: previous_cells(plan, folder),
+        write_manifest=lambda: files.commit(af.write_manifest(folder, plan)),
+    )
     files.commit(csv_file.path)
     wall0 = time.perf_counter()
     interrupt = run_appending(
-        lambda done, on_batch: run_atlas(plan, workers=workers, scheduler=scheduler, batch_size=batch_size,
-                                         done=done, on_batch=on_batch),
-        csv_file, old, progress=progress,
+        lambda done, on_batch: run_atlas(
+            plan, workers=workers, scheduler=scheduler, batch_size=batch_size, done=done, on_batch=on_batch
+        ),
+        csv_file,
+        old,
+        progress=progress,
         fresh_files=() if resume else (folder / "atlas.csv", folder / "manifest.json", folder / RUN_INDEX),
-        fresh_folder=folder if created else None)
+        fresh_folder=folder if created else None,
+    )
     outcomes = csv_file.read(plan)
     partial = interrupt is not None or len(outcomes) < plan.n_cells
     from cubesat_res.ensemble.engine import default_workers, executor_name
@@ -85,9 +105,17 @@ def execute_atlas(plan: AtlasPlan, scenario, folder: Path, *, workers: Optional[
     n_workers = workers or default_workers()
     wall = time.perf_counter() - wall0
     ran = len(outcomes) - len(old)
-    extra = dict(engine=dict(executor=executor_name(n_workers, scheduler), workers=n_workers,
-                             scheduler=scheduler or "local-pool", batch_size=batch_size or "auto"),
-                 resumed_cells=len(old), cells_run=ran, cells_per_s=ran / wall if wall > 0 else None)
+    extra = dict(
+        engine=dict(
+            executor=executor_name(n_workers, scheduler),
+            workers=n_workers,
+            scheduler=scheduler or "local-pool",
+            batch_size=batch_size or "auto",
+        ),
+        resumed_cells=len(old),
+        cells_run=ran,
+        cells_per_s=ran / wall if wall > 0 else None,
+    )
     result = assemble(plan, outcomes, scenario, partial=partial, wall_s=wall, extra=extra)
     if not partial:
         csv_file.rewrite(outcomes)
@@ -117,8 +145,14 @@ class AtlasOptions:
     fmt: str = "text"
 
 
-def run_atlas_command(sc, source: Path, opts: AtlasOptions, console, *,
-                      progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None))):
+def run_atlas_command(
+    sc,
+    source: Path,
+    opts: AtlasOptions,
+    console,
+    *,
+    progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None)),
+):
     """Plan, run (resumably) into the folder, draw the map, report; an interrupt is re-raised after the report
     of the finished cells. ``progress(total)`` returns ``(update, stop)`` (the CLI's bar)."""
     import json
@@ -127,14 +161,28 @@ def run_atlas_command(sc, source: Path, opts: AtlasOptions, console, *,
     from cubesat_res.outputs.files import json_safe
     from cubesat_res.pipelines.run_set import check_out_folder
 
-    plan = plan_atlas(sc, str(source), altitude_km=opts.altitude_km, spin_deg_s=opts.spin_deg_s,
-                      duration_s=opts.duration_s, growth_deg=opts.growth_deg)
+    plan = plan_atlas(
+        sc,
+        str(source),
+        altitude_km=opts.altitude_km,
+        spin_deg_s=opts.spin_deg_s,
+        duration_s=opts.duration_s,
+        growth_deg=opts.growth_deg,
+    )
     folder = opts.out if opts.out is not None else Path("runs") / f"{sc.name}-atlas"
     check_out_folder(folder, "atlas", resume=opts.resume, overwrite=opts.overwrite)
     update, stop = progress(plan.n_cells)
     try:
-        run = execute_atlas(plan, sc, folder, workers=opts.workers, scheduler=opts.scheduler, resume=opts.resume,
-                            batch_size=opts.batch_size, progress=update)
+        run = execute_atlas(
+            plan,
+            sc,
+            folder,
+            workers=opts.workers,
+            scheduler=opts.scheduler,
+            resume=opts.resume,
+            batch_size=opts.batch_size,
+            progress=update,
+        )
     finally:
         stop()
     png = None
@@ -146,11 +194,16 @@ def run_atlas_command(sc, source: Path, opts: AtlasOptions, console, *,
         console.emit(json.dumps(json_safe(with_provenance(af.atlas_dict(run.result))), indent=1, ensure_ascii=False))
     else:
         console.emit(af.bands_text(run.result))
-    console.note(f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
-                 + (f" and {png}" if png else ""))
+    console.note(
+        f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
+        + (f" and {png}" if png else "")
+    )
     if run.interrupt is not None:
-        console.note("cubesat-res: interrupted; atlas.csv keeps the finished cells, the map and atlas.json are "
-                     "partial (continue with --resume)")
+        console.note(
+            "cubesat-res: interrupted; atlas.csv keeps the finished cells, the map and atlas.json are "
+            "partial (continue with --resume)"
+        )
         raise run.interrupt
-    return console.report(files=[folder / "atlas.csv", folder / "bands.csv", folder / "atlas.json", png],
-                          result=run.result)
+    return console.report(
+        files=[folder / "atlas.csv", folder / "bands.csv", folder / "atlas.json", png], result=run.result
+    )

@@ -32,8 +32,9 @@ class CheckOptions:
     plot: Optional[Path] = None
 
 
-def ci_outputs(design: Path, fmt: str, junit: Optional[Path], suite: str, cases, report: str, *,
-               time_s: float = 0.0, properties=()) -> str:
+def ci_outputs(
+    design: Path, fmt: str, junit: Optional[Path], suite: str, cases, report: str, *, time_s: float = 0.0, properties=()
+) -> str:
     """Write the JUnit XML of ``cases`` to ``junit`` (atomically) when given; return ``report`` with the
     GitHub annotations before it for ``fmt == "github"``."""
     from cubesat_res.config.lines import field_lines
@@ -43,8 +44,17 @@ def ci_outputs(design: Path, fmt: str, junit: Optional[Path], suite: str, cases,
     if junit is not None:
         from cubesat_res.outputs.files import write_text_atomic
 
-        write_text_atomic(junit, junit_xml(suite, cases, file=str(design), lines=lines, time_s=time_s,
-                                           properties=[("design", str(design)), *properties]))
+        write_text_atomic(
+            junit,
+            junit_xml(
+                suite,
+                cases,
+                file=str(design),
+                lines=lines,
+                time_s=time_s,
+                properties=[("design", str(design)), *properties],
+            ),
+        )
     if fmt == "github":
         return github_annotations(cases, file=str(design), lines=lines) + "\n" + report
     return report
@@ -59,8 +69,7 @@ def _with_keys(report: str, **keys) -> str:
 
 
 @from_source
-def run_check_formula(scenario, design: Path, opts: CheckOptions,
-                      console: Optional[Console] = None) -> CommandReport:
+def run_check_formula(scenario, design: Path, opts: CheckOptions, console: Optional[Console] = None) -> CommandReport:
     """``check`` by the formula: exit status 1 when an excitable curve comes within the margin of the band
     (at any level of ``opts.activity``)."""
     from cubesat_res.analysis.check import check_scenario, merge_requirements
@@ -68,9 +77,14 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
 
     console = console if console is not None else Console()
     json_out = opts.fmt == "json"
-    settings = merge_requirements(scenario.requirements, str(design), spin_deg_s=opts.spin_deg_s,
-                                  altitude_km=opts.altitude_km, margin_pct=opts.margin_pct,
-                                  precession=opts.precession)
+    settings = merge_requirements(
+        scenario.requirements,
+        str(design),
+        spin_deg_s=opts.spin_deg_s,
+        altitude_km=opts.altitude_km,
+        margin_pct=opts.margin_pct,
+        precession=opts.precession,
+    )
     levels = failing = per_level = None
     if opts.activity is not None:
         from cubesat_res.analysis.activity import check_over_activity, parse_activity_range, scenario_with_activity
@@ -85,14 +99,25 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
     report = tables.check_json(result) if json_out else tables.check_text(result)
     if per_level is not None:  # set with levels
         if json_out:
-            report = _with_keys(report, passed=not failing, activity_levels=[
-                {"activity": lv, "passed": r.passed, "violations": tables.findings_list(r.violations)}
-                for lv, _, r in per_level])
+            report = _with_keys(
+                report,
+                passed=not failing,
+                activity_levels=[
+                    {"activity": lv, "passed": r.passed, "violations": tables.findings_list(r.violations)}
+                    for lv, _, r in per_level
+                ],
+            )
         else:
-            report = "\n".join([f"solar activity {opts.activity} (NRLMSIS, ECSS-E-ST-10-04C presets): "
-                                + ", ".join(f"{lv} {'clear' if r.passed else f'FAIL ({len(r.violations)})'}"
-                                            for lv, _, r in per_level)
-                                + ("" if not failing else f"; report for {failing[0][0]} activity:"), report])
+            report = "\n".join(
+                [
+                    f"solar activity {opts.activity} (NRLMSIS, ECSS-E-ST-10-04C presets): "
+                    + ", ".join(
+                        f"{lv} {'clear' if r.passed else f'FAIL ({len(r.violations)})'}" for lv, _, r in per_level
+                    )
+                    + ("" if not failing else f"; report for {failing[0][0]} activity:"),
+                    report,
+                ]
+            )
     if not result.passed and result.unstable is None:  # say what would pass
         from cubesat_res.analysis.check_advice import advise
         from cubesat_res.outputs.reports.check_advice import advice_dict, advice_text
@@ -104,10 +129,18 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
             report += advice_text(result, advice)
     from cubesat_res.outputs.reports.check_ci import formula_cases
 
-    cases = ([c for lv, _, r in per_level for c in formula_cases(r, lv)] if per_level is not None
-             else formula_cases(result))
-    report = ci_outputs(design, opts.fmt, opts.junit_xml, f"check formula: {scenario.name}", cases, report,
-                        properties=[("margin_pct", f"{settings.margin_pct:g}")])
+    cases = (
+        [c for lv, _, r in per_level for c in formula_cases(r, lv)] if per_level is not None else formula_cases(result)
+    )
+    report = ci_outputs(
+        design,
+        opts.fmt,
+        opts.junit_xml,
+        f"check formula: {scenario.name}",
+        cases,
+        report,
+        properties=[("margin_pct", f"{settings.margin_pct:g}")],
+    )
     console.emit(report)
     if opts.plot is not None:
         from cubesat_res.outputs.charts.critical import critical_figure
@@ -119,11 +152,16 @@ def run_check_formula(scenario, design: Path, opts: CheckOptions,
 
             act = critical_band(scenario.satellite.derived(), scenario.environment.atmosphere, curves.altitudes_m)
             level = failing[0][0] if failing else per_level[-1][0]  # the curves of the report: the failing level
-            save_figure(critical_figure(curves, settings.spin_deg_s, band=act, margin=result.margin,
-                                        violations=violating, line_level=level), opts.plot)
+            save_figure(
+                critical_figure(
+                    curves, settings.spin_deg_s, band=act, margin=result.margin, violations=violating, line_level=level
+                ),
+                opts.plot,
+            )
         else:
-            save_figure(critical_figure(curves, settings.spin_deg_s, margin=result.margin, violations=violating),
-                        opts.plot)
+            save_figure(
+                critical_figure(curves, settings.spin_deg_s, margin=result.margin, violations=violating), opts.plot
+            )
         console.note(f"wrote {opts.plot}")
     passed = result.passed and (levels is None or not failing)
     return console.report(exit_code=0 if passed else 1, files=(opts.junit_xml, opts.plot), result=result)

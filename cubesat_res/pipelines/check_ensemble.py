@@ -29,8 +29,9 @@ def _unstable(console: Console, name: str, method: str, reason: str, fmt: str) -
 
 
 @from_source
-def run_check_monte_carlo(sc, design: Path, opts: CheckOptions, console: Optional[Console] = None, *,
-                          progress: Callable = _no_progress) -> CommandReport:
+def run_check_monte_carlo(
+    sc, design: Path, opts: CheckOptions, console: Optional[Console] = None, *, progress: Callable = _no_progress
+) -> CommandReport:
     """Exit status 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
     from cubesat_res.analysis.check import check_probability
     from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo, summarise
@@ -40,8 +41,10 @@ def run_check_monte_carlo(sc, design: Path, opts: CheckOptions, console: Optiona
     fmt = opts.fmt
     req = sc.requirements
     if req is None or req.max_violation_probability is None:
-        raise ScenarioError("requirements.max_violation_probability: needed by --method monte-carlo "
-                            "(a probability in [0, 1])", source=str(design))
+        raise ScenarioError(
+            "requirements.max_violation_probability: needed by --method monte-carlo (a probability in [0, 1])",
+            source=str(design),
+        )
     plan = plan_montecarlo(sc, str(design))
     if plan.unstable is not None:
         return _unstable(console, sc.name, "monte-carlo", plan.unstable, fmt)
@@ -57,28 +60,46 @@ def run_check_monte_carlo(sc, design: Path, opts: CheckOptions, console: Optiona
     if fmt == "json":
         from cubesat_res.outputs.files import dumps_json
 
-        report = dumps_json(dict(passed=verdict.passed, method="monte-carlo", p_violation=verdict.p_violation,
-                                 p_violation_ci95=[lo, hi], max_violation_probability=verdict.max_probability,
-                                 counts=dict(samples=verdict.samples, valid=verdict.valid, invalid=invalid,
-                                             violated=verdict.violated)))
+        report = dumps_json(
+            dict(
+                passed=verdict.passed,
+                method="monte-carlo",
+                p_violation=verdict.p_violation,
+                p_violation_ci95=[lo, hi],
+                max_violation_probability=verdict.max_probability,
+                counts=dict(samples=verdict.samples, valid=verdict.valid, invalid=invalid, violated=verdict.violated),
+            )
+        )
     else:
         from cubesat_res.outputs.charts.style import format_probability
 
-        report = (f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = "
-                  f"{format_probability(verdict.p_violation, 4)}, 95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, "
-                  f"{verdict.violated}/{verdict.valid} valid samples, {invalid} invalid); "
-                  f"required upper bound <= {verdict.max_probability:g}")
+        report = (
+            f"{sc.name}: {'PASS' if verdict.passed else 'FAIL'}: P(violation) = "
+            f"{format_probability(verdict.p_violation, 4)}, 95 % interval [{lo:.4f}, {hi:.4f}] (Wilson, "
+            f"{verdict.violated}/{verdict.valid} valid samples, {invalid} invalid); "
+            f"required upper bound <= {verdict.max_probability:g}"
+        )
     from cubesat_res.outputs.reports.check_ci import probability_case
 
-    console.emit(ci_outputs(design, fmt, opts.junit_xml, f"check monte-carlo: {sc.name}",
-                            [probability_case(verdict, sc.name)], report, time_s=summary.wall_s,
-                            properties=[("samples", str(plan.samples)), ("seed", str(plan.seed))]))
+    console.emit(
+        ci_outputs(
+            design,
+            fmt,
+            opts.junit_xml,
+            f"check monte-carlo: {sc.name}",
+            [probability_case(verdict, sc.name)],
+            report,
+            time_s=summary.wall_s,
+            properties=[("samples", str(plan.samples)), ("seed", str(plan.seed))],
+        )
+    )
     return console.report(exit_code=0 if verdict.passed else 1, files=(opts.junit_xml,), result=verdict)
 
 
 @from_source
-def run_check_atlas(sc, design: Path, opts: CheckOptions, console: Optional[Console] = None, *,
-                    progress: Callable = _no_progress) -> CommandReport:
+def run_check_atlas(
+    sc, design: Path, opts: CheckOptions, console: Optional[Console] = None, *, progress: Callable = _no_progress
+) -> CommandReport:
     """Exit status 1 when any cell over the altitudes x the widened spin band is resonant."""
     import json
     import time
@@ -98,8 +119,9 @@ def run_check_atlas(sc, design: Path, opts: CheckOptions, console: Optional[Cons
     m = (opts.margin_pct if opts.margin_pct is not None else (req.margin_pct if req is not None else 10.0)) / 100.0
     if not 0.0 <= m < 1.0:
         raise ScenarioError(f"must be in [0, 100) %, got {m * 100:g}", field="--margin")
-    plan = plan_atlas(sc, str(design), altitude_km=(a_lo, a_hi, alt_step),
-                      spin_deg_s=(s_lo * (1.0 - m), s_hi * (1.0 + m), spin_step))
+    plan = plan_atlas(
+        sc, str(design), altitude_km=(a_lo, a_hi, alt_step), spin_deg_s=(s_lo * (1.0 - m), s_hi * (1.0 + m), spin_step)
+    )
     if plan.unstable is not None:
         return _unstable(console, sc.name, "atlas", plan.unstable, fmt)
     update, stop = progress("atlas", plan.n_cells)
@@ -114,28 +136,56 @@ def run_check_atlas(sc, design: Path, opts: CheckOptions, console: Optional[Cons
         from cubesat_res.outputs.files import json_safe
 
         deg = 180.0 / 3.141592653589793
-        report = (json.dumps(json_safe(dict(
-            passed=passed, method="atlas", cells=plan.n_cells, resonant_cells=result.resonant_cells,
-            altitude_km=[a_lo, a_hi], spin_deg_s=[plan.spins_deg_s[0], plan.spins_deg_s[-1]],
-            margin_pct=m * 100, duration_s=plan.duration_s, growth_deg=plan.growth_rad * deg,
-            bands=[band_row(b, json=True) for b in result.bands],
-            clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s],
-            clear_windows=[window_row(plan, lo, hi) for lo, hi in result.clear_windows_rad_s]))))
+        report = json.dumps(
+            json_safe(
+                dict(
+                    passed=passed,
+                    method="atlas",
+                    cells=plan.n_cells,
+                    resonant_cells=result.resonant_cells,
+                    altitude_km=[a_lo, a_hi],
+                    spin_deg_s=[plan.spins_deg_s[0], plan.spins_deg_s[-1]],
+                    margin_pct=m * 100,
+                    duration_s=plan.duration_s,
+                    growth_deg=plan.growth_rad * deg,
+                    bands=[band_row(b, json=True) for b in result.bands],
+                    clear_spin_windows_deg_s=[[lo * deg, hi * deg] for lo, hi in result.clear_windows_rad_s],
+                    clear_windows=[window_row(plan, lo, hi) for lo, hi in result.clear_windows_rad_s],
+                )
+            )
+        )
     else:
-        report = (f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas "
-                  f"cells resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "
-                  f"({plan.spins_deg_s[0]:g}–{plan.spins_deg_s[-1]:g} °/s); {result.wall_s:.0f} s\n"
-                  + bands_text(result))
+        report = (
+            f"{sc.name}: {'PASS' if passed else 'FAIL'}: {result.resonant_cells} of {plan.n_cells} atlas "
+            f"cells resonant over {a_lo:g}–{a_hi:g} km x spin {s_lo:g}–{s_hi:g} °/s widened by {m * 100:g} % "
+            f"({plan.spins_deg_s[0]:g}–{plan.spins_deg_s[-1]:g} °/s); {result.wall_s:.0f} s\n" + bands_text(result)
+        )
     from cubesat_res.outputs.reports.check_ci import atlas_cases
 
-    console.emit(ci_outputs(design, fmt, opts.junit_xml, f"check atlas: {sc.name}", atlas_cases(result), report,
-                            time_s=result.wall_s, properties=[("margin_pct", f"{m * 100:g}"),
-                                                              ("duration_s", f"{plan.duration_s:g}")]))
+    console.emit(
+        ci_outputs(
+            design,
+            fmt,
+            opts.junit_xml,
+            f"check atlas: {sc.name}",
+            atlas_cases(result),
+            report,
+            time_s=result.wall_s,
+            properties=[("margin_pct", f"{m * 100:g}"), ("duration_s", f"{plan.duration_s:g}")],
+        )
+    )
     return console.report(exit_code=0 if passed else 1, files=(opts.junit_xml,), result=result)
 
 
-def run_check(sc, design: Path, method: str, opts: CheckOptions, console: Optional[Console] = None, *,
-              progress: Callable = _no_progress) -> CommandReport:
+def run_check(
+    sc,
+    design: Path,
+    method: str,
+    opts: CheckOptions,
+    console: Optional[Console] = None,
+    *,
+    progress: Callable = _no_progress,
+) -> CommandReport:
     """``check`` by ``method`` (formula | monte-carlo | atlas)."""
     if method == "monte-carlo":
         return run_check_monte_carlo(sc, design, opts, console, progress=progress)

@@ -26,8 +26,7 @@ class Console:
         Called with each chunk (stdout, ending in a newline) or line (stderr, without one) as it is produced.
     """
 
-    def __init__(self, stdout: Optional[Callable[[str], Any]] = None,
-                 stderr: Optional[Callable[[str], Any]] = None):
+    def __init__(self, stdout: Optional[Callable[[str], Any]] = None, stderr: Optional[Callable[[str], Any]] = None):
         self._stdout_sink, self._stderr_sink = stdout, stderr
         self.stdout: list[str] = []
         self.stderr: list[str] = []
@@ -51,11 +50,18 @@ class Console:
         if self._stderr_sink is not None:
             self._stderr_sink(line)
 
-    def report(self, *, exit_code: int = 0, failure: Optional[CubesatResError] = None, files=(),
-               result: Any = None) -> "CommandReport":
+    def report(
+        self, *, exit_code: int = 0, failure: Optional[CubesatResError] = None, files=(), result: Any = None
+    ) -> "CommandReport":
         """The :class:`CommandReport` of this run."""
-        return CommandReport(stdout="".join(self.stdout), stderr=tuple(self.stderr), exit_code=exit_code,
-                             failure=failure, files=tuple(Path(p) for p in files if p is not None), result=result)
+        return CommandReport(
+            stdout="".join(self.stdout),
+            stderr=tuple(self.stderr),
+            exit_code=exit_code,
+            failure=failure,
+            files=tuple(Path(p) for p in files if p is not None),
+            result=result,
+        )
 
 
 @dataclass(frozen=True)

@@ -27,14 +27,17 @@ def _grid_km(scenario, altitude_km, fmt: str) -> tuple[float, float, float]:
     """(lo, hi, step) [km]: the option, else the requirements' range (as the ``--alt`` text it would be)."""
     if altitude_km is None:
         req = scenario.requirements
-        altitude_km = ((float(f"{req.altitude_km[0]:g}"), float(f"{req.altitude_km[1]:g}")) if req is not None
-                       else (200.0, 400.0))
+        altitude_km = (
+            (float(f"{req.altitude_km[0]:g}"), float(f"{req.altitude_km[1]:g}")) if req is not None else (200.0, 400.0)
+        )
     lo, hi, *rest = altitude_km
     return lo, hi, rest[0] if rest else (10.0 if fmt == "text" else 1.0)
 
 
 @from_source
-def run_critical(scenario, source: Optional[Path], opts: CriticalOptions, console: Optional[Console] = None) -> CommandReport:
+def run_critical(
+    scenario, source: Optional[Path], opts: CriticalOptions, console: Optional[Console] = None
+) -> CommandReport:
     """Critical curves of ``scenario`` on the altitude grid; the chart, then the table."""
     from cubesat_res.analysis.critical import altitude_grid_m, critical_curves
     from cubesat_res.outputs.reports import tables

@@ -36,20 +36,25 @@ def run_damp(scenario, source: Path, opts: DampOptions, console: Optional[Consol
     console = console if console is not None else Console()
     folder = opts.out if opts.out is not None else Path("runs") / scenario.name
     check_out_folder(folder, "damp")
-    staged = StagedOutputs(folder / "summary.json",
-                           {"command": "damp", "scenario": scenario.name, "mode": scenario.control.mode},
-                           warn=lambda message: console.note(f"cubesat-res: warning: {message}"))
+    staged = StagedOutputs(
+        folder / "summary.json",
+        {"command": "damp", "scenario": scenario.name, "mode": scenario.control.mode},
+        warn=lambda message: console.note(f"cubesat-res: warning: {message}"),
+    )
     with stop_cleanly(staged):
         staged.enter("analysis")
-        result = analyse_damp(scenario, design=opts.design,
-                              on_phase=lambda name: staged.enter(f"analysis: {name}"))
+        result = analyse_damp(scenario, design=opts.design, on_phase=lambda name: staged.enter(f"analysis: {name}"))
         summary = damp_summary(result)
         staged.write_summary(summary)
         mode = summary["mode"]
-        staged.output("mcap", lambda: write_topics(
-            folder / f"{scenario.name}.mcap",
-            damp_topics(result, mode, sat=scenario.satellite.derived(), epoch_ns=scenario.epoch_ns),
-            provenance=mcap_provenance(scenario, source)))
+        staged.output(
+            "mcap",
+            lambda: write_topics(
+                folder / f"{scenario.name}.mcap",
+                damp_topics(result, mode, sat=scenario.satellite.derived(), epoch_ns=scenario.epoch_ns),
+                provenance=mcap_provenance(scenario, source),
+            ),
+        )
         if opts.plots:
             from cubesat_res.outputs.charts import planar as pp
 
@@ -59,7 +64,9 @@ def run_damp(scenario, source: Path, opts: DampOptions, console: Optional[Consol
     console.echo(tables.damp_text(summary))
     console.note(f"wrote {folder}")
     message = damp_verdict(result)
-    return console.report(exit_code=0 if message is None else 1,
-                          failure=None if message is None else InfeasibleError(message),
-                          files=[folder / name for name in staged.files.files],
-                          result=result)
+    return console.report(
+        exit_code=0 if message is None else 1,
+        failure=None if message is None else InfeasibleError(message),
+        files=[folder / name for name in staged.files.files],
+        result=result,
+    )

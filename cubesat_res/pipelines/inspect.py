@@ -9,7 +9,9 @@ from cubesat_res.pipelines.console import CommandReport, Console, from_source
 
 
 @from_source
-def run_inspect(scenario, source: Optional[Path], fmt: str = "text", console: Optional[Console] = None) -> CommandReport:
+def run_inspect(
+    scenario, source: Optional[Path], fmt: str = "text", console: Optional[Console] = None
+) -> CommandReport:
     """The inspection of ``scenario`` as text or JSON (``fmt``)."""
     from cubesat_res.analysis.inspect import inspect_scenario
     from cubesat_res.outputs.reports.inspect import inspection_json, inspection_text

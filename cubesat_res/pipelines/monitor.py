@@ -27,8 +27,9 @@ class MonitorOptions:
 
 
 @from_source
-def run_monitor(scenario, source: Optional[Path], telemetry: Path, opts: MonitorOptions,
-                console: Optional[Console] = None) -> CommandReport:
+def run_monitor(
+    scenario, source: Optional[Path], telemetry: Path, opts: MonitorOptions, console: Optional[Console] = None
+) -> CommandReport:
     """Read ``telemetry`` and judge the track; exit status 1 when inside the margin or a crossing is near."""
     from cubesat_res.analysis.monitor import DAY_S, monitor_track
     from cubesat_res.outputs.reports.monitor import monitor_json, monitor_text
@@ -37,15 +38,24 @@ def run_monitor(scenario, source: Optional[Path], telemetry: Path, opts: Monitor
     console = console if console is not None else Console()
     atm = scenario.environment.atmosphere
     tel = read_telemetry(telemetry, atm.altitude_range_m())
-    result = monitor_track(tel, scenario.satellite.derived(), atm.density_function(), atm.altitude_range_m(),
-                           opts.margin_pct / 100.0, opts.window_days * DAY_S, opts.horizon_days * DAY_S)
+    result = monitor_track(
+        tel,
+        scenario.satellite.derived(),
+        atm.density_function(),
+        atm.altitude_range_m(),
+        opts.margin_pct / 100.0,
+        opts.window_days * DAY_S,
+        opts.horizon_days * DAY_S,
+    )
     console.emit(monitor_json(result) if opts.fmt == "json" else monitor_text(result))
     if opts.plot is not None:
         from cubesat_res.outputs.charts.figures import save_figure
         from cubesat_res.outputs.charts.monitor import monitor_figure
 
-        save_figure(monitor_figure(result, scenario.satellite.derived(), atm.density_function(),
-                                   *atm.altitude_range_m()), opts.plot)
+        save_figure(
+            monitor_figure(result, scenario.satellite.derived(), atm.density_function(), *atm.altitude_range_m()),
+            opts.plot,
+        )
         console.note(f"wrote {opts.plot}")
     return console.report(exit_code=1 if result.warning else 0, files=(opts.plot,), result=result)
 
@@ -57,6 +67,9 @@ def attached_scenario(telemetry: Path):
 
     scenario = mcap_scenario(telemetry)
     if scenario is None:
-        raise ScenarioError("no scenario attached to this MCAP (not written by cubesat-res simulate, "
-                            "or by an older version): pass --satellite", source=str(telemetry))
+        raise ScenarioError(
+            "no scenario attached to this MCAP (not written by cubesat-res simulate, "
+            "or by an older version): pass --satellite",
+            source=str(telemetry),
+        )
     return scenario

@@ -15,14 +15,15 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Optional
 
-from cubesat_res.ensemble.engine import default_workers, executor_name
 from cubesat_res.analysis.montecarlo import MonteCarloPlan, MonteCarloSummary, run_montecarlo, summarise
+from cubesat_res.ensemble.engine import default_workers, executor_name
 from cubesat_res.errors import ScenarioError
-from cubesat_res.outputs.reports import montecarlo as mcf
 from cubesat_res.outputs.files import write_json_atomic
-from cubesat_res.provenance import with_provenance
+from cubesat_res.outputs.reports import montecarlo as mcf
+from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX
+from cubesat_res.pipelines.run_set import RunSet
 from cubesat_res.pipelines.run_store import open_table, run_appending
-from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX, RunSet
+from cubesat_res.provenance import with_provenance
 
 
 @dataclass(frozen=True)
@@ -50,8 +51,10 @@ def previous_samples(plan: MonteCarloPlan, folder: Path) -> list:
     if manifest is None or not csv_path.exists():
         raise ScenarioError(f"--resume: {folder} holds no earlier run (manifest.json and samples.csv)")
     if manifest.get("fingerprint") != plan.fingerprint or manifest.get("seed") != plan.seed:
-        raise ScenarioError(f"--resume: {folder} was run with a different scenario, dispersions or seed "
-                            f"(seed {manifest.get('seed')}); refusing to mix the samples")
+        raise ScenarioError(
+            f"--resume: {folder} was run with a different scenario, dispersions or seed "
+            f"(seed {manifest.get('seed')}); refusing to mix the samples"
+        )
     try:
         return mcf.SamplesCsv(csv_path, plan.paths).read()
     except ValueError as exc:
@@ -73,18 +76,28 @@ def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> 
     finished = max((o.index for o in old), default=-1) + 1
     if samples_given:
         if plan.samples < finished:
-            raise ScenarioError(f"--samples: {plan.samples} is fewer than the {finished} samples {folder} has "
-                                f"finished; --resume keeps every finished sample (give --samples >= {finished}, "
-                                "or leave it out)")
+            raise ScenarioError(
+                f"--samples: {plan.samples} is fewer than the {finished} samples {folder} has "
+                f"finished; --resume keeps every finished sample (give --samples >= {finished}, "
+                "or leave it out)"
+            )
         return plan
     recorded = (mcf.read_manifest(folder) or {}).get("samples")
     target = max(finished, recorded if isinstance(recorded, int) and recorded > 0 else plan.samples)
     return replace(plan, samples=target)
 
 
-def execute(plan: MonteCarloPlan, folder: Path, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
-            resume: bool = False, batch_size: Optional[int] = None,
-            progress: Optional[Callable[[list], None]] = None, samples_given: bool = True) -> MonteCarloRun:
+def execute(
+    plan: MonteCarloPlan,
+    folder: Path,
+    *,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    resume: bool = False,
+    batch_size: Optional[int] = None,
+    progress: Optional[Callable[[list], None]] = None,
+    samples_given: bool = True,
+) -> MonteCarloRun:
     """Run the plan's missing samples into ``folder`` and write ``summary.json``.
 
     ``progress(outcomes)`` is called with each finished batch (after it is on disk). An interrupt
@@ -98,30 +111,46 @@ def execute(plan: MonteCarloPlan, folder: Path, *, workers: Optional[int] = None
         plan = resumed_plan(plan, folder, samples_given=samples_given)
     files = RunSet(folder, "montecarlo", resume=resume)
     csv_file = mcf.SamplesCsv(folder / "samples.csv", plan.paths)
-    old = open_table(folder, csv_file, resume=resume, previous=lambda: previous_samples(plan, folder),
-                     write_manifest=lambda: files.commit(mcf.write_manifest(folder, plan)))
+    old = open_table(
+        folder,
+        csv_file,
+        resume=resume,
+        previous=lambda: previous_samples(plan, folder),
+        write_manifest=lambda: files.commit(mcf.write_manifest(folder, plan)),
+    )
     if resume:
         mcf.write_manifest(folder, plan)  # the count this run extends to
     files.commit(csv_file.path)
     wall0 = time.perf_counter()
     interrupt = run_appending(
-        lambda done, on_batch: run_montecarlo(plan, workers=workers, scheduler=scheduler, batch_size=batch_size,
-                                              done=done, on_batch=on_batch),
-        csv_file, old, progress=progress,
+        lambda done, on_batch: run_montecarlo(
+            plan, workers=workers, scheduler=scheduler, batch_size=batch_size, done=done, on_batch=on_batch
+        ),
+        csv_file,
+        old,
+        progress=progress,
         fresh_files=() if resume else (folder / "samples.csv", folder / "manifest.json", folder / RUN_INDEX),
-        fresh_folder=folder if created else None)
+        fresh_folder=folder if created else None,
+    )
     outcomes = [o for o in csv_file.read() if o.index < plan.samples]
     partial = interrupt is not None or len(outcomes) < plan.samples
     summary = summarise(plan, outcomes, partial=partial, wall_s=time.perf_counter() - wall0)
     n_workers = workers if workers is not None else default_workers()
-    summary = replace(summary, extra=dict(workers=n_workers, executor=executor_name(n_workers, scheduler),
-                                          scheduler=scheduler,
-                                          resumed_samples=len([o for o in old if o.index < plan.samples])))
+    summary = replace(
+        summary,
+        extra=dict(
+            workers=n_workers,
+            executor=executor_name(n_workers, scheduler),
+            scheduler=scheduler,
+            resumed_samples=len([o for o in old if o.index < plan.samples]),
+        ),
+    )
     if not partial:
         csv_file.rewrite(outcomes)
     files.commit(write_json_atomic(folder / "summary.json", with_provenance(mcf.summary_dict(summary))))
-    return MonteCarloRun(summary=summary, outcomes=outcomes, folder=folder, resumed_from=len(old),
-                         interrupt=interrupt, files=files)
+    return MonteCarloRun(
+        summary=summary, outcomes=outcomes, folder=folder, resumed_from=len(old), interrupt=interrupt, files=files
+    )
 
 
 @dataclass(frozen=True)
@@ -144,8 +173,14 @@ class MonteCarloOptions:
     export_sample: Optional[int] = None
 
 
-def run_montecarlo_command(sc, source: Path, opts: MonteCarloOptions, console, *,
-                           progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None))):
+def run_montecarlo_command(
+    sc,
+    source: Path,
+    opts: MonteCarloOptions,
+    console,
+    *,
+    progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None)),
+):
     """Plan, run (resumably) into the folder, draw the charts, report; an interrupt is re-raised after the
     report of the finished samples. ``progress(total)`` returns ``(update, stop)`` (the CLI's bar)."""
     import json
@@ -163,8 +198,15 @@ def run_montecarlo_command(sc, source: Path, opts: MonteCarloOptions, console, *
         plan = resumed_plan(plan, folder, samples_given=opts.samples is not None)
     update, stop = progress(plan.samples)
     try:
-        run = execute(plan, folder, workers=opts.workers, scheduler=opts.scheduler, resume=opts.resume,
-                      batch_size=opts.batch_size, progress=update)
+        run = execute(
+            plan,
+            folder,
+            workers=opts.workers,
+            scheduler=opts.scheduler,
+            resume=opts.resume,
+            batch_size=opts.batch_size,
+            progress=update,
+        )
     finally:
         stop()
     pngs = []
@@ -175,18 +217,26 @@ def run_montecarlo_command(sc, source: Path, opts: MonteCarloOptions, console, *
         base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
         wx = [o.values.get(path, base_wx) for o in run.outcomes]
         assert run.files is not None, "execute() always returns the run's files"
-        pngs = [run.files.commit(p) for p in
-                write_montecarlo_plots(run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc))]
+        pngs = [
+            run.files.commit(p)
+            for p in write_montecarlo_plots(
+                run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc)
+            )
+        ]
     if opts.fmt == "json":
-        console.emit(json.dumps(json_safe(with_provenance(mcf.summary_dict(run.summary))), indent=1,
-                                ensure_ascii=False))
+        console.emit(
+            json.dumps(json_safe(with_provenance(mcf.summary_dict(run.summary))), indent=1, ensure_ascii=False)
+        )
     else:
         console.emit(mcf.summary_text(run.summary))
-    console.note(f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}"
-                 + (f" and {len(pngs)} PNGs" if pngs else ""))
+    console.note(
+        f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}" + (f" and {len(pngs)} PNGs" if pngs else "")
+    )
     if run.interrupt is not None:
-        console.note("cubesat-res: interrupted; samples.csv keeps the finished samples, summary.json is partial "
-                     "(continue with --resume)")
+        console.note(
+            "cubesat-res: interrupted; samples.csv keeps the finished samples, summary.json is partial "
+            "(continue with --resume)"
+        )
         raise run.interrupt
     return console.report(files=[folder / "samples.csv", folder / "summary.json", *pngs], result=run)
 
@@ -199,9 +249,14 @@ def _export_sample(plan: MonteCarloPlan, index: int, folder: Path, source: Path,
     try:
         mapping, values = sample_scenario(plan, index)
     except ScenarioError:
-        raise ScenarioError(f"--export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
-                            f"plan; see --samples), got {index}", source=str(source)) from None
-    path = write_text_atomic(folder / f"{plan.name}-sample-{index}.yaml", mcf.sample_yaml(
-        mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index))
+        raise ScenarioError(
+            f"--export-sample: must be in [0, {plan.samples - 1}] (the samples of the "
+            f"plan; see --samples), got {index}",
+            source=str(source),
+        ) from None
+    path = write_text_atomic(
+        folder / f"{plan.name}-sample-{index}.yaml",
+        mcf.sample_yaml(mapping, values, source=source.name, seed=plan.seed, sampling=plan.sampling, index=index),
+    )
     console.note(f"wrote {path}")
     return console.report(files=[path])

@@ -20,7 +20,9 @@ class PlanarOptions:
 
 
 @from_source
-def run_planar(scenario, source: Optional[Path], opts: PlanarOptions, console: Optional[Console] = None) -> CommandReport:
+def run_planar(
+    scenario, source: Optional[Path], opts: PlanarOptions, console: Optional[Console] = None
+) -> CommandReport:
     """Analyse, write the summary, print the report, then draw the phase portrait."""
     import json
 
@@ -33,8 +35,11 @@ def run_planar(scenario, source: Optional[Path], opts: PlanarOptions, console: O
     console = console if console is not None else Console()
     folder = opts.out if opts.out is not None else Path("runs") / scenario.name
     check_out_folder(folder, "planar")
-    staged = StagedOutputs(folder / "summary.json", {"command": "planar", "scenario": scenario.name},
-                           warn=lambda message: console.note(f"cubesat-res: warning: {message}"))
+    staged = StagedOutputs(
+        folder / "summary.json",
+        {"command": "planar", "scenario": scenario.name},
+        warn=lambda message: console.note(f"cubesat-res: warning: {message}"),
+    )
     with stop_cleanly(staged):
         staged.enter("analysis")
         result = analyse_planar(scenario)
@@ -47,8 +52,9 @@ def run_planar(scenario, source: Optional[Path], opts: PlanarOptions, console: O
         if opts.plots:
             from cubesat_res.outputs.charts.planar import planar_portrait_figure
 
-            path = staged.chart("phase portrait", lambda: planar_portrait_figure(result),
-                                folder / f"{scenario.name}-phase-portrait.png")
+            path = staged.chart(
+                "phase portrait", lambda: planar_portrait_figure(result), folder / f"{scenario.name}-phase-portrait.png"
+            )
             if path is not None:
                 console.note(f"wrote {path}")
         staged.finish()

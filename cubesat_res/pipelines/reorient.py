@@ -63,17 +63,26 @@ def run_reorient(sc, source: Path, opts: ReorientOptions, console: Optional[Cons
     base_dir = opts.out if opts.out is not None else Path("runs") / sc.name
     out_dir = base_dir / method  # one folder per method: no method overwrites another's outputs
     check_out_folder(out_dir, "reorient")
-    staged = StagedOutputs(out_dir / "summary.json", {"command": "reorient", "scenario": sc.name, "method": method},
-                           warn=lambda message: console.note(f"cubesat-res: warning: {message}"))
+    staged = StagedOutputs(
+        out_dir / "summary.json",
+        {"command": "reorient", "scenario": sc.name, "method": method},
+        warn=lambda message: console.note(f"cubesat-res: warning: {message}"),
+    )
     with stop_cleanly(staged):
         staged.enter("analysis")
         result = analyse(problem, method)
         summary = reorient_summary(result)
         json_path = staged.write_summary(summary)
-        mcap_path = staged.output("mcap", lambda: write_topics(
-            out_dir / f"{sc.name}.mcap", reorient_topics(result, epoch_ns=sc.epoch_ns), provenance=prov))
-        pngs = [staged.chart(name, functools.partial(fn, result), out_dir / f"{sc.name}-{name}.png")
-                for name, fn in (("phase", phase_portrait_figure), ("torque", torque_figure))]
+        mcap_path = staged.output(
+            "mcap",
+            lambda: write_topics(
+                out_dir / f"{sc.name}.mcap", reorient_topics(result, epoch_ns=sc.epoch_ns), provenance=prov
+            ),
+        )
+        pngs = [
+            staged.chart(name, functools.partial(fn, result), out_dir / f"{sc.name}-{name}.png")
+            for name, fn in (("phase", phase_portrait_figure), ("torque", torque_figure))
+        ]
         staged.finish()
         if opts.fmt == "json":
             console.emit(json.dumps(summary, indent=1, ensure_ascii=False, default=str))
@@ -111,12 +120,17 @@ def _fly_spatial(sc, result, out_dir: Path, opts: ReorientOptions, prov, files, 
     spatial = rs.fly(setup, result)
     scans = []
     if scan_max is not None:
-        scans = [rs.largest_spin(setup, result.problem, r, max_spin_rad_s=math.radians(scan_max))
-                 for r in result.methods.values()]
+        scans = [
+            rs.largest_spin(setup, result.problem, r, max_spin_rad_s=math.radians(scan_max))
+            for r in result.methods.values()
+        ]
     sat = sc.satellite.derived()
-    paths = [write_topics(out_dir / f"{sc.name}-spatial-{key}.mcap", spatial_flight_topics(f, sat, sc.epoch_ns),
-                          provenance=prov)
-             for key, f in spatial.flights.items()]
+    paths = [
+        write_topics(
+            out_dir / f"{sc.name}-spatial-{key}.mcap", spatial_flight_topics(f, sat, sc.epoch_ns), provenance=prov
+        )
+        for key, f in spatial.flights.items()
+    ]
     paths.append(write_spatial_plot(spatial, out_dir, sc.name))
     paths.append(write_json_atomic(out_dir / "spatial-summary.json", with_provenance(spatial_summary(spatial, scans))))
     for p in paths:

@@ -79,11 +79,12 @@ def check_out_folder(folder, command: str, *, resume: bool = False, overwrite: b
     table, unit = ENSEMBLES[held]
     what = f"a {held} run ({_finished_rows(folder, table)} finished {unit} in {table})"
     if command not in ENSEMBLES:
-        raise ScenarioError(f"--out: {folder} holds {what}, which {command} would replace; give another --out "
-                            f"(only `{held} --overwrite` replaces it)")
+        raise ScenarioError(
+            f"--out: {folder} holds {what}, which {command} would replace; give another --out "
+            f"(only `{held} --overwrite` replaces it)"
+        )
     if not overwrite:
-        raise ScenarioError(f"--out: {folder} holds {what}; continue it with --resume or replace it with "
-                            "--overwrite")
+        raise ScenarioError(f"--out: {folder} holds {what}; continue it with --resume or replace it with --overwrite")
 
 
 class RunSet:

@@ -8,8 +8,9 @@ from pathlib import Path
 from typing import Callable, Optional
 
 
-def open_table(folder: Path, csv_file, *, resume: bool, previous: Callable[[], list],
-               write_manifest: Callable[[], object]) -> list:
+def open_table(
+    folder: Path, csv_file, *, resume: bool, previous: Callable[[], list], write_manifest: Callable[[], object]
+) -> list:
     """The outcomes already in ``folder`` (``resume``: checked by ``previous``, a row torn by a kill cut
     off) or a fresh folder with its manifest and an empty table (``[]``)."""
     if resume:
@@ -22,9 +23,15 @@ def open_table(folder: Path, csv_file, *, resume: bool, previous: Callable[[], l
     return []
 
 
-def run_appending(run: Callable[[set, Callable[[list], None]], None], csv_file, old: list, *, fresh_files=(),
-                  progress: Optional[Callable[[list], None]] = None,
-                  fresh_folder: Optional[Path] = None) -> Optional[BaseException]:
+def run_appending(
+    run: Callable[[set, Callable[[list], None]], None],
+    csv_file,
+    old: list,
+    *,
+    fresh_files=(),
+    progress: Optional[Callable[[list], None]] = None,
+    fresh_folder: Optional[Path] = None,
+) -> Optional[BaseException]:
     """``run(done, on_batch)`` with every finished batch appended to ``csv_file`` (then ``progress``).
 
     Returns the interrupt (Ctrl-C, SIGTERM) that stopped the run, or None. Any other error is raised; if it

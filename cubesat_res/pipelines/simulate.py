@@ -96,8 +96,11 @@ def log_every(setup, log_step_s: Optional[float]) -> int:
         return 1
     k = log_step_s / setup.output_step_s
     if not (log_step_s > 0 and math.isfinite(k) and k >= 1 - 1e-9 and abs(k - round(k)) < 1e-6):
-        raise ScenarioError(f"--log-step: must be a positive multiple of simulation.output_step_s "
-                            f"({setup.output_step_s:g} s), got {log_step_s:g}", source=setup.name)
+        raise ScenarioError(
+            f"--log-step: must be a positive multiple of simulation.output_step_s "
+            f"({setup.output_step_s:g} s), got {log_step_s:g}",
+            source=setup.name,
+        )
     return int(round(k))
 
 
@@ -110,15 +113,17 @@ def _gate(result, limit_deg: Optional[float]) -> Optional[dict]:
     return {"alpha_max_limit_deg": float(limit_deg), "passed": passed, "reason": reason}
 
 
-def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[[float], None]] = None) -> SimulateReport:
+def run_simulation(
+    setup, opts: SimulateOptions, *, progress: Optional[Callable[[float], None]] = None
+) -> SimulateReport:
     """Run ``setup`` and write its outputs into ``opts.out_dir`` (see the module docstring)."""
     from cubesat_res.analysis.simulate import run_setup
     from cubesat_res.outputs.files import write_json_atomic
-    from cubesat_res.provenance import with_provenance
-    from cubesat_res.pipelines.workers.forked import helpers_supported
     from cubesat_res.outputs.mcap.simulate import SimulationLog, satellite_box
     from cubesat_res.outputs.reports.simulate import simulation_summary
     from cubesat_res.pipelines.run_set import RunSet
+    from cubesat_res.pipelines.workers.forked import helpers_supported
+    from cubesat_res.provenance import with_provenance
 
     every = log_every(setup, opts.log_step_s)
     rep = SimulateReport()
@@ -132,11 +137,19 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
         for chart in rep.charts:
             files.commit(chart)
         doc = simulation_summary(
-            rep.result, scenario_name=opts.name, interrupted_phase=rep.interrupted_phase,
-            outputs={"mcap": rep.mcap_path.name if rep.mcap_path else None, "charts": [p.name for p in rep.charts],
-                     **({"csv": rep.csv_path.name if rep.csv_path else None} if opts.csv else {})},
-            charts_failed=rep.charts_failed, log_step_s=None if opts.summary_only else setup.output_step_s * every,
-            epoch=opts.epoch_iso, gate=rep.gate)
+            rep.result,
+            scenario_name=opts.name,
+            interrupted_phase=rep.interrupted_phase,
+            outputs={
+                "mcap": rep.mcap_path.name if rep.mcap_path else None,
+                "charts": [p.name for p in rep.charts],
+                **({"csv": rep.csv_path.name if rep.csv_path else None} if opts.csv else {}),
+            },
+            charts_failed=rep.charts_failed,
+            log_step_s=None if opts.summary_only else setup.output_step_s * every,
+            epoch=opts.epoch_iso,
+            gate=rep.gate,
+        )
         rep.summary_path = files.commit(write_json_atomic(out / "summary.json", with_provenance(doc)))
 
     phase = "integration"
@@ -151,8 +164,9 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
             path, box = out / f"{opts.name}.mcap", satellite_box(setup.sat)
 
             def make_log():
-                return SimulationLog(path, epoch_ns=opts.epoch_ns, log_every=every, box=box,
-                                     provenance=opts.mcap_provenance)
+                return SimulationLog(
+                    path, epoch_ns=opts.epoch_ns, log_every=every, box=box, provenance=opts.mcap_provenance
+                )
 
             if workers:  # the log is encoded in a child process beside the integration (same file, byte for byte)
                 from cubesat_res.pipelines.workers.mcap_process import ForkedSink
@@ -177,8 +191,13 @@ def run_simulation(setup, opts: SimulateOptions, *, progress: Optional[Callable[
             rep.csv_path = files.commit(table.finish())
         phase = "summary"
         summary()
-        if opts.plots and not opts.summary_only and rep.interrupt is None and rep.result is not None \
-                and rep.result.stats.n_samples:
+        if (
+            opts.plots
+            and not opts.summary_only
+            and rep.interrupt is None
+            and rep.result is not None
+            and rep.result.stats.n_samples
+        ):
             from cubesat_res.outputs.charts.simulate import CHARTS, write_chart
 
             phase = "plots"

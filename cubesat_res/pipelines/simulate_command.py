@@ -35,8 +35,14 @@ def _no_progress(total_s: float):  # noqa: ARG001 - the signature of a progress 
 
 
 @from_source
-def run_simulate(sc, source: Path, opts: SimulateCommandOptions, console: Optional[Console] = None, *,
-                 progress: Callable = _no_progress) -> CommandReport:
+def run_simulate(
+    sc,
+    source: Path,
+    opts: SimulateCommandOptions,
+    console: Optional[Console] = None,
+    *,
+    progress: Callable = _no_progress,
+) -> CommandReport:
     """Check the options against the scenario, run, report; ``failure`` is the gate's ``FAIL:`` verdict. An
     interrupt is re-raised with ``stopped_during`` set (the outputs written so far are complete).
     ``progress(total_s)`` returns ``(update(t_s), stop())`` (the CLI's bar)."""
@@ -51,17 +57,26 @@ def run_simulate(sc, source: Path, opts: SimulateCommandOptions, console: Option
     setup = build_setup(sc, duration_s=opts.duration_s, integrator=opts.integrator)
     gate = opts.fail_above_alpha_deg
     if gate is not None and not (gate > 0 and math.isfinite(gate)):
-        raise ScenarioError(f"must be a positive angle [deg], got {gate:g}", source=str(source),
-                            field="--fail-above-alpha")
+        raise ScenarioError(
+            f"must be a positive angle [deg], got {gate:g}", source=str(source), field="--fail-above-alpha"
+        )
     limit = gate if gate is not None else (sc.requirements.alpha_max_deg if sc.requirements is not None else None)
     log_every(setup, opts.log_step_s)
     out_dir = opts.out if opts.out is not None else Path("runs") / sc.name
     check_out_folder(out_dir, "simulate")
-    run_opts = SimulateOptions(out_dir=out_dir, name=sc.name, epoch_ns=sc.epoch_ns,
-                               epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
-                               log_step_s=opts.log_step_s, summary_only=opts.summary_only, plots=opts.plots,
-                               alpha_limit_deg=limit, mcap_provenance=mcap_provenance(sc, source),
-                               csv=opts.csv and not opts.summary_only, worker_processes=opts.worker_processes)
+    run_opts = SimulateOptions(
+        out_dir=out_dir,
+        name=sc.name,
+        epoch_ns=sc.epoch_ns,
+        epoch_iso=sc.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z"),
+        log_step_s=opts.log_step_s,
+        summary_only=opts.summary_only,
+        plots=opts.plots,
+        alpha_limit_deg=limit,
+        mcap_provenance=mcap_provenance(sc, source),
+        csv=opts.csv and not opts.summary_only,
+        worker_processes=opts.worker_processes,
+    )
     update, stop = progress(setup.duration_s)
     try:
         rep = run_simulation(setup, run_opts, progress=update)
@@ -74,29 +89,37 @@ def run_simulate(sc, source: Path, opts: SimulateCommandOptions, console: Option
         console.note(f"cubesat-res: warning: chart {chart!r} not drawn: {message}")
     if result is not None and not opts.quiet:
         st = result.stats
-        console.echo(f"{sc.name}: {result.t_end_s:.0f} s simulated ({result.integrator}, {result.n_steps} steps, "
-                     f"{result.n_rhs} RHS evaluations, integration {result.integration_wall_s:.3f} s); "
-                     f"altitude {st.start_altitude_m / 1e3:.3f} -> {st.end_altitude_m / 1e3:.3f} km; "
-                     f"alpha max {rad_to_deg(result.alpha_max_rad):.2f} deg; precession at start: {result.precession_start}")
+        console.echo(
+            f"{sc.name}: {result.t_end_s:.0f} s simulated ({result.integrator}, {result.n_steps} steps, "
+            f"{result.n_rhs} RHS evaluations, integration {result.integration_wall_s:.3f} s); "
+            f"altitude {st.start_altitude_m / 1e3:.3f} -> {st.end_altitude_m / 1e3:.3f} km; "
+            f"alpha max {rad_to_deg(result.alpha_max_rad):.2f} deg; precession at start: {result.precession_start}"
+        )
         if result.stop_reason == "altitude_floor":
-            console.echo(f"stopped: altitude floor {result.floor_altitude_m / 1e3:g} km reached at t = "
-                         f"{result.t_end_s:.1f} s")
+            console.echo(
+                f"stopped: altitude floor {result.floor_altitude_m / 1e3:g} km reached at t = {result.t_end_s:.1f} s"
+            )
         for e in result.detection.events:
-            console.echo(f"resonance: lambda/omega ~ {e.label} ({e.precession}) from t = {e.t_s:.0f} s at "
-                         f"{e.altitude_m / 1e3:.2f} km, alpha max {rad_to_deg(e.alpha_max_start_rad):.1f} -> "
-                         f"{rad_to_deg(e.alpha_max_peak_rad):.1f} deg"
-                         + ("" if e.excitable is not False else " (ratio not excitable for this design)"))
+            console.echo(
+                f"resonance: lambda/omega ~ {e.label} ({e.precession}) from t = {e.t_s:.0f} s at "
+                f"{e.altitude_m / 1e3:.2f} km, alpha max {rad_to_deg(e.alpha_max_start_rad):.1f} -> "
+                f"{rad_to_deg(e.alpha_max_peak_rad):.1f} deg"
+                + ("" if e.excitable is not False else " (ratio not excitable for this design)")
+            )
         if not result.detection.events:
             console.echo("resonance: none detected")
         written = [str(p) for p in (rep.mcap_path, rep.csv_path, rep.summary_path) if p is not None]
         console.echo(f"wrote {', '.join(written)}" + (f" and {len(rep.charts)} PNGs" if rep.charts else ""))
     if rep.interrupt is not None:
-        setattr(rep.interrupt, "stopped_during",  # noqa: B010 - an attribute KeyboardInterrupt does not declare
-                f"{rep.interrupted_phase}; the outputs written so far are complete and "
-                "summary.json says where it stopped")
+        setattr(  # noqa: B010 - an attribute KeyboardInterrupt does not declare
+            rep.interrupt,
+            "stopped_during",  # noqa: B010 - an attribute KeyboardInterrupt does not declare
+            f"{rep.interrupted_phase}; the outputs written so far are complete and summary.json says where it stopped",
+        )
         raise rep.interrupt
     files = [rep.mcap_path, rep.csv_path, rep.summary_path, *rep.charts]
     if rep.gate is not None and not rep.gate["passed"]:
-        return console.report(exit_code=1, failure=AnalysisError(rep.gate["reason"], source=str(source)),
-                              files=files, result=rep)
+        return console.report(
+            exit_code=1, failure=AnalysisError(rep.gate["reason"], source=str(source)), files=files, result=rep
+        )
     return console.report(files=files, result=rep)

@@ -28,8 +28,14 @@ def test_presets_are_the_ecss_values():
     assert NrlmsisAtmosphere(model="nrlmsis", activity="high").indices() == (250.0, 250.0, 45.0)
 
 
-@pytest.mark.parametrize("kw, msg", [({}, "give activity"), ({"activity": "low", "f107": 100}, "not both"),
-                                     ({"f107": 100, "f107a": 100}, "give activity")])
+@pytest.mark.parametrize(
+    "kw, msg",
+    [
+        ({}, "give activity"),
+        ({"activity": "low", "f107": 100}, "not both"),
+        ({"f107": 100, "f107a": 100}, "give activity"),
+    ],
+)
 def test_activity_or_explicit_indices(kw, msg):
     with pytest.raises(ValueError, match=msg):
         NrlmsisAtmosphere(model="nrlmsis", **kw)

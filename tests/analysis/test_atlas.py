@@ -15,6 +15,7 @@ from cubesat_res.analysis import atlas
 from cubesat_res.analysis.atlas import CellOutcome, clear_windows, find_bands, grid_axis, plan_atlas
 from cubesat_res.cli import app
 from cubesat_res.config import load_scenario
+
 DEG = 3.141592653589793 / 180.0  # [rad/deg]
 from cubesat_res.errors import ScenarioError
 
@@ -23,12 +24,16 @@ SCEN = ROOT / "scenarios"
 
 
 def write(tmp_path: Path, name: str, **sections) -> Path:
-    data = dict(name=name, satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
-                orbit=dict(altitude_km=312.5, inclination_deg=51.6),
-                environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=True),
-                initial_state=dict(alpha_deg=30, psi_deg=0, phi_deg=0, rates_deg_s=dict(x=0.35, y=0, z=0),
-                                   rates_frame="trajectory"),
-                simulation=dict(duration_s=2000, output_step_s=5))
+    data = dict(
+        name=name,
+        satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
+        orbit=dict(altitude_km=312.5, inclination_deg=51.6),
+        environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=True),
+        initial_state=dict(
+            alpha_deg=30, psi_deg=0, phi_deg=0, rates_deg_s=dict(x=0.35, y=0, z=0), rates_frame="trajectory"
+        ),
+        simulation=dict(duration_s=2000, output_step_s=5),
+    )
     data.update(sections)
     path = tmp_path / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
@@ -59,8 +64,14 @@ def test_default_grid_precedence(tmp_path):
     assert atlas.default_grid(bare) == ((200.0, 400.0, 10.0), (0.1, 3.0, 0.01))
     req = load_scenario(write(tmp_path, "b", requirements=dict(spin_deg_s=[0.5, 1.0], altitude_km=[300, 320])))
     assert atlas.default_grid(req) == ((300, 320, 10.0), (0.5, 1.0, 0.01))
-    both = load_scenario(write(tmp_path, "c", requirements=dict(spin_deg_s=[0.5, 1.0], altitude_km=[300, 320]),
-                               atlas=dict(spin_deg_s=[0.2, 0.3, 0.05])))
+    both = load_scenario(
+        write(
+            tmp_path,
+            "c",
+            requirements=dict(spin_deg_s=[0.5, 1.0], altitude_km=[300, 320]),
+            atlas=dict(spin_deg_s=[0.2, 0.3, 0.05]),
+        )
+    )
     assert atlas.default_grid(both) == ((300, 320, 10.0), (0.2, 0.3, 0.05))
 
 
@@ -91,10 +102,19 @@ def _synthetic(plan, resonant: set[int], ratio: str = "3/4"):
     for k in range(plan.n_cells):
         t = plan.task(k)
         res = k in resonant
-        out.append(CellOutcome(index=k, altitude_m=t.altitude_km * 1e3, spin_rad_s=t.spin_deg_s * DEG,
-                               alpha_max_rad=math.radians(60 if res else 31), alpha_growth_rad=math.radians(
-                                   30 + k if res else 1), locked_ratio=ratio if res else "",
-                               locked_precession="reverse" if res else "", precession="reverse", resonant=res))
+        out.append(
+            CellOutcome(
+                index=k,
+                altitude_m=t.altitude_km * 1e3,
+                spin_rad_s=t.spin_deg_s * DEG,
+                alpha_max_rad=math.radians(60 if res else 31),
+                alpha_growth_rad=math.radians(30 + k if res else 1),
+                locked_ratio=ratio if res else "",
+                locked_precession="reverse" if res else "",
+                precession="reverse",
+                resonant=res,
+            )
+        )
     return out
 
 
@@ -105,8 +125,9 @@ def test_bands_are_contiguous_runs_per_altitude_and_clear_windows_their_compleme
     resonant = {3, 4, 5, 8, n + 4, n + 5, 2 * n + 10}
     sat = sc.satellite.derived()
     bands = find_bands(plan, _synthetic(plan, resonant), sat, sc.environment.atmosphere.density_function())
-    got = [(b.altitude_m / 1e3, round(b.spin_lo_rad_s / DEG, 9), round(b.spin_hi_rad_s / DEG, 9), b.cells)
-           for b in bands]
+    got = [
+        (b.altitude_m / 1e3, round(b.spin_lo_rad_s / DEG, 9), round(b.spin_hi_rad_s / DEG, 9), b.cells) for b in bands
+    ]
     assert got == [(300, 0.33, 0.35, 3), (300, 0.38, 0.38, 1), (310, 0.34, 0.35, 2), (320, 0.40, 0.40, 1)]
     assert bands[0].peak_growth_rad == pytest.approx(math.radians(35)) and bands[0].ratio == "3/4"
     # the eq. (29) rate beside each band is the 3/4 reverse curve at the band's altitude
@@ -132,9 +153,13 @@ def test_a_cell_reproduces_simulate(tmp_path):
     plan = plan_atlas(sc, "x", altitude_km=(310, 315, 5), spin_deg_s=(0.34, 0.35, 0.01), duration_s=3000)
     task = plan.task(3)  # 315 km, 0.35 °/s
     cell = atlas.evaluate_cell(plan.context, task)
-    path = write(tmp_path, "cell", orbit=dict(altitude_km=315, inclination_deg=51.6),
-                 environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=False),
-                 simulation=dict(duration_s=3000, output_step_s=5))
+    path = write(
+        tmp_path,
+        "cell",
+        orbit=dict(altitude_km=315, inclination_deg=51.6),
+        environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=False),
+        simulation=dict(duration_s=3000, output_step_s=5),
+    )
     ref = simulate(load_scenario(path))
     assert cell.valid and cell.alpha_max_rad == pytest.approx(ref.alpha_max_rad, rel=1e-9)
     assert cell.precession == ref.precession_start == "reverse"
@@ -157,10 +182,19 @@ def tiny_run(tmp_path_factory):
 def test_atlas_writes_every_file(tiny_run):
     _, out, r = tiny_run
     rows = list(csv.DictReader((out / "atlas.csv").open()))
-    assert list(rows[0])[:8] == ["altitude_km", "spin_deg_s", "alpha_max_deg", "alpha_growth_deg",
-                                 "lambda_over_omega", "locked_ratio", "precession", "resonant"]
+    assert list(rows[0])[:8] == [
+        "altitude_km",
+        "spin_deg_s",
+        "alpha_max_deg",
+        "alpha_growth_deg",
+        "lambda_over_omega",
+        "locked_ratio",
+        "precession",
+        "resonant",
+    ]
     assert [(float(x["altitude_km"]), float(x["spin_deg_s"])) for x in rows] == [
-        (h, w) for h in (310, 315) for w in (0.34, 0.35, 0.36)]
+        (h, w) for h in (310, 315) for w in (0.34, 0.35, 0.36)
+    ]
     assert all(x["valid"] == "true" and x["precession"] == "reverse" for x in rows)
     doc = json.loads((out / "atlas.json").read_text())
     assert doc["partial"] is False and doc["grid"]["cells"] == 6 and doc["engine"]["executor"] == "serial"
@@ -213,14 +247,22 @@ def test_check_atlas_fails_inside_the_band_and_passes_outside(tmp_path):
     """At 312.5 km the Fig. 7 attitude is resonant at 0.345 °/s and not at 0.39–0.40 °/s (the 1-D scan,
     atlas-fig07-312p5km.yaml, gives the band 0.3325–0.355 °/s)."""
     at = dict(altitude_km=[312.5, 312.5, 1], spin_deg_s=[0.3, 0.4, 0.005], duration_s=30000)
-    bad = write(tmp_path, "bad", atlas=at, requirements=dict(spin_deg_s=[0.345, 0.345], altitude_km=[312.5, 312.5],
-                                                              margin_pct=0))
+    bad = write(
+        tmp_path,
+        "bad",
+        atlas=at,
+        requirements=dict(spin_deg_s=[0.345, 0.345], altitude_km=[312.5, 312.5], margin_pct=0),
+    )
     r = CliRunner().invoke(app, ["check", str(bad), "--method", "atlas", "--format", "json"])
     assert r.exit_code == 1, r.stderr
     doc = json.loads(r.stdout)
     assert doc["passed"] is False and doc["cells"] == 1 and doc["bands"][0]["locked_ratio"] == "3/4"
-    good = write(tmp_path, "good", atlas=at, requirements=dict(spin_deg_s=[0.39, 0.395], altitude_km=[312.5, 312.5],
-                                                                margin_pct=1))
+    good = write(
+        tmp_path,
+        "good",
+        atlas=at,
+        requirements=dict(spin_deg_s=[0.39, 0.395], altitude_km=[312.5, 312.5], margin_pct=1),
+    )
     r = CliRunner().invoke(app, ["check", str(good), "--method", "atlas"])
     assert r.exit_code == 0, (r.stdout, r.stderr)
     assert r.stdout.startswith("good: PASS: 0 of 4 atlas cells resonant")  # 0.3861 … 0.39895 at 0.005, HI kept
@@ -288,12 +330,23 @@ def test_sigterm_keeps_the_finished_cells_draws_the_partial_map_and_resume_compl
     import sys
     import time
 
-    path = write(tmp_path, "term", atlas=dict(altitude_km=[300, 340, 10], spin_deg_s=[0.2, 0.6, 0.01],
-                                              duration_s=1500))
+    path = write(tmp_path, "term", atlas=dict(altitude_km=[300, 340, 10], spin_deg_s=[0.2, 0.6, 0.01], duration_s=1500))
     out = tmp_path / "out"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    cmd = [sys.executable, "-m", "cubesat_res.cli", "atlas", str(path), "-j", "2", "--batch-size", "4", "--out",
-           str(out), "-q"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "cubesat_res.cli",
+        "atlas",
+        str(path),
+        "-j",
+        "2",
+        "--batch-size",
+        "4",
+        "--out",
+        str(out),
+        "-q",
+    ]
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     csv_path = out / "atlas.csv"
     deadline = time.monotonic() + 60
@@ -320,8 +373,9 @@ def test_sigterm_keeps_the_finished_cells_draws_the_partial_map_and_resume_compl
 def test_dask_local_cluster_gives_the_serial_cells(tiny_run, tmp_path):
     pytest.importorskip("distributed")
     path, out, _ = tiny_run
-    r = CliRunner().invoke(app, ["atlas", str(path), "--scheduler", "local", "-j", "2", "--out", str(tmp_path / "d"),
-                                 "-q", "--no-plots"])
+    r = CliRunner().invoke(
+        app, ["atlas", str(path), "--scheduler", "local", "-j", "2", "--out", str(tmp_path / "d"), "-q", "--no-plots"]
+    )
     assert r.exit_code == 0, r.stderr
     assert json.loads((tmp_path / "d" / "atlas.json").read_text())["engine"]["executor"] == "dask"
     cols = ("alpha_max_deg", "alpha_growth_deg", "lambda_over_omega", "locked_ratio", "resonant")

@@ -40,8 +40,8 @@ def test_growth_against_the_first_period_alone_is_not_resonant():
 
     thr = 20 * DEG
     assert not is_resonant(50 * DEG, False, 1 * DEG, 0.5 * DEG, thr)  # the old rule: 50° > 20° -> resonant
-    assert is_resonant(50 * DEG, True, 1 * DEG, 0.5 * DEG, thr)       # locked to an excitable ratio
-    assert is_resonant(50 * DEG, False, 30 * DEG, 1 * DEG, thr)       # robust late growth
+    assert is_resonant(50 * DEG, True, 1 * DEG, 0.5 * DEG, thr)  # locked to an excitable ratio
+    assert is_resonant(50 * DEG, False, 30 * DEG, 1 * DEG, thr)  # robust late growth
     assert not is_resonant(50 * DEG, False, 30 * DEG, 12 * DEG, thr)  # ... but not within 3x its scatter
 
 
@@ -67,8 +67,12 @@ def test_smoothly_rising_alpha_without_lock_has_no_resonant_cell(no_lock):
 
 
 def _plan_1d(spins):
-    return SimpleNamespace(spins_deg_s=tuple(spins), altitudes_km=(320.0,), spins_rad_s=__import__("numpy").array(spins) * DEG,
-                           altitudes_m=__import__("numpy").array([320e3]))
+    return SimpleNamespace(
+        spins_deg_s=tuple(spins),
+        altitudes_km=(320.0,),
+        spins_rad_s=__import__("numpy").array(spins) * DEG,
+        altitudes_m=__import__("numpy").array([320e3]),
+    )
 
 
 def _cell(k, spin, resonant):
@@ -88,14 +92,32 @@ def test_text_and_json_report_width_spacing_and_null_ratios(tmp_path):
     from cubesat_res.cli import app
 
     out = tmp_path / "a"
-    r = CliRunner().invoke(app, ["atlas", str(NO_LOCK), "-o", str(out), "-q", "--no-plots", "-j", "1",
-                                 "--spin", "1.0:1.2:0.2", "--duration", "1500"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "atlas",
+            str(NO_LOCK),
+            "-o",
+            str(out),
+            "-q",
+            "--no-plots",
+            "-j",
+            "1",
+            "--spin",
+            "1.0:1.2:0.2",
+            "--duration",
+            "1500",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "grid spacing 0.2 °/s" in r.output and "width 0.2, 2 cells" in r.output
     doc = json.loads((out / "atlas.json").read_text())
     assert doc["spin_step_deg_s"] == pytest.approx(0.2)
-    assert doc["clear_windows"] == [dict(spin_lo_deg_s=pytest.approx(1.0), spin_hi_deg_s=pytest.approx(1.2),
-                                         width_deg_s=pytest.approx(0.2), cells=2)]
+    assert doc["clear_windows"] == [
+        dict(
+            spin_lo_deg_s=pytest.approx(1.0), spin_hi_deg_s=pytest.approx(1.2), width_deg_s=pytest.approx(0.2), cells=2
+        )
+    ]
     for b in doc["bands"]:
         assert b["locked_ratio"] is None or b["locked_ratio"] != ""
     rows = list(csv.DictReader(io.StringIO((out / "atlas.csv").read_text())))
@@ -117,8 +139,9 @@ def test_partial_atlas_says_clear_windows_are_undetermined():
 
     sc = load_scenario(NO_LOCK)
     plan = plan_atlas(sc, str(NO_LOCK))
-    done = [CellOutcome(index=k, altitude_m=320e3, spin_rad_s=plan.spins_rad_s[k], precession="reverse")
-            for k in range(3)]
+    done = [
+        CellOutcome(index=k, altitude_m=320e3, spin_rad_s=plan.spins_rad_s[k], precession="reverse") for k in range(3)
+    ]
     result = assemble(plan, done, sc, partial=True, wall_s=0.0)
     text = bands_text(result)
     assert "clear windows undetermined (partial)" in text and "no spin" not in text

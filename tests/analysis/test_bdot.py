@@ -78,8 +78,14 @@ def test_torque_free_body_loses_energy_monotonically():
 
     inertia = np.diag([0.007, 0.029, 0.031])
     sat = SatelliteParams("t", 4.3, 0.3, 0.01, 3.0, 2.2, inertia, np.zeros(3))
-    p = dynamics.build_params(sat, lambda h: np.full_like(np.asarray(h, float), 1e-12), (4.5e5, 4.5e5), aerodynamics=False,
-                              gravity_gradient=False, orbital_decay=False)
+    p = dynamics.build_params(
+        sat,
+        lambda h: np.full_like(np.asarray(h, float), 1e-12),
+        (4.5e5, 4.5e5),
+        aerodynamics=False,
+        gravity_gradient=False,
+        orbital_decay=False,
+    )
     cp = bdot.bdot_params(5e4, 0.2, 1.2, ideal=True)
     y0 = dynamics.initial_state(0.2, 1.0, 0.3, np.radians([3.0, 8.0, -4.0]), 450e3)
     inv = np.linalg.inv(inertia)
@@ -107,8 +113,20 @@ def test_planar_model_reaches_textbook_target():
     r = R_EARTH_M + 450e3
     w0 = math.sqrt(MU_EARTH_M3_S2 / r**3)
     for inc in (70.0, 90.0):
-        run = run_bdot_planar(1.3e-6, 2.8e-6, 0.029, r, w0, math.radians(inc), math.radians(62.3), math.radians(10.0),
-                              42400.0, 20000.0, target_rate_rad_s=math.radians(0.005), output_step_s=10.0)
+        run = run_bdot_planar(
+            1.3e-6,
+            2.8e-6,
+            0.029,
+            r,
+            w0,
+            math.radians(inc),
+            math.radians(62.3),
+            math.radians(10.0),
+            42400.0,
+            20000.0,
+            target_rate_rad_s=math.radians(0.005),
+            output_step_s=10.0,
+        )
         assert run.time_to_target_s is not None and 3000.0 < run.time_to_target_s < 3 * 2 * math.pi / w0
         assert np.all(np.diff(run.energy_J) <= 1e-15)  # dE/dt = −k_d α'² ≤ 0
 
@@ -117,15 +135,23 @@ def test_compiled_seam_matches_scipy_path():
     """The B-dot branch of the compiled right-hand side (models.dynamics.control_torque_nb) against the
     scipy path (dynamics.rhs + I⁻¹ (m × B) added in Python): the same model integrated twice at
     rtol 1e-10 must agree to 1e-6 relative in |ω| over 1500 s of detumbling from 10 °/s."""
+    from pathlib import Path
+
     from cubesat_res.analysis.detumble import run_bdot_spatial
     from cubesat_res.config import load_scenario
 
-    from pathlib import Path
-
     sc = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "damp-bdot-10deg-s.yaml")
     c = sc.control
-    args = (sc.satellite.derived(), sc.environment, sc.orbit, sc.initial_state, c.gain, c.max_dipole_Am2,
-            c.field.tilt_rad, 1500.0)
+    args = (
+        sc.satellite.derived(),
+        sc.environment,
+        sc.orbit,
+        sc.initial_state,
+        c.gain,
+        c.max_dipole_Am2,
+        c.field.tilt_rad,
+        1500.0,
+    )
     a = run_bdot_spatial(*args, output_step_s=10.0, rtol=1e-10, atol=1e-12, integrator="compiled")
     b = run_bdot_spatial(*args, output_step_s=10.0, rtol=1e-10, atol=1e-12, integrator="scipy")
     assert a.t_s.shape == b.t_s.shape
@@ -151,5 +177,6 @@ def test_fixed_altitude_runs_use_the_density_at_the_orbit():
     assert int(p[dynamics.P_RHO_N]) == 1
     assert math.exp(p[dynamics.P_RHO_TABLE]) == pytest.approx(rho, rel=1e-12)
     with pytest.raises(ValueError, match="fixed altitude"):
-        dynamics.build_params(sc.satellite.derived(), sc.environment.atmosphere.density_function(), (86e3, 1000e3),
-                              orbital_decay=False)
+        dynamics.build_params(
+            sc.satellite.derived(), sc.environment.atmosphere.density_function(), (86e3, 1000e3), orbital_decay=False
+        )

@@ -27,8 +27,9 @@ RATIO = {r.label: r for r in RATIOS}
 
 def _result(*curves: CriticalCurve) -> CriticalResult:
     n = H_M.size
-    return CriticalResult("synthetic", {"model": "none"}, H_M, np.zeros(n), np.zeros(n), 0.3, frozenset({"shape"}),
-                          tuple(curves))
+    return CriticalResult(
+        "synthetic", {"model": "none"}, H_M, np.zeros(n), np.zeros(n), 0.3, frozenset({"shape"}), tuple(curves)
+    )
 
 
 def _curve(label: str, rate, precession: str = "direct", excitable: bool = True) -> CriticalCurve:
@@ -160,8 +161,9 @@ def test_single_point_interval():
 
 
 def test_non_excitable_and_other_precession_curves_are_ignored():
-    res = _check(_curve("1/6", CROSSING, excitable=False), _curve("3/4", CROSSING, precession="reverse"),
-                 precessions=("direct",))
+    res = _check(
+        _curve("1/6", CROSSING, excitable=False), _curve("3/4", CROSSING, precession="reverse"), precessions=("direct",)
+    )
     assert res.findings == () and res.passed
     res = _check(_curve("3/4", CROSSING, precession="reverse"), precessions=("reverse",))
     assert len(res.findings) == 1 and res.findings[0].precession == "reverse" and not res.passed
@@ -184,18 +186,27 @@ def test_result_header():
 def test_samsat_band_is_crossed_by_shape_curves():
     # Real curves: SamSat-218D, USSA76, 200–400 km, band 0.5–3 °/s (scenarios/check-samsat-218d.yaml). The paper's
     # Figs 11–12 show the shape curves 0, ±1/4, 1/2, 3/4 (direct) and 3/4 (reverse) inside that band: all six violate.
+    from pathlib import Path
+
     from cubesat_res.analysis.critical import critical_curves
     from cubesat_res.config import load_scenario
     from cubesat_res.units import deg_to_rad
-    from pathlib import Path
 
     s = load_scenario(Path(__file__).resolve().parents[2] / "configs" / "samsat-218d.yaml")
     atm = s.environment.atmosphere
     curves = critical_curves(s.satellite.derived(), atm.density_function(), np.arange(200e3, 400.5e3, 1e3))
     res = check_margins(curves, (deg_to_rad(0.5), deg_to_rad(3.0)), ("direct", "reverse"), 0.1)
     got = sorted((f.precession, f.ratio_label) for f in res.violations)
-    assert got == sorted([("direct", "-1/4"), ("direct", "0"), ("direct", "1/4"), ("direct", "1/2"),
-                          ("direct", "3/4"), ("reverse", "3/4")])
+    assert got == sorted(
+        [
+            ("direct", "-1/4"),
+            ("direct", "0"),
+            ("direct", "1/4"),
+            ("direct", "1/2"),
+            ("direct", "3/4"),
+            ("reverse", "3/4"),
+        ]
+    )
     assert all(f.inside_band for f in res.violations)
 
 
@@ -208,8 +219,12 @@ def test_merge_requirements_flags_override_the_file():
     s = merge_requirements(req, "f.yaml")
     assert (s.spin_deg_s, s.altitude_km, s.margin_pct, s.precessions) == ((0.5, 3.0), (200.0, 400.0), 5.0, ("direct",))
     s = merge_requirements(req, "f.yaml", spin_deg_s=(1.0, 2.0), margin_pct=20.0, precession="both")
-    assert (s.spin_deg_s, s.altitude_km, s.margin_pct, s.precessions) == ((1.0, 2.0), (200.0, 400.0), 20.0,
-                                                                          ("direct", "reverse"))
+    assert (s.spin_deg_s, s.altitude_km, s.margin_pct, s.precessions) == (
+        (1.0, 2.0),
+        (200.0, 400.0),
+        20.0,
+        ("direct", "reverse"),
+    )
     with pytest.raises(ScenarioError, match="requirements: section missing"):
         merge_requirements(None, "f.yaml", spin_deg_s=(1.0, 2.0))
     with pytest.raises(ScenarioError, match=r"^margin_pct: must be in \[0, 100\)"):

@@ -16,6 +16,7 @@ from cubesat_res.analysis.check_advice import advise, clear_spin_windows
 from cubesat_res.analysis.critical import critical_curves
 from cubesat_res.cli import app
 from cubesat_res.config import default_satellite_path, load_scenario
+
 DEG = 3.141592653589793 / 180.0  # [rad/deg]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -68,8 +69,14 @@ def test_failing_design_text_and_json_say_what_would_pass():
     assert wp["clear_in_band_deg_s"] == []
     assert wp["clear_spin_windows_deg_s"][-1][1] is None  # open above the highest excitable curve
     crossed = {(c["k_res"], c["precession"]): c["altitude_intervals_km"] for c in wp["crossed_in_band"]}
-    assert set(crossed) == {("-1/4", "direct"), ("0", "direct"), ("1/4", "direct"), ("1/2", "direct"),
-                            ("3/4", "direct"), ("3/4", "reverse")}
+    assert set(crossed) == {
+        ("-1/4", "direct"),
+        ("0", "direct"),
+        ("1/4", "direct"),
+        ("1/2", "direct"),
+        ("3/4", "direct"),
+        ("3/4", "reverse"),
+    }
     # the 0-direct curve leaves the band through 0.5 °/s at the top of its interval: within one 0.1 km grid step
     res = curves(200.0, 400.0)
     zero = next(c for c in res.curves if c.ratio.label == "0" and c.precession == "direct")

@@ -83,9 +83,24 @@ def test_bounded_beat_flagged_at_most_once():
     # windows repeating the same α max after a first rise give one event, not one per beat
     # (locked runs separated by unlocked windows, so each run is judged on its own)
     def mk(i, amax, ratio):
-        return detect.WindowStats(i * 100.0, (i + 1) * 100.0, 3e5, "direct", 0.0, 0.02, ratio, "0", 0.0, 0.01,
-                                  0.01, math.radians(amax), 0.1, 0.0, ratio_tol=0.03,
-                                  matched_label="0" if abs(ratio) <= 0.03 else None)
+        return detect.WindowStats(
+            i * 100.0,
+            (i + 1) * 100.0,
+            3e5,
+            "direct",
+            0.0,
+            0.02,
+            ratio,
+            "0",
+            0.0,
+            0.01,
+            0.01,
+            math.radians(amax),
+            0.1,
+            0.0,
+            ratio_tol=0.03,
+            matched_label="0" if abs(ratio) <= 0.03 else None,
+        )
 
     seq = [(36, 0.0), (50, 0.01), (40, 0.1), (50, 0.0), (41, 0.1), (51, 0.0), (40, 0.1), (58, 0.0)]
     ws = [mk(i, a, r) for i, (a, r) in enumerate(seq)]
@@ -110,8 +125,17 @@ def _synthetic(per_period_ratio, alpha_max_deg, period_s=300.0, step_s=5.0):
 
 def _detect(t, alpha, phi, sat, precession="direct", window_s=1800.0):
     n = t.size
-    return detect.detect_resonances(t, alpha, phi, np.full(n, 3.0e5), np.zeros((n, 3)),
-                                    np.full(n, precession), sat, lambda h: np.full(np.shape(h), 1e-11), window_s)
+    return detect.detect_resonances(
+        t,
+        alpha,
+        phi,
+        np.full(n, 3.0e5),
+        np.zeros((n, 3)),
+        np.full(n, precession),
+        sat,
+        lambda h: np.full(np.shape(h), 1e-11),
+        window_s,
+    )
 
 
 def _samsat():

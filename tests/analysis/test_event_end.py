@@ -15,12 +15,26 @@ W = 1000.0  # window length [s]
 
 
 def _w(i, alpha_max_deg, label="3/4", precession="reverse", resolved=True):
-    return WindowStats(t_start_s=i * W, t_end_s=(i + 1) * W, altitude_m=320e3, precession=precession,
-                       lambda_rad_s=0.0, omega_rad_s=0.01, ratio=0.75 if label else 0.9, nearest_label="3/4",
-                       nearest_value=0.75, critical_rate_rad_s=math.nan, omega_x_rad_s=0.0,
-                       alpha_max_rad=alpha_max_deg * DEG, alpha_min_rad=0.0, alpha_growth_rad=0.0,
-                       ratio_sigma=0.01 if resolved else 0.3, ratio_tol=0.03 if resolved else math.nan,
-                       matched_label=label if resolved else None, excitable=True if (label and resolved) else None)
+    return WindowStats(
+        t_start_s=i * W,
+        t_end_s=(i + 1) * W,
+        altitude_m=320e3,
+        precession=precession,
+        lambda_rad_s=0.0,
+        omega_rad_s=0.01,
+        ratio=0.75 if label else 0.9,
+        nearest_label="3/4",
+        nearest_value=0.75,
+        critical_rate_rad_s=math.nan,
+        omega_x_rad_s=0.0,
+        alpha_max_rad=alpha_max_deg * DEG,
+        alpha_min_rad=0.0,
+        alpha_growth_rad=0.0,
+        ratio_sigma=0.01 if resolved else 0.3,
+        ratio_tol=0.03 if resolved else math.nan,
+        matched_label=label if resolved else None,
+        excitable=True if (label and resolved) else None,
+    )
 
 
 def _events(windows):
@@ -51,8 +65,13 @@ def test_a_short_unresolved_gap_does_not_end_the_event():
 
 
 def test_a_change_of_precession_type_ends_the_event():
-    windows = [_w(0, 30), _w(1, 34), _w(2, 38), _w(3, 39, precession="direct", resolved=False),
-               _w(4, 40, precession="direct", resolved=False)]
+    windows = [
+        _w(0, 30),
+        _w(1, 34),
+        _w(2, 38),
+        _w(3, 39, precession="direct", resolved=False),
+        _w(4, 40, precession="direct", resolved=False),
+    ]
     (ev,) = _events(windows)
     assert ev.t_end_s == 3 * W and ev.precession == "reverse"
 
@@ -66,8 +85,9 @@ def test_summary_windows_carry_precession_sigma_and_resolved(tmp_path):
     from cubesat_res.cli import app
 
     scen = Path(__file__).resolve().parents[2] / "scenarios" / "fig07-reverse-3-4-fixed.yaml"
-    r = CliRunner().invoke(app, ["simulate", str(scen), "--out", str(tmp_path / "o"), "--duration", "3000",
-                                 "--summary-only"])
+    r = CliRunner().invoke(
+        app, ["simulate", str(scen), "--out", str(tmp_path / "o"), "--duration", "3000", "--summary-only"]
+    )
     assert r.exit_code in (0, 1), r.output
     doc = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert doc["windows"]

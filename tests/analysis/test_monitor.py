@@ -18,6 +18,7 @@ from typer.testing import CliRunner
 from cubesat_res.analysis.monitor import DAY_S, fit_trend, monitor_track, sample_precession
 from cubesat_res.cli import app
 from cubesat_res.config import default_satellite_path, load_scenario
+
 DEG = 3.141592653589793 / 180.0  # [rad/deg]
 from cubesat_res.models import resonance
 from cubesat_res.telemetry import read_telemetry
@@ -42,8 +43,9 @@ def crit_deg_s(samsat, altitude_km: float, k_res: float, precession: str) -> flo
 
 
 def write_track(path: Path, t_days: np.ndarray, h_km: np.ndarray, w_deg_s: np.ndarray, extra: str = "") -> Path:
-    rows = ["t_s,altitude_km,omega_x_deg_s"] + [f"{t * DAY_S:.3f},{h:.6f},{w:.8f}" for t, h, w in
-                                                 zip(t_days, h_km, w_deg_s)]
+    rows = ["t_s,altitude_km,omega_x_deg_s"] + [
+        f"{t * DAY_S:.3f},{h:.6f},{w:.8f}" for t, h, w in zip(t_days, h_km, w_deg_s)
+    ]
     path.write_text("\n".join(rows) + "\n" + extra, encoding="utf-8")
     return path
 
@@ -115,15 +117,17 @@ def test_inside_the_margin_now_warns_without_a_trend(tmp_path, samsat):
 # input
 # --------------------------------------------------------------------------------------------
 def test_bad_rows_reported_by_line_number(tmp_path):
-    text = ("time,altitude_km,omega_x_deg_s\n"          # line 1
-            "2024-05-01T00:00:00Z,330,12\n"             # 2
-            "2024-05-01T01:00:00Z,329.9,abc\n"          # 3 non-numeric
-            "2024-05-01T02:00:00Z,329.8,12\n"           # 4
-            "2024-05-01T01:30:00Z,329.85,12\n"          # 5 time going backwards
-            "2024-05-01T03:00:00Z,1500,12\n"            # 6 outside ussa76 (86..1000 km)
-            "yesterday,329.7,12\n"                      # 7 not ISO 8601
-            "2024-05-01T04:00:00+02:00,329.6,12\n"      # 8 not UTC
-            "2024-05-01T05:00:00Z,329.5,\n")            # 9 missing value
+    text = (
+        "time,altitude_km,omega_x_deg_s\n"  # line 1
+        "2024-05-01T00:00:00Z,330,12\n"  # 2
+        "2024-05-01T01:00:00Z,329.9,abc\n"  # 3 non-numeric
+        "2024-05-01T02:00:00Z,329.8,12\n"  # 4
+        "2024-05-01T01:30:00Z,329.85,12\n"  # 5 time going backwards
+        "2024-05-01T03:00:00Z,1500,12\n"  # 6 outside ussa76 (86..1000 km)
+        "yesterday,329.7,12\n"  # 7 not ISO 8601
+        "2024-05-01T04:00:00+02:00,329.6,12\n"  # 8 not UTC
+        "2024-05-01T05:00:00Z,329.5,\n"
+    )  # 9 missing value
     path = tmp_path / "bad.csv"
     path.write_text(text, encoding="utf-8")
     tel = read_telemetry(path, (86e3, 1000e3))
@@ -142,8 +146,10 @@ def test_nothing_usable_exits_2_with_one_line(tmp_path):
     path.write_text("t_s,altitude_km,omega_x_deg_s\n0,5000,1\nx,300,1\n", encoding="utf-8")
     res = invoke("monitor", path)
     assert res.exit_code == 2
-    assert res.stderr.splitlines() == [f"cubesat-res: error: {path}: no usable telemetry rows (line 2: altitude_km "
-                                       f"5000 outside the atmosphere model's range 86..1000 km)"]
+    assert res.stderr.splitlines() == [
+        f"cubesat-res: error: {path}: no usable telemetry rows (line 2: altitude_km "
+        f"5000 outside the atmosphere model's range 86..1000 km)"
+    ]
 
 
 @pytest.mark.parametrize("header", ["altitude_km,omega_x_deg_s", "t_s,omega_x_deg_s", ""])

@@ -18,11 +18,11 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cubesat_res.ensemble import sampling
 from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo, summarise
-from cubesat_res.ensemble.statistics import quartile_rates, ranks, spearman_rho, wilson_interval
 from cubesat_res.cli import app
 from cubesat_res.config import load_scenario
+from cubesat_res.ensemble import sampling
+from cubesat_res.ensemble.statistics import quartile_rates, ranks, spearman_rho, wilson_interval
 from cubesat_res.errors import ScenarioError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -30,15 +30,30 @@ SAMSAT = ROOT / "configs" / "samsat-218d.yaml"
 FIG07_MC = ROOT / "scenarios" / "montecarlo-fig07-omega-x.yaml"
 
 
-def write_scenario(folder: Path, *, dispersions=None, samples=8, seed=11, duration_s=1500.0, sampling_="random",
-                   limit=60.0, decay=True, extra=None, name="mc-test") -> Path:
+def write_scenario(
+    folder: Path,
+    *,
+    dispersions=None,
+    samples=8,
+    seed=11,
+    duration_s=1500.0,
+    sampling_="random",
+    limit=60.0,
+    decay=True,
+    extra=None,
+    name="mc-test",
+) -> Path:
     data = {
-        "name": name, "satellite": str(SAMSAT), "orbit": {"altitude_km": 320.0},
+        "name": name,
+        "satellite": str(SAMSAT),
+        "orbit": {"altitude_km": 320.0},
         "environment": {"atmosphere": {"model": "ussa76"}, "orbital_decay": decay},
         "initial_state": {"alpha_deg": 30.0, "rates_deg_s": {"x": 0.8, "y": 0.0, "z": 0.0}},
         "simulation": {"duration_s": duration_s, "output_step_s": 5.0},
         "monte_carlo": {"samples": samples, "seed": seed, "sampling": sampling_, "alpha_limit_deg": limit},
-        "dispersions": dispersions if dispersions is not None else {
+        "dispersions": dispersions
+        if dispersions is not None
+        else {
             "initial_state.rates_deg_s.x": {"uniform": [0.3, 1.2]},
             "initial_state.alpha_deg": {"uniform": [5, 40]},
             "satellite.com_offset_m.x": {"truncnormal": {"mean": 0.04, "sd": 0.003, "lo": 0.03, "hi": 0.05}},
@@ -103,10 +118,16 @@ def test_distributions_respect_their_supports_and_moments(tmp_path):
     from cubesat_res.config import Dispersion
 
     u = sampling.unit_points("random", 1, 1, 0, 20000)[:, 0]
-    d = {k: Dispersion.model_validate(v) for k, v in {
-        "u": {"uniform": [2.0, 3.0]}, "n": {"normal": {"mean": 1.0, "sd": 0.5}},
-        "t": {"truncnormal": {"mean": 0.04, "sd": 0.01, "lo": 0.035, "hi": 0.05}},
-        "l": {"lognormal": {"median": 2.0, "sigma": 0.3}}, "c": {"choice": [300, 320, 340]}}.items()}
+    d = {
+        k: Dispersion.model_validate(v)
+        for k, v in {
+            "u": {"uniform": [2.0, 3.0]},
+            "n": {"normal": {"mean": 1.0, "sd": 0.5}},
+            "t": {"truncnormal": {"mean": 0.04, "sd": 0.01, "lo": 0.035, "hi": 0.05}},
+            "l": {"lognormal": {"median": 2.0, "sigma": 0.3}},
+            "c": {"choice": [300, 320, 340]},
+        }.items()
+    }
     x = {k: sampling.DISTRIBUTIONS[v.kind](u, v.params) for k, v in d.items()}
     assert x["u"].min() >= 2.0 and x["u"].max() <= 3.0
     assert x["t"].min() >= 0.035 and x["t"].max() <= 0.05
@@ -142,18 +163,21 @@ def test_overrides_create_missing_mappings_and_leave_base_alone():
 # --------------------------------------------------------------------------------------------
 # validation at load time: one line, exit 2
 # --------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("dispersions, words", [
-    ({"initial_state.spin": {"uniform": [0, 1]}}, ["dispersions", "initial_state.spin", "not a numeric field"]),
-    ({"initial_state.rates_frame": {"uniform": [0, 1]}}, ["not a numeric field"]),
-    ({"initial_state.alpha_deg": {"uniform": [10, 5]}}, ["dispersions.initial_state.alpha_deg", "lo"]),
-    ({"initial_state.alpha_deg": {"normal": {"mean": 1, "sd": 0}}}, ["sd", "greater than 0"]),
-    ({"initial_state.alpha_deg": {"uniform": [0, 1], "choice": [1]}}, ["exactly one"]),
-    ({"initial_state.alpha_deg": {"beta": [1, 2]}}, ["beta", "unknown key"]),
-    ({"satellite.mass_kg": {"normal": {"mean": 1.8, "sd": 0.01}}}, ["dispersions.satellite.mass_kg", "invalid"]),
-    ({"initial_state.alpha_deg": {"uniform": [0, 400]}}, ["dispersions.initial_state.alpha_deg", "400"]),
-    ({"orbit.altitude_km": {"choice": [300, 1200]}}, ["dispersions.orbit.altitude_km", "1200"]),
-    ({"environment.atmosphere.f107": {"uniform": [70, 200]}}, ["dispersions.environment.atmosphere.f107"]),
-])
+@pytest.mark.parametrize(
+    "dispersions, words",
+    [
+        ({"initial_state.spin": {"uniform": [0, 1]}}, ["dispersions", "initial_state.spin", "not a numeric field"]),
+        ({"initial_state.rates_frame": {"uniform": [0, 1]}}, ["not a numeric field"]),
+        ({"initial_state.alpha_deg": {"uniform": [10, 5]}}, ["dispersions.initial_state.alpha_deg", "lo"]),
+        ({"initial_state.alpha_deg": {"normal": {"mean": 1, "sd": 0}}}, ["sd", "greater than 0"]),
+        ({"initial_state.alpha_deg": {"uniform": [0, 1], "choice": [1]}}, ["exactly one"]),
+        ({"initial_state.alpha_deg": {"beta": [1, 2]}}, ["beta", "unknown key"]),
+        ({"satellite.mass_kg": {"normal": {"mean": 1.8, "sd": 0.01}}}, ["dispersions.satellite.mass_kg", "invalid"]),
+        ({"initial_state.alpha_deg": {"uniform": [0, 400]}}, ["dispersions.initial_state.alpha_deg", "400"]),
+        ({"orbit.altitude_km": {"choice": [300, 1200]}}, ["dispersions.orbit.altitude_km", "1200"]),
+        ({"environment.atmosphere.f107": {"uniform": [70, 200]}}, ["dispersions.environment.atmosphere.f107"]),
+    ],
+)
 def test_bad_dispersions_are_rejected_before_any_sample(runner, tmp_path, dispersions, words):
     path = write_scenario(tmp_path, dispersions=dispersions)
     result = runner.invoke(app, ["montecarlo", str(path), "--out", str(tmp_path / "out")])
@@ -177,14 +201,23 @@ def test_scenario_without_dispersions_is_refused(tmp_path):
 
 def test_jointly_invalid_samples_are_counted_not_fatal(tmp_path):
     # each value alone is valid, but I_yy = 0.011 with I_zz = 0.017 breaks I_x + I_y >= I_z
-    path = write_scenario(tmp_path, samples=12, duration_s=300.0, dispersions={
-        "satellite.inertia_kg_m2.yy": {"choice": [0.011, 0.017]},
-        "satellite.inertia_kg_m2.zz": {"choice": [0.011, 0.017]}})
+    path = write_scenario(
+        tmp_path,
+        samples=12,
+        duration_s=300.0,
+        dispersions={
+            "satellite.inertia_kg_m2.yy": {"choice": [0.011, 0.017]},
+            "satellite.inertia_kg_m2.zz": {"choice": [0.011, 0.017]},
+        },
+    )
     plan = plan_montecarlo(load_scenario(path), str(path))
     outcomes = run_montecarlo(plan, workers=1)
     bad = [o for o in outcomes if not o.valid]
-    expected = [o for o in outcomes if abs(o.values["satellite.inertia_kg_m2.yy"]
-                                           - o.values["satellite.inertia_kg_m2.zz"]) > 1e-9]
+    expected = [
+        o
+        for o in outcomes
+        if abs(o.values["satellite.inertia_kg_m2.yy"] - o.values["satellite.inertia_kg_m2.zz"]) > 1e-9
+    ]
     assert bad and [o.index for o in bad] == [o.index for o in expected]
     assert all("triangle inequality" in o.reason for o in bad)
     s = summarise(plan, outcomes)
@@ -198,10 +231,18 @@ def test_jointly_invalid_samples_are_counted_not_fatal(tmp_path):
 def test_sample_rerun_through_simulate_gives_the_same_alpha_max_and_events(tmp_path):
     from cubesat_res.analysis.simulate import simulate
 
-    path = write_scenario(tmp_path, samples=3, duration_s=6000.0, decay=False, limit=60.0, dispersions={
-        "initial_state.rates_deg_s.x": {"uniform": [0.34, 0.35]},
-        "environment.atmosphere.density_scale": {"lognormal": {"median": 1.0, "sigma": 0.05}}},
-        extra={"orbit": {"altitude_km": 312.5}})
+    path = write_scenario(
+        tmp_path,
+        samples=3,
+        duration_s=6000.0,
+        decay=False,
+        limit=60.0,
+        dispersions={
+            "initial_state.rates_deg_s.x": {"uniform": [0.34, 0.35]},
+            "environment.atmosphere.density_scale": {"lognormal": {"median": 1.0, "sigma": 0.05}},
+        },
+        extra={"orbit": {"altitude_km": 312.5}},
+    )
     plan = plan_montecarlo(load_scenario(path), str(path))
     outcome = run_montecarlo(plan, workers=1)[2]
     data = yaml.safe_load(path.read_text())
@@ -226,16 +267,18 @@ def test_sample_rerun_through_simulate_gives_the_same_alpha_max_and_events(tmp_p
 def small_case(tmp_path_factory):
     folder = tmp_path_factory.mktemp("mc")
     path = write_scenario(folder, samples=10, duration_s=1500.0)
-    ref = CliRunner().invoke(app, ["montecarlo", str(path), "--workers", "1", "--out", str(folder / "w1"),
-                                   "--no-plots", "--quiet"])
+    ref = CliRunner().invoke(
+        app, ["montecarlo", str(path), "--workers", "1", "--out", str(folder / "w1"), "--no-plots", "--quiet"]
+    )
     assert ref.exit_code == 0, (ref.stdout, ref.stderr)
     return path, folder, read_rows(folder / "w1" / "samples.csv")
 
 
 def test_samples_csv_identical_for_two_workers(runner, small_case):
     path, folder, ref = small_case
-    r = runner.invoke(app, ["mc", str(path), "-j", "2", "--batch-size", "3", "--out", str(folder / "w2"),
-                            "--no-plots", "-q"])
+    r = runner.invoke(
+        app, ["mc", str(path), "-j", "2", "--batch-size", "3", "--out", str(folder / "w2"), "--no-plots", "-q"]
+    )
     assert r.exit_code == 0, r.stderr
     assert_same_samples(read_rows(folder / "w2" / "samples.csv"), ref)
 
@@ -244,8 +287,9 @@ def test_samples_csv_identical_for_two_workers(runner, small_case):
 def test_samples_csv_identical_on_a_dask_local_cluster(runner, small_case):
     pytest.importorskip("distributed")
     path, folder, ref = small_case
-    r = runner.invoke(app, ["mc", str(path), "--scheduler", "local", "-j", "2", "--out", str(folder / "dask"),
-                            "--no-plots", "-q"])
+    r = runner.invoke(
+        app, ["mc", str(path), "--scheduler", "local", "-j", "2", "--out", str(folder / "dask"), "--no-plots", "-q"]
+    )
     assert r.exit_code == 0, r.stderr
     assert_same_samples(read_rows(folder / "dask" / "samples.csv"), ref)
     summary = json.loads((folder / "dask" / "summary.json").read_text())
@@ -256,15 +300,25 @@ def test_summary_counts_and_columns(small_case):
     path, folder, ref = small_case
     s = json.loads((folder / "w1" / "summary.json").read_text())
     assert s["partial"] is False
-    assert s["counts"] == {"samples": 10, "valid": 10, "invalid": 0,
-                           "violated": sum(r["violated"] == "true" for r in ref)}
+    assert s["counts"] == {
+        "samples": 10,
+        "valid": 10,
+        "invalid": 0,
+        "violated": sum(r["violated"] == "true" for r in ref),
+    }
     lo, hi = s["p_violation_ci95"]
     assert 0.0 <= lo <= s["p_violation"] <= hi <= 1.0
     assert set(s["alpha_max_quantiles_deg"]) == {"p5", "p50", "p95", "p99"}
     assert [x["path"] for x in s["sensitivity"]] == list(yaml.safe_load(path.read_text())["dispersions"])
-    assert list(ref[0])[:7] == ["sample", "initial_state.rates_deg_s.x", "initial_state.alpha_deg",
-                                "satellite.com_offset_m.x", "environment.atmosphere.density_scale",
-                                "orbit.altitude_km", "valid"]
+    assert list(ref[0])[:7] == [
+        "sample",
+        "initial_state.rates_deg_s.x",
+        "initial_state.alpha_deg",
+        "satellite.com_offset_m.x",
+        "environment.atmosphere.density_scale",
+        "orbit.altitude_km",
+        "valid",
+    ]
     assert [int(r["sample"]) for r in ref] == list(range(10))
     amax = [float(r["alpha_max_deg"]) for r in ref]
     assert s["alpha_max_quantiles_deg"]["p50"] == pytest.approx(float(np.quantile(amax, 0.5)), rel=1e-12)
@@ -276,8 +330,7 @@ def test_resume_extends_without_changing_done_samples(runner, small_case, tmp_pa
     r1 = runner.invoke(app, ["mc", str(path), "-j", "1", "-n", "6", "--out", str(out), "--no-plots", "-q"])
     assert r1.exit_code == 0, r1.stderr
     before = read_rows(out / "samples.csv")
-    r2 = runner.invoke(app, ["mc", str(path), "-j", "1", "-n", "10", "--out", str(out), "--resume", "--no-plots",
-                             "-q"])
+    r2 = runner.invoke(app, ["mc", str(path), "-j", "1", "-n", "10", "--out", str(out), "--resume", "--no-plots", "-q"])
     assert r2.exit_code == 0, r2.stderr
     after = read_rows(out / "samples.csv")
     assert [r["wall_s"] for r in after[:6]] == [r["wall_s"] for r in before]  # the first six were not re-run
@@ -289,7 +342,10 @@ def test_resume_after_a_torn_last_row_loses_no_sample(runner, small_case, tmp_pa
     # a kill in the middle of an append leaves half a row; --resume must cut it, not glue the next row to it
     path, folder, ref = small_case
     out = tmp_path / "torn"
-    assert runner.invoke(app, ["mc", str(path), "-j", "1", "-n", "6", "--out", str(out), "--no-plots", "-q"]).exit_code == 0
+    assert (
+        runner.invoke(app, ["mc", str(path), "-j", "1", "-n", "6", "--out", str(out), "--no-plots", "-q"]).exit_code
+        == 0
+    )
     csv_path = out / "samples.csv"
     lines = csv_path.read_text().splitlines(keepends=True)
     csv_path.write_text("".join(lines[:-1]) + lines[-1][: len(lines[-1]) // 2])  # the 6th row torn
@@ -329,8 +385,21 @@ def test_sigterm_keeps_finished_samples_and_resume_completes(tmp_path, term_case
     scen, ref = term_case
     out = tmp_path / "term"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    cmd = [sys.executable, "-m", "cubesat_res.cli", "mc", str(scen), "-j", workers, "--batch-size", "4", "--out",
-           str(out), "--no-plots", *quiet]
+    cmd = [
+        sys.executable,
+        "-m",
+        "cubesat_res.cli",
+        "mc",
+        str(scen),
+        "-j",
+        workers,
+        "--batch-size",
+        "4",
+        "--out",
+        str(out),
+        "--no-plots",
+        *quiet,
+    ]
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     csv_path = out / "samples.csv"
     deadline = time.monotonic() + 60
@@ -395,7 +464,7 @@ def test_wilson_interval_known_values_and_edges():
     assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == 1.0
     assert wilson_interval(0, 0) == (0.0, 1.0)
     # zero successes still give a non-zero upper bound (unlike Wald): exactly z^2/(n + z^2)
-    z2 = 1.959963984540054 ** 2
+    z2 = 1.959963984540054**2
     assert wilson_interval(0, 1000)[1] == pytest.approx(z2 / (1000 + z2), rel=1e-12)
 
 
@@ -433,7 +502,7 @@ def test_spearman_against_scipy_and_invariants():
     xt = np.round(x, 1)  # ties
     assert spearman_rho(xt, y) == pytest.approx(spearmanr(xt, y).statistic, abs=1e-12)
     assert spearman_rho(x, np.exp(3 * x)) == pytest.approx(1.0, abs=1e-15)  # monotone -> 1
-    assert spearman_rho(x, -x ** 3) == pytest.approx(-1.0, abs=1e-15)
+    assert spearman_rho(x, -(x**3)) == pytest.approx(-1.0, abs=1e-15)
     assert math.isnan(spearman_rho(np.ones(5), np.arange(5.0)))
     assert list(ranks([3.0, 1.0, 3.0, 2.0])) == [3.5, 1.0, 3.5, 2.0]
 
@@ -455,10 +524,11 @@ def test_density_scale_multiplies_every_atmosphere_model():
     from cubesat_res.config import Environment
 
     h = np.array([250e3, 300e3, 400e3])
-    for atm in ({"model": "ussa76"},
-                {"model": "exponential", "reference_density_kg_m3": 1e-11, "reference_altitude_km": 300,
-                 "scale_height_km": 50},
-                {"model": "table", "altitude_km": [200, 500], "density_kg_m3": [1e-10, 1e-13]}):
+    for atm in (
+        {"model": "ussa76"},
+        {"model": "exponential", "reference_density_kg_m3": 1e-11, "reference_altitude_km": 300, "scale_height_km": 50},
+        {"model": "table", "altitude_km": [200, 500], "density_kg_m3": [1e-10, 1e-13]},
+    ):
         one = Environment.model_validate({"atmosphere": atm}).atmosphere.density_function()(h)
         two = Environment.model_validate({"atmosphere": dict(atm, density_scale=1.3)}).atmosphere.density_function()(h)
         assert np.allclose(two, 1.3 * one, rtol=1e-15, atol=0.0)
@@ -469,11 +539,20 @@ def test_density_scale_multiplies_every_atmosphere_model():
 @pytest.mark.slow  # > 2 s (a subprocess, a Dask cluster or a long run); CI runs it
 def test_check_monte_carlo_gate(runner, tmp_path):
     # Fig. 7 attitude at a fixed 312.5 km with ω_x in [0.34, 0.35] °/s: nearly every sample exceeds 60° by ≈ 5–6 ks
-    common = dict(samples=6, duration_s=6000.0, decay=False, limit=60.0,
-                  dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.34, 0.35]}})
+    common = dict(
+        samples=6,
+        duration_s=6000.0,
+        decay=False,
+        limit=60.0,
+        dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.34, 0.35]}},
+    )
     reqs = {"spin_deg_s": [0.3, 0.4], "altitude_km": [300, 320]}
-    fail = write_scenario(tmp_path, name="gate-fail", extra={"orbit": {"altitude_km": 312.5},
-                          "requirements": dict(reqs, max_violation_probability=0.01)}, **common)
+    fail = write_scenario(
+        tmp_path,
+        name="gate-fail",
+        extra={"orbit": {"altitude_km": 312.5}, "requirements": dict(reqs, max_violation_probability=0.01)},
+        **common,
+    )
     r = runner.invoke(app, ["check", str(fail), "--method", "monte-carlo", "--format", "json"])
     assert r.exit_code == 1, (r.stdout, r.stderr)
     doc = json.loads(r.stdout)
@@ -481,13 +560,18 @@ def test_check_monte_carlo_gate(runner, tmp_path):
     assert doc["passed"] is False and k >= 5 and doc["counts"]["valid"] == 6
     assert doc["p_violation_ci95"] == pytest.approx(list(wilson_interval(k, 6)), rel=1e-12)
     assert doc["p_violation_ci95"][1] > 0.01  # the gate: upper 95 % bound above the requirement -> exit 1
-    ok = write_scenario(tmp_path, name="gate-pass", extra={"orbit": {"altitude_km": 312.5},
-                        "requirements": dict(reqs, max_violation_probability=1.0)}, **common)
+    ok = write_scenario(
+        tmp_path,
+        name="gate-pass",
+        extra={"orbit": {"altitude_km": 312.5}, "requirements": dict(reqs, max_violation_probability=1.0)},
+        **common,
+    )
     r = runner.invoke(app, ["check", str(ok), "--method", "monte-carlo"])
     assert r.exit_code == 0, (r.stdout, r.stderr)
     assert "PASS" in r.stdout
-    none = write_scenario(tmp_path, name="gate-none", extra={"orbit": {"altitude_km": 312.5}, "requirements": reqs},
-                          **common)
+    none = write_scenario(
+        tmp_path, name="gate-none", extra={"orbit": {"altitude_km": 312.5}, "requirements": reqs}, **common
+    )
     r = runner.invoke(app, ["check", str(none), "--method", "monte-carlo"])
     assert "max_violation_probability" in assert_clean_error(r, 2)
     # the formula stays the default
@@ -506,8 +590,9 @@ def test_report_plots_and_json(runner, tmp_path):
     for suffix in ("alpha-max", "omega-x", "convergence", "sensitivity"):
         png = out / f"mc-report-{suffix}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
-    r = runner.invoke(app, ["mc", str(path), "-j", "1", "--out", str(out), "-q", "--no-plots", "--format", "json",
-                            "--overwrite"])  # an earlier run in --out is replaced only on request
+    r = runner.invoke(
+        app, ["mc", str(path), "-j", "1", "--out", str(out), "-q", "--no-plots", "--format", "json", "--overwrite"]
+    )  # an earlier run in --out is replaced only on request
     doc = json.loads(r.stdout)
     assert doc["counts"]["samples"] == 4 and doc["partial"] is False
     assert doc == json.loads((out / "summary.json").read_text()) | {"wall_s": doc["wall_s"]}

@@ -59,7 +59,10 @@ def test_small_amplitude_matches_linear():
 def test_escape_gives_infinite_amplitude():
     k_a, k_g = 1.3e-6, 2.8e-6
     w = well_of(1.0, k_a, k_g)
-    assert oscillation_amplitudes(1.0, 0.01, w, k_a, k_g) == (math.inf, math.inf)  # 0.57 °/s is far above the separatrix
+    assert oscillation_amplitudes(1.0, 0.01, w, k_a, k_g) == (
+        math.inf,
+        math.inf,
+    )  # 0.57 °/s is far above the separatrix
 
 
 def test_appendix_a_scenario():

@@ -36,8 +36,12 @@ def _windows_equal(a, b) -> list[str]:
     """Names of the fields (with the window index) where two window lists differ; empty when equal."""
     if len(a) != len(b):
         return [f"{len(a)} windows vs {len(b)}"]
-    return [f"{i}.{f.name}" for i, (u, v) in enumerate(zip(a, b)) for f in dataclasses.fields(u)
-            if not _same(getattr(u, f.name), getattr(v, f.name))]
+    return [
+        f"{i}.{f.name}"
+        for i, (u, v) in enumerate(zip(a, b))
+        for f in dataclasses.fields(u)
+        if not _same(getattr(u, f.name), getattr(v, f.name))
+    ]
 
 
 def test_pairwise_sum_is_numpys_sum_bit_for_bit():
@@ -68,7 +72,9 @@ def fig07_states():
 def test_derived_angles_equal_the_numpy_reference(fig07_states):
     st, r = fig07_states
     half = r.y.shape[0] // 2
-    ref = derive_outputs(r.t_s[half:], r.y[half:], st.sat, q_prev=-r.y[half - 1, :4] / np.linalg.norm(r.y[half - 1, :4]))
+    ref = derive_outputs(
+        r.t_s[half:], r.y[half:], st.sat, q_prev=-r.y[half - 1, :4] / np.linalg.norm(r.y[half - 1, :4])
+    )
     new = derive_block(r.y[half:], st.sat, q_prev=-r.y[half - 1, :4] / np.linalg.norm(r.y[half - 1, :4]))
     for key in ("quaternion", "psi", "alpha", "phi", "omega_rel", "R", "G", "quaternion_norm_drift"):
         assert np.array_equal(new[key], ref[key]), key
@@ -87,8 +93,17 @@ def test_streaming_detector_equals_the_batch_reference_on_paper_cases(name):
     sc = load_scenario(ROOT / "scenarios" / name)
     st = build_setup(sc, duration_s=min(float(sc.simulation.duration_s), 86400.0))
     run = run_setup(st, keep_history=True, chunk_s=7000.0)  # blocks that cut windows
-    ref = detect_resonances(run.t_s, run.alpha_rad, run.phi_rad, run.altitude_m, run.omega_rel_rad_s, run.precession,
-                            st.sat, st.density_fn, run.detection.window_s)
+    ref = detect_resonances(
+        run.t_s,
+        run.alpha_rad,
+        run.phi_rad,
+        run.altitude_m,
+        run.omega_rel_rad_s,
+        run.precession,
+        st.sat,
+        st.density_fn,
+        run.detection.window_s,
+    )
     assert len(ref.windows) > 20
     assert _windows_equal(run.detection.windows, ref.windows) == []
     assert run.detection.events == ref.events
@@ -99,8 +114,11 @@ def test_reduced_ensemble_samples_equal_the_reference_path(tmp_path):
     sample makes (blocks of half a day, no history, the precession type decided from B) against the kept history through the numpy reference."""
     from cubesat_res.analysis.montecarlo import SAMPLE_CHUNK_S, plan_montecarlo
 
-    text = (ROOT / "scenarios" / "montecarlo-samsat-218d.yaml").read_text().replace(
-        "../configs/", str(ROOT / "configs") + "/")
+    text = (
+        (ROOT / "scenarios" / "montecarlo-samsat-218d.yaml")
+        .read_text()
+        .replace("../configs/", str(ROOT / "configs") + "/")
+    )
     path = tmp_path / "mc.yaml"
     path.write_text(text)
     plan = plan_montecarlo(load_scenario(path), str(path), samples=6)
@@ -109,11 +127,21 @@ def test_reduced_ensemble_samples_equal_the_reference_path(tmp_path):
     for task in plan.tasks(0, plan.samples):
         sc = validate_scenario(sampling.overridden(plan.context.base, task.values), "sample")
         st = build_setup(sc, duration_s=plan.context.duration_s)
-        red = run_setup(st, keep_history=False, reduced=True, alpha_limit_rad=plan.alpha_limit_rad,
-                        chunk_s=SAMPLE_CHUNK_S)
+        red = run_setup(
+            st, keep_history=False, reduced=True, alpha_limit_rad=plan.alpha_limit_rad, chunk_s=SAMPLE_CHUNK_S
+        )
         full = run_setup(st, keep_history=True, chunk_s=5000.0)
-        ref = detect_resonances(full.t_s, full.alpha_rad, full.phi_rad, full.altitude_m, full.omega_rel_rad_s,
-                                full.precession, st.sat, st.density_fn, full.detection.window_s)
+        ref = detect_resonances(
+            full.t_s,
+            full.alpha_rad,
+            full.phi_rad,
+            full.altitude_m,
+            full.omega_rel_rad_s,
+            full.precession,
+            st.sat,
+            st.density_fn,
+            full.detection.window_s,
+        )
         assert _windows_equal(red.detection.windows, ref.windows) == [], task.index
         assert red.detection.events == ref.events
         assert red.alpha_max_rad == float(np.max(full.alpha_rad))

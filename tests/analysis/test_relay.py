@@ -22,9 +22,24 @@ def test_closed_form_matches_linearised_integration(a0, r0):
     # T 3.9 arcs against solve_ivp on the same linearised model (T 3.8) with event location:
     # switching times agree to 1e-4 s (integration tolerance 1e-12), and both find the sliding entry
     cf = relay.linear_relay_arcs(a0, r0, math.pi / 2, KG, JN, M, 1.0, 100.0, math.pi / 2, 0.0, 6000.0)
-    run = integrate_relay(a0, r0, M, 1.0, 100.0, math.pi / 2, 0.0, 0.5 * D, 0.005 * D, 6000.0, model="linearised",
-                          equilibrium_rad=math.pi / 2, stiffness_per_s2=KG, transverse_inertia_kg_m2=JN,
-                          rtol=1e-12, atol=1e-14)
+    run = integrate_relay(
+        a0,
+        r0,
+        M,
+        1.0,
+        100.0,
+        math.pi / 2,
+        0.0,
+        0.5 * D,
+        0.005 * D,
+        6000.0,
+        model="linearised",
+        equilibrium_rad=math.pi / 2,
+        stiffness_per_s2=KG,
+        transverse_inertia_kg_m2=JN,
+        rtol=1e-12,
+        atol=1e-14,
+    )
     assert cf.switch_times_s.size == run.switch_times_s.size
     assert np.allclose(cf.switch_times_s, run.switch_times_s, atol=1e-4)
     assert cf.ends == "sliding" and run.sliding_intervals_s
@@ -52,8 +67,23 @@ def test_sliding_condition():
 def test_relay_converges_from_grid(a0, r0):
     # the relay law converges (enters and stays in the 0.5° / 0.005 °/s box) from a grid of initial
     # states of the nonlinear high-orbit model within 6 orbits
-    run = integrate_relay(a0, r0, M, 1.0, 100.0, math.pi / 2, 0.0, 0.5 * D, 0.005 * D, 6 * 5606.0, k_g_per_s2=KG,
-                          transverse_inertia_kg_m2=JN, output_step_s=20.0, rtol=1e-9, atol=1e-12)
+    run = integrate_relay(
+        a0,
+        r0,
+        M,
+        1.0,
+        100.0,
+        math.pi / 2,
+        0.0,
+        0.5 * D,
+        0.005 * D,
+        6 * 5606.0,
+        k_g_per_s2=KG,
+        transverse_inertia_kg_m2=JN,
+        output_step_s=20.0,
+        rtol=1e-9,
+        atol=1e-12,
+    )
     assert run.time_to_target_s is not None and run.remains_in_target
 
 
@@ -62,6 +92,8 @@ def test_scenario_summary():
     s = relay_summary(r)
     assert s["sliding_mode"] is True and s["switches"] >= 1 and s["time_to_target_s"] is not None
     # the default M is twice the peak gravity-gradient torque 3 ω0² (J_n − J_x)/2 = |k_g| J_n / 2
-    assert s["max_torque_default"] and s["max_torque_Nm"] == pytest.approx(2.8e-6 * r.coefficients.transverse_inertia_kg_m2)
+    assert s["max_torque_default"] and s["max_torque_Nm"] == pytest.approx(
+        2.8e-6 * r.coefficients.transverse_inertia_kg_m2
+    )
     # nonlinear vs linearised switching times: the linearisation about the vertical is good to ~1 % of the arc
     assert s["closed_form"]["max_switch_time_error_s"] < 0.02 * 1000

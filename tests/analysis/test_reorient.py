@@ -163,8 +163,7 @@ def test_min_energy_equals_the_cubic_without_disturbances():
     p = problem(k_a=0.0, k_g=0.0)
     inv, me = ar.run_inverse(p), ar.run_min_energy(p)
     assert me.converged
-    np.testing.assert_allclose(me.trajectory.torque_Nm, inv.trajectory.torque_Nm, rtol=0,
-                               atol=1e-6 * inv.max_torque_Nm)
+    np.testing.assert_allclose(me.trajectory.torque_Nm, inv.trajectory.torque_Nm, rtol=0, atol=1e-6 * inv.max_torque_Nm)
     assert me.energy_N2m2s == pytest.approx(inv.energy_N2m2s, rel=1e-6)
 
 
@@ -177,8 +176,13 @@ def test_min_energy_equals_the_cubic_from_a_perturbed_start():
     T = p.duration_s
     tau = np.linspace(0, 1, 11)
     guess = np.vstack([0.5 + 1.5 * tau, np.full_like(tau, 1.5), np.zeros_like(tau), np.zeros_like(tau)])
-    sol = solve_bvp(lambda x, z: rm.min_energy_rhs_scaled(x, z, T, 0.0, 0.0),
-                    lambda za, zb: rm.min_energy_bc(za, zb, 0.5, 0.0, 2.0, 0.01, T), tau, guess, tol=1e-8)
+    sol = solve_bvp(
+        lambda x, z: rm.min_energy_rhs_scaled(x, z, T, 0.0, 0.0),
+        lambda za, zb: rm.min_energy_bc(za, zb, 0.5, 0.0, 2.0, 0.01, T),
+        tau,
+        guess,
+        tol=1e-8,
+    )
     assert sol.success
     c = rm.cubic_coefficients(0.5, 0.0, 2.0, 0.01, T)
     u_cubic = rm.inverse_dynamics_torque(tau * T, c, 0.0, 0.0, J_N)
@@ -211,8 +215,15 @@ def test_min_energy_physical_and_scaled_rhs_agree():
 
 @pytest.mark.slow
 @settings(max_examples=8, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
-@given(a0=angles, v0=rates, aT=angles, vT=rates, T=st.floats(500.0, 2000.0),
-       k_a=st.floats(0.0, 2e-5), k_g=st.floats(0.0, 5e-6))
+@given(
+    a0=angles,
+    v0=rates,
+    aT=angles,
+    vT=rates,
+    T=st.floats(500.0, 2000.0),
+    k_a=st.floats(0.0, 2e-5),
+    k_g=st.floats(0.0, 5e-6),
+)
 def test_min_energy_never_costs_more_than_inverse_dynamics(a0, v0, aT, vT, T, k_a, k_g):
     # docs/model.md#planar-model: at the same T and boundary conditions the Pontryagin optimum cannot cost more than the
     # cubic (which is one admissible program). Tolerance 1e-6 relative: the quadrature and solve_bvp's
@@ -244,7 +255,7 @@ def _run(args):
 
 def _scenario(tmp_path, control: str, name="bad") -> Path:
     text = f"""name: {name}
-satellite: {ROOT / 'configs' / 'textbook-appendix-b.yaml'}
+satellite: {ROOT / "configs" / "textbook-appendix-b.yaml"}
 orbit: {{altitude_km: 415.0}}
 environment: {{atmosphere: {{model: ussa76}}, orbital_decay: false}}
 control:
@@ -255,14 +266,25 @@ control:
     return path
 
 
-@pytest.mark.parametrize("control, field", [
-    ("  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
-     "  duration_s: 0", "duration_s"),
-    ("  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 400}\n"
-     "  duration_s: 1400", "alpha_deg"),
-    ("  mode: reorient\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n  duration_s: 1400",
-     "max_torque_Nm"),
-])
+@pytest.mark.parametrize(
+    "control, field",
+    [
+        (
+            "  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
+            "  duration_s: 0",
+            "duration_s",
+        ),
+        (
+            "  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 400}\n"
+            "  duration_s: 1400",
+            "alpha_deg",
+        ),
+        (
+            "  mode: reorient\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n  duration_s: 1400",
+            "max_torque_Nm",
+        ),
+    ],
+)
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, control, field):
     res = _run(["reorient", _scenario(tmp_path, control), "--method", "inverse", "--out", tmp_path / "out"])
     assert res.exit_code == 2, res.output
@@ -278,8 +300,10 @@ def test_cli_missing_duration_for_inverse_is_exit_2(tmp_path):
 
 
 def test_cli_inverse_infeasible_is_exit_1_with_the_shortest_duration(tmp_path):
-    ctl = ("  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
-           "  duration_s: 300")
+    ctl = (
+        "  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
+        "  duration_s: 300"
+    )
     res = _run(["reorient", _scenario(tmp_path, ctl), "--method", "inverse", "--out", tmp_path / "out"])
     assert res.exit_code == 1
     assert "shortest feasible duration" in res.output
@@ -293,8 +317,14 @@ def test_cli_all_writes_summary_mcap_and_plots(tmp_path):
     methods = summary["methods"]
     assert set(methods) == {"inverse", "time-optimal", "min-energy", "inverse-at-time-optimal"}
     for m in methods.values():
-        for key in ("duration_s", "energy_N2m2s", "max_torque_Nm", "final_alpha_error_deg",
-                    "final_rate_error_deg_s", "feasible"):
+        for key in (
+            "duration_s",
+            "energy_N2m2s",
+            "max_torque_Nm",
+            "final_alpha_error_deg",
+            "final_rate_error_deg_s",
+            "feasible",
+        ):
             assert key in m
     assert methods["min-energy"]["converged"] is True
     assert methods["inverse-at-time-optimal"]["feasible"] is False  # not fatal in `all`
@@ -315,8 +345,10 @@ def test_cli_all_writes_summary_mcap_and_plots(tmp_path):
 def test_cli_min_energy_infeasible_is_exit_1_like_inverse(tmp_path):
     # one rule for every method: an infeasible plan (here max |u| > u_max at T = 300 s) is exit 1 with the reason
     # on one line, and its outputs are still written (summary first)
-    ctl = ("  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
-           "  duration_s: 300")
+    ctl = (
+        "  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
+        "  duration_s: 300"
+    )
     res = _run(["reorient", _scenario(tmp_path, ctl), "--method", "min-energy", "--out", tmp_path / "out"])
     assert res.exit_code == 1
     # a verdict, not bad input: the line starts with MISSED, never with error
@@ -330,8 +362,10 @@ def test_cli_min_energy_infeasible_is_exit_1_like_inverse(tmp_path):
 def test_cli_all_exit_1_only_when_no_method_is_feasible(tmp_path):
     # at T = 300 s inverse and min-energy break the limit but the time-optimal flight lands: exit 0, the table
     # marks the infeasible ones
-    ctl = ("  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
-           "  duration_s: 300")
+    ctl = (
+        "  mode: reorient\n  max_torque_Nm: 5.0e-6\n  from: {alpha_deg: 180, rate_deg_s: 2}\n  to: {alpha_deg: 0}\n"
+        "  duration_s: 300"
+    )
     res = _run(["reorient", _scenario(tmp_path, ctl), "--method", "all", "--out", tmp_path / "out"])
     assert res.exit_code == 0, res.output
     assert res.stdout.count("NO (infeasible)") == 3  # inverse, min-energy, inverse-at-time-optimal
@@ -342,8 +376,10 @@ def test_verdict_all_fails_when_every_method_fails():
 
     p = ar.ReorientProblem(math.pi, 0.0, 0.0, 0.0, 5e-6, 0.03, 0.0, 0.0, 1400.0)
     one = Trajectory(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
-    bad = {k: MethodResult(k, 1.0, 1.0, 2 * p.max_torque_Nm, 0.0, 0.0, False, one)
-           for k in ("inverse", "time-optimal", "min-energy")}
+    bad = {
+        k: MethodResult(k, 1.0, 1.0, 2 * p.max_torque_Nm, 0.0, 0.0, False, one)
+        for k in ("inverse", "time-optimal", "min-energy")
+    }
     assert "no method is feasible" in verdict(ReorientResult(p, "all", bad))
     ok = dict(bad, **{"time-optimal": MethodResult("time-optimal", 1.0, 1.0, p.max_torque_Nm, 0.0, 0.0, True, one)})
     assert verdict(ReorientResult(p, "all", ok)) is None
@@ -353,7 +389,10 @@ def test_verdict_all_fails_when_every_method_fails():
 def test_cli_methods_do_not_overwrite_each_other(tmp_path):
     out = tmp_path / "out"
     for m in ("inverse", "time-optimal"):
-        assert _run(["reorient", SCENARIOS / "reorient-double-integrator.yaml", "--method", m, "--out", out]).exit_code == 0
+        assert (
+            _run(["reorient", SCENARIOS / "reorient-double-integrator.yaml", "--method", m, "--out", out]).exit_code
+            == 0
+        )
     for m in ("inverse", "time-optimal"):
         s = json.loads((out / m / "summary.json").read_text())
         assert s["method"] == m and set(s["methods"]) == {m}

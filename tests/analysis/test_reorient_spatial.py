@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cubesat_res.analysis import reorient_plan as ar
 from cubesat_res.analysis import reorient_flight as rs
+from cubesat_res.analysis import reorient_plan as ar
 from cubesat_res.config import load_scenario
-from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models import reorient as rm
+from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models.frames import dcm_from_euler
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -21,12 +21,14 @@ DEG = math.pi / 180.0
 
 
 def _scenario(tmp_path, aerodynamics, gravity_gradient, extra=""):
-    text = (f"name: spatial-test\nsatellite: {ROOT / 'configs' / 'textbook-appendix-b.yaml'}\n"
-            "orbit: {altitude_km: 415.0, inclination_deg: 51.6}\n"
-            f"environment: {{atmosphere: {{model: ussa76}}, aerodynamics: {str(aerodynamics).lower()}, "
-            f"gravity_gradient: {str(gravity_gradient).lower()}, orbital_decay: false}}\n"
-            "control: {mode: reorient, max_torque_Nm: 5.0e-6, from: {alpha_deg: 180, rate_deg_s: 2},\n"
-            "          to: {alpha_deg: 0, rate_deg_s: 0}, duration_s: 1400}\n" + extra)
+    text = (
+        f"name: spatial-test\nsatellite: {ROOT / 'configs' / 'textbook-appendix-b.yaml'}\n"
+        "orbit: {altitude_km: 415.0, inclination_deg: 51.6}\n"
+        f"environment: {{atmosphere: {{model: ussa76}}, aerodynamics: {str(aerodynamics).lower()}, "
+        f"gravity_gradient: {str(gravity_gradient).lower()}, orbital_decay: false}}\n"
+        "control: {mode: reorient, max_torque_Nm: 5.0e-6, from: {alpha_deg: 180, rate_deg_s: 2},\n"
+        "          to: {alpha_deg: 0, rate_deg_s: 0}, duration_s: 1400}\n" + extra
+    )
     path = tmp_path / "spatial-test.yaml"
     path.write_text(text)
     return load_scenario(path)
@@ -133,8 +135,19 @@ def test_cli_fly_spatial_writes_mcap_chart_summary(tmp_path):
     from mcap.reader import make_reader
 
     out = tmp_path / "run" / "time-optimal"  # one folder per method, the spatial flight included
-    cmd = [sys.executable, "-m", "cubesat_res.cli", "reorient", str(SCENARIOS / "reorient-appendix-b-time-optimal.yaml"),
-           "--method", "time-optimal", "--fly", "spatial", "--out", str(out.parent)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "cubesat_res.cli",
+        "reorient",
+        str(SCENARIOS / "reorient-appendix-b-time-optimal.yaml"),
+        "--method",
+        "time-optimal",
+        "--fly",
+        "spatial",
+        "--out",
+        str(out.parent),
+    ]
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stderr
     assert "reached the target box" in done.stdout
@@ -144,7 +157,8 @@ def test_cli_fly_spatial_writes_mcap_chart_summary(tmp_path):
     with open(out / "reorient-appendix-b-time-optimal-spatial-time-optimal.mcap", "rb") as fh:
         topics = {ch.topic for ch in make_reader(fh).get_summary().channels.values()}
     assert topics == {"/state", "/tf", "/scene", "/control"}
-    bad = subprocess.run(cmd[:-2] + ["--fly", "orbit", "--out", str(tmp_path / "bad")], capture_output=True,
-                         text=True, cwd=ROOT)
+    bad = subprocess.run(
+        cmd[:-2] + ["--fly", "orbit", "--out", str(tmp_path / "bad")], capture_output=True, text=True, cwd=ROOT
+    )
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1
     assert not (tmp_path / "bad").exists()

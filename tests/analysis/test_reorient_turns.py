@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def _scenario(tmp_path, alpha0, rate0, u_max="5.0e-6", extra="", aero="true", name="r"):
     path = tmp_path / f"{name}.yaml"
     path.write_text(f"""name: {name}
-satellite: {ROOT / 'configs' / 'textbook-appendix-b.yaml'}
+satellite: {ROOT / "configs" / "textbook-appendix-b.yaml"}
 orbit: {{altitude_km: 415.0, inclination_deg: 51.6}}
 environment:
   atmosphere: {{model: ussa76}}
@@ -82,8 +82,9 @@ def test_energy_comparison_says_more_with_a_positive_number():
 
     from cubesat_res.outputs.reports.tables import reorient_text
 
-    prob = SimpleNamespace(name="x", k_a_per_s2=0.0, k_g_per_s2=0.0, max_torque_Nm=1.0, target_turns=0,
-                           alpha_target_rad=0.0)
+    prob = SimpleNamespace(
+        name="x", k_a_per_s2=0.0, k_g_per_s2=0.0, max_torque_Nm=1.0, target_turns=0, alpha_target_rad=0.0
+    )
     summary = {"comparison": {"duration_s": 100.0, "inverse_energy_saving_percent": -434.3}}
     text = reorient_text(SimpleNamespace(problem=prob, methods={}), summary, "all")
     assert "needs 434.3 % more energy than the bang-bang" in text
@@ -96,7 +97,20 @@ def test_a_spatial_flight_that_misses_exits_1(tmp_path):
 
     from cubesat_res.cli import app
 
-    r = CliRunner().invoke(app, ["reorient", str(ROOT / "scenarios" / "reorient-appendix-b-time-optimal.yaml"), "-m",
-                                 "time-optimal", "-o", str(tmp_path / "o"), "--fly", "spatial", "--spin", "3"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "reorient",
+            str(ROOT / "scenarios" / "reorient-appendix-b-time-optimal.yaml"),
+            "-m",
+            "time-optimal",
+            "-o",
+            str(tmp_path / "o"),
+            "--fly",
+            "spatial",
+            "--spin",
+            "3",
+        ],
+    )
     assert r.exit_code == 1, r.output
     assert "MISSED: " in r.output and "time-optimal flown on the spatial model misses the target box" in r.output

@@ -20,8 +20,9 @@ runner = CliRunner()
 
 def _short(tmp_path, name="fig07-reverse-3-4.yaml", extra: str = "", duration=600):
     text = (SCEN / name).read_text().replace("../configs/", f"{ROOT}/configs/")
-    text = text.replace("duration_s: 86400", f"duration_s: {duration}").replace("duration_s: 40000",
-                                                                                f"duration_s: {duration}")
+    text = text.replace("duration_s: 86400", f"duration_s: {duration}").replace(
+        "duration_s: 40000", f"duration_s: {duration}"
+    )
     p = tmp_path / name
     p.write_text(text + extra)
     return p
@@ -65,22 +66,28 @@ def test_bad_input_is_a_scenario_error(tmp_path):
     with pytest.raises(ScenarioError, match="output_step_s"):
         sm.build_setup(sc, duration_s=1.0)  # output step 5 s > 1 s
     no_state = tmp_path / "s.yaml"
-    no_state.write_text(f"name: x\nsatellite: {ROOT}/configs/samsat-218d.yaml\norbit: {{altitude_km: 300}}\n"
-                        "simulation: {duration_s: 100}\n")
+    no_state.write_text(
+        f"name: x\nsatellite: {ROOT}/configs/samsat-218d.yaml\norbit: {{altitude_km: 300}}\n"
+        "simulation: {duration_s: 100}\n"
+    )
     with pytest.raises(ScenarioError, match="initial_state"):
         sm.build_setup(load_scenario(no_state))
 
 
-@pytest.mark.parametrize("edit,needle", [
-    (("rates_frame: trajectory", "rates_frame: trajectroy"), "trajectory"),
-    (("duration_s: 600", "duration_s: -5"), "duration_s"),
-    (("output_step_s: 5", "output_step_s: 5000"), "output_step_s"),
-])
+@pytest.mark.parametrize(
+    "edit,needle",
+    [
+        (("rates_frame: trajectory", "rates_frame: trajectroy"), "trajectory"),
+        (("duration_s: 600", "duration_s: -5"), "duration_s"),
+        (("output_step_s: 5", "output_step_s: 5000"), "output_step_s"),
+    ],
+)
 def test_cli_bad_input_one_line_exit_2(tmp_path, edit, needle):
     p = _short(tmp_path)
     p.write_text(p.read_text().replace(*edit))
-    out = runner.invoke(__import__("cubesat_res.cli", fromlist=["app"]).app, ["simulate", str(p), "--out",
-                                                                               str(tmp_path / "o")])
+    out = runner.invoke(
+        __import__("cubesat_res.cli", fromlist=["app"]).app, ["simulate", str(p), "--out", str(tmp_path / "o")]
+    )
     assert out.exit_code == 2
     lines = [ln for ln in out.output.splitlines() if ln.strip()]
     assert len(lines) == 1 and needle in lines[0]
@@ -92,8 +99,10 @@ def test_cli_without_initial_state_exit_2(tmp_path):
     from cubesat_res.cli import app
 
     p = tmp_path / "s.yaml"
-    p.write_text(f"name: x\nsatellite: {ROOT}/configs/samsat-218d.yaml\norbit: {{altitude_km: 300}}\n"
-                 "simulation: {duration_s: 100}\n")
+    p.write_text(
+        f"name: x\nsatellite: {ROOT}/configs/samsat-218d.yaml\norbit: {{altitude_km: 300}}\n"
+        "simulation: {duration_s: 100}\n"
+    )
     out = runner.invoke(app, ["simulate", str(p), "--out", str(tmp_path / "o")])
     assert out.exit_code == 2 and "initial_state" in out.output
 
@@ -110,8 +119,20 @@ def test_cli_run_writes_mcap_pngs_summary(tmp_path):
     for suffix in ("alpha", "phi", "hodograph", "ratio", "omega-x"):
         assert (out_dir / f"{name}-{suffix}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     s = json.loads((out_dir / "summary.json").read_text())
-    for key in ("scenario", "duration_s", "integration_wall_s", "rhs_evaluations", "steps", "start_altitude_km",
-                "end_altitude_km", "alpha_max_deg", "windows", "precession_start", "resonances", "stop_reason"):
+    for key in (
+        "scenario",
+        "duration_s",
+        "integration_wall_s",
+        "rhs_evaluations",
+        "steps",
+        "start_altitude_km",
+        "end_altitude_km",
+        "alpha_max_deg",
+        "windows",
+        "precession_start",
+        "resonances",
+        "stop_reason",
+    ):
         assert key in s
     assert s["stop_reason"] == "completed" and s["interrupted"] is False
     assert s["start_altitude_km"] == pytest.approx(312.5) and s["end_altitude_km"] < 312.5
@@ -123,8 +144,9 @@ def test_cli_scipy_integrator_and_no_plots(tmp_path):
 
     p = _short(tmp_path, duration=300)
     out_dir = tmp_path / "out"
-    r = runner.invoke(app, ["simulate", str(p), "--out", str(out_dir), "--integrator", "scipy", "--no-plots",
-                            "--quiet"])
+    r = runner.invoke(
+        app, ["simulate", str(p), "--out", str(out_dir), "--integrator", "scipy", "--no-plots", "--quiet"]
+    )
     assert r.exit_code == 0, r.output
     assert not list(out_dir.glob("*.png"))
     assert json.loads((out_dir / "summary.json").read_text())["integrator"] == "scipy"
@@ -140,8 +162,8 @@ def test_scipy_and_compiled_paths_agree():
 
 
 def test_cli_interrupt_finishes_mcap_and_summary(tmp_path, monkeypatch):
-    from cubesat_res.numerics import integrate as integ
     from cubesat_res.cli import app
+    from cubesat_res.numerics import integrate as integ
 
     real = integ.INTEGRATORS["dopri853"]
 

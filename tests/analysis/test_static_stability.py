@@ -59,8 +59,24 @@ def test_check_with_activity_levels_fails_the_aft_3u(tmp_path):
 
 
 def test_atlas_summary_says_unstable_and_has_no_clear_window(tmp_path):
-    r = _cli(["atlas", AFT, "-o", tmp_path / "at", "-q", "--no-plots", "-j", "1", "--spin", "0.5:1.0:0.5",
-              "--alt", "320:320:10", "--duration", "500"])
+    r = _cli(
+        [
+            "atlas",
+            AFT,
+            "-o",
+            tmp_path / "at",
+            "-q",
+            "--no-plots",
+            "-j",
+            "1",
+            "--spin",
+            "0.5:1.0:0.5",
+            "--alt",
+            "320:320:10",
+            "--duration",
+            "500",
+        ]
+    )
     assert r.exit_code == 0, r.output
     assert f"design {STATIC_INSTABILITY}" in r.output
     d = json.loads((tmp_path / "at" / "atlas.json").read_text())

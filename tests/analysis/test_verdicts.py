@@ -20,9 +20,13 @@ SCEN = ROOT / "scenarios"
 def _bdot_scenario(tmp_path, rate_deg_s, time_s, duration_s, name="bdot-design"):
     """The B-dot design scenario with another target and run length (absolute satellite path)."""
     text = (SCEN / "damp-bdot-design-0p5deg-s.yaml").read_text()
-    text = text.replace("target: {rate_deg_s: 0.5, time_s: 4500}", f"target: {{rate_deg_s: {rate_deg_s}, time_s: {time_s}}}")
+    text = text.replace(
+        "target: {rate_deg_s: 0.5, time_s: 4500}", f"target: {{rate_deg_s: {rate_deg_s}, time_s: {time_s}}}"
+    )
     text = text.replace("duration_s: 12000", f"duration_s: {duration_s}")
-    text = text.replace("../configs/", f"{ROOT / 'configs'}/").replace("name: damp-bdot-design-0p5deg-s", f"name: {name}")
+    text = text.replace("../configs/", f"{ROOT / 'configs'}/").replace(
+        "name: damp-bdot-design-0p5deg-s", f"name: {name}"
+    )
     path = tmp_path / f"{name}.yaml"
     path.write_text(text)
     return path
@@ -59,7 +63,9 @@ def test_bdot_design_reports_the_run_it_verified(tmp_path):
 def test_bdot_design_that_cannot_meet_the_target_is_exit_1(tmp_path):
     # 0.12 °/s for good by 11000 s over a 16000 s run: no gain of the grid holds it (the old search reported
     # k = 39242 with 14335 s and exit 0); now exit 1 with the reason on one line
-    res = _cli(["damp", _bdot_scenario(tmp_path, 0.12, 11000, 16000), "--design", "--no-plots", "--out", tmp_path / "o"])
+    res = _cli(
+        ["damp", _bdot_scenario(tmp_path, 0.12, 11000, 16000), "--design", "--no-plots", "--out", tmp_path / "o"]
+    )
     assert res.exit_code == 1
     lines = [ln for ln in res.stderr.strip().splitlines() if ln]
     assert len(lines) == 1 and "no gain" in lines[0] and "11000 s" in lines[0]
@@ -219,8 +225,13 @@ def test_sigterm_during_a_long_bdot_run_writes_an_interrupted_summary(tmp_path):
     scenario.write_text(text.replace("duration_s: 12000", "duration_s: 5000000"))
     out = tmp_path / "o"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-c", "from cubesat_res.cli import main; main()", "damp", str(scenario),
-                             "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "from cubesat_res.cli import main; main()", "damp", str(scenario), "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+        text=True,
+    )
     time.sleep(6.0)  # imports, numba cache, into the integration (the whole run would take minutes)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
@@ -238,8 +249,8 @@ def test_sigterm_during_a_long_bdot_run_writes_an_interrupted_summary(tmp_path):
 def test_check_plot_marks_margin_band_and_violations(tmp_path):
     from cubesat_res.analysis.check import check_scenario, merge_requirements
     from cubesat_res.config import load_scenario
-    from cubesat_res.outputs.charts.figures import pyplot
     from cubesat_res.outputs.charts.critical import critical_figure
+    from cubesat_res.outputs.charts.figures import pyplot
 
     path = SCEN / "check-samsat-218d.yaml"
     sc = load_scenario(path)

@@ -25,7 +25,7 @@ from cubesat_res.config.lines import field_lines
 
 ROOT = Path(__file__).resolve().parents[2]
 SCEN = ROOT / "scenarios"
-FAIL = SCEN / "check-samsat-218d.yaml"       # 6 excitable curves inside the 0.5–3 °/s band (Figs 11–12)
+FAIL = SCEN / "check-samsat-218d.yaml"  # 6 excitable curves inside the 0.5–3 °/s band (Figs 11–12)
 PASS = SCEN / "check-samsat-218d-fast-spin.yaml"
 
 
@@ -50,8 +50,9 @@ def _suite(path: Path):
 # --------------------------------------------------------------------------------------------
 def test_field_lines_finds_nested_keys_and_falls_back_to_the_parent(tmp_path):
     p = tmp_path / "d.yaml"
-    p.write_text("# a comment\nname: d\nrequirements:\n  altitude_km: [200, 400]\n\n  spin_deg_s: [1, 2]\n",
-                 encoding="utf-8")
+    p.write_text(
+        "# a comment\nname: d\nrequirements:\n  altitude_km: [200, 400]\n\n  spin_deg_s: [1, 2]\n", encoding="utf-8"
+    )
     lines = field_lines(p, "requirements.spin_deg_s", "requirements.max_violation_probability", "orbit.altitude_km")
     assert lines == {"requirements.spin_deg_s": 6, "requirements.max_violation_probability": 3}
     assert field_lines(tmp_path / "missing.yaml", "requirements") == {}
@@ -69,8 +70,10 @@ def test_junit_formula_counts_read_back_by_junitparser(tmp_path):
     suite = _suite(out)
     cases = list(suite)
     assert (suite.tests, suite.failures, suite.errors) == (2, 2, 0)  # direct and reverse precession, both violated
-    assert [c.name for c in cases] == ["spin band 0.5–3 °/s x direct precession",
-                                       "spin band 0.5–3 °/s x reverse precession"]
+    assert [c.name for c in cases] == [
+        "spin band 0.5–3 °/s x direct precession",
+        "spin band 0.5–3 °/s x reverse precession",
+    ]
     failures = [res for c in cases for res in c.result if isinstance(res, Failure)]
     assert len(failures) == len(violations) == 6
     for f, v in zip(failures, violations):
@@ -91,23 +94,65 @@ def test_junit_with_activity_has_a_case_per_level_and_precession(tmp_path):
     assert r.exit_code == 1, r.stderr
     suite = _suite(out)
     assert suite.tests == 6 and [c.name.rsplit(" at ", 1)[1] for c in suite][::2] == [
-        "low solar activity", "moderate solar activity", "high solar activity"]
+        "low solar activity",
+        "moderate solar activity",
+        "high solar activity",
+    ]
 
 
 # The structure of the JUnit schema that Jenkins' xUnit plugin publishes (junit-10.xsd) and GitLab and the
 # GitHub test-report actions read: which element may contain which, and the attributes each may carry.
-_CHILDREN = {"testsuites": {"testsuite"}, "testsuite": {"testsuite", "properties", "testcase", "system-out",
-                                                        "system-err"},
-             "properties": {"property"}, "property": set(),
-             "testcase": {"skipped", "error", "failure", "rerunFailure", "rerunError", "system-out", "system-err"},
-             "failure": set(), "error": set(), "skipped": set()}
-_ATTRS = {"testsuites": {"name", "time", "tests", "failures", "disabled", "errors"},
-          "testsuite": {"name", "tests", "failures", "errors", "time", "disabled", "skipped", "skips", "timestamp",
-                        "hostname", "id", "package", "assertions", "file", "skip", "log", "url"},
-          "properties": set(), "property": {"name", "value"},
-          "testcase": {"name", "assertions", "time", "timestamp", "classname", "status", "class", "file", "line",
-                       "log", "group", "url"},
-          "failure": {"type", "message"}, "error": {"type", "message"}, "skipped": {"type", "message"}}
+_CHILDREN = {
+    "testsuites": {"testsuite"},
+    "testsuite": {"testsuite", "properties", "testcase", "system-out", "system-err"},
+    "properties": {"property"},
+    "property": set(),
+    "testcase": {"skipped", "error", "failure", "rerunFailure", "rerunError", "system-out", "system-err"},
+    "failure": set(),
+    "error": set(),
+    "skipped": set(),
+}
+_ATTRS = {
+    "testsuites": {"name", "time", "tests", "failures", "disabled", "errors"},
+    "testsuite": {
+        "name",
+        "tests",
+        "failures",
+        "errors",
+        "time",
+        "disabled",
+        "skipped",
+        "skips",
+        "timestamp",
+        "hostname",
+        "id",
+        "package",
+        "assertions",
+        "file",
+        "skip",
+        "log",
+        "url",
+    },
+    "properties": set(),
+    "property": {"name", "value"},
+    "testcase": {
+        "name",
+        "assertions",
+        "time",
+        "timestamp",
+        "classname",
+        "status",
+        "class",
+        "file",
+        "line",
+        "log",
+        "group",
+        "url",
+    },
+    "failure": {"type", "message"},
+    "error": {"type", "message"},
+    "skipped": {"type", "message"},
+}
 _REQUIRED = {"testsuite": {"tests"}, "property": {"name", "value"}, "testcase": {"name"}}
 
 
@@ -137,29 +182,42 @@ def test_junit_follows_the_schema_structure(tmp_path):
     root = ET.parse(out).getroot()
     assert root.tag == "testsuites" and _schema_problems(root) == []
     bad = ET.fromstring('<testsuites><testsuite><testcase><failure line="3"/></testcase></testsuite></testsuites>')
-    assert set(_schema_problems(bad)) == {"<testsuite> lacks 'tests'", "<testcase> lacks 'name'",
-                                          "<failure> attribute 'line'", "tests count", "failures count"}
+    assert set(_schema_problems(bad)) == {
+        "<testsuite> lacks 'tests'",
+        "<testcase> lacks 'name'",
+        "<failure> attribute 'line'",
+        "tests count",
+        "failures count",
+    }
 
 
 def test_junit_is_not_written_for_bad_input(tmp_path):
     bad = tmp_path / "bad.yaml"
-    bad.write_text(FAIL.read_text(encoding="utf-8").replace("margin_pct: 10", "margin_pct: 150")
-                   .replace("../configs/", f"{ROOT / 'configs'}/"), encoding="utf-8")
+    bad.write_text(
+        FAIL.read_text(encoding="utf-8")
+        .replace("margin_pct: 10", "margin_pct: 150")
+        .replace("../configs/", f"{ROOT / 'configs'}/"),
+        encoding="utf-8",
+    )
     out = tmp_path / "r.xml"
     r = _check(bad, "--junit-xml", out)
     assert r.exit_code == 2 and not out.exists()
 
 
 def _mc_design(tmp_path: Path, limit: float) -> Path:
-    data = dict(name=f"mc-gate-{limit:g}", satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
-                orbit=dict(altitude_km=312.5, inclination_deg=51.6),
-                environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=False),
-                initial_state=dict(alpha_deg=30, psi_deg=0, phi_deg=0, rates_deg_s=dict(x=0.35, y=0, z=0),
-                                   rates_frame="trajectory"),
-                simulation=dict(duration_s=600, output_step_s=5),
-                monte_carlo=dict(samples=3, seed=1, duration_s=600, alpha_limit_deg=80),
-                dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.3, 0.4]}},
-                requirements=dict(spin_deg_s=[0.3, 0.4], altitude_km=[300, 320], max_violation_probability=limit))
+    data = dict(
+        name=f"mc-gate-{limit:g}",
+        satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
+        orbit=dict(altitude_km=312.5, inclination_deg=51.6),
+        environment=dict(atmosphere=dict(model="ussa76"), orbital_decay=False),
+        initial_state=dict(
+            alpha_deg=30, psi_deg=0, phi_deg=0, rates_deg_s=dict(x=0.35, y=0, z=0), rates_frame="trajectory"
+        ),
+        simulation=dict(duration_s=600, output_step_s=5),
+        monte_carlo=dict(samples=3, seed=1, duration_s=600, alpha_limit_deg=80),
+        dispersions={"initial_state.rates_deg_s.x": {"uniform": [0.3, 0.4]}},
+        requirements=dict(spin_deg_s=[0.3, 0.4], altitude_km=[300, 320], max_violation_probability=limit),
+    )
     path = tmp_path / f"mc-{limit:g}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     return path
@@ -187,9 +245,12 @@ def test_junit_and_github_for_the_probability_limit(tmp_path):
 def test_junit_atlas_cells(tmp_path):
     """At 312.5 km the Fig. 7 attitude is resonant at 0.345 °/s (ratio 3/4; test_atlas' gate)."""
     data = yaml.safe_load((SCEN / "atlas-check-fig07-pass.yaml").read_text(encoding="utf-8"))
-    data.update(satellite=str(ROOT / "configs" / "samsat-218d.yaml"), name="atlas-gate",
-                atlas=dict(altitude_km=[312.5, 312.5, 1], spin_deg_s=[0.3, 0.4, 0.005], duration_s=30000),
-                requirements=dict(spin_deg_s=[0.345, 0.345], altitude_km=[312.5, 312.5], margin_pct=0))
+    data.update(
+        satellite=str(ROOT / "configs" / "samsat-218d.yaml"),
+        name="atlas-gate",
+        atlas=dict(altitude_km=[312.5, 312.5, 1], spin_deg_s=[0.3, 0.4, 0.005], duration_s=30000),
+        requirements=dict(spin_deg_s=[0.345, 0.345], altitude_km=[312.5, 312.5], margin_pct=0),
+    )
     path = tmp_path / "atlas-gate.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     r = _check(path, "--method", "atlas", "--junit-xml", tmp_path / "a.xml")
@@ -211,15 +272,18 @@ def test_github_annotations_point_at_the_requirement_line():
     errors = [x for x in r.stdout.splitlines() if x.startswith("::error ")]
     assert len(errors) == 6
     line = _line_of(FAIL, "  spin_deg_s:")
-    pattern = re.compile(rf"^::error file={re.escape(str(FAIL))},line={line},title=cubesat-res check%3A spin band "
-                         r"0\.5–3 °/s x (direct|reverse) precession::ratio \S+ \((direct|reverse) precession\) "
-                         r"comes within the 10 %25 margin: .*")
+    pattern = re.compile(
+        rf"^::error file={re.escape(str(FAIL))},line={line},title=cubesat-res check%3A spin band "
+        r"0\.5–3 °/s x (direct|reverse) precession::ratio \S+ \((direct|reverse) precession\) "
+        r"comes within the 10 %25 margin: .*"
+    )
     assert all(pattern.match(x) for x in errors), errors
     assert "FAIL: 6 excitable critical curve(s) within the margin" in r.stdout  # the text report follows
     r = _check(PASS, "--format", "github")
     assert r.exit_code == 0
-    assert r.stdout.startswith(f"::notice file={PASS},line={_line_of(PASS, '  spin_deg_s:')},"
-                               "title=cubesat-res check::2 requirement(s) pass\n")
+    assert r.stdout.startswith(
+        f"::notice file={PASS},line={_line_of(PASS, '  spin_deg_s:')},title=cubesat-res check::2 requirement(s) pass\n"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -240,8 +304,14 @@ def design_repo(tmp_path):
 
 def _bash(script: str, cwd: Path, *args: str, flags: str = "-e") -> subprocess.CompletedProcess:
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
-    return subprocess.run(["bash", "--noprofile", "--norc", *flags.split(), "-c", script, "recipe", *args], cwd=cwd,
-                          env=env, capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        ["bash", "--noprofile", "--norc", *flags.split(), "-c", script, "recipe", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def _github_script() -> str:
@@ -270,9 +340,11 @@ def test_ci_recipes_gate_a_repository_of_designs(design_repo, recipe):
         assert sum(x.startswith("::error file=designs/slow-spin.yaml,line=7,") for x in r.stdout.splitlines()) == 6
     (design_repo / "designs" / "slow-spin.yaml").unlink()
     assert _bash(script, design_repo, flags=flags).returncode == 0
-    (design_repo / "designs" / "broken.yaml").write_text("name: broken\nsatellite: ../configs/samsat-218d.yaml\n"
-                                                          "requirements: {spin_deg_s: [1, 2], altitude_km: [200, 400], margin_pct: 150}\n",
-                                                          encoding="utf-8")
+    (design_repo / "designs" / "broken.yaml").write_text(
+        "name: broken\nsatellite: ../configs/samsat-218d.yaml\n"
+        "requirements: {spin_deg_s: [1, 2], altitude_km: [200, 400], margin_pct: 150}\n",
+        encoding="utf-8",
+    )
     assert _bash(script, design_repo, flags=flags).returncode == 2  # the worst exit code: bad input
 
 

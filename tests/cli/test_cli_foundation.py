@@ -62,7 +62,7 @@ def _blocks(text: str) -> dict[str, tuple[str, list[str]]]:
                 header = lines[i + 1]
                 assert header.startswith("H [km] ")
                 rows = []
-                for row in lines[i + 2:]:
+                for row in lines[i + 2 :]:
                     if not row.strip() or "precession" in row:
                         break
                     rows.append(row)
@@ -75,7 +75,7 @@ def _cells(header: str, row: str) -> list[str]:
     labels = header[7:].split()
     width = (len(header) - 7) // len(labels)
     assert width * len(labels) == len(header) - 7
-    return [row[7 + i * width: 7 + (i + 1) * width].strip() for i in range(len(labels))]
+    return [row[7 + i * width : 7 + (i + 1) * width].strip() for i in range(len(labels))]
 
 
 @pytest.fixture(scope="module")
@@ -153,8 +153,9 @@ def test_critical_json_contract(critical_json):
     assert altitudes == pytest.approx([296.0 + 0.5 * i for i in range(157)], abs=1e-9)
     assert len(rows) == 157 * 26
     for r in rows:
-        assert {"altitude_km", "precession", "k_res", "k_res_value", "omega_crit_deg_s", "causes",
-                "excitable"} <= set(r)
+        assert {"altitude_km", "precession", "k_res", "k_res_value", "omega_crit_deg_s", "causes", "excitable"} <= set(
+            r
+        )
         assert r["precession"] in ("direct", "reverse")
         assert isinstance(r["k_res"], str)
         assert isinstance(r["k_res_value"], float) and r["k_res_value"] == float(Fraction(r["k_res"]))
@@ -174,7 +175,9 @@ def test_critical_csv_parses_and_matches_json(runner, critical_json):
     assert r.exit_code == 0
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
     assert len(rows) == 157 * 26
-    assert {"altitude_km", "precession", "k_res", "k_res_value", "omega_crit_deg_s", "causes", "excitable"} <= set(rows[0])
+    assert {"altitude_km", "precession", "k_res", "k_res_value", "omega_crit_deg_s", "causes", "excitable"} <= set(
+        rows[0]
+    )
     for c, j in zip(rows, critical_json["rows"]):
         assert float(c["altitude_km"]) == j["altitude_km"] and c["precession"] == j["precession"]
         assert c["k_res"] == j["k_res"]
@@ -247,8 +250,15 @@ def test_check_json(runner):
         assert isinstance(v["closest_omega_crit_deg_s"], float)
     # The shape ratios cross 0.5–3 °/s between 200 and 400 km (P, Figs 11–12): 5 direct + 1 reverse.
     assert sorted((v["precession"], v["k_res"]) for v in doc["violations"]) == sorted(
-        [("direct", "-1/4"), ("direct", "0"), ("direct", "1/4"), ("direct", "1/2"), ("direct", "3/4"),
-         ("reverse", "3/4")])
+        [
+            ("direct", "-1/4"),
+            ("direct", "0"),
+            ("direct", "1/4"),
+            ("direct", "1/2"),
+            ("direct", "3/4"),
+            ("reverse", "3/4"),
+        ]
+    )
     ok = json.loads(run(runner, "check", CHECK_PASS, "--format", "json").stdout)
     assert ok["passed"] is True and ok["violations"] == []
 
@@ -290,8 +300,11 @@ def _scenario(tmp_path: Path, stem: str, alpha: float, rates: tuple[float, float
     if shipped.exists():
         return shipped
     p = tmp_path / f"{stem}.yaml"
-    p.write_text(f"satellite: {SAMSAT}\norbit: {{altitude_km: 312.5}}\ninitial_state: {{alpha_deg: {alpha}, "
-                 f"rates_deg_s: {{x: {rates[0]}, y: {rates[1]}, z: {rates[2]}}}}}\n", encoding="utf-8")
+    p.write_text(
+        f"satellite: {SAMSAT}\norbit: {{altitude_km: 312.5}}\ninitial_state: {{alpha_deg: {alpha}, "
+        f"rates_deg_s: {{x: {rates[0]}, y: {rates[1]}, z: {rates[2]}}}}}\n",
+        encoding="utf-8",
+    )
     return p
 
 
@@ -312,7 +325,10 @@ def test_inspect_satellite(runner):
 @pytest.mark.parametrize(
     ("stem", "alpha", "rates", "precession"),
     # P Fig. 7 (reverse, 3/4) and Fig. 4 (direct, λ = 0) initial states (docs/validation.md#samsat-218d).
-    [("fig07-reverse-3-4", 30.0, (0.35, 0.0, 0.0), "reverse"), ("fig04-lunar-direct", 30.0, (0.6, 0.0, 0.25), "direct")],
+    [
+        ("fig07-reverse-3-4", 30.0, (0.35, 0.0, 0.0), "reverse"),
+        ("fig04-lunar-direct", 30.0, (0.6, 0.0, 0.25), "direct"),
+    ],
 )
 def test_inspect_initial_state(runner, tmp_path, stem, alpha, rates, precession):
     path = _scenario(tmp_path, stem, alpha, rates)
@@ -396,9 +412,11 @@ def test_usage_errors_are_one_clean_line(args):
 def test_failed_command_leaves_no_output_file(runner, tmp_path):
     out = tmp_path / "out.txt"
     png = tmp_path / "out.png"
-    for args in (["critical", "--alt", "50:60", "-o", out],
-                 ["critical", "--alt", "300", "--spin", "3:1", "-o", out, "--plot", png],
-                 ["schema", "-o", tmp_path / "sub" / "s.json", "--bogus"]):
+    for args in (
+        ["critical", "--alt", "50:60", "-o", out],
+        ["critical", "--alt", "300", "--spin", "3:1", "-o", out, "--plot", png],
+        ["schema", "-o", tmp_path / "sub" / "s.json", "--bogus"],
+    ):
         r = run(runner, *args)
         assert r.exit_code == 2
     assert list(tmp_path.iterdir()) == []  # neither the outputs nor a temporary file
@@ -425,8 +443,9 @@ def test_failed_plot_leaves_no_table(runner, tmp_path):
 def test_console_script(tmp_path):
     exe = str(Path(sys.executable).with_name("cubesat-res"))
     assert Path(exe).exists(), "console script cubesat-res not installed (pip install -e '.[dev]')"
-    ok = subprocess.run([exe, "critical", "--alt", "300", "--format", "json"], capture_output=True, text=True,
-                        timeout=60, cwd=tmp_path)
+    ok = subprocess.run(
+        [exe, "critical", "--alt", "300", "--format", "json"], capture_output=True, text=True, timeout=60, cwd=tmp_path
+    )
     assert ok.returncode == 0, ok.stderr
     assert len(json.loads(ok.stdout)["rows"]) == 26
     bad = subprocess.run([exe, "check", "nope.yaml"], capture_output=True, text=True, timeout=60, cwd=tmp_path)
@@ -453,8 +472,18 @@ def test_outputs_are_not_private(runner, tmp_path):
 # --------------------------------------------------------------------------------------------
 # Help texts, file paths in errors, --spin in the table, atmosphere header, no ω_a
 # --------------------------------------------------------------------------------------------
-_COMMANDS = ["critical", "critical-speeds", "check", "monitor", "inspect", "schema", "simulate", "planar", "damp",
-             "reorient"]
+_COMMANDS = [
+    "critical",
+    "critical-speeds",
+    "check",
+    "monitor",
+    "inspect",
+    "schema",
+    "simulate",
+    "planar",
+    "damp",
+    "reorient",
+]
 
 
 @pytest.mark.parametrize("command", _COMMANDS)
@@ -465,8 +494,9 @@ def test_help_shows_units_and_no_bool_placeholders(runner, command):
     # every bracketed unit the source gives survives the help renderer (rich markup ate "[s]" before)
     import re
 
-    from cubesat_res.cli import app as typer_app
     import typer.main
+
+    from cubesat_res.cli import app as typer_app
 
     cmd = typer.main.get_command(typer_app).commands[command]
     for p in cmd.params:
@@ -483,8 +513,10 @@ def test_simulate_help_gives_the_duration_unit(runner):
 def test_errors_name_the_file_not_the_scenario(runner, tmp_path):
     # the analyses raise "<scenario name>: ..."; the user sees the file path
     f = tmp_path / "case.yaml"
-    f.write_text(f"name: s\nsatellite: {SAMSAT}\norbit: {{altitude_km: 300}}\n"
-                 "initial_state: {alpha_deg: 30}\n", encoding="utf-8")
+    f.write_text(
+        f"name: s\nsatellite: {SAMSAT}\norbit: {{altitude_km: 300}}\ninitial_state: {{alpha_deg: 30}}\n",
+        encoding="utf-8",
+    )
     line = assert_clean_error(run(runner, "simulate", f, "-o", tmp_path / "out"))
     assert line == f"cubesat-res: error: {f}: simulate needs the 'simulation' section (or --duration)"
     line = assert_clean_error(run(runner, "damp", f, "-o", tmp_path / "out"))
@@ -514,8 +546,9 @@ def test_critical_spin_marks_rates_inside_the_band(runner):
 
 def test_nrlmsis_header_shows_the_space_weather_inputs(runner, tmp_path):
     f = tmp_path / "msis.yaml"
-    f.write_text(f"satellite: {SAMSAT}\nenvironment: {ROOT / 'configs' / 'environment-msis-moderate.yaml'}\n",
-                 encoding="utf-8")
+    f.write_text(
+        f"satellite: {SAMSAT}\nenvironment: {ROOT / 'configs' / 'environment-msis-moderate.yaml'}\n", encoding="utf-8"
+    )
     expect = "nrlmsis (F10.7 = 150 sfu, F10.7a = 150 sfu, Ap = 15, 2024-03-20T12:00:00 UTC, lat 0°, lon 0°)"
     r = run(runner, "critical", f, "--alt", "300:300")
     assert r.exit_code == 0, r.output

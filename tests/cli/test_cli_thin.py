@@ -23,6 +23,9 @@ def _imports(path: Path) -> set[str]:
 
 @pytest.mark.parametrize("module", ["design.py", "simulate.py", "control.py", "monitor.py", "ensemble.py"])
 def test_command_modules_reach_analyses_and_outputs_only_through_pipelines(module):
-    bad = sorted(m for m in _imports(CLI / module)
-                 if m.startswith(("cubesat_res.analysis", "cubesat_res.outputs", "cubesat_res.models")))
+    bad = sorted(
+        m
+        for m in _imports(CLI / module)
+        if m.startswith(("cubesat_res.analysis", "cubesat_res.outputs", "cubesat_res.models"))
+    )
     assert not bad, f"cli/{module} orchestrates: imports {bad}"

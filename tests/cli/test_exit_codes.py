@@ -30,18 +30,28 @@ CASES = {
     "check": (["check", str(SC / "check-samsat-218d.yaml")], "cubesat_res.analysis.check.check_scenario"),
     "inspect": (["inspect"], "cubesat_res.analysis.inspect.inspect_scenario"),
     "schema": (["schema"], "cubesat_res.config.scenario_json_schema"),
-    "simulate": (["simulate", str(SC / "fig07-reverse-3-4-fixed.yaml"), "--out", "{out}", "--duration", "100"],
-                 "cubesat_res.analysis.simulate.build_setup"),
-    "planar": (["planar", str(SC / "planar-appendix-a-450km.yaml"), "--out", "{out}"],
-               "cubesat_res.analysis.planar.analyse_planar"),
+    "simulate": (
+        ["simulate", str(SC / "fig07-reverse-3-4-fixed.yaml"), "--out", "{out}", "--duration", "100"],
+        "cubesat_res.analysis.simulate.build_setup",
+    ),
+    "planar": (
+        ["planar", str(SC / "planar-appendix-a-450km.yaml"), "--out", "{out}"],
+        "cubesat_res.analysis.planar.analyse_planar",
+    ),
     "damp": (["damp", str(SC / "damp-relay.yaml"), "--out", "{out}"], "cubesat_res.analysis.damp.analyse_damp"),
-    "reorient": (["reorient", str(SC / "reorient-appendix-b-inverse.yaml"), "-m", "inverse", "--out", "{out}"],
-                 "cubesat_res.analysis.reorient_plan.analyse"),
+    "reorient": (
+        ["reorient", str(SC / "reorient-appendix-b-inverse.yaml"), "-m", "inverse", "--out", "{out}"],
+        "cubesat_res.analysis.reorient_plan.analyse",
+    ),
     "monitor": (["monitor", str(SC / "telemetry-example.csv")], "cubesat_res.analysis.monitor.monitor_track"),
-    "montecarlo": (["montecarlo", str(SC / "montecarlo-fig07-omega-x.yaml"), "--out", "{out}", "-q"],
-                   "cubesat_res.analysis.montecarlo.plan_montecarlo"),
-    "atlas": (["atlas", str(SC / "atlas-fig04-319km.yaml"), "--out", "{out}", "-q"],
-              "cubesat_res.analysis.atlas.plan_atlas"),
+    "montecarlo": (
+        ["montecarlo", str(SC / "montecarlo-fig07-omega-x.yaml"), "--out", "{out}", "-q"],
+        "cubesat_res.analysis.montecarlo.plan_montecarlo",
+    ),
+    "atlas": (
+        ["atlas", str(SC / "atlas-fig04-319km.yaml"), "--out", "{out}", "-q"],
+        "cubesat_res.analysis.atlas.plan_atlas",
+    ),
 }
 
 
@@ -69,18 +79,27 @@ def test_debug_variable_shows_the_traceback(monkeypatch):
 
 def test_console_script_exits_70_on_a_bug(tmp_path):
     """Through the real entry point (``main``), not only the Typer app: a bug in start-up code exits 70."""
-    code = ("import sys, cubesat_res.analysis.inspect as m\n"
-            "def boom(*a, **k): raise ZeroDivisionError('x')\n"
-            "m.inspect_scenario = boom\n"
-            "sys.argv = ['cubesat-res', 'inspect']\n"
-            "from cubesat_res.cli import main\nmain()\n")
+    code = (
+        "import sys, cubesat_res.analysis.inspect as m\n"
+        "def boom(*a, **k): raise ZeroDivisionError('x')\n"
+        "m.inspect_scenario = boom\n"
+        "sys.argv = ['cubesat-res', 'inspect']\n"
+        "from cubesat_res.cli import main\nmain()\n"
+    )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 70, proc.stderr
     assert proc.stderr.count("\n") == 1 and "internal error" in proc.stderr
 
 
-@pytest.mark.parametrize("kind, label, code", [("AnalysisError", "FAIL", 1), ("InfeasibleError", "MISSED", 1),
-                                               ("ScenarioError", "error", 2), ("IntegrationError", "error", 70)])
+@pytest.mark.parametrize(
+    "kind, label, code",
+    [
+        ("AnalysisError", "FAIL", 1),
+        ("InfeasibleError", "MISSED", 1),
+        ("ScenarioError", "error", 2),
+        ("IntegrationError", "error", 70),
+    ],
+)
 def test_domain_errors_have_their_own_prefix_and_code(kind, label, code, monkeypatch):
     import cubesat_res.errors as errors
 

@@ -151,7 +151,9 @@ def test_unknown_top_level_key(tmp_path):
 
 
 def test_unknown_nested_key(tmp_path):
-    _expect(tmp_path, SAT_REF + "orbit: {altitude_km: 300, inklination_deg: 5}\n", "orbit.inklination_deg", "unknown key")
+    _expect(
+        tmp_path, SAT_REF + "orbit: {altitude_km: 300, inklination_deg: 5}\n", "orbit.inklination_deg", "unknown key"
+    )
 
 
 def test_unknown_key_in_inline_satellite(tmp_path):
@@ -228,16 +230,22 @@ def test_requirements_altitude_outside_atmosphere_range(tmp_path):
 
 @pytest.mark.parametrize(
     ("req", "field"),
-    [("{spin_deg_s: [3, 1], altitude_km: [200, 400]}", "requirements.spin_deg_s"),
-     ("{spin_deg_s: [1, 3], altitude_km: [400, 200]}", "requirements.altitude_km")],
+    [
+        ("{spin_deg_s: [3, 1], altitude_km: [200, 400]}", "requirements.spin_deg_s"),
+        ("{spin_deg_s: [1, 3], altitude_km: [400, 200]}", "requirements.altitude_km"),
+    ],
 )
 def test_lo_greater_than_hi_in_requirements(tmp_path, req, field):
     _expect(tmp_path, SAT_REF + f"requirements: {req}\n", field, "lo > hi")
 
 
 def test_negative_spin_in_requirements(tmp_path):
-    _expect(tmp_path, SAT_REF + "requirements: {spin_deg_s: [-1, 3], altitude_km: [200, 400]}\n",
-            "requirements.spin_deg_s", ">= 0")
+    _expect(
+        tmp_path,
+        SAT_REF + "requirements: {spin_deg_s: [-1, 3], altitude_km: [200, 400]}\n",
+        "requirements.spin_deg_s",
+        ">= 0",
+    )
 
 
 def test_missing_referenced_satellite_file(tmp_path):
@@ -271,14 +279,25 @@ def test_yaml_tab_indentation_has_line_number(tmp_path):
 
 
 def test_misspelt_rates_frame_lists_allowed_values(tmp_path):
-    _expect(tmp_path, SAT_REF + "initial_state: {rates_frame: inertail}\n",
-            "initial_state.rates_frame", "'trajectory'", "'inertial'")
+    _expect(
+        tmp_path,
+        SAT_REF + "initial_state: {rates_frame: inertail}\n",
+        "initial_state.rates_frame",
+        "'trajectory'",
+        "'inertial'",
+    )
 
 
 def test_unknown_enum_tags_list_allowed_values(tmp_path):
     _expect(tmp_path, SAT_REF + "control: {mode: fo}\n", "control", "'none'", "'reorient'")
-    _expect(tmp_path, SAT_REF + "environment: {atmosphere: {model: fo}}\n",
-            "environment.atmosphere", "'ussa76'", "'exponential'", "'nrlmsis'")
+    _expect(
+        tmp_path,
+        SAT_REF + "environment: {atmosphere: {model: fo}}\n",
+        "environment.atmosphere",
+        "'ussa76'",
+        "'exponential'",
+        "'nrlmsis'",
+    )
 
 
 @pytest.mark.parametrize("dur", [0, -5])
@@ -287,8 +306,13 @@ def test_simulation_duration_not_positive(tmp_path, dur):
 
 
 def test_output_step_longer_than_duration(tmp_path):
-    _expect(tmp_path, SAT_REF + "simulation: {duration_s: 10, output_step_s: 20}\n",
-            "simulation", "output_step_s", "duration_s")
+    _expect(
+        tmp_path,
+        SAT_REF + "simulation: {duration_s: 10, output_step_s: 20}\n",
+        "simulation",
+        "output_step_s",
+        "duration_s",
+    )
 
 
 @pytest.mark.parametrize("dur", [0, -1])
@@ -300,8 +324,9 @@ def test_reorient_error_names_the_path_in_the_file(tmp_path):
     _expect(tmp_path, SAT_REF + REORIENT.format(a=0, b=90, t=0), "control.duration_s")
 
 
-@pytest.mark.parametrize(("a", "b", "field", "bound"), [(0, 400, "to.alpha_deg", "360"),
-                                                        (-200, 40, "from.alpha_deg", "-180")])
+@pytest.mark.parametrize(
+    ("a", "b", "field", "bound"), [(0, 400, "to.alpha_deg", "360"), (-200, 40, "from.alpha_deg", "-180")]
+)
 def test_reorient_target_outside_range(tmp_path, a, b, field, bound):
     _expect(tmp_path, SAT_REF + REORIENT.format(a=a, b=b, t=100), "control", field, bound)
 
@@ -317,8 +342,10 @@ def test_non_finite_numbers_rejected(tmp_path, value):
     _expect(tmp_path, SAT_REF + f"orbit: {{altitude_km: {value}}}\n", "orbit.altitude_km", "finite")
 
 
-@pytest.mark.parametrize(("text", "fragment"), [("", "empty"), ("- 1\n- 2\n", "mapping"), ("3\n", "mapping"),
-                                                ("1: 2\n", "keys must be strings")])
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [("", "empty"), ("- 1\n- 2\n", "mapping"), ("3\n", "mapping"), ("1: 2\n", "keys must be strings")],
+)
 def test_top_level_not_a_mapping(tmp_path, text, fragment):
     _expect(tmp_path, text, fragment)
 
@@ -330,16 +357,29 @@ def test_reference_cycle_is_a_clean_error(tmp_path):
     assert "satellite" in msg
 
 
-@pytest.mark.parametrize("text", ['satellite: "a\\0b.yaml"\n', 'satellite: {base: "a\\0b.yaml"}\n',
-                                  SAT_REF + 'environment: {atmosphere: {model: table, file: "x\\0.csv"}}\n'],
-                         ids=["satellite-path", "satellite-base", "table-file"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        'satellite: "a\\0b.yaml"\n',
+        'satellite: {base: "a\\0b.yaml"}\n',
+        SAT_REF + 'environment: {atmosphere: {model: table, file: "x\\0.csv"}}\n',
+    ],
+    ids=["satellite-path", "satellite-base", "table-file"],
+)
 def test_nul_byte_in_path_is_a_clean_error(tmp_path, text):
     _error(_write(tmp_path, text))
 
 
-@pytest.mark.parametrize("text", [SAT_REF + '"a\\nb": 1\n', SAT_REF + 'control: {mode: "x\\ny"}\n',
-                                  'satellite: "no\\nfile.yaml"\n', SAT_REF + '"a\\u2028b": 1\n'],
-                         ids=["key-newline", "tag-newline", "path-newline", "key-u2028"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        SAT_REF + '"a\\nb": 1\n',
+        SAT_REF + 'control: {mode: "x\\ny"}\n',
+        'satellite: "no\\nfile.yaml"\n',
+        SAT_REF + '"a\\u2028b": 1\n',
+    ],
+    ids=["key-newline", "tag-newline", "path-newline", "key-u2028"],
+)
 def test_newlines_in_user_strings_keep_the_message_one_line(tmp_path, text):
     _error(_write(tmp_path, text))
 
@@ -356,8 +396,7 @@ def test_satellite_base_deep_merges(tmp_path):
     (tmp_path / "configs").mkdir()
     (tmp_path / "scenarios").mkdir()
     shutil.copy(SAMSAT, tmp_path / "configs" / "samsat-218d.yaml")
-    scen = _write(tmp_path / "scenarios",
-                  "satellite: {base: ../configs/samsat-218d.yaml, com_offset_m: {z: 0.005}}\n")
+    scen = _write(tmp_path / "scenarios", "satellite: {base: ../configs/samsat-218d.yaml, com_offset_m: {z: 0.005}}\n")
     p = load_scenario(scen).satellite.derived()
     # z overridden; x kept from the base (deep, not shallow, merge); everything else from the base (exact).
     np.testing.assert_array_equal(p.com_offset_m, [0.05, 0.0, 0.005])
@@ -406,8 +445,13 @@ def test_parse_range():
     assert parse_range("200:400", "--alt") == (200.0, 400.0)
     assert parse_range("300", "--alt") == (300.0, 300.0)
     assert parse_range("296:374:0.5", "--alt", allow_step=True) == (296.0, 374.0, 0.5)
-    for bad, frag in [("3:1", "LO (3) > HI (1)"), ("a:b", "expected"), ("1:2:3", "expected"), ("1:nan", "expected"),
-                      ("", "expected")]:
+    for bad, frag in [
+        ("3:1", "LO (3) > HI (1)"),
+        ("a:b", "expected"),
+        ("1:2:3", "expected"),
+        ("1:nan", "expected"),
+        ("", "expected"),
+    ]:
         with pytest.raises(ScenarioError) as info:
             parse_range(bad, "--spin")
         assert str(info.value).startswith("--spin:") and frag in str(info.value) and _one_line(str(info.value))
@@ -443,8 +487,19 @@ def test_json_schema_rejects_what_the_loader_rejects():
     assert list(v.iter_errors({"satellite": "x.yaml", "foo": 1}))
     assert list(v.iter_errors({"satellite": "x.yaml", "orbit": {"altitude_km": -1}}))
     assert list(v.iter_errors({"satellite": "x.yaml", "control": {"mode": "warp"}}))
-    assert not list(v.iter_errors({"satellite": "x.yaml", "control": {"mode": "reorient", "max_torque_Nm": 1e-5,
-                                                                        "from": {"alpha_deg": 0}, "to": {"alpha_deg": 9}}}))
+    assert not list(
+        v.iter_errors(
+            {
+                "satellite": "x.yaml",
+                "control": {
+                    "mode": "reorient",
+                    "max_torque_Nm": 1e-5,
+                    "from": {"alpha_deg": 0},
+                    "to": {"alpha_deg": 9},
+                },
+            }
+        )
+    )
 
 
 def config_atmosphere_names() -> set[str]:
@@ -468,11 +523,54 @@ def test_atmosphere_union_names_equal_the_model_table():
 # Any character but surrogates (which cannot be written as UTF-8): NUL, line breaks and separators included.
 _CHARS = st.characters(blacklist_categories=("Cs",))
 _TEXT = st.text(_CHARS, max_size=12)
-_ENUMISH = st.sampled_from(["none", "passive", "bdot", "relay", "reorient", "ussa76", "exponential", "nrlmsis",
-                            "table", "trajectory", "inertial", "direct", "reverse", "both", "dopri853", "scipy", ""])
-_FIELDS = st.sampled_from(["satellite", "orbit", "environment", "initial_state", "control", "simulation",
-                           "requirements", "name", "mass_kg", "inertia_kg_m2", "components", "base", "model", "mode",
-                           "altitude_km", "atmosphere", "from", "to", "xx", "yy", "x", "size_m", "spin_deg_s"])
+_ENUMISH = st.sampled_from(
+    [
+        "none",
+        "passive",
+        "bdot",
+        "relay",
+        "reorient",
+        "ussa76",
+        "exponential",
+        "nrlmsis",
+        "table",
+        "trajectory",
+        "inertial",
+        "direct",
+        "reverse",
+        "both",
+        "dopri853",
+        "scipy",
+        "",
+    ]
+)
+_FIELDS = st.sampled_from(
+    [
+        "satellite",
+        "orbit",
+        "environment",
+        "initial_state",
+        "control",
+        "simulation",
+        "requirements",
+        "name",
+        "mass_kg",
+        "inertia_kg_m2",
+        "components",
+        "base",
+        "model",
+        "mode",
+        "altitude_km",
+        "atmosphere",
+        "from",
+        "to",
+        "xx",
+        "yy",
+        "x",
+        "size_m",
+        "spin_deg_s",
+    ]
+)
 _NUMBERS = st.one_of(
     st.integers(min_value=-(10**30), max_value=10**30),
     st.floats(allow_nan=True, allow_infinity=True),
@@ -487,27 +585,55 @@ _VALUES = st.recursive(
 
 _VALID = {
     "name": "fuzz-base",
-    "satellite": {"name": "X", "mass_kg": 1.8, "length_m": 0.328, "reference_area_m2": 0.01, "side_area_ratio": 3.28,
-                  "drag_coefficient": 2.2,
-                  "inertia_kg_m2": {"xx": 0.004, "yy": 0.014, "zz": 0.014, "xy": 0.0, "xz": 0.0, "yz": 0.0},
-                  "com_offset_m": {"x": 0.05, "y": 0.0, "z": 0.005}},
+    "satellite": {
+        "name": "X",
+        "mass_kg": 1.8,
+        "length_m": 0.328,
+        "reference_area_m2": 0.01,
+        "side_area_ratio": 3.28,
+        "drag_coefficient": 2.2,
+        "inertia_kg_m2": {"xx": 0.004, "yy": 0.014, "zz": 0.014, "xy": 0.0, "xz": 0.0, "yz": 0.0},
+        "com_offset_m": {"x": 0.05, "y": 0.0, "z": 0.005},
+    },
     "orbit": {"altitude_km": 312.5, "inclination_deg": 51.6},
-    "environment": {"atmosphere": {"model": "exponential", "reference_density_kg_m3": 1.9e-11,
-                                   "reference_altitude_km": 300, "scale_height_km": 50},
-                    "aerodynamics": True, "gravity_gradient": True, "orbital_decay": True},
-    "initial_state": {"alpha_deg": 30, "psi_deg": 0, "phi_deg": 0, "rates_deg_s": {"x": 0.35, "y": 0, "z": 0},
-                      "rates_frame": "trajectory"},
-    "control": {"mode": "reorient", "max_torque_Nm": 1e-5, "from": {"alpha_deg": 0}, "to": {"alpha_deg": 90},
-                "duration_s": 600},
+    "environment": {
+        "atmosphere": {
+            "model": "exponential",
+            "reference_density_kg_m3": 1.9e-11,
+            "reference_altitude_km": 300,
+            "scale_height_km": 50,
+        },
+        "aerodynamics": True,
+        "gravity_gradient": True,
+        "orbital_decay": True,
+    },
+    "initial_state": {
+        "alpha_deg": 30,
+        "psi_deg": 0,
+        "phi_deg": 0,
+        "rates_deg_s": {"x": 0.35, "y": 0, "z": 0},
+        "rates_frame": "trajectory",
+    },
+    "control": {
+        "mode": "reorient",
+        "max_torque_Nm": 1e-5,
+        "from": {"alpha_deg": 0},
+        "to": {"alpha_deg": 90},
+        "duration_s": 600,
+    },
     "simulation": {"duration_s": 1000, "output_step_s": 5},
     "requirements": {"spin_deg_s": [0.5, 3.0], "altitude_km": [200, 400], "precession": "both", "margin_pct": 10},
 }
 _VALID_COMPONENTS = {
-    "satellite": {"components": [
-        {"mass_kg": 0.8, "size_m": {"x": 0.1, "y": 0.1, "z": 0.1}, "position_m": {"x": -0.1}},
-        {"mass_kg": 1.5, "size_m": {"x": 0.1, "y": 0.1, "z": 0.1}, "position_m": {"x": 0.1}}]},
-    "environment": {"atmosphere": {"model": "table", "altitude_km": [200, 300, 400],
-                                   "density_kg_m3": [2.5e-10, 1.9e-11, 2.8e-12]}},
+    "satellite": {
+        "components": [
+            {"mass_kg": 0.8, "size_m": {"x": 0.1, "y": 0.1, "z": 0.1}, "position_m": {"x": -0.1}},
+            {"mass_kg": 1.5, "size_m": {"x": 0.1, "y": 0.1, "z": 0.1}, "position_m": {"x": 0.1}},
+        ]
+    },
+    "environment": {
+        "atmosphere": {"model": "table", "altitude_km": [200, 300, 400], "density_kg_m3": [2.5e-10, 1.9e-11, 2.8e-12]}
+    },
     "orbit": {"altitude_km": 300},
     "control": {"mode": "relay", "gains": {"angle": 1, "rate": 10}, "target": {"alpha_deg": 0}},
 }
@@ -554,9 +680,37 @@ def _mutated(draw):
 def _random_document():
     dumped = _VALUES.map(lambda v: yaml.safe_dump(v, allow_unicode=True))
     raw_text = st.text(st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"), max_size=80)
-    yamlish = st.lists(st.sampled_from(["a:", " b", ": [", "]", "{", "}", "- ", "\n", "  ", "&x", "*x", "!x", "!!str",
-                                        "'", '"', "#", "satellite:", "1e5", ".nan", "---", "? ", "|", ">", "\t"]),
-                       max_size=20).map("".join)
+    yamlish = st.lists(
+        st.sampled_from(
+            [
+                "a:",
+                " b",
+                ": [",
+                "]",
+                "{",
+                "}",
+                "- ",
+                "\n",
+                "  ",
+                "&x",
+                "*x",
+                "!x",
+                "!!str",
+                "'",
+                '"',
+                "#",
+                "satellite:",
+                "1e5",
+                ".nan",
+                "---",
+                "? ",
+                "|",
+                ">",
+                "\t",
+            ]
+        ),
+        max_size=20,
+    ).map("".join)
     return st.one_of(_mutated(), dumped, raw_text, yamlish)
 
 
@@ -586,16 +740,23 @@ def test_fuzz_loader_gives_a_scenario_or_a_one_line_error(fuzz_dir, text):
 # --------------------------------------------------------------------------------------------
 # Messages: the unknown key first, the expected form of a vector, CubeSat-class bounds
 # --------------------------------------------------------------------------------------------
-_SAT_INLINE = ("satellite:\n  name: X\n  mass_kg: {m}\n  length_m: {l}\n  reference_area_m2: 0.01\n"
-               "  side_area_ratio: 3.28\n  inertia_kg_m2: {{{inertia}}}\n  com_offset_m: {{x: 0.05}}\n")
+_SAT_INLINE = (
+    "satellite:\n  name: X\n  mass_kg: {m}\n  length_m: {l}\n  reference_area_m2: 0.01\n"
+    "  side_area_ratio: 3.28\n  inertia_kg_m2: {{{inertia}}}\n  com_offset_m: {{x: 0.05}}\n"
+)
 _INERTIA = "xx: 0.004, yy: 0.014, zz: 0.014"
 
 
 def test_misspelt_key_is_reported_before_the_missing_one(tmp_path):
     # `Ixx` for `xx` also makes `xx` missing; the message must name the unknown key and the allowed ones
     text = _SAT_INLINE.format(m=1.8, l=0.328, inertia="Ixx: 0.004, yy: 0.014, zz: 0.014")
-    msg = _expect(tmp_path, text, "satellite.inertia_kg_m2.Ixx: unknown key", "did you mean xx?",
-                  "allowed: xx, yy, zz, xy, xz, yz")
+    msg = _expect(
+        tmp_path,
+        text,
+        "satellite.inertia_kg_m2.Ixx: unknown key",
+        "did you mean xx?",
+        "allowed: xx, yy, zz, xy, xz, yz",
+    )
     assert "Field required" not in msg
 
 
@@ -605,14 +766,23 @@ def test_vector_given_as_a_list_says_the_expected_form(tmp_path):
     assert "instance of Vector3" not in msg
 
 
-@pytest.mark.parametrize(("field", "text", "bound"), [
-    ("satellite.length_m", _SAT_INLINE.format(m=1.8, l=340, inertia=_INERTIA), "1 m"),  # millimetres
-    ("satellite.mass_kg", _SAT_INLINE.format(m=1800, l=0.328, inertia=_INERTIA), "100 kg"),  # grams
-    ("satellite.inertia_kg_m2.xx", _SAT_INLINE.format(m=1.8, l=0.328, inertia="xx: 40, yy: 140, zz: 140"),  # kg cm² for kg m²
-     "10 kg m^2"),
-    ("satellite.inertia_kg_m2.xy", _SAT_INLINE.format(m=1.8, l=0.328, inertia=_INERTIA + ", xy: -11"),
-     "±10 kg m^2"),
-])
+@pytest.mark.parametrize(
+    ("field", "text", "bound"),
+    [
+        ("satellite.length_m", _SAT_INLINE.format(m=1.8, l=340, inertia=_INERTIA), "1 m"),  # millimetres
+        ("satellite.mass_kg", _SAT_INLINE.format(m=1800, l=0.328, inertia=_INERTIA), "100 kg"),  # grams
+        (
+            "satellite.inertia_kg_m2.xx",
+            _SAT_INLINE.format(m=1.8, l=0.328, inertia="xx: 40, yy: 140, zz: 140"),  # kg cm² for kg m²
+            "10 kg m^2",
+        ),
+        (
+            "satellite.inertia_kg_m2.xy",
+            _SAT_INLINE.format(m=1.8, l=0.328, inertia=_INERTIA + ", xy: -11"),
+            "±10 kg m^2",
+        ),
+    ],
+)
 def test_implausible_cubesat_magnitudes_rejected(tmp_path, field, text, bound):
     _expect(tmp_path, text, field, "CubeSat-class bound", bound)
 
@@ -628,8 +798,9 @@ def test_an_activity_preset_keeps_the_density_scale_date_and_place():
     # check --activity swaps the preset in; the scenario's density uncertainty multiplier must stay (it was reset to 1)
     from cubesat_res.config.schema_environment import NrlmsisAtmosphere
 
-    atm = NrlmsisAtmosphere(model="nrlmsis", f107=150.0, f107a=150.0, ap=4.0, density_scale=2.0,
-                            latitude_deg=51.7, longitude_deg=39.2)
+    atm = NrlmsisAtmosphere(
+        model="nrlmsis", f107=150.0, f107a=150.0, ap=4.0, density_scale=2.0, latitude_deg=51.7, longitude_deg=39.2
+    )
     high = atm.with_activity("high")
     assert high.activity == "high" and high.f107 is None
     assert high.density_scale == 2.0

@@ -34,14 +34,18 @@ def _free_port() -> int:
 
 def _scenario(folder: Path) -> Path:
     data = {
-        "name": "mc-dask-cli", "satellite": str(ROOT / "configs" / "samsat-218d.yaml"), "orbit": {"altitude_km": 320.0},
+        "name": "mc-dask-cli",
+        "satellite": str(ROOT / "configs" / "samsat-218d.yaml"),
+        "orbit": {"altitude_km": 320.0},
         "environment": {"atmosphere": {"model": "ussa76"}, "orbital_decay": True},
         "initial_state": {"alpha_deg": 30.0, "rates_deg_s": {"x": 0.8, "y": 0.0, "z": 0.0}},
         "simulation": {"duration_s": 1500.0, "output_step_s": 5.0},
         "monte_carlo": {"samples": 8, "seed": 5, "alpha_limit_deg": 60.0},
-        "dispersions": {"initial_state.rates_deg_s.x": {"uniform": [0.3, 1.2]},
-                        "initial_state.rates_deg_s.y": {"normal": {"mean": 0.0, "sd": 0.1}},
-                        "initial_state.alpha_deg": {"uniform": [5, 40]}},
+        "dispersions": {
+            "initial_state.rates_deg_s.x": {"uniform": [0.3, 1.2]},
+            "initial_state.rates_deg_s.y": {"normal": {"mean": 0.0, "sd": 0.1}},
+            "initial_state.alpha_deg": {"uniform": [5, 40]},
+        },
     }
     path = folder / "mc-dask-cli.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
@@ -67,13 +71,35 @@ def test_montecarlo_on_a_cluster_of_dask_cli_processes(tmp_path):
     address = f"tcp://127.0.0.1:{port}"
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     logs = [open(tmp_path / f"dask-{i}.log", "wb") for i in range(3)]
-    procs = [subprocess.Popen([dask_cli, "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                               "--no-dashboard"], stdout=logs[0], stderr=subprocess.STDOUT, env=env)]
+    procs = [
+        subprocess.Popen(
+            [dask_cli, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            stdout=logs[0],
+            stderr=subprocess.STDOUT,
+            env=env,
+        )
+    ]
     try:
         for i in (1, 2):
-            procs.append(subprocess.Popen([dask_cli, "worker", address, "--nthreads", "1", "--nworkers", "1",
-                                           "--no-dashboard", "--memory-limit", "0"],
-                                          stdout=logs[i], stderr=subprocess.STDOUT, env=env))
+            procs.append(
+                subprocess.Popen(
+                    [
+                        dask_cli,
+                        "worker",
+                        address,
+                        "--nthreads",
+                        "1",
+                        "--nworkers",
+                        "1",
+                        "--no-dashboard",
+                        "--memory-limit",
+                        "0",
+                    ],
+                    stdout=logs[i],
+                    stderr=subprocess.STDOUT,
+                    env=env,
+                )
+            )
         deadline = time.monotonic() + 120.0
         while True:  # the scheduler may take a moment to listen
             try:
@@ -84,8 +110,9 @@ def test_montecarlo_on_a_cluster_of_dask_cli_processes(tmp_path):
                 if time.monotonic() > deadline or any(p.poll() is not None for p in procs):
                     pytest.fail("the Dask cluster did not come up: " + (tmp_path / "dask-0.log").read_text())
                 time.sleep(1.0)
-        r = runner.invoke(app, ["mc", str(path), "--scheduler", address, "--out", str(tmp_path / "cluster"),
-                                "--no-plots", "-q"])
+        r = runner.invoke(
+            app, ["mc", str(path), "--scheduler", address, "--out", str(tmp_path / "cluster"), "--no-plots", "-q"]
+        )
         assert r.exit_code == 0, r.stderr
     finally:
         for p in reversed(procs):

@@ -267,7 +267,6 @@ def test_import_is_cheap():
     import sys
 
     code = (
-        "import sys, cubesat_res.models.atmosphere; "
-        "assert 'pymsis' not in sys.modules and 'scipy' not in sys.modules"
+        "import sys, cubesat_res.models.atmosphere; assert 'pymsis' not in sys.modules and 'scipy' not in sys.modules"
     )
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 from cubesat_res.models import dynamics as dyn
-from cubesat_res.models.control_laws import layout, registry
-from cubesat_res.models.control_laws import bdot, pitch
+from cubesat_res.models.control_laws import bdot, layout, pitch, registry
 
 
 def _dispatch_branches():
@@ -60,7 +59,13 @@ def test_offsets_follow_the_declared_blocks():
     assert (pitch.PT_OFFSET, pitch.PT_DT, pitch.N_TABLE_PARAMS) == (0, 3, 4)
     cp = bdot.bdot_params(42400.0, 0.2, 1.0, raan_rad=0.5, field_model="igrf", earth_angle0_rad=0.25)
     rec = bdot.BdotParams(*cp)
-    assert (rec.gain, rec.max_dipole, rec.raan, rec.field, rec.earth_angle0) == (42400.0, 0.2, 0.5, bdot.FIELD_IGRF, 0.25)
+    assert (rec.gain, rec.max_dipole, rec.raan, rec.field, rec.earth_angle0) == (
+        42400.0,
+        0.2,
+        0.5,
+        bdot.FIELD_IGRF,
+        0.25,
+    )
 
 
 def test_build_params_takes_the_typed_block_and_checks_its_size():
@@ -68,13 +73,25 @@ def test_build_params_takes_the_typed_block_and_checks_its_size():
 
     sat = SatelliteParams("t", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]), np.array([0.05, 0.0, 0.0]))
     rec = pitch.BangBangParams(*np.arange(1.0, 14.0))
-    p = dyn.build_params(sat, lambda h: np.full(np.shape(h), 1e-11), (3e5, 3e5), orbital_decay=False,
-                         control_law="pitch-bang-bang", control_params=rec)
+    p = dyn.build_params(
+        sat,
+        lambda h: np.full(np.shape(h), 1e-11),
+        (3e5, 3e5),
+        orbital_decay=False,
+        control_law="pitch-bang-bang",
+        control_params=rec,
+    )
     assert p[dyn.P_CONTROL_LAW] == registry.CONTROL_PITCH_BANG_BANG
-    np.testing.assert_array_equal(p[dyn.P_CONTROL:dyn.P_CONTROL + 13], np.arange(1.0, 14.0))
+    np.testing.assert_array_equal(p[dyn.P_CONTROL : dyn.P_CONTROL + 13], np.arange(1.0, 14.0))
     with pytest.raises(ValueError, match="pitch-table.*4 parameters"):
-        dyn.build_params(sat, lambda h: np.full(np.shape(h), 1e-11), (3e5, 3e5), orbital_decay=False,
-                         control_law="pitch-table", control_params=np.zeros(5))
+        dyn.build_params(
+            sat,
+            lambda h: np.full(np.shape(h), 1e-11),
+            (3e5, 3e5),
+            orbital_decay=False,
+            control_law="pitch-table",
+            control_params=np.zeros(5),
+        )
 
 
 def test_dispatch_equals_the_law_itself():
@@ -83,15 +100,18 @@ def test_dispatch_equals_the_law_itself():
     y = np.array([1.0, 0.0, 0.0, 0.0, 0.01, 0.02, -0.01, 3.2e5, 0.4])
     cp = np.zeros(32)
     cp[:14] = bdot.bdot_params(42400.0, 0.2, 1.2)
-    blocks = {registry.CONTROL_BDOT: bdot.bdot_params(42400.0, 0.2, 1.2),
-              registry.CONTROL_PITCH_BANG_BANG: np.array([0.5, 0.0, 1e-4, 0.01, 1e-5, 1e9, 1.0, 10.0, 20.0, 0.0, 0.0,
-                                                          0.2, 0.01]),
-              registry.CONTROL_PITCH_TABLE: np.array([4.0, 3.0, 0.0, 10.0, 1e-4, 2e-4, 3e-4])}
+    blocks = {
+        registry.CONTROL_BDOT: bdot.bdot_params(42400.0, 0.2, 1.2),
+        registry.CONTROL_PITCH_BANG_BANG: np.array(
+            [0.5, 0.0, 1e-4, 0.01, 1e-5, 1e9, 1.0, 10.0, 20.0, 0.0, 0.0, 0.2, 0.01]
+        ),
+        registry.CONTROL_PITCH_TABLE: np.array([4.0, 3.0, 0.0, 10.0, 1e-4, 2e-4, 3e-4]),
+    }
     for law in registry.LAWS:
         if law.torque_nb is None:
             continue
         c = np.zeros(32)
-        c[:blocks[law.law_id].size] = blocks[law.law_id]
+        c[: blocks[law.law_id].size] = blocks[law.law_id]
         via = registry.control_torque_nb(law.law_id, 5.0, y, c, r, 0.001, 0.002, 0.0005, 1.1e-3)
         assert via == law.torque_nb(5.0, y, c, r, 0.001, 0.002, 0.0005, 1.1e-3)
         assert any(v != 0.0 for v in via), law.name

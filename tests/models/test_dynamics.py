@@ -5,17 +5,24 @@ import math
 import numpy as np
 import pytest
 
-from cubesat_res.numerics.integrate import integrate_dopri853
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames, torques
 from cubesat_res.models.satellite import SatelliteParams
+from cubesat_res.numerics.integrate import integrate_dopri853
 
 
 def samsat(**kw):
-    base = dict(name="SamSat-218D", mass_kg=1.8, length_m=0.328, reference_area_m2=0.01, side_area_ratio=3.28,
-                drag_coefficient=2.2, inertia_kg_m2=np.diag([0.004, 0.014, 0.014]),
-                com_offset_m=np.array([0.05, 0.0, 0.0]))
+    base = dict(
+        name="SamSat-218D",
+        mass_kg=1.8,
+        length_m=0.328,
+        reference_area_m2=0.01,
+        side_area_ratio=3.28,
+        drag_coefficient=2.2,
+        inertia_kg_m2=np.diag([0.004, 0.014, 0.014]),
+        com_offset_m=np.array([0.05, 0.0, 0.0]),
+    )
     base.update(kw)
     return SatelliteParams(**base)
 
@@ -36,9 +43,11 @@ def test_aerodynamic_torque_component_form_and_restoring_sign():
     m = torques.aerodynamic_torque_Nm(ev, q, c0, s, ks, delta)
     st = abs(b[0, 0]) + ks * (abs(b[1, 0]) + abs(b[2, 0]))
     k = c0 * q * s * st
-    expected = [-k * (delta[2] * b[1, 0] - delta[1] * b[2, 0]),
-                -k * (delta[0] * b[2, 0] - delta[2] * b[0, 0]),
-                -k * (delta[1] * b[0, 0] - delta[0] * b[1, 0])]
+    expected = [
+        -k * (delta[2] * b[1, 0] - delta[1] * b[2, 0]),
+        -k * (delta[0] * b[2, 0] - delta[2] * b[0, 0]),
+        -k * (delta[1] * b[0, 0] - delta[0] * b[1, 0]),
+    ]
     np.testing.assert_allclose(m, expected, rtol=1e-14)
     # numba version identical
     mx, my, mz, st_nb = torques.aerodynamic_torque_nb(*ev, q, c0 * s, ks, *delta)
@@ -57,10 +66,17 @@ def test_gravity_gradient_torque_expanded_form():
     i = np.diag([0.004, 0.0125, 0.0155])
     w0 = 1.16e-3
     m = torques.gravity_gradient_torque_Nm(er, i, w0)
-    k = 3 * w0 ** 2
-    np.testing.assert_allclose(m, [k * (0.0155 - 0.0125) * er[1] * er[2], k * (0.004 - 0.0155) * er[2] * er[0],
-                                   k * (0.0125 - 0.004) * er[0] * er[1]], rtol=1e-13)
-    gx, gy, gz = torques.gravity_gradient_torque_nb(*er, ASYM_INERTIA.ravel(), w0 ** 2)
+    k = 3 * w0**2
+    np.testing.assert_allclose(
+        m,
+        [
+            k * (0.0155 - 0.0125) * er[1] * er[2],
+            k * (0.004 - 0.0155) * er[2] * er[0],
+            k * (0.0125 - 0.004) * er[0] * er[1],
+        ],
+        rtol=1e-13,
+    )
+    gx, gy, gz = torques.gravity_gradient_torque_nb(*er, ASYM_INERTIA.ravel(), w0**2)
     np.testing.assert_allclose([gx, gy, gz], torques.gravity_gradient_torque_Nm(er, ASYM_INERTIA, w0), rtol=1e-13)
 
 
@@ -80,8 +96,7 @@ def test_torque_free_conserves_energy_momentum_and_quaternion_norm():
     energy = 0.5 * np.sum(w * h_body, axis=1)
     assert np.max(np.abs(energy / energy[0] - 1)) < 1e-10
     b = frames.dcm_from_quat(r.y[:, 0:4])
-    h_inertial = np.einsum("nij,njk,nk->ni", frames.trajectory_to_inertial(r.y[:, 8]), np.swapaxes(b, 1, 2),
-                           h_body)
+    h_inertial = np.einsum("nij,njk,nk->ni", frames.trajectory_to_inertial(r.y[:, 8]), np.swapaxes(b, 1, 2), h_body)
     dev = np.linalg.norm(h_inertial - h_inertial[0], axis=1) / np.linalg.norm(h_inertial[0])
     assert dev.max() < 1e-10
     # |q| stays 1 without renormalisation (it is only renormalised for output): drift < 1e-10
@@ -101,7 +116,7 @@ def test_gravity_gradient_jacobi_integral():
     w_rel = frames.omega_rel_from_absolute(r.y[:, 4:7], b, w0)
     er, n = b[:, :, 2], b[:, :, 1]
     quad = lambda v: np.einsum("ni,ij,nj->n", v, ASYM_INERTIA, v)  # noqa: E731
-    jac = 0.5 * quad(w_rel) + 1.5 * w0 ** 2 * quad(er) - 0.5 * w0 ** 2 * quad(n)
+    jac = 0.5 * quad(w_rel) + 1.5 * w0**2 * quad(er) - 0.5 * w0**2 * quad(n)
     scale = 0.5 * quad(w_rel[:1])[0]
     assert np.max(np.abs(jac - jac[0])) / scale < 1e-9
     # the test can fail: the torque does change the kinetic energy appreciably here
@@ -125,7 +140,7 @@ def test_small_planar_oscillation_frequency_matches_linear_stiffness():
     omega_meas = 2 * math.pi * (tc.size - 1) / (tc[-1] - tc[0])
     rad = R_EARTH_M + h
     q = 0.5 * rho * MU_EARTH_M3_S2 / rad
-    w0sq = MU_EARTH_M3_S2 / rad ** 3
+    w0sq = MU_EARTH_M3_S2 / rad**3
     omega_lin = math.sqrt((2.2 * q * 0.01 * 0.05 - 3 * w0sq * (0.014 - 0.004)) / 0.014)
     assert tc.size >= 10
     assert omega_meas == pytest.approx(omega_lin, rel=1e-4)
@@ -141,15 +156,16 @@ def test_decay_rate_formula_and_switches():
     rad = R_EARTH_M + 3.0e5
     v = math.sqrt(MU_EARTH_M3_S2 / rad)
     q = 0.5 * rho * v * v
-    expected = -2 * (2.2 * 1.0 * 0.01 / 1.8) * q * v / (MU_EARTH_M3_S2 / rad ** 2)
+    expected = -2 * (2.2 * 1.0 * 0.01 / 1.8) * q * v / (MU_EARTH_M3_S2 / rad**2)
     assert d[7] == pytest.approx(expected, rel=1e-6)  # 1e-6: ln ρ table interpolation of a constant
-    assert d[8] == pytest.approx(math.sqrt(MU_EARTH_M3_S2 / rad ** 3), rel=1e-15)
+    assert d[8] == pytest.approx(math.sqrt(MU_EARTH_M3_S2 / rad**3), rel=1e-15)
     # S̃ couples attitude and decay: broadside (α = 90°, φ = 0) the drag area is k_s S
     y90 = dyn.initial_state(0.0, math.pi / 2, 0.0, np.zeros(3), 3.0e5)
     assert dyn.rhs(0.0, y90, p)[7] == pytest.approx(3.28 * expected, rel=1e-6)
     # switches: no decay, no torques → only gyroscopic terms (zero for ω = 0 relative at α = 0... ω = ω0 y)
-    p0 = dyn.build_params(sat, const_density(rho), (3e5, 3e5), aerodynamics=False, gravity_gradient=False,
-                          orbital_decay=False)
+    p0 = dyn.build_params(
+        sat, const_density(rho), (3e5, 3e5), aerodynamics=False, gravity_gradient=False, orbital_decay=False
+    )
     d0 = dyn.rhs(0.0, dyn.initial_state(0.0, 0.3, 0.0, np.zeros(3), 3.0e5), p0)
     assert d0[7] == 0.0
     np.testing.assert_allclose(d0[4:7], 0.0, atol=1e-20)
@@ -190,8 +206,7 @@ def test_branch_rhs_equals_rhs_on_its_branch_and_continues_it_smoothly():
     for _ in range(50):
         y = dyn.initial_state(*rng.uniform(-3, 3, 3), rng.normal(0, 0.02, 3), 3.0e5)
         assert dyn.switching_nb(y, p, ev) == 3
-        np.testing.assert_allclose(ev, frames.dcm_from_quat(y[None, :4] / np.linalg.norm(y[:4]))[0][:, 0],
-                                   atol=1e-15)
+        np.testing.assert_allclose(ev, frames.dcm_from_quat(y[None, :4] / np.linalg.norm(y[:4]))[0][:, 0], atol=1e-15)
         signs = np.where(ev < 0, -1.0, 1.0)
         out = np.empty(dyn.N_STATE)
         dyn.rhs_branch_nb(0.0, y, p, signs, out)

@@ -21,8 +21,14 @@ def test_every_bij_matches_composition_of_three_rotations(psi, alpha, phi):
     direct = frames.rot_x(phi) @ frames.rot_y(alpha) @ frames.rot_x(psi)
     np.testing.assert_allclose(b, direct, atol=1e-14)
     # spot-check printed entries independently of the implementation (docs/model.md#frames-and-angles table)
-    ca, sa, cp, sp, cf, sf = (math.cos(alpha), math.sin(alpha), math.cos(psi), math.sin(psi), math.cos(phi),
-                              math.sin(phi))
+    ca, sa, cp, sp, cf, sf = (
+        math.cos(alpha),
+        math.sin(alpha),
+        math.cos(psi),
+        math.sin(psi),
+        math.cos(phi),
+        math.sin(phi),
+    )
     assert b[0, 2] == pytest.approx(-sa * cp, abs=1e-14)
     assert b[1, 1] == pytest.approx(cf * cp - ca * sf * sp, abs=1e-14)
     assert b[2, 1] == pytest.approx(-sf * cp - ca * cf * sp, abs=1e-14)
@@ -39,8 +45,7 @@ def test_euler_quaternion_round_trip(psi, alpha, phi):
     assert math.remainder(p2 - psi, 2 * math.pi) == pytest.approx(0.0, abs=1e-6 / max(math.sin(alpha), 1e-3))
     assert math.remainder(f2 - phi, 2 * math.pi) == pytest.approx(0.0, abs=1e-6 / max(math.sin(alpha), 1e-3))
     # the attitude itself always round-trips to rounding
-    np.testing.assert_allclose(frames.dcm_from_euler(p2, a2, f2), frames.dcm_from_euler(psi, alpha, phi),
-                               atol=1e-12)
+    np.testing.assert_allclose(frames.dcm_from_euler(p2, a2, f2), frames.dcm_from_euler(psi, alpha, phi), atol=1e-12)
 
 
 @pytest.mark.parametrize("alpha", [0.0, 1e-14, 1e-9, math.pi - 1e-9, math.pi])
@@ -77,8 +82,7 @@ def test_quaternion_rotation_maps_body_to_trajectory():
 
 
 @settings(max_examples=50, deadline=None)
-@given(angle, st.floats(0.05, math.pi - 0.05), angle,
-       st.floats(-0.1, 0.1), st.floats(-0.1, 0.1), st.floats(-0.1, 0.1))
+@given(angle, st.floats(0.05, math.pi - 0.05), angle, st.floats(-0.1, 0.1), st.floats(-0.1, 0.1), st.floats(-0.1, 0.1))
 def test_euler_rates_give_omega_rel(psi, alpha, phi, dpsi, dalpha, dphi):
     # docs/model.md#kinematics (P eq. 4, corrected): dB/dt = −[ω_rel×] B; central differences, tolerance 1e-7 rad/s
     # (h = 1e-4 s: truncation ~h² |ω|³ ≈ 1e-11, rounding ~1e-16/h = 1e-12).

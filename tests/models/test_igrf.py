@@ -9,8 +9,14 @@ import pytest
 ppigrf = pytest.importorskip("ppigrf")
 
 from cubesat_res.analysis.geomagnetic import igrf_coefficients, julian_date  # noqa: E402
-from cubesat_res.constants import (DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, DIPOLE_TILT_RAD,  # noqa: E402
-                                   EARTH_ROTATION_RAD_S, MU_EARTH_M3_S2, R_EARTH_M)
+from cubesat_res.constants import (
+    DIPOLE_B0_T,
+    DIPOLE_LONGITUDE_RAD,
+    DIPOLE_TILT_RAD,  # noqa: E402
+    EARTH_ROTATION_RAD_S,
+    MU_EARTH_M3_S2,
+    R_EARTH_M,
+)
 from cubesat_res.models import igrf, magnetic_field  # noqa: E402
 from cubesat_res.models.control_laws import bdot
 
@@ -29,8 +35,9 @@ def _ppigrf_ecef_T(r_km, colat_deg, lon_deg, date, max_degree=13):
     return 1e-9 * (br[..., None] * rh + bt[..., None] * th + bp[..., None] * ph)
 
 
-@pytest.mark.parametrize("date", [dt.datetime(2000, 6, 1), dt.datetime(2021, 3, 15, 12), dt.datetime(2026, 1, 1),
-                                  dt.datetime(2029, 9, 30)])
+@pytest.mark.parametrize(
+    "date", [dt.datetime(2000, 6, 1), dt.datetime(2021, 3, 15, 12), dt.datetime(2026, 1, 1), dt.datetime(2029, 9, 30)]
+)
 def test_field_matches_ppigrf(date):
     # the compiled sum against ppigrf's own evaluation at 200 points from 150 to 1000 km, incl. near the poles.
     # Same coefficients, same time interpolation, different summation order: agreement to 1e-6 nT (measured
@@ -89,7 +96,7 @@ def test_gmst_at_j2000():
 def _field_along(cp, t, u, alt_m):
     """field_body_nb with the body aligned to the trajectory frame and no relative rate (B_t, Ḃ_t)."""
     rad = R_EARTH_M + alt_m
-    w0 = math.sqrt(MU_EARTH_M3_S2 / rad ** 3)
+    w0 = math.sqrt(MU_EARTH_M3_S2 / rad**3)
     eye = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
     return np.array(bdot.field_body_nb(t, u, alt_m, cp, eye, 0.0, 0.0, 0.0, w0)), w0
 
@@ -134,8 +141,19 @@ def test_bdot_run_uses_igrf_along_the_whole_run():
 
     sc = load_scenario("scenarios/damp-bdot-10deg-s-igrf.yaml")
     c = sc.control
-    run = run_bdot_spatial(sc.satellite.derived(), sc.environment, sc.orbit, sc.initial_state, c.gain,
-                           c.max_dipole_Am2, 0.0, 3000.0, output_step_s=50.0, field_model="igrf", epoch=sc.epoch)
+    run = run_bdot_spatial(
+        sc.satellite.derived(),
+        sc.environment,
+        sc.orbit,
+        sc.initial_state,
+        c.gain,
+        c.max_dipole_Am2,
+        0.0,
+        3000.0,
+        output_step_s=50.0,
+        field_model="igrf",
+        epoch=sc.epoch,
+    )
     assert run.integrator == "dopri853"
     th0 = igrf.gmst_rad(julian_date(sc.epoch))
     ys = run.y
@@ -148,9 +166,12 @@ def test_bdot_run_uses_igrf_along_the_whole_run():
         ce, se = math.cos(th), math.sin(th)
         ef = np.array([ce * pos[0] + se * pos[1], -se * pos[0] + ce * pos[1], pos[2]])
         n = np.linalg.norm(ef)
-        b_ef = _ppigrf_ecef_T(np.array([n / 1e3]), np.array([math.degrees(math.acos(ef[2] / n))]),
-                              np.array([math.degrees(math.atan2(ef[1], ef[0]))]),
-                              sc.epoch.astimezone(dt.timezone.utc).replace(tzinfo=None))[0]
+        b_ef = _ppigrf_ecef_T(
+            np.array([n / 1e3]),
+            np.array([math.degrees(math.acos(ef[2] / n))]),
+            np.array([math.degrees(math.atan2(ef[1], ef[0]))]),
+            sc.epoch.astimezone(dt.timezone.utc).replace(tzinfo=None),
+        )[0]
         b_eci = np.array([ce * b_ef[0] - se * b_ef[1], se * b_ef[0] + ce * b_ef[1], b_ef[2]])
         b_body = dcm_from_quat(y[0:4]) @ (axes.T @ b_eci)
         torque = np.cross(run.dipole_Am2[j], b_body)

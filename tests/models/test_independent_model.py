@@ -18,11 +18,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from cubesat_res.numerics.integrate import integrate_dopri853
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
 from cubesat_res.models.atmosphere import ussa76_density
 from cubesat_res.models.satellite import SatelliteParams
+from cubesat_res.numerics.integrate import integrate_dopri853
 
 pytestmark = pytest.mark.slow  # five 1 s runs of an independent DCM model
 
@@ -35,11 +35,21 @@ def reference_alpha(h_m, alpha0, phi0, psi0, w_rel0, inertia, delta, t_eval):
     w0 = math.sqrt(MU / r**3)
     q = 0.5 * float(ussa76_density(h_m)) * MU / r
     c0, s, ks = 2.2, 0.01, 3.28
-    ca, sa, cf, sf, cp, sp = (math.cos(alpha0), math.sin(alpha0), math.cos(phi0), math.sin(phi0),
-                              math.cos(psi0), math.sin(psi0))
-    b = np.array([[ca, sa * sp, -sa * cp],  # docs/model.md#frames-and-angles, as printed
-                  [sa * sf, cf * cp - ca * sf * sp, cf * sp + ca * sf * cp],
-                  [sa * cf, -sf * cp - ca * cf * sp, -sf * sp + ca * cf * cp]])
+    ca, sa, cf, sf, cp, sp = (
+        math.cos(alpha0),
+        math.sin(alpha0),
+        math.cos(phi0),
+        math.sin(phi0),
+        math.cos(psi0),
+        math.sin(psi0),
+    )
+    b = np.array(
+        [
+            [ca, sa * sp, -sa * cp],  # docs/model.md#frames-and-angles, as printed
+            [sa * sf, cf * cp - ca * sf * sp, cf * sp + ca * sf * cp],
+            [sa * cf, -sf * cp - ca * cf * sp, -sf * sp + ca * cf * cp],
+        ]
+    )
     w = np.asarray(w_rel0) + w0 * b[:, 1]
     inv = np.linalg.inv(inertia)
 
@@ -53,8 +63,9 @@ def reference_alpha(h_m, alpha0, phi0, psi0, w_rel0, inertia, delta, t_eval):
         m = c0 * q * s * st * np.cross(delta, ev) + 3 * w0**2 * np.cross(er, inertia @ er)
         return np.concatenate([(-skew @ bb).ravel(), inv @ (m - np.cross(om, inertia @ om))])
 
-    sol = solve_ivp(rhs, (0.0, t_eval[-1]), np.concatenate([b.ravel(), w]), method="DOP853", rtol=1e-11,
-                    atol=1e-13, t_eval=t_eval)
+    sol = solve_ivp(
+        rhs, (0.0, t_eval[-1]), np.concatenate([b.ravel(), w]), method="DOP853", rtol=1e-11, atol=1e-13, t_eval=t_eval
+    )
     assert sol.success
     return np.arccos(np.clip(sol.y[0], -1.0, 1.0))
 
@@ -79,8 +90,9 @@ def test_compiled_model_matches_independent_dcm_model(name, h_km, a0, f0, p0, w,
     y0 = dyn.initial_state(math.radians(p0), math.radians(a0), math.radians(f0), np.radians(w), h)
     ours = integrate_dopri853(p, y0, 0.0, t_end, rtol=1e-11, atol=1e-14, output_step_s=10.0)
     a_ours = frames.euler_from_quat(ours.y[:, 0:4])[1]
-    a_ref = reference_alpha(h, math.radians(a0), math.radians(f0), math.radians(p0), np.radians(w), inertia, delta,
-                            ours.t_s)
+    a_ref = reference_alpha(
+        h, math.radians(a0), math.radians(f0), math.radians(p0), np.radians(w), inertia, delta, ours.t_s
+    )
     # Tolerance 1e-4°: both integrate the same equations at rtol 1e-11 (the agreement seen is ~1e-7° over
     # 3000 s of motions spanning 20–42°); a convention error (a transposed DCM, a sign of Δ, a rate frame)
     # shows up as degrees within the first minutes.

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from cubesat_res.analysis.critical import critical_curves
-from cubesat_res.units import deg_to_rad, rad_to_deg
 from cubesat_res.models import resonance
 from cubesat_res.models.atmosphere import ussa76_density
 from cubesat_res.models.satellite import SatelliteParams
+from cubesat_res.units import deg_to_rad, rad_to_deg
 
 
 def samsat(**over) -> SatelliteParams:
@@ -58,8 +58,11 @@ def test_text_two_deg_s_direct_crossings():
     h = np.linspace(200e3, 400e3, 4001)
     res = critical_curves(sat, ussa76_density, h)
     target = deg_to_rad(2.0)
-    at_400 = [c for c in res.curves_for("direct") if np.isfinite(c.rate_rad_s[-1])
-              and abs(c.rate_rad_s[-1] - target) < 1e-3 * target]
+    at_400 = [
+        c
+        for c in res.curves_for("direct")
+        if np.isfinite(c.rate_rad_s[-1]) and abs(c.rate_rad_s[-1] - target) < 1e-3 * target
+    ]
     assert at_400 == []  # no curve at 2 °/s at 400 km
     crossings = {}
     for c in res.curves_for("direct"):
@@ -81,10 +84,20 @@ def test_ratio_table_counts_and_shape_excitability():
     assert len(resonance.ratios_for("reverse")) == 7
     present = resonance.design_causes(samsat())
     assert present == {"shape"}
-    excitable = {(r.label, p) for p in resonance.PRECESSIONS for r in resonance.ratios_for(p)
-                 if resonance.is_excitable(r, present)}
-    assert excitable == {("0", "direct"), ("-1/4", "direct"), ("1/4", "direct"), ("1/2", "direct"),
-                         ("3/4", "direct"), ("3/4", "reverse")}
+    excitable = {
+        (r.label, p)
+        for p in resonance.PRECESSIONS
+        for r in resonance.ratios_for(p)
+        if resonance.is_excitable(r, present)
+    }
+    assert excitable == {
+        ("0", "direct"),
+        ("-1/4", "direct"),
+        ("1/4", "direct"),
+        ("1/2", "direct"),
+        ("3/4", "direct"),
+        ("3/4", "reverse"),
+    }
 
 
 def test_causes_detected():

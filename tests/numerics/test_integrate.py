@@ -6,13 +6,14 @@ import numpy as np
 import pytest
 
 from cubesat_res.errors import Interrupted, Terminated
-from cubesat_res.numerics import integrate as integ
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
 from cubesat_res.models.satellite import SatelliteParams
+from cubesat_res.numerics import integrate as integ
 
-SAT = SatelliteParams("SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]),
-                      np.array([0.05, 0.0, 0.0]))
+SAT = SatelliteParams(
+    "SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]), np.array([0.05, 0.0, 0.0])
+)
 
 
 def exp_density(h):
@@ -204,18 +205,24 @@ def test_kinks_located_see_a_graze_within_one_step():
     # A dispersed SamSat-218D sample whose b31 changes sign and back within one step near t ≈ 10 470 s:
     # with the sign checked at the step ends only, two kinks are missed and α departs from an rtol 1e-11
     # reference by 6.5e-4 rad by 12 000 s; probing the dense output finds them (measured 9e-9 rad)
-    from cubesat_res.ensemble import sampling
     from cubesat_res.analysis.montecarlo import scenario_mapping
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.config import load_scenario, validate_scenario
+    from cubesat_res.ensemble import sampling
 
     base = scenario_mapping(load_scenario("scenarios/montecarlo-samsat-218d.yaml"))
     base.pop("monte_carlo")
     base.pop("dispersions")
-    vals = {"initial_state.rates_deg_s.x": 0.22657278776854375, "initial_state.rates_deg_s.y": 0.1490586056064412,
-            "initial_state.rates_deg_s.z": -0.029842035622835196, "initial_state.alpha_deg": 21.067273043794394,
-            "initial_state.psi_deg": 276.85688098320423, "satellite.com_offset_m.x": 0.04210314262330145,
-            "environment.atmosphere.density_scale": 1.0520558839446694, "orbit.altitude_km": 340.0}
+    vals = {
+        "initial_state.rates_deg_s.x": 0.22657278776854375,
+        "initial_state.rates_deg_s.y": 0.1490586056064412,
+        "initial_state.rates_deg_s.z": -0.029842035622835196,
+        "initial_state.alpha_deg": 21.067273043794394,
+        "initial_state.psi_deg": 276.85688098320423,
+        "satellite.com_offset_m.x": 0.04210314262330145,
+        "environment.atmosphere.density_scale": 1.0520558839446694,
+        "orbit.altitude_km": 340.0,
+    }
     st = build_setup(validate_scenario(sampling.apply_overrides(base, vals), "sample"))
     ref = integ.integrate_dopri853(st.params, st.y0, 0.0, 12000.0, rtol=1e-11, atol=1e-14)
     r = integ.integrate_dopri853(st.params, st.y0, 0.0, 12000.0, rtol=1e-9, atol=1e-12)

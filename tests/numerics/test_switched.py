@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 
+from cubesat_res.models import reorient as rm
+from cubesat_res.models.control_laws import relay
+from cubesat_res.models.planar import restoring_acceleration
 from cubesat_res.numerics.switched import TANGENCY_RTOL, OutputGrid, PerArcSamples, Plant, Target, integrate_switched
 from cubesat_res.numerics.switching_laws import RelaySwitchingLine, TimeOptimalSwitchingCurve
-from cubesat_res.models.control_laws import relay
-from cubesat_res.models import reorient as rm
-from cubesat_res.models.planar import restoring_acceleration
 
 J = 0.02  # [kg m^2]
 U = 5e-6  # [N m]
@@ -33,8 +33,18 @@ def test_time_optimal_curve_reaches_the_origin_at_the_minimum_time(x0, v0):
     t_star = sg * v0 / A + 2 * math.sqrt(sg * x0 / A + v0 * v0 / (2 * A * A))
     t_switch = sg * v0 / A + math.sqrt(sg * x0 / A + v0 * v0 / (2 * A * A))
     target = Target(lambda a, r: r, lambda a, r: abs(a) <= 1e-9 and abs(r) <= 1e-11)
-    run = integrate_switched(_double_integrator(), TimeOptimalSwitchingCurve(0.0, 0.0, A), U, x0, v0, 10 * t_star,
-                             sampling=PerArcSamples(200, t_star), target=target, rtol=1e-12, atol=1e-14)
+    run = integrate_switched(
+        _double_integrator(),
+        TimeOptimalSwitchingCurve(0.0, 0.0, A),
+        U,
+        x0,
+        v0,
+        10 * t_star,
+        sampling=PerArcSamples(200, t_star),
+        target=target,
+        rtol=1e-12,
+        atol=1e-14,
+    )
     assert run.reached and run.stop_reason == "target"
     # event location (brentq on the dense output, xtol 4 eps t ~ 1e-13 s) on arcs that DOP853 integrates
     # exactly (constant acceleration): the end and the switch agree with the closed form to 1e-10 s
@@ -53,8 +63,9 @@ def test_sliding_on_a_line_decays_as_exp_minus_t_over_c():
     # state slides from the first crossing on; there α' = −α/c, i.e. α(t) = α_e exp(−(t − t_e)/c).
     c = 10.0
     line = RelaySwitchingLine(1.0, c, 0.0, 0.0)
-    run = integrate_switched(Plant(lambda alpha: 0.0, 1.0), line, 1.0, 1.0, 0.0, 100.0, sampling=OutputGrid(1.0),
-                             rtol=1e-12, atol=1e-15)
+    run = integrate_switched(
+        Plant(lambda alpha: 0.0, 1.0), line, 1.0, 1.0, 0.0, 100.0, sampling=OutputGrid(1.0), rtol=1e-12, atol=1e-15
+    )
     assert run.switch_times_s.size == 0 and len(run.sliding_intervals_s) == 1
     t_e, t_end = run.sliding_intervals_s[0]
     assert t_e == pytest.approx(-c + math.sqrt(c * c + 2.0), abs=1e-12)  # 1 − t²/2 − c t = 0 on the first arc
@@ -77,8 +88,17 @@ def test_sliding_exit_where_the_equivalent_control_reaches_the_limit():
     # where u_eq = M, at α_x = c²(M/J + d) = −20 rad, i.e. after c ln(α_e/α_x) (exp(−t/c) decay on the line);
     # it then leaves with u = +M. Tolerance 1e-8 s: event location on a smooth u_eq (rtol 1e-12).
     c, d, M = 10.0, -1.2, 1.0
-    run = integrate_switched(Plant(lambda alpha: d, 1.0), RelaySwitchingLine(1.0, c, 0.0, 0.0), M, -200.0, 25.0,
-                             60.0, sampling=OutputGrid(1.0), rtol=1e-12, atol=1e-12)
+    run = integrate_switched(
+        Plant(lambda alpha: d, 1.0),
+        RelaySwitchingLine(1.0, c, 0.0, 0.0),
+        M,
+        -200.0,
+        25.0,
+        60.0,
+        sampling=OutputGrid(1.0),
+        rtol=1e-12,
+        atol=1e-12,
+    )
     assert run.switch_times_s.size == 0 and run.sliding_exits == 1
     t_e, t_x = run.sliding_intervals_s[0]
     assert t_e == pytest.approx((3 + math.sqrt(9 + 4 * 1.1 * 50)) / 2.2, abs=1e-9)  # 50 + 3t − 1.1t² = 0
@@ -102,8 +122,17 @@ def test_relay_switch_times_equal_the_closed_form_arcs(a0, r0):
     # α at the switches 1e-11 rad (measured 5e-13 rad); the sliding entry at the same instant.
     cf = relay.linear_relay_arcs(a0, r0, math.pi / 2, KG, JN, M_RELAY, 1.0, 100.0, math.pi / 2, 0.0, 6000.0)
     plant = Plant(lambda alpha: -KG * (alpha - math.pi / 2), JN)
-    run = integrate_switched(plant, RelaySwitchingLine(1.0, 100.0, math.pi / 2, 0.0), M_RELAY, a0, r0, 6000.0,
-                             sampling=OutputGrid(10.0), rtol=1e-12, atol=1e-14)
+    run = integrate_switched(
+        plant,
+        RelaySwitchingLine(1.0, 100.0, math.pi / 2, 0.0),
+        M_RELAY,
+        a0,
+        r0,
+        6000.0,
+        sampling=OutputGrid(10.0),
+        rtol=1e-12,
+        atol=1e-14,
+    )
     assert cf.ends == "sliding"
     assert run.switch_times_s.size == cf.switch_times_s.size >= 1
     np.testing.assert_allclose(run.switch_times_s, cf.switch_times_s, rtol=0, atol=1e-7)

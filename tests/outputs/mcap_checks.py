@@ -27,8 +27,10 @@ def library_problems(path) -> list[str]:
         with open(path, "rb") as fh:
             reader = make_reader(fh, validate_crcs=True)
             summary = reader.get_summary()
-            indexed = [(m.channel_id, m.sequence, m.log_time, m.publish_time, bytes(m.data))
-                       for _, _, m in reader.iter_messages(log_time_order=False)]
+            indexed = [
+                (m.channel_id, m.sequence, m.log_time, m.publish_time, bytes(m.data))
+                for _, _, m in reader.iter_messages(log_time_order=False)
+            ]
         streamed, chunks = [], 0
         with open(path, "rb") as fh:
             for rec in StreamReader(fh, validate_crcs=True, emit_chunks=True).records:
@@ -36,25 +38,31 @@ def library_problems(path) -> list[str]:
                 if isinstance(rec, Chunk):
                     chunks += 1
                     inner = breakup_chunk(rec, validate_crc=True)
-                streamed += [(m.channel_id, m.sequence, m.log_time, m.publish_time, bytes(m.data))
-                             for m in inner if isinstance(m, Message)]
+                streamed += [
+                    (m.channel_id, m.sequence, m.log_time, m.publish_time, bytes(m.data))
+                    for m in inner
+                    if isinstance(m, Message)
+                ]
     except Exception as exc:  # noqa: BLE001 - any reader error is a finding
         return [f"mcap reader: {type(exc).__name__}: {exc}"]
     if summary is None or summary.statistics is None:
         return ["mcap reader: no summary with statistics"]
     if sorted(indexed) != sorted(streamed):
-        problems.append(f"indexed reading ({len(indexed)} messages) differs from the record-by-record reading "
-                        f"({len(streamed)})")
+        problems.append(
+            f"indexed reading ({len(indexed)} messages) differs from the record-by-record reading ({len(streamed)})"
+        )
     st = summary.statistics
     counts = dict(Counter(m[0] for m in streamed))
     times = [m[2] for m in streamed]
     stored_counts = {c: n for c, n in st.channel_message_counts.items() if n}
-    for key, stored, actual in (("channel_message_counts", stored_counts, counts),
-                                ("message_count", st.message_count, len(streamed)),
-                                ("message_start_time", st.message_start_time, min(times, default=0)),
-                                ("message_end_time", st.message_end_time, max(times, default=0)),
-                                ("chunk_count", st.chunk_count, chunks),
-                                ("chunk indexes", len(summary.chunk_indexes), chunks)):
+    for key, stored, actual in (
+        ("channel_message_counts", stored_counts, counts),
+        ("message_count", st.message_count, len(streamed)),
+        ("message_start_time", st.message_start_time, min(times, default=0)),
+        ("message_end_time", st.message_end_time, max(times, default=0)),
+        ("chunk_count", st.chunk_count, chunks),
+        ("chunk indexes", len(summary.chunk_indexes), chunks),
+    ):
         if stored != actual:
             problems.append(f"statistics {key} {stored} != {actual} read")
     return problems
@@ -89,8 +97,12 @@ def schema_problems(schema: dict, where: str = "") -> list[str]:
             out.append(f"{here}: $ref is not resolved by Foxglove")
             continue
         if "oneOf" in field:
-            if not all(isinstance(a, dict) and isinstance(a.get("const"), (int, float))
-                       and not isinstance(a.get("const"), bool) for a in field["oneOf"]):
+            if not all(
+                isinstance(a, dict)
+                and isinstance(a.get("const"), (int, float))
+                and not isinstance(a.get("const"), bool)
+                for a in field["oneOf"]
+            ):
                 out.append(f"{here}: oneOf alternatives must all be numeric consts")
             continue
         t = field.get("type")

@@ -41,7 +41,7 @@ class _Cursor:
     def take(self, n: int) -> bytes:
         if self.pos + n > len(self.data):
             raise ValueError(f"field runs past the record end ({self.pos + n} > {len(self.data)})")
-        out = self.data[self.pos:self.pos + n]
+        out = self.data[self.pos : self.pos + n]
         self.pos += n
         return out
 
@@ -69,9 +69,16 @@ class _Cursor:
         return out
 
 
-def _u16(c): return c.u("H")
-def _u64(c): return c.u("Q")
-def _str(c): return c.string()
+def _u16(c):
+    return c.u("H")
+
+
+def _u64(c):
+    return c.u("Q")
+
+
+def _str(c):
+    return c.string()
 
 
 def parse(op: int, content: bytes) -> dict:
@@ -84,14 +91,29 @@ def parse(op: int, content: bytes) -> dict:
     if op == SCHEMA:
         return {"id": c.u("H"), "name": c.string(), "encoding": c.string(), "data": c.bytes4()}
     if op == CHANNEL:
-        return {"id": c.u("H"), "schema_id": c.u("H"), "topic": c.string(), "message_encoding": c.string(),
-                "metadata": c.map(_str, _str)}
+        return {
+            "id": c.u("H"),
+            "schema_id": c.u("H"),
+            "topic": c.string(),
+            "message_encoding": c.string(),
+            "metadata": c.map(_str, _str),
+        }
     if op == MESSAGE:
-        return {"channel_id": c.u("H"), "sequence": c.u("I"), "log_time": c.u("Q"), "publish_time": c.u("Q"),
-                "data": content[c.pos:]}
+        return {
+            "channel_id": c.u("H"),
+            "sequence": c.u("I"),
+            "log_time": c.u("Q"),
+            "publish_time": c.u("Q"),
+            "data": content[c.pos :],
+        }
     if op == CHUNK:
-        r = {"message_start_time": c.u("Q"), "message_end_time": c.u("Q"), "uncompressed_size": c.u("Q"),
-             "uncompressed_crc": c.u("I"), "compression": c.string()}
+        r = {
+            "message_start_time": c.u("Q"),
+            "message_end_time": c.u("Q"),
+            "uncompressed_size": c.u("Q"),
+            "uncompressed_crc": c.u("I"),
+            "compression": c.string(),
+        }
         r["records"] = c.bytes8()
         return r
     if op == MESSAGE_INDEX:
@@ -102,24 +124,50 @@ def parse(op: int, content: bytes) -> dict:
         raw = c.take(n)
         return {"channel_id": cid, "records": [struct.unpack_from("<QQ", raw, 16 * i) for i in range(n // 16)]}
     if op == CHUNK_INDEX:
-        return {"message_start_time": c.u("Q"), "message_end_time": c.u("Q"), "chunk_start_offset": c.u("Q"),
-                "chunk_length": c.u("Q"), "message_index_offsets": c.map(_u16, _u64),
-                "message_index_length": c.u("Q"), "compression": c.string(), "compressed_size": c.u("Q"),
-                "uncompressed_size": c.u("Q")}
+        return {
+            "message_start_time": c.u("Q"),
+            "message_end_time": c.u("Q"),
+            "chunk_start_offset": c.u("Q"),
+            "chunk_length": c.u("Q"),
+            "message_index_offsets": c.map(_u16, _u64),
+            "message_index_length": c.u("Q"),
+            "compression": c.string(),
+            "compressed_size": c.u("Q"),
+            "uncompressed_size": c.u("Q"),
+        }
     if op == ATTACHMENT:
-        r = {"log_time": c.u("Q"), "create_time": c.u("Q"), "name": c.string(), "media_type": c.string(),
-             "data": c.bytes8()}
+        r = {
+            "log_time": c.u("Q"),
+            "create_time": c.u("Q"),
+            "name": c.string(),
+            "media_type": c.string(),
+            "data": c.bytes8(),
+        }
         r["crc_end"] = c.pos
         r["crc"] = c.u("I")
         return r
     if op == ATTACHMENT_INDEX:
-        return {"offset": c.u("Q"), "length": c.u("Q"), "log_time": c.u("Q"), "create_time": c.u("Q"),
-                "data_size": c.u("Q"), "name": c.string(), "media_type": c.string()}
+        return {
+            "offset": c.u("Q"),
+            "length": c.u("Q"),
+            "log_time": c.u("Q"),
+            "create_time": c.u("Q"),
+            "data_size": c.u("Q"),
+            "name": c.string(),
+            "media_type": c.string(),
+        }
     if op == STATISTICS:
-        return {"message_count": c.u("Q"), "schema_count": c.u("H"), "channel_count": c.u("I"),
-                "attachment_count": c.u("I"), "metadata_count": c.u("I"), "chunk_count": c.u("I"),
-                "message_start_time": c.u("Q"), "message_end_time": c.u("Q"),
-                "channel_message_counts": c.map(_u16, _u64)}
+        return {
+            "message_count": c.u("Q"),
+            "schema_count": c.u("H"),
+            "channel_count": c.u("I"),
+            "attachment_count": c.u("I"),
+            "metadata_count": c.u("I"),
+            "chunk_count": c.u("I"),
+            "message_start_time": c.u("Q"),
+            "message_end_time": c.u("Q"),
+            "channel_message_counts": c.map(_u16, _u64),
+        }
     if op == METADATA:
         return {"name": c.string(), "metadata": c.map(_str, _str)}
     if op == METADATA_INDEX:
@@ -140,7 +188,7 @@ def records(buf: bytes, start: int, end: int):
         op, n = buf[pos], struct.unpack_from("<Q", buf, pos + 1)[0]
         if pos + 9 + n > end:
             raise ValueError(f"record at {pos} (opcode 0x{op:02x}) runs past {end}")
-        yield pos, op, buf[pos + 9:pos + 9 + n]
+        yield pos, op, buf[pos + 9 : pos + 9 + n]
         pos += 9 + n
 
 
@@ -228,8 +276,10 @@ class _Doctor:
             return
         times = [t for _, t in inner.values()]
         if times and (r["message_start_time"], r["message_end_time"]) != (min(times), max(times)):
-            self.bad(f"{place}: message_start/end_time {r['message_start_time']}..{r['message_end_time']} != "
-                     f"messages {min(times)}..{max(times)}")
+            self.bad(
+                f"{place}: message_start/end_time {r['message_start_time']}..{r['message_end_time']} != "
+                f"messages {min(times)}..{max(times)}"
+            )
         # the Message Index records right after the chunk: exactly one per channel with messages in it
         per_channel = defaultdict(set)
         for pos, (cid, t) in inner.items():
@@ -246,27 +296,33 @@ class _Doctor:
             for t, off in entries:
                 got = inner.get(off)
                 if got is None:
-                    self.bad(f"{place}: MessageIndex entry of channel {cid} at chunk offset {off} "
-                             f"does not point at a Message record")
+                    self.bad(
+                        f"{place}: MessageIndex entry of channel {cid} at chunk offset {off} "
+                        f"does not point at a Message record"
+                    )
                     break
                 if got != (cid, t):
-                    self.bad(f"{place}: MessageIndex entry (channel {cid}, time {t}) points at a message of "
-                             f"channel {got[0]}, time {got[1]}")
+                    self.bad(
+                        f"{place}: MessageIndex entry (channel {cid}, time {t}) points at a message of "
+                        f"channel {got[0]}, time {got[1]}"
+                    )
                     break
             offsets = [off for _, off in entries]
             mine = per_channel.get(cid, set())
             if len(set(offsets)) != len(offsets):
                 self.bad(f"{place}: MessageIndex of channel {cid} lists a message twice")
             elif set(offsets) != mine:
-                self.bad(f"{place}: MessageIndex of channel {cid} lists {len(offsets)} offsets, of which "
-                         f"{len(set(offsets) & mine)} are the chunk's {len(mine)} messages on that channel")
+                self.bad(
+                    f"{place}: MessageIndex of channel {cid} lists {len(offsets)} offsets, of which "
+                    f"{len(set(offsets) & mine)} are the chunk's {len(mine)} messages on that channel"
+                )
         for cid in sorted(set(per_channel) - set(seen)):
             self.bad(f"{place}: no MessageIndex record for channel {cid} (spec: one per channel in the chunk)")
         index_length = sum(9 + len(self.buf_record(o)) for o, _ in following)
         self.chunks[offset] = (length, r, seen, index_length)
 
     def buf_record(self, offset: int) -> bytes:
-        return self.buf[offset + 9:offset + 9 + struct.unpack_from("<Q", self.buf, offset + 1)[0]]
+        return self.buf[offset + 9 : offset + 9 + struct.unpack_from("<Q", self.buf, offset + 1)[0]]
 
     # -- the file -------------------------------------------------------------------------
     def run(self) -> list[str]:
@@ -278,7 +334,7 @@ class _Doctor:
         footer_at = len(buf) - 8 - 29
         if buf[footer_at] != FOOTER or struct.unpack_from("<Q", buf, footer_at + 1)[0] != 20:
             return ["no Footer record before the trailing magic"]
-        footer = parse(FOOTER, buf[footer_at + 9:footer_at + 29])
+        footer = parse(FOOTER, buf[footer_at + 9 : footer_at + 29])
         try:
             recs = list(records(buf, 8, footer_at))
         except ValueError as exc:
@@ -297,7 +353,7 @@ class _Doctor:
         self.crc("data section", parse(DATA_END, recs[k][2])["data_section_crc"], zlib.crc32(buf[:data_end_at]))
         summary_at = data_end_at + 9 + len(recs[k][2])
         self.data_section(recs[1:k])
-        self.summary(recs[k + 1:], footer, summary_at, footer_at)
+        self.summary(recs[k + 1 :], footer, summary_at, footer_at)
         self.cross_check()
         return self.problems
 
@@ -331,7 +387,7 @@ class _Doctor:
             elif op == MESSAGE_INDEX:
                 self.bad(f"{place}: MessageIndex not directly after a chunk")
             elif op == ATTACHMENT:
-                self.crc(f"Attachment {r['name']!r}", r["crc"], zlib.crc32(content[:r["crc_end"]]))
+                self.crc(f"Attachment {r['name']!r}", r["crc"], zlib.crc32(content[: r["crc_end"]]))
                 self.attachments[offset] = (9 + len(content), r)
             elif op == METADATA:
                 self.metadata[offset] = (9 + len(content), r)
@@ -342,7 +398,7 @@ class _Doctor:
         if footer["summary_start"] not in (0, summary_at) and recs:
             self.bad(f"Footer.summary_start {footer['summary_start']} != end of DataEnd {summary_at}")
         if recs:
-            self.crc("summary", footer["summary_crc"], zlib.crc32(self.buf[summary_at:footer_at + 9 + 16]))
+            self.crc("summary", footer["summary_crc"], zlib.crc32(self.buf[summary_at : footer_at + 9 + 16]))
         groups, order = {}, []
         stats_before_channels = False
         for offset, op, content in recs:
@@ -391,8 +447,9 @@ class _Doctor:
             self.bad("summary: a Channel record after the Statistics record")
         for op, start, length in order:
             if groups.get(op) != (start, length):
-                self.bad(f"summary: group 0x{op:02x} at {start} (+{length}) but its SummaryOffset says "
-                         f"{groups.get(op)}")
+                self.bad(
+                    f"summary: group 0x{op:02x} at {start} (+{length}) but its SummaryOffset says {groups.get(op)}"
+                )
         for op in set(groups) - {o for o, _, _ in order}:
             self.bad(f"summary: SummaryOffset for opcode 0x{op:02x}, which has no records")
 
@@ -418,11 +475,16 @@ class _Doctor:
                 self.bad(f"chunk index points to offset {off}, where there is no chunk")
                 continue
             length, ch, index_offsets, index_length = self.chunks[off]
-            for key, actual in (("chunk_length", length), ("message_start_time", ch["message_start_time"]),
-                                ("message_end_time", ch["message_end_time"]), ("compression", ch["compression"]),
-                                ("compressed_size", len(ch["records"])),
-                                ("uncompressed_size", ch["uncompressed_size"]),
-                                ("message_index_offsets", index_offsets), ("message_index_length", index_length)):
+            for key, actual in (
+                ("chunk_length", length),
+                ("message_start_time", ch["message_start_time"]),
+                ("message_end_time", ch["message_end_time"]),
+                ("compression", ch["compression"]),
+                ("compressed_size", len(ch["records"])),
+                ("uncompressed_size", ch["uncompressed_size"]),
+                ("message_index_offsets", index_offsets),
+                ("message_index_length", index_length),
+            ):
                 if ci[key] != actual:
                     self.bad(f"chunk index of the chunk at {off}: {key} {ci[key]} != {actual}")
         if self.chunk_indexes:
@@ -435,10 +497,16 @@ class _Doctor:
             s = self.statistics[0]
             counts = Counter(c for c, _, _ in self.messages)
             times = [t for _, t, _ in self.messages]
-            actual = {"message_count": len(self.messages), "schema_count": len(set(self.schemas) - {0}),
-                      "channel_count": len(self.channels), "attachment_count": len(self.attachments),
-                      "metadata_count": len(self.metadata), "chunk_count": len(self.chunks),
-                      "message_start_time": min(times, default=0), "message_end_time": max(times, default=0)}
+            actual = {
+                "message_count": len(self.messages),
+                "schema_count": len(set(self.schemas) - {0}),
+                "channel_count": len(self.channels),
+                "attachment_count": len(self.attachments),
+                "metadata_count": len(self.metadata),
+                "chunk_count": len(self.chunks),
+                "message_start_time": min(times, default=0),
+                "message_end_time": max(times, default=0),
+            }
             for key, value in actual.items():
                 if s[key] != value:
                     self.bad(f"Statistics.{key} {s[key]} != {value} in the file")
@@ -446,8 +514,10 @@ class _Doctor:
             if s["channel_message_counts"] and stored != dict(counts):
                 self.bad(f"Statistics.channel_message_counts {s['channel_message_counts']} != {dict(counts)}")
         # attachment and metadata indexes
-        for kind, found, indexes in (("attachment", self.attachments, self.attachment_indexes),
-                                     ("metadata", self.metadata, self.metadata_indexes)):
+        for kind, found, indexes in (
+            ("attachment", self.attachments, self.attachment_indexes),
+            ("metadata", self.metadata, self.metadata_indexes),
+        ):
             listed = {ix["offset"]: ix for ix in indexes}
             for off, (length, r) in found.items():
                 ix = listed.get(off)
@@ -456,8 +526,12 @@ class _Doctor:
                     continue
                 expect = {"length": length, "name": r["name"]}
                 if kind == "attachment":
-                    expect.update(log_time=r["log_time"], create_time=r["create_time"], data_size=len(r["data"]),
-                                  media_type=r["media_type"])
+                    expect.update(
+                        log_time=r["log_time"],
+                        create_time=r["create_time"],
+                        data_size=len(r["data"]),
+                        media_type=r["media_type"],
+                    )
                 for key, value in expect.items():
                     if ix[key] != value:
                         self.bad(f"{kind} index of {r['name']!r}: {key} {ix[key]!r} != {value!r}")

@@ -34,8 +34,11 @@ def _renderer(fig):
 
 def _lines(ax):
     """The drawn lines of a panel (markers-only series left out: they are points, not curves)."""
-    return [ln for ln in ax.get_lines() if ln.get_visible() and ln.get_linestyle() not in ("None", "", " ")
-            and len(np.atleast_1d(ln.get_xdata())) > 1]
+    return [
+        ln
+        for ln in ax.get_lines()
+        if ln.get_visible() and ln.get_linestyle() not in ("None", "", " ") and len(np.atleast_1d(ln.get_xdata())) > 1
+    ]
 
 
 def assert_distinct_lines(ax):
@@ -59,21 +62,25 @@ def _area(a, b) -> float:
 
 def assert_no_overlap(texts, renderer, tolerance_px2: float = 1.0):
     """The rendered boxes of ``texts`` pairwise overlap by at most ``tolerance_px2``."""
-    shown = [t for t in texts if t.get_visible() and t.get_text().strip() and (t.get_alpha() is None or t.get_alpha() > 0)]
+    shown = [
+        t for t in texts if t.get_visible() and t.get_text().strip() and (t.get_alpha() is None or t.get_alpha() > 0)
+    ]
     from matplotlib.text import Text
 
     boxes = [Text.get_window_extent(t, renderer) for t in shown]  # the text itself, not an annotation's leader
     for i in range(len(boxes)):
         for j in range(i + 1, len(boxes)):
-            assert _area(boxes[i], boxes[j]) <= tolerance_px2, \
+            assert _area(boxes[i], boxes[j]) <= tolerance_px2, (
                 f"labels overlap: {shown[i].get_text()!r} and {shown[j].get_text()!r}"
+            )
 
 
 def assert_legend_outside(ax, renderer):
     leg = ax.get_legend()
     assert leg is not None, f"no legend in {ax.get_title()!r}"
-    assert _area(leg.get_window_extent(renderer), ax.get_window_extent(renderer)) <= 1.0, \
+    assert _area(leg.get_window_extent(renderer), ax.get_window_extent(renderer)) <= 1.0, (
         f"the legend of {ax.get_title()!r} covers the data area"
+    )
 
 
 def _labels(ax):
@@ -125,8 +132,12 @@ def test_check_chart_one_colour_per_curve_labels_apart_legend_outside():
     from cubesat_res.outputs.charts.critical import critical_figure
 
     _, settings, curves, result = _check_result()
-    fig = critical_figure(curves, settings.spin_deg_s, margin=result.margin,
-                          violations={(f.ratio_label, f.precession) for f in result.violations})
+    fig = critical_figure(
+        curves,
+        settings.spin_deg_s,
+        margin=result.margin,
+        violations={(f.ratio_label, f.precession) for f in result.violations},
+    )
     r = _renderer(fig)
     for ax in fig.axes:
         assert_distinct_lines(ax)
@@ -172,8 +183,10 @@ def test_check_activity_plot_draws_the_level_that_violates(monkeypatch, tmp_path
         return real(result, *args, **kwargs)
 
     monkeypatch.setattr(pc, "critical_figure", spy)
-    out = CliRunner().invoke(app, ["check", str(SCEN / "check-samsat-218d.yaml"), "--activity", "low:high",
-                                   "--plot", str(tmp_path / "c.png")])
+    out = CliRunner().invoke(
+        app,
+        ["check", str(SCEN / "check-samsat-218d.yaml"), "--activity", "low:high", "--plot", str(tmp_path / "c.png")],
+    )
     assert out.exit_code == 1
     assert "report for low activity" in out.output  # the report is the lowest failing level's
     assert seen["atmosphere"].get("activity") == "low"  # and so are the curves drawn
@@ -192,8 +205,9 @@ def test_monitor_chart_distinct_curves_legend_off_the_track_notes_apart():
     sc = load_scenario(ROOT / "configs" / "samsat-218d.yaml")
     atm = sc.environment.atmosphere
     tel = read_telemetry(SCEN / "telemetry-example.csv", atm.altitude_range_m())
-    res = monitor_track(tel, sc.satellite.derived(), atm.density_function(), atm.altitude_range_m(), 0.1,
-                        1.0 * DAY_S, 30.0 * DAY_S)
+    res = monitor_track(
+        tel, sc.satellite.derived(), atm.density_function(), atm.altitude_range_m(), 0.1, 1.0 * DAY_S, 30.0 * DAY_S
+    )
     fig = monitor_figure(res, sc.satellite.derived(), atm.density_function(), *atm.altitude_range_m())
     r = _renderer(fig)
     ax = fig.axes[0]
@@ -248,8 +262,7 @@ def _fake_run(t_end_s: float):
     key = np.linspace(0.0, t_end_s, 50)
     band = SimpleNamespace(key=key, min=np.zeros(50), max=np.ones(50), mean=np.full(50, 0.5))
     stats = SimpleNamespace(series={"alpha_deg": band, "altitude_km": band}, end_altitude_m=300e3)
-    return SimpleNamespace(stats=stats, t_end_s=t_end_s, name="fake",
-                           detection=SimpleNamespace(events=(), windows=()))
+    return SimpleNamespace(stats=stats, t_end_s=t_end_s, name="fake", detection=SimpleNamespace(events=(), windows=()))
 
 
 @pytest.mark.parametrize("t_end_s, unit", [(2000.0, "[s]"), (2 * 86400.0, "[h]"), (25 * 86400.0, "[days]")])
@@ -274,8 +287,12 @@ def test_cell_outline_follows_cell_edges():
     mask = np.zeros((2, 3), dtype=bool)
     mask[0, 1] = True  # one cell: four edges
     segs = {tuple(map(tuple, s)) for s in cell_outline(h, w, mask)}
-    assert segs == {((0.0, 10.0), (0.0, 20.0)), ((1.0, 10.0), (1.0, 20.0)),
-                    ((0.0, 10.0), (1.0, 10.0)), ((0.0, 20.0), (1.0, 20.0))}
+    assert segs == {
+        ((0.0, 10.0), (0.0, 20.0)),
+        ((1.0, 10.0), (1.0, 20.0)),
+        ((0.0, 10.0), (1.0, 10.0)),
+        ((0.0, 20.0), (1.0, 20.0)),
+    }
     mask[1, 1] = True  # two cells side by side: the shared edge is not drawn
     assert len(cell_outline(h, w, mask)) == 6
 
@@ -286,11 +303,23 @@ def _fake_atlas():
     res = np.zeros((3, 4))
     res[1, 2] = 1.0
     z[1, 2] = math.radians(100.0)
-    plan = SimpleNamespace(altitudes_km=alts, spins_deg_s=spins, spin_band_deg_s=(0.25, 0.45), name="fake",
-                           growth_rad=math.radians(20.0), duration_s=1000.0, n_cells=12)
+    plan = SimpleNamespace(
+        altitudes_km=alts,
+        spins_deg_s=spins,
+        spin_band_deg_s=(0.25, 0.45),
+        name="fake",
+        growth_rad=math.radians(20.0),
+        duration_s=1000.0,
+        n_cells=12,
+    )
     curves = [("3/4", "reverse", np.radians([0.45, 0.4, 0.35])), ("1/2", "direct", np.radians([0.3, 0.28, 0.26]))]
-    return SimpleNamespace(plan=plan, grid=lambda q: res if q == "resonant" else z, excitable_curves=curves,
-                           outcomes=[None] * 12, partial=False)
+    return SimpleNamespace(
+        plan=plan,
+        grid=lambda q: res if q == "resonant" else z,
+        excitable_curves=curves,
+        outcomes=[None] * 12,
+        partial=False,
+    )
 
 
 def test_atlas_map_outlines_not_washes():
@@ -315,9 +344,15 @@ def test_atlas_map_outlines_not_washes():
 def _mc_summary(rows, n=200, p=0.0):
     from cubesat_res.analysis.montecarlo import Sensitivity
 
-    return SimpleNamespace(sensitivity=tuple(Sensitivity(path, rho, []) for path, rho in rows), valid=n,
-                           name="fake", p_violation=p, p_violation_ci95=(0.0, 0.01), alpha_limit_rad=math.pi / 2,
-                           start_altitude_m=320e3)
+    return SimpleNamespace(
+        sensitivity=tuple(Sensitivity(path, rho, []) for path, rho in rows),
+        valid=n,
+        name="fake",
+        p_violation=p,
+        p_violation_ci95=(0.0, 0.01),
+        alpha_limit_rad=math.pi / 2,
+        start_altitude_m=320e3,
+    )
 
 
 def test_sensitivity_chart_sorted_with_significance():
@@ -340,8 +375,12 @@ def test_montecarlo_omega_x_chart_explains_line_styles():
 
     outs = [SampleOutcome(index=i, values={}, valid=True, alpha_max_rad=0.5) for i in range(20)]
     wx = np.linspace(0.2, 1.5, 20)
-    crit = [("3/4", "reverse", math.radians(0.33)), ("-1/4", "direct", math.radians(0.33)),
-            ("0", "direct", math.radians(0.66)), ("1/4", "direct", math.radians(1.0))]
+    crit = [
+        ("3/4", "reverse", math.radians(0.33)),
+        ("-1/4", "direct", math.radians(0.33)),
+        ("0", "direct", math.radians(0.66)),
+        ("1/4", "direct", math.radians(1.0)),
+    ]
     fig = omega_x_figure(outs, _mc_summary([]), wx, crit)
     ax = fig.axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]

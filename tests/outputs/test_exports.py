@@ -47,8 +47,11 @@ def test_json_reports_without_float_noise():
     check = _run("check", SCEN / "check-samsat-218d.yaml", "--format", "json", "--margin", "7")
     assert check.exit_code == 1
     assert json.loads(check.output)["margin_pct"] == 7.0  # 100 * 0.07 = 7.000000000000001 in binary
-    for text in (check.output, _run("inspect", "--format", "json").output,
-                 _run("critical", "--alt", "300:310", "--format", "json").output):
+    for text in (
+        check.output,
+        _run("inspect", "--format", "json").output,
+        _run("critical", "--alt", "300:310", "--format", "json").output,
+    ):
         assert not NOISE.search(text), NOISE.search(text).group(0)
 
 
@@ -65,13 +68,15 @@ def test_check_monte_carlo_counts_invalid_samples(monkeypatch):
     import cubesat_res.analysis.montecarlo as mc
 
     def fake_run(plan, **kwargs):
-        good = [mc.SampleOutcome(index=i, values={p: 0.0 for p in plan.paths}, valid=True, alpha_max_rad=0.3)
-                for i in range(9)]
+        good = [
+            mc.SampleOutcome(index=i, values={p: 0.0 for p in plan.paths}, valid=True, alpha_max_rad=0.3)
+            for i in range(9)
+        ]
         return good + [mc.SampleOutcome(index=9, values={p: 0.0 for p in plan.paths}, valid=False, reason="x")]
 
     monkeypatch.setattr(mc, "run_montecarlo", fake_run)
     out = _run("check", SCEN / "montecarlo-samsat-218d.yaml", "--method", "monte-carlo", "--format", "json")
-    doc = json.loads(out.output[out.output.index("{"):])
+    doc = json.loads(out.output[out.output.index("{") :])
     assert doc["counts"] == {"samples": 10, "valid": 9, "invalid": 1, "violated": 0}
     text = _run("check", SCEN / "montecarlo-samsat-218d.yaml", "--method", "monte-carlo")
     assert "1 invalid" in text.output
@@ -82,11 +87,26 @@ def test_montecarlo_text_prints_small_probabilities():
 
     from cubesat_res.outputs.reports.montecarlo import summary_text
 
-    s = SimpleNamespace(name="x", samples=3000, samples_planned=3000, partial=False, valid=3000, invalid=0,
-                        sampling="sobol", seed=1, duration_s=1.0, alpha_limit_rad=math.pi / 2,
-                        alpha_max_quantiles_rad={}, resonance_probability={"3/4 reverse": 1 / 3000},
-                        invalid_reasons={}, p_violation=1 / 3000, p_violation_ci95=(1e-5, 2e-3), violated=1,
-                        top_drivers=(), unstable=None)
+    s = SimpleNamespace(
+        name="x",
+        samples=3000,
+        samples_planned=3000,
+        partial=False,
+        valid=3000,
+        invalid=0,
+        sampling="sobol",
+        seed=1,
+        duration_s=1.0,
+        alpha_limit_rad=math.pi / 2,
+        alpha_max_quantiles_rad={},
+        resonance_probability={"3/4 reverse": 1 / 3000},
+        invalid_reasons={},
+        p_violation=1 / 3000,
+        p_violation_ci95=(1e-5, 2e-3),
+        violated=1,
+        top_drivers=(),
+        unstable=None,
+    )
     text = summary_text(s)
     assert "P = 3e-4" in text and "= 3e-4, 95 %" in text
     assert "0.000," not in text and "P = 0.000" not in text
@@ -98,8 +118,16 @@ def test_quartiles_of_a_choice_field_by_value():
 
     plan = plan_montecarlo(load_scenario(SCEN / "montecarlo-samsat-218d.yaml"), samples=8)
     alts = [300.0] * 6 + [340.0] * 2  # a choice field: quartile edges would merge, two bins empty
-    outs = [SampleOutcome(index=i, values={**{p: 1.0 for p in plan.paths}, "orbit.altitude_km": h}, valid=True,
-                          alpha_max_rad=0.1 * i, violated=i >= 6) for i, h in enumerate(alts)]
+    outs = [
+        SampleOutcome(
+            index=i,
+            values={**{p: 1.0 for p in plan.paths}, "orbit.altitude_km": h},
+            valid=True,
+            alpha_max_rad=0.1 * i,
+            violated=i >= 6,
+        )
+        for i, h in enumerate(alts)
+    ]
     sens = {s.path: s for s in summarise(plan, outs).sensitivity}
     alt = sens["orbit.altitude_km"]
     assert alt.by_value
@@ -111,8 +139,17 @@ def test_simulate_csv_history_and_relative_summary(tmp_path):
     from cubesat_res.outputs.reports.history_csv import COLUMNS
 
     out_dir = tmp_path / "run"  # absolute: the summary must still name its files relative to its folder
-    r = _run("simulate", SCEN / "fig07-reverse-3-4.yaml", "--duration", "300", "--csv", "--no-plots", "--out",
-             out_dir, "--quiet")
+    r = _run(
+        "simulate",
+        SCEN / "fig07-reverse-3-4.yaml",
+        "--duration",
+        "300",
+        "--csv",
+        "--no-plots",
+        "--out",
+        out_dir,
+        "--quiet",
+    )
     assert r.exit_code == 0, r.output
     path = out_dir / "fig07-reverse-3-4.csv"
     rows = list(csv.reader(path.read_text(encoding="utf-8").splitlines()))
@@ -129,8 +166,9 @@ def test_simulate_csv_history_and_relative_summary(tmp_path):
     assert summary.pop("provenance")["command"]
     text = json.dumps(summary)
     assert str(tmp_path) not in text and '"/' not in text
-    assert sorted(p.name for p in out_dir.iterdir() if p.name != ".cubesat-res-run.json") == sorted(["fig07-reverse-3-4.csv", "fig07-reverse-3-4.mcap",
-                                                                 "summary.json"])  # no temporary left
+    assert sorted(p.name for p in out_dir.iterdir() if p.name != ".cubesat-res-run.json") == sorted(
+        ["fig07-reverse-3-4.csv", "fig07-reverse-3-4.mcap", "summary.json"]
+    )  # no temporary left
 
 
 def test_export_sample_yaml_reruns_the_sample(tmp_path):
@@ -156,18 +194,28 @@ def test_export_sample_yaml_reruns_the_sample(tmp_path):
 
 def test_inspect_prints_sizes_and_explains_k_s(tmp_path):
     plain = _run("inspect")
-    for text in ("length l (x edge)         0.328 m", "front area S (+x face)    0.01 m²", "c0 (drag coefficient)     2.2"):
+    for text in (
+        "length l (x edge)         0.328 m",
+        "front area S (+x face)    0.01 m²",
+        "c0 (drag coefficient)     2.2",
+    ):
         assert text in plain.output
     assert "not square" not in plain.output
     box = tmp_path / "box.yaml"
-    box.write_text("satellite:\n  name: box-2x1\n  components:\n"
-                   "    - {name: body, mass_kg: 2.0, size_m: {x: 0.3, y: 0.2, z: 0.1}, position_m: {x: 0, y: 0, z: 0}}\n"
-                   "    - {name: nose, mass_kg: 0.5, size_m: {x: 0.05, y: 0.2, z: 0.1}, position_m: {x: 0.1, y: 0, z: 0}}\n",
-                   encoding="utf-8")
+    box.write_text(
+        "satellite:\n  name: box-2x1\n  components:\n"
+        "    - {name: body, mass_kg: 2.0, size_m: {x: 0.3, y: 0.2, z: 0.1}, position_m: {x: 0, y: 0, z: 0}}\n"
+        "    - {name: nose, mass_kg: 0.5, size_m: {x: 0.05, y: 0.2, z: 0.1}, position_m: {x: 0.1, y: 0, z: 0}}\n",
+        encoding="utf-8",
+    )
     r = _run("inspect", box)
     assert r.exit_code == 0, r.output
     assert "0.2 × 0.1 m, not square" in r.output and "area / S = 1.5, those normal to z 3" in r.output
     assert "the larger side face is taken, k_s = 3" in r.output
     doc = json.loads(_run("inspect", box, "--format", "json").output)
-    assert (doc["length_m"], doc["reference_area_m2"], doc["side_area_m2"], doc["drag_coefficient"]) == \
-        (0.3, 0.02, 0.06, 2.2)
+    assert (doc["length_m"], doc["reference_area_m2"], doc["side_area_m2"], doc["drag_coefficient"]) == (
+        0.3,
+        0.02,
+        0.06,
+        2.2,
+    )

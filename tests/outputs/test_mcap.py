@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from cubesat_res.analysis.simulate import run_setup, build_setup
+from cubesat_res.analysis.simulate import build_setup, run_setup
 from cubesat_res.config import load_scenario
 from cubesat_res.outputs.mcap import writer as mcap_log
 from cubesat_res.outputs.mcap.simulate import SimulationLog, satellite_box
@@ -58,8 +58,12 @@ def test_every_message_validates_in_time_order(logged):
     assert counts["/state"] == counts["/tf"] == result.t_s.size
     assert counts["/resonance"] == len(result.detection.windows) >= 3
     assert counts["/scene"] == math.ceil(7000.0 / 600.0)  # repeated every SCENE_INTERVAL_S
-    assert {s.name for s in summary.schemas.values()} == {"cubesat_res.State", "foxglove.FrameTransform",
-                                                          "foxglove.SceneUpdate", "cubesat_res.ResonanceWindow"}
+    assert {s.name for s in summary.schemas.values()} == {
+        "cubesat_res.State",
+        "foxglove.FrameTransform",
+        "foxglove.SceneUpdate",
+        "cubesat_res.ResonanceWindow",
+    }
     assert summary.statistics.message_count == len(msgs)
 
 
@@ -78,14 +82,18 @@ def test_every_schema_parses_in_foxglove():
     from mcap_checks import schema_problems
 
     from cubesat_res.outputs.mcap import control as mcap_control
-
     from cubesat_res.outputs.mcap import reorient_flight as mcap_reorient_spatial
-
     from cubesat_res.outputs.mcap import simulate as mcap_simulate
 
-    for schema in (mcap_simulate.STATE_SCHEMA, mcap_simulate.RESONANCE_SCHEMA, mcap_control.CONTROL_SCHEMA,
-                   mcap_control.BDOT_CONTROL_SCHEMA, mcap_control.PLANAR_SCHEMA, mcap_control.REORIENT_SCHEMA,
-                   mcap_reorient_spatial.PITCH_CONTROL_SCHEMA):
+    for schema in (
+        mcap_simulate.STATE_SCHEMA,
+        mcap_simulate.RESONANCE_SCHEMA,
+        mcap_control.CONTROL_SCHEMA,
+        mcap_control.BDOT_CONTROL_SCHEMA,
+        mcap_control.PLANAR_SCHEMA,
+        mcap_control.REORIENT_SCHEMA,
+        mcap_reorient_spatial.PITCH_CONTROL_SCHEMA,
+    ):
         assert schema_problems(schema) == [], schema["title"]
 
 
@@ -93,8 +101,22 @@ def test_resonance_messages_omit_undefined_values():
     from cubesat_res.analysis.detect import WindowStats
     from cubesat_res.outputs.mcap.simulate import RESONANCE_SCHEMA, resonance_message
 
-    w = WindowStats(0.0, 100.0, 3e5, "direct", 0.01, float("nan"), float("nan"), "", float("nan"), float("nan"),
-                    0.005, 0.6, 0.4, 0.0)
+    w = WindowStats(
+        0.0,
+        100.0,
+        3e5,
+        "direct",
+        0.01,
+        float("nan"),
+        float("nan"),
+        "",
+        float("nan"),
+        float("nan"),
+        0.005,
+        0.6,
+        0.4,
+        0.0,
+    )
     msg = resonance_message(w, False)
     jsonschema.validate(msg, RESONANCE_SCHEMA)
     assert not {"omega_deg_s", "ratio", "nearest_ratio", "nearest_ratio_value", "critical_rate_deg_s"} & set(msg)
@@ -127,7 +149,9 @@ def test_epoch_from_the_scenario(tmp_path):
     r = CliRunner().invoke(app, ["simulate", str(p), "--out", str(tmp_path / "o"), "--no-plots", "-q"])
     assert r.exit_code == 0, r.output
     _, msgs = _read(tmp_path / "o" / "fig07-reverse-3-4.mcap")
-    assert min(m.log_time for _, _, m in msgs) == 1906545600 * 10**9  # 2030-06-01T12:00:00Z (datetime(2030, 6, 1, 12, tzinfo=utc).timestamp())
+    assert (
+        min(m.log_time for _, _, m in msgs) == 1906545600 * 10**9
+    )  # 2030-06-01T12:00:00Z (datetime(2030, 6, 1, 12, tzinfo=utc).timestamp())
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["epoch"] == "2030-06-01T12:00:00Z"
 
 
@@ -137,10 +161,12 @@ def test_quaternion_continuous_in_tf_and_state(tmp_path):
     path = tmp_path / "run.mcap"
     _log_run(path, "fig07-reverse-3-4.yaml", 40000.0)
     _, msgs = _read(path)
-    tf = np.array([[b["rotation"][k] for k in "wxyz"] for b in
-                   (json.loads(m.data) for _, c, m in msgs if c.topic == "/tf")])
-    st = np.array([[b["quaternion"][k] for k in "wxyz"] for b in
-                   (json.loads(m.data) for _, c, m in msgs if c.topic == "/state")])
+    tf = np.array(
+        [[b["rotation"][k] for k in "wxyz"] for b in (json.loads(m.data) for _, c, m in msgs if c.topic == "/tf")]
+    )
+    st = np.array(
+        [[b["quaternion"][k] for k in "wxyz"] for b in (json.loads(m.data) for _, c, m in msgs if c.topic == "/state")]
+    )
     np.testing.assert_array_equal(tf, st)
     assert np.all(np.einsum("ij,ij->i", tf[1:], tf[:-1]) > 0.0)
     assert np.any(tf[:, 0] < 0.0)

@@ -26,13 +26,24 @@ def _read(path: Path):
         return out
 
 
-@pytest.mark.parametrize("scenario,args,topics", [
-    ("damp-passive-450km-8orbits", ["damp", "--no-plots"], {"/control", "/planar"}),
-    ("damp-relay", ["damp", "--no-plots"], {"/control", "/planar"}),
-    ("damp-bdot-10deg-s", ["damp", "--no-plots"], {"/control", "/state", "/tf", "/scene"}),
-    ("reorient-double-integrator", ["reorient", "--method", "all"],
-     {"/reorient/inverse", "/reorient/time-optimal", "/reorient/min-energy", "/reorient/inverse-at-time-optimal"}),
-])
+@pytest.mark.parametrize(
+    "scenario,args,topics",
+    [
+        ("damp-passive-450km-8orbits", ["damp", "--no-plots"], {"/control", "/planar"}),
+        ("damp-relay", ["damp", "--no-plots"], {"/control", "/planar"}),
+        ("damp-bdot-10deg-s", ["damp", "--no-plots"], {"/control", "/state", "/tf", "/scene"}),
+        (
+            "reorient-double-integrator",
+            ["reorient", "--method", "all"],
+            {
+                "/reorient/inverse",
+                "/reorient/time-optimal",
+                "/reorient/min-energy",
+                "/reorient/inverse-at-time-optimal",
+            },
+        ),
+    ],
+)
 def test_control_topics_validate(tmp_path, scenario, args, topics):
     from typer.testing import CliRunner
 
@@ -70,7 +81,9 @@ def test_control_topics_validate(tmp_path, scenario, args, topics):
     from cubesat_res.telemetry import mcap_scenario
 
     attached = mcap_scenario(folder / f"{scenario}.mcap")
-    assert attached.model_dump(mode="json") == load_scenario(ROOT / "scenarios" / f"{scenario}.yaml").model_dump(mode="json")
+    assert attached.model_dump(mode="json") == load_scenario(ROOT / "scenarios" / f"{scenario}.yaml").model_dump(
+        mode="json"
+    )
     if "/state" in topics:  # /tf carries the quaternions of /state, rounded alike
         state = [[json.loads(m.data)["quaternion"][k] for k in "wxyz"] for _, m in read["/state"]]
         assert state == [[json.loads(m.data)["rotation"][k] for k in "wxyz"] for _, m in read["/tf"]]

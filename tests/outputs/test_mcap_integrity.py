@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from mcap.reader import make_reader
-
 from mcap_checks import assert_sound, library_problems, schema_problems
 from mcap_doctor import CHUNK, doctor, records
 
@@ -41,9 +40,14 @@ OTHER_SAT = "SamSat-218D-ballast"  # not the embedded default, so that monitor m
 @pytest.fixture(scope="module")
 def scenario_file(tmp_path_factory):
     # Fig. 7 with a satellite of its own (the embedded SamSat-218D merged with a heavier mass and a name)
-    text = (SCEN / "fig07-reverse-3-4.yaml").read_text().replace(
-        "satellite: ../configs/samsat-218d.yaml",
-        f"satellite: {{base: {ROOT / 'configs' / 'samsat-218d.yaml'}, name: {OTHER_SAT}, mass_kg: 2.0}}")
+    text = (
+        (SCEN / "fig07-reverse-3-4.yaml")
+        .read_text()
+        .replace(
+            "satellite: ../configs/samsat-218d.yaml",
+            f"satellite: {{base: {ROOT / 'configs' / 'samsat-218d.yaml'}, name: {OTHER_SAT}, mass_kg: 2.0}}",
+        )
+    )
     assert OTHER_SAT in text
     path = tmp_path_factory.mktemp("scen") / "fig07-ballast.yaml"
     path.write_text(text.replace("name: fig07-reverse-3-4", "name: fig07-ballast"))
@@ -116,8 +120,9 @@ def test_every_chunk_and_message_index_checked(small_chunks, tmp_path):
 
 def _shift_index_offsets(monkeypatch):
     real = mcap_log.message_indexes
-    monkeypatch.setattr(mcap_log, "message_indexes",
-                        lambda cid, lt, offsets, start: real(cid, lt, offsets + np.uint64(7), start))
+    monkeypatch.setattr(
+        mcap_log, "message_indexes", lambda cid, lt, offsets, start: real(cid, lt, offsets + np.uint64(7), start)
+    )
 
 
 def _shift_chunk_index(monkeypatch):
@@ -148,12 +153,16 @@ def _no_message_indexes(monkeypatch):
     monkeypatch.setattr(mcap_log, "message_indexes", lambda cid, lt, offsets, start: ([], {}))
 
 
-@pytest.mark.parametrize("inject,expected", [
-    (_shift_index_offsets, "MessageIndex entry"),
-    (_shift_chunk_index, "chunk index"),
-    (_statistics_plus_5, "Statistics.message_count"),
-    (_no_message_indexes, "no MessageIndex record"),
-], ids=["message-index-offsets+7", "chunk-index-times-and-offsets", "statistics-counts+5", "no-message-indexes"])
+@pytest.mark.parametrize(
+    "inject,expected",
+    [
+        (_shift_index_offsets, "MessageIndex entry"),
+        (_shift_chunk_index, "chunk index"),
+        (_statistics_plus_5, "Statistics.message_count"),
+        (_no_message_indexes, "no MessageIndex record"),
+    ],
+    ids=["message-index-offsets+7", "chunk-index-times-and-offsets", "statistics-counts+5", "no-message-indexes"],
+)
 def test_injected_writer_bug_is_caught(small_chunks, tmp_path, monkeypatch, inject, expected):
     # the same run (3 chunks) through an intact writer passes; through the broken one the checks fail, and say why
     good = _chunked_simulate(tmp_path / "good.mcap", 3000.0)
@@ -197,23 +206,34 @@ def test_one_schema_name_one_definition(tmp_path):
     from cubesat_res.outputs.mcap import reorient_flight as r
     from cubesat_res.outputs.mcap import simulate as s
 
-    named = [(c.CONTROL_SCHEMA_NAME, c.CONTROL_SCHEMA), (c.BDOT_CONTROL_SCHEMA_NAME, c.BDOT_CONTROL_SCHEMA),
-             (c.PLANAR_SCHEMA_NAME, c.PLANAR_SCHEMA), (c.REORIENT_SCHEMA_NAME, c.REORIENT_SCHEMA),
-             (s.STATE_SCHEMA_NAME, s.STATE_SCHEMA), (s.RESONANCE_SCHEMA_NAME, s.RESONANCE_SCHEMA),
-             (r.PITCH_CONTROL_SCHEMA_NAME, r.PITCH_CONTROL_SCHEMA)]
+    named = [
+        (c.CONTROL_SCHEMA_NAME, c.CONTROL_SCHEMA),
+        (c.BDOT_CONTROL_SCHEMA_NAME, c.BDOT_CONTROL_SCHEMA),
+        (c.PLANAR_SCHEMA_NAME, c.PLANAR_SCHEMA),
+        (c.REORIENT_SCHEMA_NAME, c.REORIENT_SCHEMA),
+        (s.STATE_SCHEMA_NAME, s.STATE_SCHEMA),
+        (s.RESONANCE_SCHEMA_NAME, s.RESONANCE_SCHEMA),
+        (r.PITCH_CONTROL_SCHEMA_NAME, r.PITCH_CONTROL_SCHEMA),
+    ]
     assert len({n for n, _ in named}) == len(named)
     assert all(s["title"] == n for n, s in named)
 
 
-@pytest.mark.parametrize("schema,fragment", [
-    ({"type": "object", "properties": {"u": {"type": ["number", "null"]}}}, "u: type must be"),
-    ({"type": "object", "properties": {"u": {"description": "no type"}}}, "u: type must be"),
-    ({"type": "object", "properties": {"v": {"type": "object"}}}, "v: an object without properties"),
-    ({"type": "object", "properties": {"v": {"$ref": "#/$defs/V"}}, "$defs": {"V": {"type": "number"}}}, "$ref"),
-    ({"properties": {"u": {"type": "number"}}}, "type must be the string 'object'"),
-    ({"type": "object", "properties": {"a": {"type": "array", "items": {"type": ["number", "null"]}}}}, "array items"),
-    ({"type": "object", "properties": {"e": {"oneOf": [{"const": "x"}]}}}, "numeric consts"),
-])
+@pytest.mark.parametrize(
+    "schema,fragment",
+    [
+        ({"type": "object", "properties": {"u": {"type": ["number", "null"]}}}, "u: type must be"),
+        ({"type": "object", "properties": {"u": {"description": "no type"}}}, "u: type must be"),
+        ({"type": "object", "properties": {"v": {"type": "object"}}}, "v: an object without properties"),
+        ({"type": "object", "properties": {"v": {"$ref": "#/$defs/V"}}, "$defs": {"V": {"type": "number"}}}, "$ref"),
+        ({"properties": {"u": {"type": "number"}}}, "type must be the string 'object'"),
+        (
+            {"type": "object", "properties": {"a": {"type": "array", "items": {"type": ["number", "null"]}}}},
+            "array items",
+        ),
+        ({"type": "object", "properties": {"e": {"oneOf": [{"const": "x"}]}}}, "numeric consts"),
+    ],
+)
 def test_schema_check_rejects_what_foxglove_rejects(schema, fragment):
     assert any(fragment in p for p in schema_problems(schema))
 
@@ -225,8 +245,16 @@ def test_schema_check_accepts_foxglove_official_schemas():
 
 @pytest.mark.slow  # > 2 s (a long run); CI runs it
 def test_reorient_fly_spatial_files_are_sound_with_scene(tmp_path):
-    _cli("reorient", SCEN / "reorient-appendix-b-time-optimal.yaml", "--method", "time-optimal", "--fly", "spatial",
-         "--out", tmp_path)
+    _cli(
+        "reorient",
+        SCEN / "reorient-appendix-b-time-optimal.yaml",
+        "--method",
+        "time-optimal",
+        "--fly",
+        "spatial",
+        "--out",
+        tmp_path,
+    )
     files = sorted((tmp_path / "time-optimal").glob("*.mcap"))
     assert len(files) == 2  # the planar programme and its spatial flight
     for path in files:
@@ -234,11 +262,19 @@ def test_reorient_fly_spatial_files_are_sound_with_scene(tmp_path):
     flight = next(p for p in files if "-spatial-" in p.name)
     with open(flight, "rb") as fh:
         reader = make_reader(fh)
-        topics = {c.topic: s.name for _, c, s in
-                  ((None, c, reader.get_summary().schemas[c.schema_id]) for c in reader.get_summary().channels.values())}
+        topics = {
+            c.topic: s.name
+            for _, c, s in (
+                (None, c, reader.get_summary().schemas[c.schema_id]) for c in reader.get_summary().channels.values()
+            )
+        }
         msgs = [(c.topic, json.loads(m.data)) for _, c, m in reader.iter_messages()]
-    assert topics == {"/state": "cubesat_res.State", "/tf": "foxglove.FrameTransform",
-                      "/scene": "foxglove.SceneUpdate", "/control": "cubesat_res.PitchControl"}
+    assert topics == {
+        "/state": "cubesat_res.State",
+        "/tf": "foxglove.FrameTransform",
+        "/scene": "foxglove.SceneUpdate",
+        "/control": "cubesat_res.PitchControl",
+    }
     tf = [[b["rotation"][k] for k in "wxyz"] for t, b in msgs if t == "/tf"]
     st = [[b["quaternion"][k] for k in "wxyz"] for t, b in msgs if t == "/state"]
     assert tf == st and len(tf) > 10  # the same quaternions, the same rounding
@@ -258,11 +294,13 @@ def test_monitor_takes_the_satellite_from_the_mcap(simulate_file, tmp_path):
         with open(simulate_file, "rb") as fh:
             for schema, channel, message in make_reader(fh).iter_messages(topics=["/state"]):
                 log.add_topic(channel.topic, schema.name, json.loads(schema.data))
-                log.write_block(np.array([log.channel_id(channel.topic)]), np.array([message.log_time]),
-                                [bytes(message.data)])
+                log.write_block(
+                    np.array([log.channel_id(channel.topic)]), np.array([message.log_time]), [bytes(message.data)]
+                )
     r = CliRunner().invoke(app, ["monitor", str(stripped)])
     assert r.exit_code == 2 and "pass --satellite" in r.stderr and r.stderr.count("\n") == 1
-    r = CliRunner().invoke(app, ["monitor", str(stripped), "--satellite", str(ROOT / "configs" / "samsat-218d.yaml"),
-                                 "--format", "json"])
+    r = CliRunner().invoke(
+        app, ["monitor", str(stripped), "--satellite", str(ROOT / "configs" / "samsat-218d.yaml"), "--format", "json"]
+    )
     assert r.exit_code in (0, 1), r.stderr
     assert json.loads(r.stdout)["satellite"] == "SamSat-218D"

@@ -52,8 +52,11 @@ def test_critical_pipeline_writes_the_table_file_and_lists_it(tmp_path):
     from cubesat_res.pipelines.critical import CriticalOptions, run_critical
 
     out = tmp_path / "table.csv"
-    rep = run_critical(load_scenario(default_satellite_path()), None,
-                       CriticalOptions(altitude_km=(300.0, 310.0), fmt="csv", output=out))
+    rep = run_critical(
+        load_scenario(default_satellite_path()),
+        None,
+        CriticalOptions(altitude_km=(300.0, 310.0), fmt="csv", output=out),
+    )
     assert rep.files == (out,) and rep.stdout == "" and rep.exit_code == 0
     assert out.read_text(encoding="utf-8").splitlines()[0].startswith("altitude_km")
 

@@ -42,13 +42,17 @@ def one_error_line(result, code: int = 2) -> str:
 def mc_scenario(folder: Path, samples: int = 4, name: str = "mc-io") -> Path:
     """A small montecarlo scenario (600 s per sample, two dispersed values)."""
     data = {
-        "name": name, "satellite": str(SAMSAT), "orbit": {"altitude_km": 320.0},
+        "name": name,
+        "satellite": str(SAMSAT),
+        "orbit": {"altitude_km": 320.0},
         "environment": {"atmosphere": {"model": "ussa76"}, "orbital_decay": True},
         "initial_state": {"alpha_deg": 30.0, "rates_deg_s": {"x": 0.8, "y": 0.0, "z": 0.0}},
         "simulation": {"duration_s": 600.0, "output_step_s": 5.0},
         "monte_carlo": {"samples": samples, "seed": 5, "sampling": "random", "alpha_limit_deg": 60.0},
-        "dispersions": {"initial_state.rates_deg_s.x": {"uniform": [0.3, 1.2]},
-                        "initial_state.alpha_deg": {"uniform": [5, 40]}},
+        "dispersions": {
+            "initial_state.rates_deg_s.x": {"uniform": [0.3, 1.2]},
+            "initial_state.alpha_deg": {"uniform": [5, 40]},
+        },
     }
     path = folder / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
@@ -174,8 +178,18 @@ def test_files_the_run_did_not_write_are_left_alone(tmp_path):
 def test_reorient_spin_scan_is_checked_before_anything_is_written(tmp_path):
     # Regression: `--fly spatial --spin-scan -1` wrote the summary, the MCAP and the PNGs, then exited 2.
     out = tmp_path / "ro"
-    r = cli("reorient", SCEN / "reorient-appendix-b-time-optimal.yaml", "--method", "time-optimal",
-            "--fly", "spatial", "--spin-scan", "-1", "--out", out)
+    r = cli(
+        "reorient",
+        SCEN / "reorient-appendix-b-time-optimal.yaml",
+        "--method",
+        "time-optimal",
+        "--fly",
+        "spatial",
+        "--spin-scan",
+        "-1",
+        "--out",
+        out,
+    )
     assert "--spin-scan" in one_error_line(r)
     assert not out.exists()
 
@@ -219,8 +233,9 @@ def test_duplicate_yaml_keys_are_refused_naming_the_key_and_both_lines(tmp_path)
     nested = tmp_path / "nested.yaml"
     text = (SCEN / "fig09-no-dz.yaml").read_text().replace("../configs/", f"{ROOT / 'configs'}/")
     assert "orbit: {altitude_km: 324.0," in text
-    nested.write_text(text.replace("orbit: {altitude_km: 324.0,", "orbit: {altitude_km: 300, altitude_km: 324.0,"),
-                      encoding="utf-8")
+    nested.write_text(
+        text.replace("orbit: {altitude_km: 324.0,", "orbit: {altitude_km: 300, altitude_km: 324.0,"), encoding="utf-8"
+    )
     line = one_error_line(cli("inspect", nested))
     assert "'altitude_km'" in line and "twice, on line 5" in line
 
@@ -238,7 +253,6 @@ def test_spatial_alpha_outside_0_180_is_refused(tmp_path):
 def _numeric_fields():
     """(model class, field name, bounds) of every numeric field with a bound, over the whole scenario tree
     (union members included), bounds as the JSON Schema states them."""
-    import typing
 
     from pydantic import BaseModel
 
@@ -307,8 +321,9 @@ def test_density_table_that_rises_with_altitude_is_refused(tmp_path):
     table.write_text("altitude_km,density_kg_m3\n200,2.5e-10\n300,3.0e-11\n400,4.0e-11\n", encoding="utf-8")
     text = (SCEN / "fig09-no-dz-fixed.yaml").read_text().replace("../configs/", f"{ROOT / 'configs'}/")
     scen = tmp_path / "t.yaml"
-    scen.write_text(text.replace("atmosphere: {model: ussa76}", f"atmosphere: {{model: table, file: {table}}}"),
-                    encoding="utf-8")
+    scen.write_text(
+        text.replace("atmosphere: {model: ussa76}", f"atmosphere: {{model: table, file: {table}}}"), encoding="utf-8"
+    )
     assert "model: table" in scen.read_text()
     line = one_error_line(cli("inspect", scen))
     assert "density_kg_m3" in line and "decrease" in line and "300" in line and "400" in line
@@ -373,9 +388,11 @@ def test_binary_yaml_file_says_what_it_is(tmp_path):
 
 
 def test_directory_as_plot_or_output_file_names_the_directory(tmp_path):
-    for args, flag in ((["critical", "--alt", "300:310", "--plot", tmp_path], "--plot"),
-                       (["critical", "--alt", "300:310", "-o", tmp_path], "--output"),
-                       (["schema", "-o", tmp_path], "--output")):
+    for args, flag in (
+        (["critical", "--alt", "300:310", "--plot", tmp_path], "--plot"),
+        (["critical", "--alt", "300:310", "-o", tmp_path], "--output"),
+        (["schema", "-o", tmp_path], "--output"),
+    ):
         line = one_error_line(cli(*args))
         assert f"{flag}: {tmp_path} is a directory" in line and ".tmp" not in line
     assert not list(tmp_path.iterdir())
@@ -415,6 +432,10 @@ def test_a_run_without_an_index_is_replaced_by_its_summarys_outputs(tmp_path):
     (out / "old.mcap").write_bytes(b"x")
     (out / "old-alpha.png").write_bytes(b"x")
     (out / "summary.json").write_text(json.dumps({"outputs": {"mcap": "old.mcap", "charts": ["old-alpha.png"]}}))
-    assert cli("simulate", SCEN / "fig09-no-dz-fixed.yaml", "--out", out, "--duration", "300", "--summary-only",
-               "-q").exit_code == 0
+    assert (
+        cli(
+            "simulate", SCEN / "fig09-no-dz-fixed.yaml", "--out", out, "--duration", "300", "--summary-only", "-q"
+        ).exit_code
+        == 0
+    )
     assert sorted(p.name for p in out.iterdir() if not p.name.startswith(".")) == ["summary.json"]

@@ -181,8 +181,13 @@ def test_sigterm_mid_run_exits_143_with_outputs(tmp_path, flags):
     out = tmp_path / "o"
     scen = _scenario(tmp_path, duration=5_000_000)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "cubesat_res.cli", "simulate", str(scen), "--out", str(out), "-q", *flags],
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cubesat_res.cli", "simulate", str(scen), "--out", str(out), "-q", *flags],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 120
         part = out / f"{NAME}.mcap.part"
@@ -215,7 +220,11 @@ def test_alpha_gate(tmp_path):
     assert s["gate"]["passed"] is False and s["alpha_max_deg"] > 31
     assert (out / f"{NAME}.mcap").exists()
     # from the scenario's requirements (the flag overrides it)
-    g = _scenario(tmp_path, duration=3000, extra="requirements: {spin_deg_s: [0.5, 3], altitude_km: [200, 400], alpha_max_deg: 31}\n")
+    g = _scenario(
+        tmp_path,
+        duration=3000,
+        extra="requirements: {spin_deg_s: [0.5, 3], altitude_km: [200, 400], alpha_max_deg: 31}\n",
+    )
     assert _run([g, "--out", out, "-q", "--summary-only"]).exit_code == 1
     assert _run([g, "--out", out, "-q", "--summary-only", "--fail-above-alpha", "90"]).exit_code == 0
     assert _summary(out)["gate"] == {"alpha_max_limit_deg": 90.0, "passed": True, "reason": None}
@@ -234,8 +243,9 @@ def test_summary_only_and_log_step(tmp_path):
     assert r.exit_code == 2 and len(lines) == 1 and "--log-step: must be a positive multiple" in lines[0]
 
 
-@pytest.mark.parametrize("scenario,window_s", [("fig07-reverse-3-4-fixed.yaml", None),
-                                               ("fig04-lunar-direct.yaml", 1234.5)])
+@pytest.mark.parametrize(
+    "scenario,window_s", [("fig07-reverse-3-4-fixed.yaml", None), ("fig04-lunar-direct.yaml", 1234.5)]
+)
 def test_streaming_detection_equals_the_batch_detector(scenario, window_s):
     # the windows and events found block by block are exactly those of detect_resonances on the
     # whole history (also for a window that is not a multiple of the output step)
@@ -247,8 +257,17 @@ def test_streaming_detection_equals_the_batch_detector(scenario, window_s):
     if window_s is not None:
         st = sm.SimulationSetup(**{**st.__dict__, "window_s": window_s})
     r = sm.run_setup(st, chunk_s=700.0)
-    batch = detect.detect_resonances(r.t_s, r.alpha_rad, r.phi_rad, r.altitude_m, r.omega_rel_rad_s, r.precession,
-                                     r.sat, r.density_fn, r.detection.window_s)
+    batch = detect.detect_resonances(
+        r.t_s,
+        r.alpha_rad,
+        r.phi_rad,
+        r.altitude_m,
+        r.omega_rel_rad_s,
+        r.precession,
+        r.sat,
+        r.density_fn,
+        r.detection.window_s,
+    )
     assert _nan_equal(batch.windows, r.detection.windows) and len(batch.windows) > 10
     assert _nan_equal(batch.events, r.detection.events) and batch.events
 
@@ -262,19 +281,29 @@ def _nan_equal(a, b) -> bool:
         return x == y or (isinstance(x, float) and isinstance(y, float) and math.isnan(x) and math.isnan(y))
 
     return len(a) == len(b) and all(
-        all(same(getattr(x, f.name), getattr(y, f.name)) for f in dataclasses.fields(x)) for x, y in zip(a, b))
+        all(same(getattr(x, f.name), getattr(y, f.name)) for f in dataclasses.fields(x)) for x, y in zip(a, b)
+    )
 
 
 def test_streamed_samples_identical_to_the_whole_run():
     from cubesat_res.analysis import simulate as sm
-    from cubesat_res.numerics.integrate import integrate_dopri853
     from cubesat_res.config import load_scenario
+    from cubesat_res.numerics.integrate import integrate_dopri853
 
     st = sm.build_setup(load_scenario(SCEN / f"{NAME}.yaml"), duration_s=20000.0)
     whole = integrate_dopri853(st.params, st.y0, 0.0, 20000.0, rtol=st.rtol, atol=st.atol, output_step_s=5.0)
     blocks = []
-    streamed = integrate_dopri853(st.params, st.y0, 0.0, 20000.0, rtol=st.rtol, atol=st.atol, output_step_s=5.0,
-                                  chunk_s=333.0, on_output=lambda t, y: blocks.append((t, y)))
+    streamed = integrate_dopri853(
+        st.params,
+        st.y0,
+        0.0,
+        20000.0,
+        rtol=st.rtol,
+        atol=st.atol,
+        output_step_s=5.0,
+        chunk_s=333.0,
+        on_output=lambda t, y: blocks.append((t, y)),
+    )
     np.testing.assert_array_equal(np.concatenate([b[0] for b in blocks]), whole.t_s)
     np.testing.assert_array_equal(np.vstack([b[1] for b in blocks]), whole.y)
     assert streamed.n_steps == whole.n_steps and streamed.t_s.size == 1

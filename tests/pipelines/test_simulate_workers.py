@@ -64,8 +64,19 @@ def test_cli_flag_forks_the_two_helpers_and_ends_them(tmp_path, forks):
 
     from cubesat_res.cli import app
 
-    r = CliRunner().invoke(app, ["simulate", str(SCEN / "fig07-reverse-3-4.yaml"), "--duration", "600",
-                                 "--out", str(tmp_path / "o"), "-q", "--worker-processes"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(SCEN / "fig07-reverse-3-4.yaml"),
+            "--duration",
+            "600",
+            "--out",
+            str(tmp_path / "o"),
+            "-q",
+            "--worker-processes",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert sorted(forks) == ["charts", "mcap-log"]
     assert multiprocessing.active_children() == []  # both ended before the command returned
@@ -81,8 +92,20 @@ def test_the_flag_elsewhere_than_linux_runs_in_one_process_and_says_so(tmp_path,
 
     monkeypatch.setattr(forked, "sys", types.SimpleNamespace(platform="darwin"))
     assert not forked.helpers_supported()
-    r = CliRunner().invoke(app, ["simulate", str(SCEN / "fig07-reverse-3-4.yaml"), "--duration", "600",
-                                 "--out", str(tmp_path / "o"), "-q", "--no-plots", "--worker-processes"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(SCEN / "fig07-reverse-3-4.yaml"),
+            "--duration",
+            "600",
+            "--out",
+            str(tmp_path / "o"),
+            "-q",
+            "--no-plots",
+            "--worker-processes",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert forks == []
     notes = [ln for ln in r.stderr.splitlines() if "--worker-processes" in ln]
@@ -142,8 +165,9 @@ print("started", flush=True)
 @linux_only
 @pytest.mark.slow  # > 2 s (a subprocess, a Dask cluster or a long run); CI runs it
 def test_exit_does_not_depend_on_the_order_of_exit_handlers(tmp_path):
-    proc = subprocess.Popen([sys.executable, "-c", _LEAVE_RUNNING, str(tmp_path)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _LEAVE_RUNNING, str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     try:
         out, err = proc.communicate(timeout=90)  # the old exit handler order dependence hung here for ever
     finally:
@@ -157,11 +181,10 @@ def test_exit_does_not_depend_on_the_order_of_exit_handlers(tmp_path):
 def test_reduced_sample_run_equals_the_full_run():
     # montecarlo runs samples without history, series or critical curves and in long blocks; the outcome
     # must be that of the full run (exact: same steps, same samples)
-    from cubesat_res.analysis.montecarlo import SampleTask, plan_montecarlo, reduce_result
-    from cubesat_res.analysis.montecarlo import evaluate_sample
-    from cubesat_res.ensemble import sampling
+    from cubesat_res.analysis.montecarlo import SampleTask, evaluate_sample, plan_montecarlo, reduce_result
     from cubesat_res.analysis.simulate import build_setup, run_setup
     from cubesat_res.config import load_scenario, validate_scenario
+    from cubesat_res.ensemble import sampling
 
     sc = load_scenario(SCEN / "montecarlo-fig07-omega-x.yaml")
     plan = plan_montecarlo(sc, samples=4)

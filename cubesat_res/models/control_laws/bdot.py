@@ -25,13 +25,13 @@ from typing import NamedTuple
 import numpy as np
 
 from cubesat_res.constants import DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, EARTH_ROTATION_RAD_S, R_EARTH_M
-from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.arrays import ArrayLike, FloatArray
+from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 from cubesat_res.models.igrf import IGRF_REFERENCE_RADIUS_M, igrf_eci_nb
 
 
-def bdot_dipole_Am2(field_rate_body_T_s: ArrayLike, gain: float, max_dipole_Am2: float | None=None) -> FloatArray:
+def bdot_dipole_Am2(field_rate_body_T_s: ArrayLike, gain: float, max_dipole_Am2: float | None = None) -> FloatArray:
     """B-dot dipole m = −k Ḃ_b with per-axis saturation [A m^2] (Belokonov & Kramlikh 2022, eq. (3.2)).
 
     Parameters
@@ -49,7 +49,9 @@ def bdot_dipole_Am2(field_rate_body_T_s: ArrayLike, gain: float, max_dipole_Am2:
     return m
 
 
-def ideal_bdot_dipole_Am2(omega_rad_s: FloatArray, field_body_T: FloatArray, gain: float, max_dipole_Am2: float | None=None) -> FloatArray:
+def ideal_bdot_dipole_Am2(
+    omega_rad_s: FloatArray, field_body_T: FloatArray, gain: float, max_dipole_Am2: float | None = None
+) -> FloatArray:
     """Ideal B-dot, Ḃ_b ≈ −ω × B_b, so m = k ω × B_b, saturated per axis [A m^2] (T 3.2 for a fixed field).
 
     Parameters
@@ -77,7 +79,6 @@ def magnetic_torque_Nm(dipole_Am2: FloatArray, field_body_T: FloatArray) -> Floa
         B [T].
     """
     return np.cross(dipole_Am2, field_body_T)
-
 
 
 # --------------------------------------------------------------------------------------------
@@ -127,11 +128,20 @@ FIELD_CODES = {"dipole": FIELD_DIPOLE, "igrf": FIELD_IGRF}
 IGRF_RATE_STEP_S = 0.1
 
 
-def bdot_params(gain: float, max_dipole_Am2: float | None, inclination_rad: float, raan_rad: float = 0.0,
-                tilt_rad: float = 0.0, longitude0_rad: float = DIPOLE_LONGITUDE_RAD,
-                earth_rate_rad_s: float = EARTH_ROTATION_RAD_S, b0_T: float = DIPOLE_B0_T,
-                reference_radius_m: float = R_EARTH_M, ideal: bool = False, field_model: str = "dipole",
-                earth_angle0_rad: float = 0.0) -> FloatArray:
+def bdot_params(
+    gain: float,
+    max_dipole_Am2: float | None,
+    inclination_rad: float,
+    raan_rad: float = 0.0,
+    tilt_rad: float = 0.0,
+    longitude0_rad: float = DIPOLE_LONGITUDE_RAD,
+    earth_rate_rad_s: float = EARTH_ROTATION_RAD_S,
+    b0_T: float = DIPOLE_B0_T,
+    reference_radius_m: float = R_EARTH_M,
+    ideal: bool = False,
+    field_model: str = "dipole",
+    earth_angle0_rad: float = 0.0,
+) -> FloatArray:
     """Parameter vector of :func:`bdot_torque_nb` (the :class:`BdotParams` block).
 
     Parameters
@@ -152,11 +162,22 @@ def bdot_params(gain: float, max_dipole_Am2: float | None, inclination_rad: floa
     earth_angle0_rad : float
         IGRF: θ_E at t = 0 [rad] (:func:`cubesat_res.models.igrf.gmst_rad` of the epoch).
     """
-    return pack(BdotParams(
-        gain=gain, max_dipole=-1.0 if max_dipole_Am2 is None else max_dipole_Am2, inclination=inclination_rad,
-        raan=raan_rad, tilt=tilt_rad, longitude0=longitude0_rad, earth_rate=earth_rate_rad_s, b0=b0_T,
-        radius0=reference_radius_m, ideal=1.0 if ideal else 0.0, field=FIELD_CODES[field_model],
-        earth_angle0=earth_angle0_rad))
+    return pack(
+        BdotParams(
+            gain=gain,
+            max_dipole=-1.0 if max_dipole_Am2 is None else max_dipole_Am2,
+            inclination=inclination_rad,
+            raan=raan_rad,
+            tilt=tilt_rad,
+            longitude0=longitude0_rad,
+            earth_rate=earth_rate_rad_s,
+            b0=b0_T,
+            radius0=reference_radius_m,
+            ideal=1.0 if ideal else 0.0,
+            field=FIELD_CODES[field_model],
+            earth_angle0=earth_angle0_rad,
+        )
+    )
 
 
 def append_igrf_table(p: FloatArray, p_control_index: int, gh: ArrayLike, nmax: int) -> FloatArray:
@@ -188,7 +209,18 @@ def append_igrf_table(p: FloatArray, p_control_index: int, gh: ArrayLike, nmax: 
 
 
 @njit(cache=True)
-def _igrf_orbit_eci_nb(t: float, rad: float, rx: float, ry: float, rz: float, vx: float, vy: float, vz: float, omega0: float, cp: FloatArray) -> tuple[float, float, float, float, float, float]:
+def _igrf_orbit_eci_nb(
+    t: float,
+    rad: float,
+    rx: float,
+    ry: float,
+    rz: float,
+    vx: float,
+    vy: float,
+    vz: float,
+    omega0: float,
+    cp: FloatArray,
+) -> tuple[float, float, float, float, float, float]:
     """IGRF field [T] and its rate [T/s] in ECI at radius ``rad`` [m], radial r̂ and along-track v̂ (unit, ECI).
 
     The rate is the central difference along the circular orbit, r̂(u ± δ) = cos δ r̂ ± sin δ v̂ with
@@ -211,7 +243,17 @@ def _igrf_orbit_eci_nb(t: float, rad: float, rx: float, ry: float, rz: float, vx
 
 
 @njit(cache=True)
-def field_body_nb(t: float, u: float, altitude_m: float, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float, float, float, float]:
+def field_body_nb(
+    t: float,
+    u: float,
+    altitude_m: float,
+    cp: FloatArray,
+    r: FloatArray,
+    wrx: float,
+    wry: float,
+    wrz: float,
+    omega0: float,
+) -> tuple[float, float, float, float, float, float]:
     """Field (dipole or IGRF, ``cp[BDOT_FIELD]``) and the rate of its body-axis components, scalar compiled.
 
     Dipole: the model of :func:`field_trajectory_frame_T` followed by :func:`field_rate_body_T_s`; IGRF:
@@ -286,7 +328,20 @@ def field_body_nb(t: float, u: float, altitude_m: float, cp: FloatArray, r: Floa
 
 
 @njit(cache=True)
-def bdot_dipole_nb(t: float, u: float, altitude_m: float, cp: FloatArray, r: FloatArray, wx: float, wy: float, wz: float, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float, float, float, float]:
+def bdot_dipole_nb(
+    t: float,
+    u: float,
+    altitude_m: float,
+    cp: FloatArray,
+    r: FloatArray,
+    wx: float,
+    wy: float,
+    wz: float,
+    wrx: float,
+    wry: float,
+    wrz: float,
+    omega0: float,
+) -> tuple[float, float, float, float, float, float]:
     """B-dot dipole m = −k Ḃ_b with per-axis saturation, and the body field (T 3.2), compiled.
 
     Parameters
@@ -317,7 +372,9 @@ def bdot_dipole_nb(t: float, u: float, altitude_m: float, cp: FloatArray, r: Flo
 
 
 @njit(cache=True)
-def bdot_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float]:
+def bdot_torque_nb(
+    t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float
+) -> tuple[float, float, float]:
     """B-dot control torque M = m × B_b [N m], body axes, for the spatial right-hand side's control seam.
 
     Signature of ``cubesat_res.models.dynamics.control_torque_nb``'s law branches:

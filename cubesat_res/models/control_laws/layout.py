@@ -13,7 +13,7 @@ import numpy as np
 
 def fields(block: type) -> tuple[str, ...]:
     """The field names of a parameter block (a NamedTuple class), in slot order."""
-    names: tuple[str, ...] = getattr(block, "_fields")
+    names: tuple[str, ...] = getattr(block, "_fields")  # noqa: B009 - a NamedTuple class, typed as type
     return names
 
 

@@ -29,12 +29,13 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.arrays import ArrayLike, FloatArray
+from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 
 if TYPE_CHECKING:
     from cubesat_res.models.reorient import TimeOptimalProgram
+
 
 class PitchTableParams(NamedTuple):
     """Parameter block of the tabulated pitch torque, in slot order (the table follows the vector)."""
@@ -103,7 +104,9 @@ def pitch_angle_rate_nb(r: FloatArray, wry: float, wrz: float) -> tuple[float, f
 
 
 @njit(cache=True)
-def pitch_table_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float]:
+def pitch_table_torque_nb(
+    t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float
+) -> tuple[float, float, float]:
     """Tabulated pitch torque (0, u(t), 0) [N m], body axes (seam branch; T eq. (3.16) or (3.33) flown open-loop).
 
     Parameters
@@ -150,7 +153,9 @@ def _reference_alpha(t: float, cp: FloatArray) -> float:
 
 
 @njit(cache=True)
-def pitch_bang_bang_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float) -> tuple[float, float, float]:
+def pitch_bang_bang_torque_nb(
+    t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float
+) -> tuple[float, float, float]:
     """Closed-loop time-optimal pitch torque (0, u, 0) [N m], body axes (T eq. (3.28), boundary layer ε).
 
     u = −u_max clip(s/ε, −1, 1), s = α1 + |α2 − α'^T|(α2 + α'^T)/(2a), α1 = θ − α^T, α2 = θ', with θ, θ'
@@ -188,7 +193,9 @@ def pitch_bang_bang_torque_nb(t: float, y: FloatArray, cp: FloatArray, r: FloatA
     return 0.0, -cp[PB_UMAX] * x, 0.0
 
 
-def append_torque_table(p: FloatArray, p_control_index: int, torque_Nm: ArrayLike, t0_s: float, dt_s: float) -> FloatArray:
+def append_torque_table(
+    p: FloatArray, p_control_index: int, torque_Nm: ArrayLike, t0_s: float, dt_s: float
+) -> FloatArray:
     """Append a uniform torque table to a parameter vector and fill the ``PT_*`` entries.
 
     Parameters
@@ -218,8 +225,15 @@ def append_torque_table(p: FloatArray, p_control_index: int, torque_Nm: ArrayLik
     return out
 
 
-def bang_bang_params(alpha_target_rad: float, rate_target_rad_s: float, max_torque_Nm: float, transverse_inertia_kg_m2: float, program: TimeOptimalProgram,
-                     boundary_layer_rad: float, t_off_s: float) -> FloatArray:
+def bang_bang_params(
+    alpha_target_rad: float,
+    rate_target_rad_s: float,
+    max_torque_Nm: float,
+    transverse_inertia_kg_m2: float,
+    program: TimeOptimalProgram,
+    boundary_layer_rad: float,
+    t_off_s: float,
+) -> FloatArray:
     """``PB_*`` parameter vector of :func:`pitch_bang_bang_torque_nb`.
 
     Parameters
@@ -239,8 +253,20 @@ def bang_bang_params(alpha_target_rad: float, rate_target_rad_s: float, max_torq
     """
     if not boundary_layer_rad > 0.0:
         raise ValueError("boundary_layer_rad must be > 0")
-    return pack(BangBangParams(
-        alpha_target=alpha_target_rad, rate_target=rate_target_rad_s, umax=max_torque_Nm,
-        accel=max_torque_Nm / transverse_inertia_kg_m2, eps=boundary_layer_rad, t_off=t_off_s,
-        sigma=program.first_sign, ts=program.switch_time_s, t_end=program.duration_s, alpha0=program.alpha0_rad,
-        rate0=program.rate0_rad_s, alpha_s=program.switch_alpha_rad, rate_s=program.switch_rate_rad_s))
+    return pack(
+        BangBangParams(
+            alpha_target=alpha_target_rad,
+            rate_target=rate_target_rad_s,
+            umax=max_torque_Nm,
+            accel=max_torque_Nm / transverse_inertia_kg_m2,
+            eps=boundary_layer_rad,
+            t_off=t_off_s,
+            sigma=program.first_sign,
+            ts=program.switch_time_s,
+            t_end=program.duration_s,
+            alpha0=program.alpha0_rad,
+            rate0=program.rate0_rad_s,
+            alpha_s=program.switch_alpha_rad,
+            rate_s=program.switch_rate_rad_s,
+        )
+    )

@@ -21,8 +21,12 @@ from typing import Callable, NamedTuple, Optional
 
 from cubesat_res.models.arrays import FloatArray
 from cubesat_res.models.control_laws.bdot import BdotParams, bdot_torque_nb
-from cubesat_res.models.control_laws.pitch import (BangBangParams, PitchTableParams, pitch_bang_bang_torque_nb,
-                                                   pitch_table_torque_nb)
+from cubesat_res.models.control_laws.pitch import (
+    BangBangParams,
+    PitchTableParams,
+    pitch_bang_bang_torque_nb,
+    pitch_table_torque_nb,
+)
 from cubesat_res.models.frames import njit
 
 
@@ -59,8 +63,9 @@ CONTROL_LAWS = {law.name: law.law_id for law in LAWS}
 
 
 @njit(cache=True)
-def control_torque_nb(law: int, t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float,
-                      wrz: float, omega0: float) -> tuple[float, float, float]:
+def control_torque_nb(
+    law: int, t: float, y: FloatArray, cp: FloatArray, r: FloatArray, wrx: float, wry: float, wrz: float, omega0: float
+) -> tuple[float, float, float]:
     """Control torque in body axes [N m] of the law with id ``law`` (the control seam; :data:`LAWS`).
 
     Parameters

@@ -28,8 +28,14 @@ import numpy as np
 from cubesat_res.models.arrays import FloatArray, Floats
 
 
-def switching_function(alpha_rad: Floats, rate_rad_s: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats, target_alpha_rad: Floats,
-                       target_rate_rad_s: Floats) -> FloatArray:
+def switching_function(
+    alpha_rad: Floats,
+    rate_rad_s: Floats,
+    gain_angle_per_rad: Floats,
+    gain_rate_s_per_rad: Floats,
+    target_alpha_rad: Floats,
+    target_rate_rad_s: Floats,
+) -> FloatArray:
     """s = k_α (α − α_k) + k_α' (α' − α'_k) [-] (Belokonov & Kramlikh 2022, eq. (3.6)).
 
     Parameters
@@ -45,8 +51,9 @@ def switching_function(alpha_rad: Floats, rate_rad_s: Floats, gain_angle_per_rad
     target_alpha_rad, target_rate_rad_s : float
         α_k [rad], α'_k [rad/s].
     """
-    return (gain_angle_per_rad * (np.asarray(alpha_rad, np.float64) - target_alpha_rad)
-            + gain_rate_s_per_rad * (np.asarray(rate_rad_s, np.float64) - target_rate_rad_s))
+    return gain_angle_per_rad * (np.asarray(alpha_rad, np.float64) - target_alpha_rad) + gain_rate_s_per_rad * (
+        np.asarray(rate_rad_s, np.float64) - target_rate_rad_s
+    )
 
 
 def relay_torque_Nm(switching_value: Floats, max_torque_Nm: Floats) -> FloatArray:
@@ -62,8 +69,13 @@ def relay_torque_Nm(switching_value: Floats, max_torque_Nm: Floats) -> FloatArra
     return -max_torque_Nm * np.sign(switching_value)
 
 
-def switching_line_rate_rad_s(alpha_rad: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats, target_alpha_rad: Floats,
-                              target_rate_rad_s: Floats) -> FloatArray:
+def switching_line_rate_rad_s(
+    alpha_rad: Floats,
+    gain_angle_per_rad: Floats,
+    gain_rate_s_per_rad: Floats,
+    target_alpha_rad: Floats,
+    target_rate_rad_s: Floats,
+) -> FloatArray:
     """α' on the switching line, −(k_α / k_α')(α − α_k) + α'_k [rad/s] (Belokonov & Kramlikh 2022, after eq. (3.6)).
 
     Parameters
@@ -75,12 +87,21 @@ def switching_line_rate_rad_s(alpha_rad: Floats, gain_angle_per_rad: Floats, gai
     target_alpha_rad, target_rate_rad_s : float
         α_k [rad], α'_k [rad/s].
     """
-    return -(gain_angle_per_rad / gain_rate_s_per_rad) * (np.asarray(alpha_rad, np.float64) - target_alpha_rad) \
+    return (
+        -(gain_angle_per_rad / gain_rate_s_per_rad) * (np.asarray(alpha_rad, np.float64) - target_alpha_rad)
         + target_rate_rad_s
+    )
 
 
-def switching_rate(alpha_rad: Floats, rate_rad_s: Floats, restoring_rad_s2: Floats, torque_Nm: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats,
-                   transverse_inertia_kg_m2: Floats) -> Floats:
+def switching_rate(
+    alpha_rad: Floats,
+    rate_rad_s: Floats,
+    restoring_rad_s2: Floats,
+    torque_Nm: Floats,
+    gain_angle_per_rad: Floats,
+    gain_rate_s_per_rad: Floats,
+    transverse_inertia_kg_m2: Floats,
+) -> Floats:
     """ṡ = k_α α' + k_α' (f(α) + u / J_n) [1/s] along the motion (time derivative of (T 3.6)'s argument).
 
     Parameters
@@ -98,11 +119,19 @@ def switching_rate(alpha_rad: Floats, rate_rad_s: Floats, restoring_rad_s2: Floa
     transverse_inertia_kg_m2 : float
         J_n [kg m^2].
     """
-    return gain_angle_per_rad * rate_rad_s + gain_rate_s_per_rad * (restoring_rad_s2 + torque_Nm / transverse_inertia_kg_m2)
+    return gain_angle_per_rad * rate_rad_s + gain_rate_s_per_rad * (
+        restoring_rad_s2 + torque_Nm / transverse_inertia_kg_m2
+    )
 
 
-def is_sliding(rate_rad_s: float, restoring_rad_s2: float, max_torque_Nm: float, gain_angle_per_rad: float, gain_rate_s_per_rad: float,
-               transverse_inertia_kg_m2: float) -> bool:
+def is_sliding(
+    rate_rad_s: float,
+    restoring_rad_s2: float,
+    max_torque_Nm: float,
+    gain_angle_per_rad: float,
+    gain_rate_s_per_rad: float,
+    transverse_inertia_kg_m2: float,
+) -> bool:
     """True when both vector fields point into the switching line: ṡ(−M) < 0 < ṡ(+M) (Filippov condition).
 
     Parameters
@@ -118,15 +147,34 @@ def is_sliding(rate_rad_s: float, restoring_rad_s2: float, max_torque_Nm: float,
     transverse_inertia_kg_m2 : float
         J_n [kg m^2].
     """
-    up = switching_rate(0.0, rate_rad_s, restoring_rad_s2, +max_torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad,
-                        transverse_inertia_kg_m2)
-    down = switching_rate(0.0, rate_rad_s, restoring_rad_s2, -max_torque_Nm, gain_angle_per_rad, gain_rate_s_per_rad,
-                          transverse_inertia_kg_m2)
+    up = switching_rate(
+        0.0,
+        rate_rad_s,
+        restoring_rad_s2,
+        +max_torque_Nm,
+        gain_angle_per_rad,
+        gain_rate_s_per_rad,
+        transverse_inertia_kg_m2,
+    )
+    down = switching_rate(
+        0.0,
+        rate_rad_s,
+        restoring_rad_s2,
+        -max_torque_Nm,
+        gain_angle_per_rad,
+        gain_rate_s_per_rad,
+        transverse_inertia_kg_m2,
+    )
     return bool(down < 0.0 < up)
 
 
-def equivalent_torque_Nm(rate_rad_s: Floats, restoring_rad_s2: Floats, gain_angle_per_rad: Floats, gain_rate_s_per_rad: Floats,
-                         transverse_inertia_kg_m2: Floats) -> FloatArray:
+def equivalent_torque_Nm(
+    rate_rad_s: Floats,
+    restoring_rad_s2: Floats,
+    gain_angle_per_rad: Floats,
+    gain_rate_s_per_rad: Floats,
+    transverse_inertia_kg_m2: Floats,
+) -> FloatArray:
     """Equivalent control on the switching line, u_eq = J_n (−(k_α / k_α') α' − f(α)) [N m] (from ṡ = 0).
 
     Parameters
@@ -140,11 +188,20 @@ def equivalent_torque_Nm(rate_rad_s: Floats, restoring_rad_s2: Floats, gain_angl
     transverse_inertia_kg_m2 : float
         J_n [kg m^2].
     """
-    return transverse_inertia_kg_m2 * (-(gain_angle_per_rad / gain_rate_s_per_rad) * np.asarray(rate_rad_s, np.float64)
-                                       - np.asarray(restoring_rad_s2, np.float64))
+    return transverse_inertia_kg_m2 * (
+        -(gain_angle_per_rad / gain_rate_s_per_rad) * np.asarray(rate_rad_s, np.float64)
+        - np.asarray(restoring_rad_s2, np.float64)
+    )
 
 
-def linearised_rhs(t: float, y: FloatArray, equilibrium_rad: float, stiffness_per_s2: float, torque_Nm: float, transverse_inertia_kg_m2: float) -> FloatArray:
+def linearised_rhs(
+    t: float,
+    y: FloatArray,
+    equilibrium_rad: float,
+    stiffness_per_s2: float,
+    torque_Nm: float,
+    transverse_inertia_kg_m2: float,
+) -> FloatArray:
     """Right-hand side of the linearised model Δα'' = −Δk (α − α_e) + u / J_n (Belokonov & Kramlikh 2022, eq. (3.8)).
 
     This is the model the closed-form arcs (T 3.9) solve exactly; the nonlinear model is
@@ -168,7 +225,15 @@ def linearised_rhs(t: float, y: FloatArray, equilibrium_rad: float, stiffness_pe
     return np.array([y[1], -stiffness_per_s2 * (y[0] - equilibrium_rad) + torque_Nm / transverse_inertia_kg_m2])
 
 
-def linear_arc(t_s: Floats, alpha0_rad: Floats, rate0_rad_s: Floats, equilibrium_rad: Floats, stiffness_per_s2: Floats, torque_Nm: Floats, transverse_inertia_kg_m2: Floats) -> tuple[FloatArray, FloatArray]:
+def linear_arc(
+    t_s: Floats,
+    alpha0_rad: Floats,
+    rate0_rad_s: Floats,
+    equilibrium_rad: Floats,
+    stiffness_per_s2: Floats,
+    torque_Nm: Floats,
+    transverse_inertia_kg_m2: Floats,
+) -> tuple[FloatArray, FloatArray]:
     """Closed-form arc with constant u of the linearised model (Belokonov & Kramlikh 2022, solution of eq. (3.8)).
 
     Parameters
@@ -200,9 +265,19 @@ def linear_arc(t_s: Floats, alpha0_rad: Floats, rate0_rad_s: Floats, equilibrium
     return equilibrium_rad + c + c1 * cw + c2 * sw, w * (c2 * cw - c1 * sw)
 
 
-def linear_switch_time_s(alpha0_rad: float, rate0_rad_s: float, equilibrium_rad: float, stiffness_per_s2: float, torque_Nm: float,
-                         transverse_inertia_kg_m2: float, gain_angle_per_rad: float, gain_rate_s_per_rad: float, target_alpha_rad: float,
-                         target_rate_rad_s: float, direction: int) -> float | None:
+def linear_switch_time_s(
+    alpha0_rad: float,
+    rate0_rad_s: float,
+    equilibrium_rad: float,
+    stiffness_per_s2: float,
+    torque_Nm: float,
+    transverse_inertia_kg_m2: float,
+    gain_angle_per_rad: float,
+    gain_rate_s_per_rad: float,
+    target_alpha_rad: float,
+    target_rate_rad_s: float,
+    direction: int,
+) -> float | None:
     """Time to the next crossing of the switching line on a linear arc (Belokonov & Kramlikh 2022, eq. (3.9)).
 
     Parameters
@@ -274,9 +349,20 @@ class LinearRelayArcs:
     ends: str
 
 
-def linear_relay_arcs(alpha0_rad: float, rate0_rad_s: float, equilibrium_rad: float, stiffness_per_s2: float, transverse_inertia_kg_m2: float,
-                      max_torque_Nm: float, gain_angle_per_rad: float, gain_rate_s_per_rad: float, target_alpha_rad: float, target_rate_rad_s: float,
-                      horizon_s: float, max_switches: int=10000) -> LinearRelayArcs:
+def linear_relay_arcs(
+    alpha0_rad: float,
+    rate0_rad_s: float,
+    equilibrium_rad: float,
+    stiffness_per_s2: float,
+    transverse_inertia_kg_m2: float,
+    max_torque_Nm: float,
+    gain_angle_per_rad: float,
+    gain_rate_s_per_rad: float,
+    target_alpha_rad: float,
+    target_rate_rad_s: float,
+    horizon_s: float,
+    max_switches: int = 10000,
+) -> LinearRelayArcs:
     """Closed-form switching sequence of the linearised relay motion (Belokonov & Kramlikh 2022, eqs (3.8)–(3.9)).
 
     Each arc has u = −M sign(s); at a crossing the new sign is taken unless the Filippov condition holds
@@ -315,8 +401,19 @@ def linear_relay_arcs(alpha0_rad: float, rate0_rad_s: float, equilibrium_rad: fl
         if len(times) >= max_switches:
             ends = "max-switches"
             break
-        dt = linear_switch_time_s(a, r, equilibrium_rad, stiffness_per_s2, u, transverse_inertia_kg_m2, ka, kr,
-                                  target_alpha_rad, target_rate_rad_s, -1 if sign > 0 else +1)
+        dt = linear_switch_time_s(
+            a,
+            r,
+            equilibrium_rad,
+            stiffness_per_s2,
+            u,
+            transverse_inertia_kg_m2,
+            ka,
+            kr,
+            target_alpha_rad,
+            target_rate_rad_s,
+            -1 if sign > 0 else +1,
+        )
         if dt is None:
             ends = "no-crossing"
             break

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from cubesat_res.units import rad_to_deg
-from cubesat_res.outputs.charts.style import distinct_styles
 from cubesat_res.outputs.charts.figures import pyplot
+from cubesat_res.outputs.charts.style import distinct_styles
+from cubesat_res.units import rad_to_deg
 
 
 def _edges(centres: np.ndarray, fallback: float) -> np.ndarray:
@@ -47,8 +47,14 @@ def atlas_figure(result, quantity: str = "alpha_max_rad"):
         from matplotlib.patches import Patch
 
         ax.add_collection(LineCollection(segments, colors="white", linewidths=1.4))
-        proxies.append(Patch(facecolor=mesh.cmap(0.0), edgecolor="white", lw=1.4,
-                             label=f"resonant cells (growth > {rad_to_deg(p.growth_rad):g}°), outlined"))
+        proxies.append(
+            Patch(
+                facecolor=mesh.cmap(0.0),
+                edgecolor="white",
+                lw=1.4,
+                label=f"resonant cells (growth > {rad_to_deg(p.growth_rad):g}°), outlined",
+            )
+        )
     w_lo, w_hi = w[0] - dw / 2, w[-1] + dw / 2
     shown = []
     for lab, prec, rate in result.excitable_curves:
@@ -64,8 +70,15 @@ def atlas_figure(result, quantity: str = "alpha_max_rad"):
             ax.axhline(y[0], color=style["color"], lw=1.8, ls="--", label=name)
     if p.spin_band_deg_s is not None:  # an outline: the colours of the map stay readable inside the band
         lo, hi = p.spin_band_deg_s
-        ax.axhspan(lo, hi, facecolor="none", edgecolor="tab:red", lw=2.0, ls="-",
-                   label=f"requirements spin band {lo:g}–{hi:g} °/s (outline)")
+        ax.axhspan(
+            lo,
+            hi,
+            facecolor="none",
+            edgecolor="tab:red",
+            lw=2.0,
+            ls="-",
+            label=f"requirements spin band {lo:g}–{hi:g} °/s (outline)",
+        )
     ax.set_xlim(eh[[0, -1]])
     ax.set_ylim(w_lo, w_hi)
     ax.set_xlabel("altitude H [km]")
@@ -74,8 +87,15 @@ def atlas_figure(result, quantity: str = "alpha_max_rad"):
     ax.set_title(f"{p.name}: resonance atlas, {p.duration_s:g} s per cell at fixed altitude, {done}", fontsize=10)
     handles = proxies + ax.get_legend_handles_labels()[0]
     if handles:  # names in a legend below the map: no label over the cells
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, -0.09), borderaxespad=0.0, ncol=2,
-                  fontsize=8, frameon=False)
+        ax.legend(
+            handles=handles,
+            loc="upper left",
+            bbox_to_anchor=(0.0, -0.09),
+            borderaxespad=0.0,
+            ncol=2,
+            fontsize=8,
+            frameon=False,
+        )
     return fig
 
 
@@ -104,19 +124,31 @@ def scan_figure(result, quantity: str = "alpha_max_rad"):
     ax.plot(w, z, "-", color="0.4", lw=1.0)
     ax.plot(w[~res], z[~res], "o", ms=4, color="tab:blue", label="not resonant")
     ax.plot(w[res], z[res], "o", ms=5, color="tab:red", label=f"resonant (growth > {rad_to_deg(p.growth_rad):g}°)")
-    shown = [(lab, prec, x) for lab, prec, rate in result.excitable_curves
-             if np.isfinite(x := rad_to_deg(float(np.asarray(rate)[0]))) and w[0] <= x <= w[-1]]
+    shown = [
+        (lab, prec, x)
+        for lab, prec, rate in result.excitable_curves
+        if np.isfinite(x := rad_to_deg(float(np.asarray(rate)[0]))) and w[0] <= x <= w[-1]
+    ]
     for (lab, prec, x), style in zip(shown, distinct_styles(len(shown), ("--",), offset=4)):
         ax.axvline(x, color=style["color"], ls="--", lw=1.6, label=f"eq. (29): {lab} {prec}, {x:.3f} °/s")
     if p.spin_band_deg_s is not None:
         lo, hi = p.spin_band_deg_s
-        ax.axvspan(lo, hi, facecolor="none", edgecolor="tab:red", lw=1.6,
-                   label=f"requirements spin band {lo:g}–{hi:g} °/s (outline)")
+        ax.axvspan(
+            lo,
+            hi,
+            facecolor="none",
+            edgecolor="tab:red",
+            lw=1.6,
+            label=f"requirements spin band {lo:g}–{hi:g} °/s (outline)",
+        )
     name = "α max" if quantity == "alpha_max_rad" else "α growth"
     ax.set_xlabel("longitudinal spin ω_x [°/s]")
     ax.set_ylabel(f"{name} over {p.duration_s:g} s [deg]")
-    ax.set_title(f"{p.name}: resonance atlas at {p.altitudes_km[0]:g} km (fixed altitude), "
-                 f"{len(result.outcomes)}/{p.n_cells} cells" + (" (partial)" if result.partial else ""), fontsize=10)
+    ax.set_title(
+        f"{p.name}: resonance atlas at {p.altitudes_km[0]:g} km (fixed altitude), "
+        f"{len(result.outcomes)}/{p.n_cells} cells" + (" (partial)" if result.partial else ""),
+        fontsize=10,
+    )
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8, frameon=False)
     return fig

@@ -5,19 +5,24 @@ from __future__ import annotations
 import numpy as np
 
 from cubesat_res.analysis.critical import CriticalResult
-from cubesat_res.units import rad_to_deg
 from cubesat_res.models.resonance import PRECESSIONS
-from cubesat_res.outputs.charts.style import DASHED_STYLES, SOLID_STYLES, distinct_styles, end_labels, legend_outside
 from cubesat_res.outputs.charts.figures import pyplot
+from cubesat_res.outputs.charts.style import DASHED_STYLES, SOLID_STYLES, distinct_styles, end_labels, legend_outside
+from cubesat_res.units import rad_to_deg
 
 #: Room right of the curves for their end labels, as a fraction of the altitude span.
 LABEL_ROOM = 0.10
 
 
-def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | None = None,
-                    omega_x_track: tuple[np.ndarray, np.ndarray] | None = None, band=None,
-                    margin: float | None = None, violations: frozenset | set | None = None,
-                    line_level: str = "moderate"):
+def critical_figure(
+    result: CriticalResult,
+    spin_deg_s: tuple[float, float] | None = None,
+    omega_x_track: tuple[np.ndarray, np.ndarray] | None = None,
+    band=None,
+    margin: float | None = None,
+    violations: frozenset | set | None = None,
+    line_level: str = "moderate",
+):
     """A figure with one panel per precession type: critical rate [°/s] against altitude [km].
 
     Excitable ratios are drawn bold and solid, the others thin and dashed, no two curves of a panel in the same
@@ -61,10 +66,16 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
             if band is not None and c.excitable:
                 lo_e, hi_e = band.edges_rad_s(next(k for k, cc in enumerate(result.curves) if cc is c))
                 # a light fill and an outline in the curve's colour and style: overlapping bands stay apart
-                ax.fill_between(h_km, rad_to_deg(lo_e), rad_to_deg(hi_e), facecolor=line.get_color(), alpha=0.10,
-                                lw=0)
-                ax.fill_between(h_km, rad_to_deg(lo_e), rad_to_deg(hi_e), facecolor="none",
-                                edgecolor=line.get_color(), lw=0.7, ls=line.get_linestyle())
+                ax.fill_between(h_km, rad_to_deg(lo_e), rad_to_deg(hi_e), facecolor=line.get_color(), alpha=0.10, lw=0)
+                ax.fill_between(
+                    h_km,
+                    rad_to_deg(lo_e),
+                    rad_to_deg(hi_e),
+                    facecolor="none",
+                    edgecolor=line.get_color(),
+                    lw=0.7,
+                    ls=line.get_linestyle(),
+                )
                 top = max(top, float(np.nanmax(rad_to_deg(hi_e))))
                 bottom = min(bottom, float(np.nanmin(rad_to_deg(lo_e))))
             finite = np.flatnonzero(np.isfinite(y))
@@ -74,22 +85,44 @@ def critical_figure(result: CriticalResult, spin_deg_s: tuple[float, float] | No
         ends.append(panel_ends)
         if spin_deg_s is not None and margin:
             lo_m, hi_m = spin_deg_s[0] * (1.0 - margin), spin_deg_s[1] * (1.0 + margin)
-            for a, b, lab in ((max(lo_m, 1e-6), spin_deg_s[0], f"margin ±{100 * margin:g} %: {lo_m:.3g}–{hi_m:.3g} °/s"),
-                              (spin_deg_s[1], hi_m, None)):
-                ax.axhspan(a, b, facecolor="tab:orange", alpha=0.10, edgecolor="tab:orange", hatch="...", lw=0.0,
-                           label=lab)
+            for a, b, lab in (
+                (max(lo_m, 1e-6), spin_deg_s[0], f"margin ±{100 * margin:g} %: {lo_m:.3g}–{hi_m:.3g} °/s"),
+                (spin_deg_s[1], hi_m, None),
+            ):
+                ax.axhspan(
+                    a, b, facecolor="tab:orange", alpha=0.10, edgecolor="tab:orange", hatch="...", lw=0.0, label=lab
+                )
         if spin_deg_s is not None:
-            ax.axhspan(max(spin_deg_s[0], 1e-6), spin_deg_s[1], facecolor="none", edgecolor="tab:red", lw=1.6,
-                       label=f"spin band {spin_deg_s[0]:g}–{spin_deg_s[1]:g} °/s (outline)")
+            ax.axhspan(
+                max(spin_deg_s[0], 1e-6),
+                spin_deg_s[1],
+                facecolor="none",
+                edgecolor="tab:red",
+                lw=1.6,
+                label=f"spin band {spin_deg_s[0]:g}–{spin_deg_s[1]:g} °/s (outline)",
+            )
         if omega_x_track is not None:
-            ax.plot(omega_x_track[0] / 1000.0, rad_to_deg(omega_x_track[1]), ".", ms=1.5, color="k", zorder=6,
-                    label="ω_x relative to the trajectory frame (simulation)")
+            ax.plot(
+                omega_x_track[0] / 1000.0,
+                rad_to_deg(omega_x_track[1]),
+                ".",
+                ms=1.5,
+                color="k",
+                zorder=6,
+                label="ω_x relative to the trajectory frame (simulation)",
+            )
         ax.set_xlabel("altitude H [km]")
         ax.set_ylabel("critical longitudinal rate ω_x,kr [°/s] (log scale)")
-        note = (f"\nband: low–high solar activity (ECSS-E-ST-10-04C), outlined; line: {line_level} activity"
-                if band is not None else "")
-        key = ("wide: excitable and within the margin of the spin band; faded: clear" if violations
-               else "solid, bold: excitable ratios; dashed: not excited by this design")
+        note = (
+            f"\nband: low–high solar activity (ECSS-E-ST-10-04C), outlined; line: {line_level} activity"
+            if band is not None
+            else ""
+        )
+        key = (
+            "wide: excitable and within the margin of the spin band; faded: clear"
+            if violations
+            else "solid, bold: excitable ratios; dashed: not excited by this design"
+        )
         ax.set_title(f"{prec} precession — {result.satellite}\n({key}){note}", fontsize=10)
         if h_km.size == 1 or h_km[-1] <= h_km[0]:  # one altitude: a ±5 km window around it, no offset ticks
             ax.set_xlim(h_km[0] - 5.0, h_km[0] + 5.0)

@@ -24,13 +24,33 @@ class _Figures:
         FigureCanvasAgg(fig)
         return fig
 
-    def subplots(self, nrows: int = 1, ncols: int = 1, *, sharex: Any = False, sharey: Any = False,
-                 squeeze: bool = True, width_ratios: Any = None, height_ratios: Any = None, subplot_kw: Any = None,
-                 gridspec_kw: Any = None, **fig_kw: Any) -> tuple[Any, Any]:
+    def subplots(
+        self,
+        nrows: int = 1,
+        ncols: int = 1,
+        *,
+        sharex: Any = False,
+        sharey: Any = False,
+        squeeze: bool = True,
+        width_ratios: Any = None,
+        height_ratios: Any = None,
+        subplot_kw: Any = None,
+        gridspec_kw: Any = None,
+        **fig_kw: Any,
+    ) -> tuple[Any, Any]:
         """``(figure, axes)`` as ``pyplot.subplots`` gives them."""
         fig = self.figure(**fig_kw)
-        axes = fig.subplots(nrows, ncols, sharex=sharex, sharey=sharey, squeeze=squeeze, width_ratios=width_ratios,
-                            height_ratios=height_ratios, subplot_kw=subplot_kw, gridspec_kw=gridspec_kw)
+        axes = fig.subplots(
+            nrows,
+            ncols,
+            sharex=sharex,
+            sharey=sharey,
+            squeeze=squeeze,
+            width_ratios=width_ratios,
+            height_ratios=height_ratios,
+            subplot_kw=subplot_kw,
+            gridspec_kw=gridspec_kw,
+        )
         return fig, axes
 
     @staticmethod
@@ -80,8 +100,10 @@ def figure_format(path: str | Path) -> str:
     """
     suffix = Path(path).suffix.lower()
     if suffix not in FIGURE_FORMATS:
-        raise ValueError(f"{path}: a figure is written as {', '.join(FIGURE_FORMATS)} "
-                         f"(the name ends in {suffix or 'no extension'!r})")
+        raise ValueError(
+            f"{path}: a figure is written as {', '.join(FIGURE_FORMATS)} "
+            f"(the name ends in {suffix or 'no extension'!r})"
+        )
     return FIGURE_FORMATS[suffix]
 
 

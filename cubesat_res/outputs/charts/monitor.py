@@ -7,15 +7,20 @@ from typing import Any, Callable
 import numpy as np
 
 from cubesat_res.analysis.monitor import DAY_S, MonitorResult, predict_crossings
-from cubesat_res.units import rad_to_deg
 from cubesat_res.models import resonance
 from cubesat_res.models.satellite import SatelliteParams
-from cubesat_res.outputs.charts.style import distinct_styles, end_labels
 from cubesat_res.outputs.charts.figures import pyplot
+from cubesat_res.outputs.charts.style import distinct_styles, end_labels
+from cubesat_res.units import rad_to_deg
 
 
-def monitor_figure(r: MonitorResult, sat: SatelliteParams, density_function: Callable[[np.ndarray], np.ndarray],
-                   floor_m: float = 0.0, ceiling_m: float = np.inf):
+def monitor_figure(
+    r: MonitorResult,
+    sat: SatelliteParams,
+    density_function: Callable[[np.ndarray], np.ndarray],
+    floor_m: float = 0.0,
+    ceiling_m: float = np.inf,
+):
     """ω_x [°/s] against altitude [km] (time runs to the right: the axis is inverted for a decaying orbit).
 
     The measured track (dots), its straight-line continuation over the horizon (dashed), the margin
@@ -56,49 +61,112 @@ def monitor_figure(r: MonitorResult, sat: SatelliteParams, density_function: Cal
     ends = []
     for (y, names, watched), style in zip(drawn, distinct_styles(len(drawn), ("-",))):
         unwatched = [n for n in names if n.split()[1] not in r.watched]
-        note = "" if not unwatched else (" (not this precession type)" if len(unwatched) == len(names)
-                                         else f" ({', '.join(unwatched)}: not this precession type)")
-        (line,) = ax.plot(grid / 1e3, y, color=style["color"], lw=2.0 if watched else 1.2,
-                          ls="-" if watched else ":", label="λ/ω = " + " = ".join(names) + note)
+        note = (
+            ""
+            if not unwatched
+            else (
+                " (not this precession type)"
+                if len(unwatched) == len(names)
+                else f" ({', '.join(unwatched)}: not this precession type)"
+            )
+        )
+        (line,) = ax.plot(
+            grid / 1e3,
+            y,
+            color=style["color"],
+            lw=2.0 if watched else 1.2,
+            ls="-" if watched else ":",
+            label="λ/ω = " + " = ".join(names) + note,
+        )
         vis = np.flatnonzero(np.isfinite(y) & (y >= rad_to_deg(y_lo)) & (y <= rad_to_deg(y_hi)))
         j = vis[0]  # the lowest altitude in view: the right edge, where time runs to
         ends.append((" = ".join(names), line.get_color(), grid[j] / 1e3, float(y[j]), True))
     h_km, w_deg = r.track_altitude_m / 1e3, rad_to_deg(r.track_omega_x_rad_s)
     ax.plot(h_km, w_deg, ".", ms=4, color="k", zorder=5, label="telemetry |ω_x|")
-    ax.plot(h_p / 1e3, rad_to_deg(w_p), "--", color="k", lw=1.2, zorder=5,
-            label=f"trend continued ({r.prediction_end_s / DAY_S:.3g} days)")
+    ax.plot(
+        h_p / 1e3,
+        rad_to_deg(w_p),
+        "--",
+        color="k",
+        lw=1.2,
+        zorder=5,
+        label=f"trend continued ({r.prediction_end_s / DAY_S:.3g} days)",
+    )
     band_h = np.concatenate([[r.altitude_m / 1e3], h_p / 1e3])
     band_w = rad_to_deg(np.concatenate([[r.omega_x_rad_s], w_p]))
-    ax.fill_between(band_h, band_w * (1 - r.margin), band_w * (1 + r.margin), color="tab:orange", alpha=0.15,
-                    label=f"margin ±{100 * r.margin:g} %")
+    ax.fill_between(
+        band_h,
+        band_w * (1 - r.margin),
+        band_w * (1 + r.margin),
+        color="tab:orange",
+        alpha=0.15,
+        label=f"margin ±{100 * r.margin:g} %",
+    )
     notes = []
     for k, c in enumerate(r.crossings, start=1):
         x_km, y_deg = c.altitude_m / 1e3, rad_to_deg(c.omega_x_rad_s)
         ax.plot(x_km, y_deg, "X", ms=10, color="tab:red", zorder=6)
-        ax.annotate(str(k), (x_km, y_deg), xytext=(0, -14), textcoords="offset points", ha="center", fontsize=9,
-                    color="tab:red", fontweight="bold")
-        notes.append(f"{k}: meets {c.ratio_label} {c.precession} in {c.t_from_last_s / DAY_S:.1f} days, "
-                     f"at {c.altitude_m / 1e3:.1f} km")
+        ax.annotate(
+            str(k),
+            (x_km, y_deg),
+            xytext=(0, -14),
+            textcoords="offset points",
+            ha="center",
+            fontsize=9,
+            color="tab:red",
+            fontweight="bold",
+        )
+        notes.append(
+            f"{k}: meets {c.ratio_label} {c.precession} in {c.t_from_last_s / DAY_S:.1f} days, "
+            f"at {c.altitude_m / 1e3:.1f} km"
+        )
     if r.within_margin:
-        notes.append("inside the margin now: " + ", ".join(f"{d.ratio_label} {d.precession} ({100 * d.distance:.1f} %)"
-                                                          for d in r.within_margin))
-    ax.plot(r.altitude_m / 1e3, rad_to_deg(r.omega_x_rad_s), "o", mfc="none", mec="tab:red", ms=9, zorder=6,
-            label="latest sample")
+        notes.append(
+            "inside the margin now: "
+            + ", ".join(f"{d.ratio_label} {d.precession} ({100 * d.distance:.1f} %)" for d in r.within_margin)
+        )
+    ax.plot(
+        r.altitude_m / 1e3,
+        rad_to_deg(r.omega_x_rad_s),
+        "o",
+        mfc="none",
+        mec="tab:red",
+        ms=9,
+        zorder=6,
+        label="latest sample",
+    )
     ax.set_xlim((hi + pad) / 1e3, (lo - pad) / 1e3)
     ax.set_ylim(rad_to_deg(y_lo), rad_to_deg(y_hi))
     ax.set_xlabel("altitude H [km] (decreasing: time runs to the right)")
     ax.set_ylabel("longitudinal rate ω_x [°/s]")
     status = "WARNING" if r.warning else "clear"
-    ax.set_title(f"{r.satellite} — telemetry against the excitable critical curves (Barinova et al. 2021, eq. (29)): "
-                 f"{status}", fontsize=10)
+    ax.set_title(
+        f"{r.satellite} — telemetry against the excitable critical curves (Barinova et al. 2021, eq. (29)): {status}",
+        fontsize=10,
+    )
     ax.grid(True, alpha=0.3)
     # off the data: the legend below the axes, the crossings as a numbered list beside it, curve names right
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.09), borderaxespad=0.0, ncol=2, fontsize=8, frameon=False)
-    ax.text(1.0, -0.09, "\n".join(notes) if notes else "no crossing within the horizon", transform=ax.transAxes,
-            ha="right", va="top", fontsize=9, color="tab:red" if notes else "0.3")
+    ax.text(
+        1.0,
+        -0.09,
+        "\n".join(notes) if notes else "no crossing within the horizon",
+        transform=ax.transAxes,
+        ha="right",
+        va="top",
+        fontsize=9,
+        color="tab:red" if notes else "0.3",
+    )
     if ends:  # room for the curve names: the layout reserves the widest, drawn invisibly
-        ax.text(1.01, 1.0, max((e[0] for e in ends), key=len), transform=ax.transAxes, fontsize=8,
-                fontweight="bold", alpha=0.0)
+        ax.text(
+            1.01,
+            1.0,
+            max((e[0] for e in ends), key=len),
+            transform=ax.transAxes,
+            fontsize=8,
+            fontweight="bold",
+            alpha=0.0,
+        )
     fig.get_layout_engine().execute(fig)
     fig.set_layout_engine("none")
     end_labels(ax, ends, x_frac=1.01, fontsize=8)

@@ -54,8 +54,9 @@ def alpha_max_figure(outcomes, summary):
     lim = summary.alpha_limit_rad * _DEG
     ax.axvline(lim, color="tab:red", ls="--", lw=1.5, label=f"limit {lim:g}°")
     handles = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0.0, fontsize=8,
-              frameon=False)
+    ax.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0.0, fontsize=8, frameon=False
+    )
     ax.set_title(f"{summary.name}: α max of {a.size} valid samples")
     return fig
 
@@ -86,16 +87,29 @@ def omega_x_figure(outcomes, summary, omega_x_deg_s, critical):
     for (r, names), style in zip(sorted(lines.items()), distinct_styles(len(lines), ("-",), offset=4)):
         reverse = any(p == "reverse" for _, p in names)
         kind = ("reverse" if all(p == "reverse" for _, p in names) else "direct and reverse") if reverse else "direct"
-        ax.axvline(r, color=style["color"], ls="--" if reverse else ":", lw=1.4,
-                   label=f"ω_x,kr {', '.join(f'{lab} {p}' for lab, p in names)}: {r:.3f} °/s "
-                         f"({'dashed' if reverse else 'dotted'}: {kind})")
-    ax.axhline(summary.alpha_limit_rad * _DEG, color="tab:red", lw=0.8, ls="-.",
-               label=f"α limit {summary.alpha_limit_rad * _DEG:g}°")
+        ax.axvline(
+            r,
+            color=style["color"],
+            ls="--" if reverse else ":",
+            lw=1.4,
+            label=f"ω_x,kr {', '.join(f'{lab} {p}' for lab, p in names)}: {r:.3f} °/s "
+            f"({'dashed' if reverse else 'dotted'}: {kind})",
+        )
+    ax.axhline(
+        summary.alpha_limit_rad * _DEG,
+        color="tab:red",
+        lw=0.8,
+        ls="-.",
+        label=f"α limit {summary.alpha_limit_rad * _DEG:g}°",
+    )
     ax.set_xlim(lo - pad, hi + pad)
     ax.set_xlabel("initial ω_x [°/s]")
     ax.set_ylabel("α max [deg]")
-    ax.set_title(f"α max against the initial spin; vertical lines: eq. (29) critical rates of the excitable "
-                 f"ratios at {summary.start_altitude_m / 1e3:g} km", fontsize=9)
+    ax.set_title(
+        f"α max against the initial spin; vertical lines: eq. (29) critical rates of the excitable "
+        f"ratios at {summary.start_altitude_m / 1e3:g} km",
+        fontsize=9,
+    )
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=7, frameon=False)
     return fig
 
@@ -112,10 +126,12 @@ def convergence_figure(outcomes, summary):
     ax.set_xscale("log")
     ax.set_xlabel("valid samples [-]")
     ax.set_ylabel("P(violation) [-]")
-    ax.set_ylim(0.0, min(1.0, max(0.05, float(hi[min(len(hi) - 1, 9):].max()) * 1.1 if hi.size else 1.0)))
+    ax.set_ylim(0.0, min(1.0, max(0.05, float(hi[min(len(hi) - 1, 9) :].max()) * 1.1 if hi.size else 1.0)))
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8, frameon=False)
-    ax.set_title(f"{summary.name}: P(violation) = {format_probability(summary.p_violation, 4)} "
-                 f"[{summary.p_violation_ci95[0]:.4f}, {summary.p_violation_ci95[1]:.4f}]")
+    ax.set_title(
+        f"{summary.name}: P(violation) = {format_probability(summary.p_violation, 4)} "
+        f"[{summary.p_violation_ci95[0]:.4f}, {summary.p_violation_ci95[1]:.4f}]"
+    )
     return fig
 
 
@@ -135,8 +151,9 @@ def sensitivity_figure(summary):
     """Horizontal bars of Spearman ρ(field, α_max), largest |ρ| on top, each with its p-value; bars not
     significant at 5 % drawn hollow, the 5 % threshold of |ρ| marked."""
     n = summary.valid
-    rows = sorted(summary.sensitivity, key=lambda s: -abs(s.spearman_alpha_max)
-                  if math.isfinite(s.spearman_alpha_max) else 0.0)
+    rows = sorted(
+        summary.sensitivity, key=lambda s: -abs(s.spearman_alpha_max) if math.isfinite(s.spearman_alpha_max) else 0.0
+    )
     fig = _figure((9.0, 1.6 + 0.45 * max(1, len(rows))))
     fig.subplots_adjust(left=0.32, right=0.8, bottom=0.25 if len(rows) > 2 else 0.35, top=0.85)
     ax = fig.add_subplot(1, 1, 1)
@@ -146,14 +163,32 @@ def sensitivity_figure(summary):
     colours = ["tab:red" if r > 0 else "tab:blue" for r in rho]
     significant = np.array([math.isfinite(p) and p < 0.05 for p in pv], dtype=bool)
     if significant.any():
-        ax.barh(y[significant], rho[significant], color=[c for c, s in zip(colours, significant) if s],
-                label="significant (p < 0.05)")
+        ax.barh(
+            y[significant],
+            rho[significant],
+            color=[c for c, s in zip(colours, significant) if s],
+            label="significant (p < 0.05)",
+        )
     if not significant.all():
-        ax.barh(y[~significant], rho[~significant], color="none", hatch="///", label="not significant (p ≥ 0.05)",
-                edgecolor=[c for c, s in zip(colours, significant) if not s])
+        ax.barh(
+            y[~significant],
+            rho[~significant],
+            color="none",
+            hatch="///",
+            label="not significant (p ≥ 0.05)",
+            edgecolor=[c for c, s in zip(colours, significant) if not s],
+        )
     for yi, r, p in zip(y, rho, pv):
-        ax.annotate(f"ρ = {r:+.2f}, p = {format_probability(p, 2)}", (1.0, yi), xycoords=("axes fraction", "data"),
-                    xytext=(6, 0), textcoords="offset points", va="center", fontsize=8, annotation_clip=False)
+        ax.annotate(
+            f"ρ = {r:+.2f}, p = {format_probability(p, 2)}",
+            (1.0, yi),
+            xycoords=("axes fraction", "data"),
+            xytext=(6, 0),
+            textcoords="offset points",
+            va="center",
+            fontsize=8,
+            annotation_clip=False,
+        )
     ax.set_yticks(y, [s.path for s in rows], fontsize=8)
     ax.invert_yaxis()
     ax.axvline(0.0, color="black", lw=0.8)
@@ -167,8 +202,9 @@ def sensitivity_figure(summary):
     ax.set_xlim(-1.0, 1.0)
     ax.set_xlabel(f"Spearman rank correlation with α max [-] ({n} valid samples)")
     ax.set_title("sensitivity of α max to each dispersed field, strongest first", fontsize=10)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22 if len(rows) > 2 else -0.4), ncol=3, fontsize=7,
-              frameon=False)
+    ax.legend(
+        loc="upper center", bbox_to_anchor=(0.5, -0.22 if len(rows) > 2 else -0.4), ncol=3, fontsize=7, frameon=False
+    )
     return fig
 
 
@@ -177,7 +213,9 @@ def write_montecarlo_plots(outcomes, summary, folder: Path, name: str, omega_x_d
     folder = Path(folder)
     if not any(o.valid for o in outcomes):
         return []
-    return [_save(alpha_max_figure(outcomes, summary), folder / f"{name}-alpha-max.png"),
-            _save(omega_x_figure(outcomes, summary, omega_x_deg_s, critical), folder / f"{name}-omega-x.png"),
-            _save(convergence_figure(outcomes, summary), folder / f"{name}-convergence.png"),
-            _save(sensitivity_figure(summary), folder / f"{name}-sensitivity.png")]
+    return [
+        _save(alpha_max_figure(outcomes, summary), folder / f"{name}-alpha-max.png"),
+        _save(omega_x_figure(outcomes, summary, omega_x_deg_s, critical), folder / f"{name}-omega-x.png"),
+        _save(convergence_figure(outcomes, summary), folder / f"{name}-convergence.png"),
+        _save(sensitivity_figure(summary), folder / f"{name}-sensitivity.png"),
+    ]

@@ -13,7 +13,6 @@ from cubesat_res.units import rad_to_deg
 __all__ = ["planar_portrait_figure", "passive_figure", "relay_figure", "bdot_figure"]
 
 
-
 def planar_portrait_figure(result):
     """Phase portrait α' [°/s] against α [°] of the undamped planar model (:class:`PlanarResult`)."""
     plt = _plt()
@@ -22,16 +21,29 @@ def planar_portrait_figure(result):
     fig, ax = plt.subplots(figsize=(10, 6.5), constrained_layout=True)
     a_deg, r_deg = rad_to_deg(p.alpha_rad), rad_to_deg(p.rate_rad_s)
     if p.family_levels:
-        ax.contour(a_deg, r_deg, p.energy, levels=sorted(set(p.family_levels)), colors="tab:blue", linewidths=0.8,
-                   alpha=0.7)
+        ax.contour(
+            a_deg, r_deg, p.energy, levels=sorted(set(p.family_levels)), colors="tab:blue", linewidths=0.8, alpha=0.7
+        )
     if p.separatrix_levels:
         ax.contour(a_deg, r_deg, p.energy, levels=list(p.separatrix_levels), colors="tab:red", linewidths=1.6)
     ax.plot([], [], color="tab:blue", lw=0.8, label="trajectories")
     ax.plot([], [], color="tab:red", lw=1.6, label="separatrices")
-    ax.plot(rad_to_deg(p.initial_track_alpha_rad), rad_to_deg(p.initial_track_rate_rad_s), color="k", lw=1.8,
-            label="from the initial point")
-    ax.plot([rad_to_deg(p.initial_alpha_rad)], [rad_to_deg(p.initial_rate_rad_s)], "o", color="tab:orange", ms=8,
-            label="initial point", zorder=5)
+    ax.plot(
+        rad_to_deg(p.initial_track_alpha_rad),
+        rad_to_deg(p.initial_track_rate_rad_s),
+        color="k",
+        lw=1.8,
+        label="from the initial point",
+    )
+    ax.plot(
+        [rad_to_deg(p.initial_alpha_rad)],
+        [rad_to_deg(p.initial_rate_rad_s)],
+        "o",
+        color="tab:orange",
+        ms=8,
+        label="initial point",
+        zorder=5,
+    )
     for e in result.equilibria:
         a = (e.alpha_rad + math.pi) % (2 * math.pi) - math.pi
         for x in {rad_to_deg(a), rad_to_deg(a + 2 * math.pi) if a < -math.pi + 1e-9 else rad_to_deg(a)}:
@@ -39,8 +51,10 @@ def planar_portrait_figure(result):
     ax.plot([], [], "o", color="tab:green", label="stable equilibrium")
     ax.plot([], [], "x", color="tab:red", mew=2, label="unstable equilibrium")
     ab = result.balancing_angle_rad
-    title = (f"{result.scenario_name}: H = {c.altitude_m / 1e3:g} km, k_a = {c.k_a_per_s2:.3g} 1/s², "
-             f"|k_g| = {c.k_g_per_s2:.3g} 1/s²" + (f", α_b = {rad_to_deg(ab):.2f}°" if ab is not None else ""))
+    title = (
+        f"{result.scenario_name}: H = {c.altitude_m / 1e3:g} km, k_a = {c.k_a_per_s2:.3g} 1/s², "
+        f"|k_g| = {c.k_g_per_s2:.3g} 1/s²" + (f", α_b = {rad_to_deg(ab):.2f}°" if ab is not None else "")
+    )
     ax.set_title(title, fontsize=10)
     ax.set_xlabel("angle of attack α [°]")
     ax.set_ylabel("rate α' [°/s]")
@@ -85,8 +99,10 @@ def passive_figure(result):
     ax.set_ylabel("α' [°/s]")
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
-    fig.suptitle(f"{result.scenario_name}: passive damping k_d = {result.damping_per_s:.4g} 1/s over "
-                 f"{result.duration_s:.0f} s", fontsize=11)
+    fig.suptitle(
+        f"{result.scenario_name}: passive damping k_d = {result.damping_per_s:.4g} 1/s over {result.duration_s:.0f} s",
+        fontsize=11,
+    )
     return fig
 
 
@@ -104,19 +120,51 @@ def relay_figure(result):
     span = max(a_hi - a_lo, 4 * tol)
     xs = np.linspace(a_lo - 0.1 * span, a_hi + 0.1 * span, 50)
     if kr > 0:
-        ax.plot(rad_to_deg(xs), rad_to_deg(-(ka / kr) * (xs - ak) + rk), color="tab:red", ls="--", label="switching line s = 0")
+        ax.plot(
+            rad_to_deg(xs),
+            rad_to_deg(-(ka / kr) * (xs - ak) + rk),
+            color="tab:red",
+            ls="--",
+            label="switching line s = 0",
+        )
     if run.switch_times_s.size:
-        ax.plot(rad_to_deg(run.switch_alpha_rad), rad_to_deg(run.switch_rate_rad_s), "x", color="tab:red", mew=2,
-                label=f"switches ({run.switch_times_s.size})")
+        ax.plot(
+            rad_to_deg(run.switch_alpha_rad),
+            rad_to_deg(run.switch_rate_rad_s),
+            "x",
+            color="tab:red",
+            mew=2,
+            label=f"switches ({run.switch_times_s.size})",
+        )
     cf = result.closed_form
     if cf is not None and cf.switch_times_s.size:
-        ax.plot(rad_to_deg(cf.switch_alpha_rad), rad_to_deg(cf.switch_rate_rad_s), "+", color="k", ms=10,
-                label="closed-form switches (T 3.9, linearised)")
+        ax.plot(
+            rad_to_deg(cf.switch_alpha_rad),
+            rad_to_deg(cf.switch_rate_rad_s),
+            "+",
+            color="k",
+            ms=10,
+            label="closed-form switches (T 3.9, linearised)",
+        )
     if run.sliding.any():
-        ax.plot(rad_to_deg(run.alpha_rad[run.sliding]), rad_to_deg(run.rate_rad_s[run.sliding]), ".", color="tab:purple", ms=2,
-                label="sliding mode")
-    ax.add_patch(plt.Rectangle((rad_to_deg(ak - tol), rad_to_deg(rk - tolr)), 2 * rad_to_deg(tol), 2 * rad_to_deg(tolr),
-                               color="tab:green", alpha=0.3, label="target box"))
+        ax.plot(
+            rad_to_deg(run.alpha_rad[run.sliding]),
+            rad_to_deg(run.rate_rad_s[run.sliding]),
+            ".",
+            color="tab:purple",
+            ms=2,
+            label="sliding mode",
+        )
+    ax.add_patch(
+        plt.Rectangle(
+            (rad_to_deg(ak - tol), rad_to_deg(rk - tolr)),
+            2 * rad_to_deg(tol),
+            2 * rad_to_deg(tolr),
+            color="tab:green",
+            alpha=0.3,
+            label="target box",
+        )
+    )
     r_lo, r_hi = float(np.min(run.rate_rad_s)), float(np.max(run.rate_rad_s))
     pad = 0.1 * max(r_hi - r_lo, 4 * tolr)
     ax.set_ylim(rad_to_deg(r_lo - pad), rad_to_deg(r_hi + pad))
@@ -124,11 +172,13 @@ def relay_figure(result):
     ax.set_ylabel("α' [°/s]")
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
-    ax.set_title(f"{result.scenario_name}: relay, M = {result.max_torque_Nm:.3g} N m, k_α = {ka:g}, k_α' = {kr:g}",
-                 fontsize=10)
+    ax.set_title(
+        f"{result.scenario_name}: relay, M = {result.max_torque_Nm:.3g} N m, k_α = {ka:g}, k_α' = {kr:g}", fontsize=10
+    )
     t = run.t_s
-    for i, (y, lab) in enumerate([(rad_to_deg(run.alpha_rad), "α [°]"), (rad_to_deg(run.rate_rad_s), "α' [°/s]"),
-                                  (run.torque_Nm, "u [N m]")]):
+    for i, (y, lab) in enumerate(
+        [(rad_to_deg(run.alpha_rad), "α [°]"), (rad_to_deg(run.rate_rad_s), "α' [°/s]"), (run.torque_Nm, "u [N m]")]
+    ):
         a = fig.add_subplot(gs[i, 1])
         a.plot(t, y, lw=0.9)
         if run.time_to_target_s is not None:
@@ -186,13 +236,20 @@ def bdot_figure(result):
         if result.textbook_example:  # the textbook's scenario only (gain, initial rate, target of T §3.1)
             from cubesat_res.analysis.detumble import TEXTBOOK_TIME_TO_TARGET_S
 
-            ax.axhline(TEXTBOOK_TIME_TO_TARGET_S, color="tab:gray", ls=":",
-                       label=f"textbook {TEXTBOOK_TIME_TO_TARGET_S:.0f} s (10 → 0.005 °/s)")
+            ax.axhline(
+                TEXTBOOK_TIME_TO_TARGET_S,
+                color="tab:gray",
+                ls=":",
+                label=f"textbook {TEXTBOOK_TIME_TO_TARGET_S:.0f} s (10 → 0.005 °/s)",
+            )
         ax.legend(fontsize=8)
     ax.set_xlabel("inclination [°]")
     ax.set_ylabel("time [s]")
     ax.grid(True, alpha=0.3)
-    fig.suptitle(f"{result.scenario_name}: B-dot, k = {result.gain:.4g} A m² s/T, i = "
-                 f"{rad_to_deg(result.inclination_rad):g}°, field "
-                 f"{'IGRF-14' if result.field_model == 'igrf' else 'dipole'}", fontsize=11)
+    fig.suptitle(
+        f"{result.scenario_name}: B-dot, k = {result.gain:.4g} A m² s/T, i = "
+        f"{rad_to_deg(result.inclination_rad):g}°, field "
+        f"{'IGRF-14' if result.field_model == 'igrf' else 'dipole'}",
+        fontsize=11,
+    )
     return fig

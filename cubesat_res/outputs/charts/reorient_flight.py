@@ -8,7 +8,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from cubesat_res.outputs.charts.figures import pyplot as _pyplot, save_figure
+from cubesat_res.outputs.charts.figures import pyplot as _pyplot
+from cubesat_res.outputs.charts.figures import save_figure
 
 _DEG = 180.0 / math.pi
 
@@ -17,16 +18,25 @@ def spatial_alpha_figure(result):
     """α planned vs flown [deg] against t [s], one panel per method; out-of-plane tilt below."""
     plt = _pyplot()
     n = len(result.flights)
-    fig, axes = plt.subplots(2, n, figsize=(max(7.5, 4.6 * n), 6.5), constrained_layout=True, squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 1]})
+    fig, axes = plt.subplots(
+        2,
+        n,
+        figsize=(max(7.5, 4.6 * n), 6.5),
+        constrained_layout=True,
+        squeeze=False,
+        gridspec_kw={"height_ratios": [3, 1]},
+    )
     for j, (key, f) in enumerate(result.flights.items()):
         ax, ax2 = axes[0, j], axes[1, j]
         ax.plot(f.planned_t_s, f.planned_alpha_rad * _DEG, color="tab:blue", lw=2.2, label="planned (planar)")
         ax.plot(f.t_s, f.pitch_rad * _DEG, color="tab:red", lw=1.2, ls="--", label="flown (spatial) θ")
         ax.axhline(result.problem.alpha_target_rad * _DEG, color="0.5", lw=0.8, ls=":")
         tag = "reached" if f.reached else "MISSED"
-        ax.set_title(f"{key}, ω_x = {f.spin_rad_s * _DEG:g} °/s: {tag}\n"
-                     f"Δα = {f.final_alpha_error_rad * _DEG:+.3g}°, tilt {f.final_tilt_rad * _DEG:+.3g}°", fontsize=9)
+        ax.set_title(
+            f"{key}, ω_x = {f.spin_rad_s * _DEG:g} °/s: {tag}\n"
+            f"Δα = {f.final_alpha_error_rad * _DEG:+.3g}°, tilt {f.final_tilt_rad * _DEG:+.3g}°",
+            fontsize=9,
+        )
         ax.set_xlabel("t [s]")
         ax.set_ylabel("α [deg] (pitch in the orbit plane)")
         ax.grid(alpha=0.3)

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cubesat_res.outputs.charts.figures import pyplot as _pyplot, save_figure
+from cubesat_res.outputs.charts.figures import pyplot as _pyplot
+from cubesat_res.outputs.charts.figures import save_figure
 from cubesat_res.units import rad_to_deg
 
 _STYLES = {
@@ -36,15 +37,16 @@ def phase_portrait_figure(result):
     fig, ax = plt.subplots(figsize=(9, 6.5), constrained_layout=True)
     for key, r in result.methods.items():
         tr = r.trajectory
-        ax.plot(rad_to_deg(tr.alpha_rad), rad_to_deg(tr.rate_rad_s), label=_label(key, r),
-                **_STYLES.get(key, {}))
+        ax.plot(rad_to_deg(tr.alpha_rad), rad_to_deg(tr.rate_rad_s), label=_label(key, r), **_STYLES.get(key, {}))
     ax.plot([rad_to_deg(p.alpha0_rad)], [rad_to_deg(p.rate0_rad_s)], "ko", ms=6, label="start")
     ax.plot([rad_to_deg(p.alpha_target_rad)], [rad_to_deg(p.rate_target_rad_s)], "k*", ms=11, label="target")
     ax.set_xlabel("angle of attack α [deg]")
     ax.set_ylabel("rate α' [deg/s]")
-    ax.set_title(f"Reorientation phase portraits — {p.name}\n"
-                 f"u_max = {p.max_torque_Nm:.3g} N m, k_a = {p.k_a_per_s2:.3g} s⁻², |k_g| = {p.k_g_per_s2:.3g} s⁻²",
-                 fontsize=10)
+    ax.set_title(
+        f"Reorientation phase portraits — {p.name}\n"
+        f"u_max = {p.max_torque_Nm:.3g} N m, k_a = {p.k_a_per_s2:.3g} s⁻², |k_g| = {p.k_g_per_s2:.3g} s⁻²",
+        fontsize=10,
+    )
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     return fig
@@ -62,8 +64,10 @@ def torque_figure(result):
         ax.axhline(sgn * p.max_torque_Nm, color="k", lw=0.8, ls="--", label="±u_max" if sgn > 0 else None)
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("control torque u [N m]")
-    ax.set_title(f"Control torque — {p.name} (time-optimal: relay ±u_max; "
-                 "where it chatters along the curve, the mean torque)", fontsize=10)
+    ax.set_title(
+        f"Control torque — {p.name} (time-optimal: relay ±u_max; where it chatters along the curve, the mean torque)",
+        fontsize=10,
+    )
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     return fig
@@ -72,5 +76,7 @@ def torque_figure(result):
 def write_reorient_plots(result, out_dir, stem: str) -> list[Path]:
     """Write ``<stem>-phase.png`` and ``<stem>-torque.png`` to ``out_dir``; returns the paths."""
     out_dir = Path(out_dir)
-    return [save_figure(phase_portrait_figure(result), out_dir / f"{stem}-phase.png"),
-            save_figure(torque_figure(result), out_dir / f"{stem}-torque.png")]
+    return [
+        save_figure(phase_portrait_figure(result), out_dir / f"{stem}-phase.png"),
+        save_figure(torque_figure(result), out_dir / f"{stem}-torque.png"),
+    ]

@@ -25,9 +25,17 @@ from pathlib import Path
 
 import numpy as np
 
-from cubesat_res.outputs.charts.style import distinct_styles, end_labels, label_gap, legend_outside, spread, time_unit
-from cubesat_res.outputs.charts.style import DASHED_STYLES, SOLID_STYLES
 from cubesat_res.outputs.charts.figures import pyplot, save_figure
+from cubesat_res.outputs.charts.style import (
+    DASHED_STYLES,
+    SOLID_STYLES,
+    distinct_styles,
+    end_labels,
+    label_gap,
+    legend_outside,
+    spread,
+    time_unit,
+)
 
 __all__ = ["CHARTS", "spread", "write_chart"]
 
@@ -44,8 +52,14 @@ def _fig(size=(9.0, 4.8), right: float = 0.88, left: float = 0.1, top: float = 0
 
 def _shade_events(ax, result, scale: float = 1.0) -> None:
     for i, e in enumerate(result.detection.events):
-        ax.axvspan(e.t_s / scale, e.t_end_s / scale, color="orange", alpha=0.25, lw=0,
-                   label="detected resonance" if i == 0 else None)
+        ax.axvspan(
+            e.t_s / scale,
+            e.t_end_s / scale,
+            color="orange",
+            alpha=0.25,
+            lw=0,
+            label="detected resonance" if i == 0 else None,
+        )
 
 
 def _time_axis(result) -> tuple[str, float]:
@@ -67,13 +81,19 @@ def plot_alpha(result):
     ax.set_ylabel("angle of attack α [deg]", color="tab:blue")
     ax2 = ax.twinx()
     # bin means, closed by the last sample (a descent's final bin spans many km)
-    ax2.plot(np.r_[h.key, result.t_end_s] / scale, np.r_[h.mean, result.stats.end_altitude_m / 1e3], lw=1.2,
-             color="tab:red", label="altitude H (right axis)")
+    ax2.plot(
+        np.r_[h.key, result.t_end_s] / scale,
+        np.r_[h.mean, result.stats.end_altitude_m / 1e3],
+        lw=1.2,
+        color="tab:red",
+        label="altitude H (right axis)",
+    )
     ax2.set_ylabel("altitude H [km]", color="tab:red")
     ax.set_title(f"{result.name}: angle of attack and altitude")
     handles = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0.0, fontsize=8,
-              frameon=False)
+    ax.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0.0, fontsize=8, frameon=False
+    )
     return fig
 
 
@@ -90,8 +110,9 @@ def plot_phi(result):
     ax = fig.subplots()
     if p.key.size > 1:
         rate = np.diff(p.mean) / np.diff(p.key)
-        ax.plot(0.5 * (p.key[1:] + p.key[:-1]) / scale, rate, ".", ms=3, color="tab:blue",
-                label="dφ/dt between time bins")
+        ax.plot(
+            0.5 * (p.key[1:] + p.key[:-1]) / scale, rate, ".", ms=3, color="tab:blue", label="dφ/dt between time bins"
+        )
     ax.plot(wx.key / scale, wx.mean, lw=0.9, color="0.3", label="ω_x (bin mean)")
     _shade_events(ax, result, scale)
     ax.set_xlabel(f"time t [{unit}]")
@@ -120,10 +141,20 @@ def plot_hodograph(result):
             continue
         a, b, axis = hod[key]
         front = axis[:, 0] >= 0
-        ax.plot(np.where(front, axis[:, 1], np.nan), np.where(front, axis[:, 2], np.nan), lw=0.6,
-                color="tab:blue", label="front hemisphere (α < 90°)")
-        ax.plot(np.where(~front, axis[:, 1], np.nan), np.where(~front, axis[:, 2], np.nan), lw=0.6,
-                color="tab:red", label="rear hemisphere (α > 90°)")
+        ax.plot(
+            np.where(front, axis[:, 1], np.nan),
+            np.where(front, axis[:, 2], np.nan),
+            lw=0.6,
+            color="tab:blue",
+            label="front hemisphere (α < 90°)",
+        )
+        ax.plot(
+            np.where(~front, axis[:, 1], np.nan),
+            np.where(~front, axis[:, 2], np.nan),
+            lw=0.6,
+            color="tab:red",
+            label="rear hemisphere (α > 90°)",
+        )
         ax.set_title(f"{key}: {a:.0f}–{b:.0f} s")
     if hod:
         axes[0].legend(loc="lower left", fontsize=7)
@@ -166,9 +197,16 @@ def plot_ratio(result):
     for v, y in zip(values, spread(frac, label_gap(ax, 7), 0.0, 1.0)):
         label, precs = lines[v]
         tag = "d+r" if len(precs) == 2 else precs[0][0]
-        ax.annotate(f"{label} ({tag})", xy=(1.0, (v - lo) / (hi - lo)), xytext=(1.01, y), xycoords="axes fraction",
-                    textcoords="axes fraction", fontsize=7, va="center",
-                    arrowprops=dict(arrowstyle="-", lw=0.4, color="0.5"))
+        ax.annotate(
+            f"{label} ({tag})",
+            xy=(1.0, (v - lo) / (hi - lo)),
+            xytext=(1.01, y),
+            xycoords="axes fraction",
+            textcoords="axes fraction",
+            fontsize=7,
+            va="center",
+            arrowprops=dict(arrowstyle="-", lw=0.4, color="0.5"),
+        )
     ax.set_xlabel(f"time t [{unit}]")
     ax.set_ylabel("λ/ω [-]")
     ax.set_title(f"{result.name}: measured λ/ω (ratios: d direct, r reverse, d+r both)", fontsize=10)
@@ -219,14 +257,23 @@ def plot_omega_x(result):
         vals = [c.rate_rad_s * _DEG for c in curves]
         top = max([y_hi] + [float(np.nanmax(v)) for v in vals]) * 1.3
         here = in_force == prec
-        for mask, shade, label in ((~here, "0.82", "ω_x, the other precession type in force"),
-                                   (here, "0.25", f"ω_x, {prec} precession in force")):
+        for mask, shade, label in (
+            (~here, "0.82", "ω_x, the other precession type in force"),
+            (here, "0.25", f"ω_x, {prec} precession in force"),
+        ):
             if mask.any():
                 band_lo, band_hi = np.where(mask, wx.min, np.nan), np.where(mask, wx.max, np.nan)
-                ax.fill_between(hx.mean, band_lo, band_hi, color=shade, alpha=0.8, lw=0, zorder=4,
-                                label=f"{label} (min–max band)")
-                ax.plot(hx.mean, np.where(mask, wx.mean, np.nan), color="k" if shade == "0.25" else "0.6", lw=1.2,
-                        zorder=5, label=f"{label} (mean)")
+                ax.fill_between(
+                    hx.mean, band_lo, band_hi, color=shade, alpha=0.8, lw=0, zorder=4, label=f"{label} (min–max band)"
+                )
+                ax.plot(
+                    hx.mean,
+                    np.where(mask, wx.mean, np.nan),
+                    color="k" if shade == "0.25" else "0.6",
+                    lw=1.2,
+                    zorder=5,
+                    label=f"{label} (mean)",
+                )
         n_exc = sum(c.excitable for c in curves)
         solid = iter(distinct_styles(n_exc, SOLID_STYLES))
         dashed = iter(distinct_styles(len(curves) - n_exc, DASHED_STYLES, offset=n_exc))
@@ -237,8 +284,13 @@ def plot_omega_x(result):
             j = np.flatnonzero(np.isfinite(y))
             if j.size:  # altitude decreases to the right: a curve ends at its lowest altitude
                 ends.append((c.ratio.label, line.get_color(), h_km[j[0]], float(y[j[0]]), c.excitable))
-        ax.axvline(result.stats.start_altitude_m / 1e3, color="tab:gray", lw=1.2, ls="-.",
-                   label=f"release {result.stats.start_altitude_m / 1e3:.1f} km")
+        ax.axvline(
+            result.stats.start_altitude_m / 1e3,
+            color="tab:gray",
+            lw=1.2,
+            ls="-.",
+            label=f"release {result.stats.start_altitude_m / 1e3:.1f} km",
+        )
         bottom = min([float(np.min(wx.min))] + [float(np.nanmin(v)) for v in vals])
         if bottom > 0:  # ω_x keeps its sign: a plain log axis
             ax.set_yscale("log")
@@ -254,15 +306,19 @@ def plot_omega_x(result):
         ax.set_ylabel(ylabel)
         ax.set_title(f"{prec} precession: critical rates ω_x,kr (eq. 29; solid bold: excitable)", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.11), borderaxespad=0.0, ncol=2, fontsize=7,
-                  frameon=False)
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.11), borderaxespad=0.0, ncol=2, fontsize=7, frameon=False)
     fig.suptitle(f"{result.name}: simulated ω_x over the critical curves")
     return fig
 
 
 #: The charts by file suffix: ``<name>-<suffix>.png``.
-CHARTS = {"alpha": plot_alpha, "phi": plot_phi, "hodograph": plot_hodograph, "ratio": plot_ratio,
-          "omega-x": plot_omega_x}
+CHARTS = {
+    "alpha": plot_alpha,
+    "phi": plot_phi,
+    "hodograph": plot_hodograph,
+    "ratio": plot_ratio,
+    "omega-x": plot_omega_x,
+}
 
 
 def write_chart(suffix: str, result, out_dir, name: str) -> Path:

@@ -16,9 +16,28 @@ import numpy as np
 
 #: A qualitative map of 20 colours, strong ones first: matplotlib's tab10 without its grey (kept for bands and
 #: tracks), five dark tones of tab20b, six light tones of tab20. A panel takes its curves' colours in this order.
-QUALITATIVE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#17becf",
-               "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173",
-               "#aec7e8", "#98df8a", "#ff9896", "#c5b0d5", "#f7b6d2", "#dbdb8d")
+QUALITATIVE = (
+    "#1f77b4",
+    "#ff7f0e",
+    "#2ca02c",
+    "#d62728",
+    "#9467bd",
+    "#8c564b",
+    "#e377c2",
+    "#bcbd22",
+    "#17becf",
+    "#393b79",
+    "#637939",
+    "#8c6d31",
+    "#843c39",
+    "#7b4173",
+    "#aec7e8",
+    "#98df8a",
+    "#ff9896",
+    "#c5b0d5",
+    "#f7b6d2",
+    "#dbdb8d",
+)
 #: Line styles taken in turn when a panel has more curves than colours.
 SOLID_STYLES = ("-", (0, (6, 1.5, 1, 1.5)))
 DASHED_STYLES = ("--", ":")
@@ -110,13 +129,24 @@ def end_labels(ax, ends, x_frac: float, fontsize: float = 7, ha: str = "left", m
     xy_frac = [to_frac.transform(ax.transData.transform((x, y))) for _, _, x, y, _ in ends]
     placed = spread([f[1] for f in xy_frac], label_gap(ax, fontsize), 0.0, 1.0)
     out = []
-    for (text, colour, x, y, bold), f_xy, f_lab in zip(ends, xy_frac, placed):
+    for (text, colour, _x, _y, bold), f_xy, f_lab in zip(ends, xy_frac, placed):
         # a leader to the curve's end when it is near the column; a curve that leaves the view far from it
         # is named at the height where it leaves, in its colour, without a line across the chart
         near = abs(x_frac - f_xy[0]) < max_leader
-        out.append(ax.annotate(text, xy=tuple(f_xy), xytext=(x_frac, f_lab), xycoords="axes fraction",
-                               textcoords="axes fraction", fontsize=fontsize, color=colour, va="center", ha=ha,
-                               fontweight="bold" if bold else "normal", annotation_clip=False,
-                               arrowprops=dict(arrowstyle="-", lw=0.4, color=colour, shrinkA=0, shrinkB=0)
-                               if near else None))
+        out.append(
+            ax.annotate(
+                text,
+                xy=tuple(f_xy),
+                xytext=(x_frac, f_lab),
+                xycoords="axes fraction",
+                textcoords="axes fraction",
+                fontsize=fontsize,
+                color=colour,
+                va="center",
+                ha=ha,
+                fontweight="bold" if bold else "normal",
+                annotation_clip=False,
+                arrowprops=dict(arrowstyle="-", lw=0.4, color=colour, shrinkA=0, shrinkB=0) if near else None,
+            )
+        )
     return out

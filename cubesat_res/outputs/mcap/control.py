@@ -24,6 +24,7 @@ _DEG = 180.0 / math.pi
 
 _VEC3 = {"type": "object", "properties": {k: {"type": "number"} for k in "xyz"}, "required": ["x", "y", "z"]}
 
+
 def _control_schema(name: str, description: str, extra: dict, required: list) -> dict:
     return {
         "title": name,
@@ -44,26 +45,34 @@ def _control_schema(name: str, description: str, extra: dict, required: list) ->
 #: ``/control`` of the planar modes (passive, relay): exactly the fields written.
 CONTROL_SCHEMA_NAME = "cubesat_res.Control"
 CONTROL_SCHEMA = _control_schema(
-    CONTROL_SCHEMA_NAME, "Control of a planar damp run, passive or relay (Belokonov & Kramlikh 2022, ch. 2-3)",
+    CONTROL_SCHEMA_NAME,
+    "Control of a planar damp run, passive or relay (Belokonov & Kramlikh 2022, ch. 2-3)",
     {"sliding": {"type": "boolean", "description": "relay in a sliding mode (always false for passive)"}},
-    ["sliding"])
+    ["sliding"],
+)
 
 #: ``/control`` of B-dot (spatial): no sliding mode, rate and kinetic energy instead.
 BDOT_CONTROL_SCHEMA_NAME = "cubesat_res.BdotControl"
 BDOT_CONTROL_SCHEMA = _control_schema(
-    BDOT_CONTROL_SCHEMA_NAME, "B-dot detumbling control, m = -k dB/dt (Belokonov & Kramlikh 2022, eqs (3.2)-(3.3))",
-    {"rate_deg_s": {"type": "number", "description": "|ω|, absolute [deg/s]"},
-     "kinetic_energy_J": {"type": "number", "description": "kinetic energy ½ ωᵀIω [J]"}},
-    ["rate_deg_s", "kinetic_energy_J"])
+    BDOT_CONTROL_SCHEMA_NAME,
+    "B-dot detumbling control, m = -k dB/dt (Belokonov & Kramlikh 2022, eqs (3.2)-(3.3))",
+    {
+        "rate_deg_s": {"type": "number", "description": "|ω|, absolute [deg/s]"},
+        "kinetic_energy_J": {"type": "number", "description": "kinetic energy ½ ωᵀIω [J]"},
+    },
+    ["rate_deg_s", "kinetic_energy_J"],
+)
 
 PLANAR_SCHEMA_NAME = "cubesat_res.PlanarState"
 PLANAR_SCHEMA = {
     "title": PLANAR_SCHEMA_NAME,
     "description": "State of the planar model (Belokonov & Kramlikh 2022, ch. 2)",
     "type": "object",
-    "properties": {"t_s": {"type": "number", "description": "time [s]"},
-                   "alpha_deg": {"type": "number", "description": "angle of attack α in the orbit plane [deg]"},
-                   "alpha_rate_deg_s": {"type": "number", "description": "α' [deg/s]"}},
+    "properties": {
+        "t_s": {"type": "number", "description": "time [s]"},
+        "alpha_deg": {"type": "number", "description": "angle of attack α in the orbit plane [deg]"},
+        "alpha_rate_deg_s": {"type": "number", "description": "α' [deg/s]"},
+    },
     "required": ["t_s", "alpha_deg", "alpha_rate_deg_s"],
 }
 
@@ -91,9 +100,17 @@ def _bdot_control(result, epoch_ns):
     run = result.run
     for i in range(run.t_s.size):
         t = float(run.t_s[i])
-        yield time_ns(t, epoch_ns), {"t_s": t, "mode": "bdot", "torque_Nm": _vec(run.torque_Nm[i]),
-                           "dipole_Am2": _vec(run.dipole_Am2[i]), "rate_deg_s": float(run.rate_rad_s[i]) * _DEG,
-                           "kinetic_energy_J": float(run.energy_J[i])}
+        yield (
+            time_ns(t, epoch_ns),
+            {
+                "t_s": t,
+                "mode": "bdot",
+                "torque_Nm": _vec(run.torque_Nm[i]),
+                "dipole_Am2": _vec(run.dipole_Am2[i]),
+                "rate_deg_s": float(run.rate_rad_s[i]) * _DEG,
+                "kinetic_energy_J": float(run.energy_J[i]),
+            },
+        )
 
 
 def _planar_control(result, mode: str, epoch_ns):
@@ -107,16 +124,30 @@ def _planar_control(result, mode: str, epoch_ns):
             u = float(run.torque_Nm[i])
             sliding = bool(run.sliding[i])
         t = float(run.t_s[i])
-        yield time_ns(t, epoch_ns), {"t_s": t, "mode": mode, "torque_Nm": {"x": 0.0, "y": u, "z": 0.0},
-                           "dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.0}, "sliding": sliding}
+        yield (
+            time_ns(t, epoch_ns),
+            {
+                "t_s": t,
+                "mode": mode,
+                "torque_Nm": {"x": 0.0, "y": u, "z": 0.0},
+                "dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.0},
+                "sliding": sliding,
+            },
+        )
 
 
 def _planar_state(result, epoch_ns):
     run = result.run
     for i in range(run.t_s.size):
         t = float(run.t_s[i])
-        yield time_ns(t, epoch_ns), {"t_s": t, "alpha_deg": float(run.alpha_rad[i]) * _DEG,
-                           "alpha_rate_deg_s": float(run.rate_rad_s[i]) * _DEG}
+        yield (
+            time_ns(t, epoch_ns),
+            {
+                "t_s": t,
+                "alpha_deg": float(run.alpha_rad[i]) * _DEG,
+                "alpha_rate_deg_s": float(run.rate_rad_s[i]) * _DEG,
+            },
+        )
 
 
 def spatial_run_topics(t_s, y, sat=None, epoch_ns: int = 0) -> list:
@@ -137,27 +168,53 @@ def spatial_run_topics(t_s, y, sat=None, epoch_ns: int = 0) -> list:
         Log time of t = 0 [ns since the Unix epoch].
     """
     from cubesat_res.analysis.simulate import continuous_quaternions, state_chunk
+    from cubesat_res.outputs.mcap.simulate import (
+        LOG_DECIMALS,
+        STATE_SCHEMA,
+        STATE_SCHEMA_NAME,
+        satellite_box,
+        scene_message,
+        scene_times_ns,
+        state_payloads,
+        tf_payloads,
+    )
     from cubesat_res.outputs.mcap.writer import SCENE_UPDATE_SCHEMA_NAME, times_ns
-    from cubesat_res.outputs.mcap.simulate import (LOG_DECIMALS, STATE_SCHEMA, STATE_SCHEMA_NAME, satellite_box,
-                                                   scene_message, scene_times_ns, state_payloads, tf_payloads)
 
     t_ns = times_ns(np.asarray(t_s, dtype=float), epoch_ns)
     topics = []
     if sat is not None:
         chunk = state_chunk(t_s, y, sat)
         q = chunk.quaternion
-        topics.append(("/state", STATE_SCHEMA_NAME, STATE_SCHEMA,
-                       ((t, json.loads(b)) for t, b in zip(t_ns.tolist(), state_payloads(chunk)))))
+        topics.append(
+            (
+                "/state",
+                STATE_SCHEMA_NAME,
+                STATE_SCHEMA,
+                ((t, json.loads(b)) for t, b in zip(t_ns.tolist(), state_payloads(chunk))),
+            )
+        )
     else:
         q = y[:, 0:4]
         q = continuous_quaternions(q / np.linalg.norm(q, axis=1, keepdims=True))
     tf = tf_payloads(t_ns, np.round(q, LOG_DECIMALS["quaternion"]))
-    topics.append(("/tf", FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema("FrameTransform"),
-                   ((t, json.loads(b)) for t, b in zip(t_ns.tolist(), tf))))
+    topics.append(
+        (
+            "/tf",
+            FRAME_TRANSFORM_SCHEMA_NAME,
+            foxglove_schema("FrameTransform"),
+            ((t, json.loads(b)) for t, b in zip(t_ns.tolist(), tf)),
+        )
+    )
     if sat is not None and t_ns.size:
         box = satellite_box(sat)
-        topics.append(("/scene", SCENE_UPDATE_SCHEMA_NAME, foxglove_schema("SceneUpdate"),
-                       ((t, scene_message(t, box)) for t in scene_times_ns(int(t_ns[0]), int(t_ns[-1])))))
+        topics.append(
+            (
+                "/scene",
+                SCENE_UPDATE_SCHEMA_NAME,
+                foxglove_schema("SceneUpdate"),
+                ((t, scene_message(t, box)) for t in scene_times_ns(int(t_ns[0]), int(t_ns[-1]))),
+            )
+        )
     return topics
 
 
@@ -169,10 +226,13 @@ def damp_topics(result, mode: str, *, sat=None, epoch_ns: int = 0):
     """
     if mode == "bdot":
         run = result.run
-        return ([("/control", BDOT_CONTROL_SCHEMA_NAME, BDOT_CONTROL_SCHEMA, _bdot_control(result, epoch_ns))]
-                + spatial_run_topics(run.t_s, run.y, sat, epoch_ns))
-    return [("/control", CONTROL_SCHEMA_NAME, CONTROL_SCHEMA, _planar_control(result, mode, epoch_ns)),
-            ("/planar", PLANAR_SCHEMA_NAME, PLANAR_SCHEMA, _planar_state(result, epoch_ns))]
+        return [
+            ("/control", BDOT_CONTROL_SCHEMA_NAME, BDOT_CONTROL_SCHEMA, _bdot_control(result, epoch_ns))
+        ] + spatial_run_topics(run.t_s, run.y, sat, epoch_ns)
+    return [
+        ("/control", CONTROL_SCHEMA_NAME, CONTROL_SCHEMA, _planar_control(result, mode, epoch_ns)),
+        ("/planar", PLANAR_SCHEMA_NAME, PLANAR_SCHEMA, _planar_state(result, epoch_ns)),
+    ]
 
 
 def reorient_topics(result, *, epoch_ns: int = 0):
@@ -187,8 +247,9 @@ def reorient_topics(result, *, epoch_ns: int = 0):
 
         def messages(tr=tr):
             last = epoch_ns - 1
-            for t, a, w, u in zip(tr.time_s.tolist(), tr.alpha_rad.tolist(), tr.rate_rad_s.tolist(),
-                                  tr.torque_Nm.tolist()):
+            for t, a, w, u in zip(
+                tr.time_s.tolist(), tr.alpha_rad.tolist(), tr.rate_rad_s.tolist(), tr.torque_Nm.tolist()
+            ):
                 t_ns = max(epoch_ns + int(round(t * 1e9)), last + 1)
                 last = t_ns
                 yield t_ns, {"t_s": t, "alpha_deg": a * _DEG, "alpha_rate_deg_s": w * _DEG, "torque_Nm": u}

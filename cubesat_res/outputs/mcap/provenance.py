@@ -25,8 +25,17 @@ from cubesat_res.provenance import (  # noqa: F401 - the record names, shared wi
 )
 
 #: Field-name suffix → unit (longest first), the project's naming rule for logged values.
-_SUFFIX_UNITS = (("_deg_s", "deg/s"), ("_rad_s", "rad/s"), ("_Am2", "A m^2"), ("_Nm", "N m"), ("_deg", "deg"),
-                 ("_km", "km"), ("_m", "m"), ("_J", "J"), ("_s", "s"))
+_SUFFIX_UNITS = (
+    ("_deg_s", "deg/s"),
+    ("_rad_s", "rad/s"),
+    ("_Am2", "A m^2"),
+    ("_Nm", "N m"),
+    ("_deg", "deg"),
+    ("_km", "km"),
+    ("_m", "m"),
+    ("_J", "J"),
+    ("_s", "s"),
+)
 
 
 @dataclass(frozen=True)
@@ -56,25 +65,37 @@ def resolved_scenario_yaml(scenario) -> str:
     return yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
 
 
-def mcap_provenance(scenario, scenario_path: Optional[str | Path] = None, *,
-                    argv: Optional[Sequence[str]] = None) -> McapProvenance:
+def mcap_provenance(
+    scenario, scenario_path: Optional[str | Path] = None, *, argv: Optional[Sequence[str]] = None
+) -> McapProvenance:
     """The provenance records of a run of ``scenario`` loaded from ``scenario_path``."""
     from cubesat_res.provenance import provenance
 
     p = provenance(scenario_path, argv=argv)
     attachment = f"{scenario.name}{SCENARIO_SUFFIX}"
     epoch = scenario.epoch.strftime("%Y-%m-%dT%H:%M:%S.%fZ").replace(".000000Z", "Z")
-    meta = {"tool": p["tool"], "version": p["version"], "command": p["command"], "scenario_name": scenario.name,
-            "scenario_file": p["scenario_file"] or "", "scenario_sha256": p["scenario_sha256"] or "",
-            "commit": p["commit"] or "", "epoch": epoch, "epoch_ns": str(scenario.epoch_ns),
-            "log_time": "ns since 1970-01-01T00:00:00Z: epoch + simulation time t",
-            "scenario_attachment": attachment}
+    meta = {
+        "tool": p["tool"],
+        "version": p["version"],
+        "command": p["command"],
+        "scenario_name": scenario.name,
+        "scenario_file": p["scenario_file"] or "",
+        "scenario_sha256": p["scenario_sha256"] or "",
+        "commit": p["commit"] or "",
+        "epoch": epoch,
+        "epoch_ns": str(scenario.epoch_ns),
+        "log_time": "ns since 1970-01-01T00:00:00Z: epoch + simulation time t",
+        "scenario_attachment": attachment,
+    }
     text = resolved_scenario_yaml(scenario)
-    head = (f"# scenario {scenario.name!r} as run by cubesat-res {p['version']} (satellite and referenced files "
-            f"merged in)\n# source: {p['scenario_file'] or '-'} sha256 {p['scenario_sha256'] or '-'}\n")
-    return McapProvenance(metadata=((PROVENANCE_METADATA, meta),),
-                          attachments=((attachment, SCENARIO_MEDIA_TYPE, (head + text).encode("utf-8"),
-                                        scenario.epoch_ns),))
+    head = (
+        f"# scenario {scenario.name!r} as run by cubesat-res {p['version']} (satellite and referenced files "
+        f"merged in)\n# source: {p['scenario_file'] or '-'} sha256 {p['scenario_sha256'] or '-'}\n"
+    )
+    return McapProvenance(
+        metadata=((PROVENANCE_METADATA, meta),),
+        attachments=((attachment, SCENARIO_MEDIA_TYPE, (head + text).encode("utf-8"), scenario.epoch_ns),),
+    )
 
 
 def _unit(name: str) -> str:

@@ -16,19 +16,30 @@ from cubesat_res.outputs.mcap.writer import time_ns
 #: (one schema name, one definition).
 PITCH_CONTROL_SCHEMA_NAME = "cubesat_res.PitchControl"
 PITCH_CONTROL_SCHEMA = dict(
-    CONTROL_SCHEMA, title=PITCH_CONTROL_SCHEMA_NAME,
+    CONTROL_SCHEMA,
+    title=PITCH_CONTROL_SCHEMA_NAME,
     description="Pitch torque of a reorientation flown on the spatial model (Belokonov & Kramlikh 2022, §3.3–3.4)",
-    properties=dict(CONTROL_SCHEMA["properties"], mode={"type": "string", "enum": ["pitch-table", "pitch-bang-bang"]}))
+    properties=dict(CONTROL_SCHEMA["properties"], mode={"type": "string", "enum": ["pitch-table", "pitch-bang-bang"]}),
+)
 
 
 def _control(flight, epoch_ns):
     for t, m in zip(flight.t_s.tolist(), flight.torque_Nm.tolist()):
-        yield time_ns(t, epoch_ns), {"t_s": t, "mode": flight.law, "torque_Nm": {"x": m[0], "y": m[1], "z": m[2]},
-                                     "dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.0}, "sliding": False}
+        yield (
+            time_ns(t, epoch_ns),
+            {
+                "t_s": t,
+                "mode": flight.law,
+                "torque_Nm": {"x": m[0], "y": m[1], "z": m[2]},
+                "dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.0},
+                "sliding": False,
+            },
+        )
 
 
 def spatial_flight_topics(flight, sat, epoch_ns: int = 0):
     """``(topic, schema_name, schema, messages)`` entries of one
     :class:`~cubesat_res.analysis.reorient_flight.SpatialFlight` (``sat``: its SatelliteParams)."""
     return spatial_run_topics(flight.t_s, flight.y, sat, epoch_ns) + [
-        ("/control", PITCH_CONTROL_SCHEMA_NAME, PITCH_CONTROL_SCHEMA, _control(flight, epoch_ns))]
+        ("/control", PITCH_CONTROL_SCHEMA_NAME, PITCH_CONTROL_SCHEMA, _control(flight, epoch_ns))
+    ]

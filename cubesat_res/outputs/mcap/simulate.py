@@ -20,8 +20,15 @@ from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
-from cubesat_res.outputs.mcap.writer import (_NS, FRAME_TRANSFORM_SCHEMA_NAME, SCENE_UPDATE_SCHEMA_NAME, McapLog,
-                                          foxglove_schema, foxglove_time, times_ns)
+from cubesat_res.outputs.mcap.writer import (
+    _NS,
+    FRAME_TRANSFORM_SCHEMA_NAME,
+    SCENE_UPDATE_SCHEMA_NAME,
+    McapLog,
+    foxglove_schema,
+    foxglove_time,
+    times_ns,
+)
 
 _DEG = 180.0 / math.pi
 #: ``/scene`` is repeated at this log-time interval so that a player that seeks still shows it [s].
@@ -29,8 +36,13 @@ SCENE_INTERVAL_S = 600.0
 
 
 def _vec(desc: str, keys=("x", "y", "z")) -> dict[str, Any]:
-    return {"type": "object", "description": desc, "properties": {k: {"type": "number"} for k in keys},
-            "required": list(keys), "additionalProperties": False}
+    return {
+        "type": "object",
+        "description": desc,
+        "properties": {k: {"type": "number"} for k in keys},
+        "required": list(keys),
+        "additionalProperties": False,
+    }
 
 
 STATE_SCHEMA_NAME = "cubesat_res.State"
@@ -48,13 +60,28 @@ STATE_SCHEMA: dict[str, Any] = {
         "omega_rel_deg_s": _vec("angular velocity relative to the trajectory frame, body axes [deg/s]"),
         "R_deg_s": {"type": "number", "description": "R = Ix/In ω_x (eq. 6) [deg/s]"},
         "G_deg_s": {"type": "number", "description": "G of eq. (6) [deg/s]"},
-        "precession": {"type": "string", "enum": ["direct", "reverse"],
-                       "description": "direct (G > R) or reverse (R > G)"},
-        "quaternion": _vec("body relative to the trajectory frame (w, x, y, z), sign continuous in time",
-                           ("w", "x", "y", "z")),
+        "precession": {
+            "type": "string",
+            "enum": ["direct", "reverse"],
+            "description": "direct (G > R) or reverse (R > G)",
+        },
+        "quaternion": _vec(
+            "body relative to the trajectory frame (w, x, y, z), sign continuous in time", ("w", "x", "y", "z")
+        ),
     },
-    "required": ["t_s", "altitude_km", "alpha_deg", "psi_deg", "phi_deg", "omega_body_deg_s", "omega_rel_deg_s",
-                 "R_deg_s", "G_deg_s", "precession", "quaternion"],
+    "required": [
+        "t_s",
+        "altitude_km",
+        "alpha_deg",
+        "psi_deg",
+        "phi_deg",
+        "omega_body_deg_s",
+        "omega_rel_deg_s",
+        "R_deg_s",
+        "G_deg_s",
+        "precession",
+        "quaternion",
+    ],
     "additionalProperties": False,
 }
 
@@ -62,8 +89,8 @@ RESONANCE_SCHEMA_NAME = "cubesat_res.ResonanceWindow"
 RESONANCE_SCHEMA: dict[str, Any] = {
     "title": RESONANCE_SCHEMA_NAME,
     "description": "Measured frequencies over one analysis window (logged at the window's end). The fields "
-                   "marked 'omitted' are left out when the window has fewer than two attack-angle periods "
-                   "(no λ/ω) or eq. (29) has no solution.",
+    "marked 'omitted' are left out when the window has fewer than two attack-angle periods "
+    "(no λ/ω) or eq. (29) has no solution.",
     "type": "object",
     "properties": {
         "t_start_s": {"type": "number", "description": "window start [s]"},
@@ -73,25 +100,47 @@ RESONANCE_SCHEMA: dict[str, Any] = {
         "lambda_deg_s": {"type": "number", "description": "measured mean proper-rotation rate λ [deg/s]"},
         "omega_deg_s": {"type": "number", "description": "measured attack-angle frequency ω [deg/s] (omitted)"},
         "ratio": {"type": "number", "description": "λ/ω [-] (omitted)"},
-        "nearest_ratio": {"type": "string", "description": "k_res of the table for this precession that λ/ω is "
-                                                           "locked to (the nearest, within ratio_tolerance); omitted "
-                                                           "when no ratio is within the tolerance"},
+        "nearest_ratio": {
+            "type": "string",
+            "description": "k_res of the table for this precession that λ/ω is "
+            "locked to (the nearest, within ratio_tolerance); omitted "
+            "when no ratio is within the tolerance",
+        },
         "nearest_ratio_value": {"type": "number", "description": "its value [-] (omitted with nearest_ratio)"},
-        "excitable": {"type": "boolean", "description": "the design has one of that ratio's causes (omitted with "
-                                                        "nearest_ratio)"},
-        "ratio_tolerance": {"type": "number", "description": "locking tolerance of λ/ω in this window, "
-                                                             "max(0.03, 2σ) [-] (omitted when σ is undefined)"},
-        "critical_rate_deg_s": {"type": "number", "description": "eq. (29) critical rate of the nearest ratio here "
-                                                                  "[deg/s] (omitted)"},
+        "excitable": {
+            "type": "boolean",
+            "description": "the design has one of that ratio's causes (omitted with nearest_ratio)",
+        },
+        "ratio_tolerance": {
+            "type": "number",
+            "description": "locking tolerance of λ/ω in this window, max(0.03, 2σ) [-] (omitted when σ is undefined)",
+        },
+        "critical_rate_deg_s": {
+            "type": "number",
+            "description": "eq. (29) critical rate of the nearest ratio here [deg/s] (omitted)",
+        },
         "omega_x_deg_s": {"type": "number", "description": "mean ω_x relative to the trajectory frame [deg/s]"},
         "alpha_max_deg": {"type": "number", "description": "largest α in the window [deg]"},
         "alpha_min_deg": {"type": "number", "description": "smallest α in the window [deg]"},
         "alpha_growth_deg": {"type": "number", "description": "trend of the per-period α maxima [deg]"},
-        "resonance": {"type": "boolean", "description": "the window belongs to a locked run whose α max has, by "
-                                                         "this window, risen 3° above the record before it"},
+        "resonance": {
+            "type": "boolean",
+            "description": "the window belongs to a locked run whose α max has, by "
+            "this window, risen 3° above the record before it",
+        },
     },
-    "required": ["t_start_s", "t_end_s", "altitude_km", "precession", "lambda_deg_s", "omega_x_deg_s",
-                 "alpha_max_deg", "alpha_min_deg", "alpha_growth_deg", "resonance"],
+    "required": [
+        "t_start_s",
+        "t_end_s",
+        "altitude_km",
+        "precession",
+        "lambda_deg_s",
+        "omega_x_deg_s",
+        "alpha_max_deg",
+        "alpha_min_deg",
+        "alpha_growth_deg",
+        "resonance",
+    ],
     "additionalProperties": False,
 }
 
@@ -100,9 +149,11 @@ RESONANCE_SCHEMA: dict[str, Any] = {
 #: shorter numbers make the log smaller and faster to write. ``t_s`` is not rounded.
 LOG_DECIMALS = {"deg": 6, "km": 6, "deg_s": 9, "quaternion": 12}
 
-_STATE_TEMPLATE = (b'{"t_s":%s,"altitude_km":%s,"alpha_deg":%s,"psi_deg":%s,"phi_deg":%s,'
-                   b'"omega_body_deg_s":{"x":%s,"y":%s,"z":%s},"omega_rel_deg_s":{"x":%s,"y":%s,"z":%s},'
-                   b'"R_deg_s":%s,"G_deg_s":%s,"precession":"%s","quaternion":{"w":%s,"x":%s,"y":%s,"z":%s}}')
+_STATE_TEMPLATE = (
+    b'{"t_s":%s,"altitude_km":%s,"alpha_deg":%s,"psi_deg":%s,"phi_deg":%s,'
+    b'"omega_body_deg_s":{"x":%s,"y":%s,"z":%s},"omega_rel_deg_s":{"x":%s,"y":%s,"z":%s},'
+    b'"R_deg_s":%s,"G_deg_s":%s,"precession":"%s","quaternion":{"w":%s,"x":%s,"y":%s,"z":%s}}'
+)
 
 
 def state_payloads(chunk, index: Optional[np.ndarray] = None) -> list:
@@ -112,20 +163,31 @@ def state_payloads(chunk, index: Optional[np.ndarray] = None) -> list:
 
     s = slice(None) if index is None else index
     r = LOG_DECIMALS
-    cols = np.column_stack([
-        chunk.t_s[s], np.round(chunk.altitude_m[s] / 1e3, r["km"]),
-        np.round(np.column_stack([chunk.alpha_rad[s], chunk.psi_rad[s], chunk.phi_rad[s]]) * _DEG, r["deg"]),
-        np.round(np.column_stack([chunk.omega_body_rad_s[s], chunk.omega_rel_rad_s[s], chunk.r_rad_s[s],
-                                  chunk.g_rad_s[s]]) * _DEG, r["deg_s"])])
+    cols = np.column_stack(
+        [
+            chunk.t_s[s],
+            np.round(chunk.altitude_m[s] / 1e3, r["km"]),
+            np.round(np.column_stack([chunk.alpha_rad[s], chunk.psi_rad[s], chunk.phi_rad[s]]) * _DEG, r["deg"]),
+            np.round(
+                np.column_stack(
+                    [chunk.omega_body_rad_s[s], chunk.omega_rel_rad_s[s], chunk.r_rad_s[s], chunk.g_rad_s[s]]
+                )
+                * _DEG,
+                r["deg_s"],
+            ),
+        ]
+    )
     rows = orjson.dumps(cols, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
-    quat = orjson.dumps(np.round(chunk.quaternion[s], r["quaternion"]),
-                        option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
+    quat = orjson.dumps(np.round(chunk.quaternion[s], r["quaternion"]), option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(
+        b"],["
+    )
     prec = [b"direct" if p == "direct" else b"reverse" for p in np.asarray(chunk.precession)[s].tolist()]
     return [_STATE_TEMPLATE % (*r.split(b","), p, *q.split(b",")) for r, p, q in zip(rows, prec, quat)]
 
 
-def tf_payloads(log_times_ns: np.ndarray, quaternion: np.ndarray, parent: str = "trajectory",
-                child: str = "body") -> list:
+def tf_payloads(
+    log_times_ns: np.ndarray, quaternion: np.ndarray, parent: str = "trajectory", child: str = "body"
+) -> list:
     """JSON payloads of ``foxglove.FrameTransform`` messages: the body's orientation in the trajectory frame.
 
     Parameters
@@ -140,31 +202,45 @@ def tf_payloads(log_times_ns: np.ndarray, quaternion: np.ndarray, parent: str = 
     t = np.asarray(log_times_ns, dtype=np.int64)
     q = np.asarray(quaternion, dtype=float)  # already unit and sign-continuous (the caller's)
     cols = np.column_stack([t // _NS, t % _NS])
-    template = (f'{{"timestamp":{{"sec":%s,"nsec":%s}},"parent_frame_id":{json.dumps(parent)},'
-                f'"child_frame_id":{json.dumps(child)},"translation":{{"x":0.0,"y":0.0,"z":0.0}},'
-                '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}').encode()
+    template = (
+        f'{{"timestamp":{{"sec":%s,"nsec":%s}},"parent_frame_id":{json.dumps(parent)},'
+        f'"child_frame_id":{json.dumps(child)},"translation":{{"x":0.0,"y":0.0,"z":0.0}},'
+        '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}'
+    ).encode()
     ints = orjson.dumps(cols, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
-    floats = orjson.dumps(np.ascontiguousarray(q[:, [1, 2, 3, 0]]), option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(b"],[")
+    floats = orjson.dumps(np.ascontiguousarray(q[:, [1, 2, 3, 0]]), option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].split(
+        b"],["
+    )
     return [template % (*a.split(b","), *b.split(b",")) for a, b in zip(ints, floats)]
 
 
 def resonance_message(w, flag: bool) -> dict:
     """The ``/resonance`` message of a :class:`cubesat_res.analysis.detect.WindowStats` (undefined values omitted)."""
     f = float
-    msg = {"t_start_s": f(w.t_start_s), "t_end_s": f(w.t_end_s), "altitude_km": f(w.altitude_m) / 1e3,
-           "precession": str(w.precession), "lambda_deg_s": f(w.lambda_rad_s) * _DEG}
+    msg = {
+        "t_start_s": f(w.t_start_s),
+        "t_end_s": f(w.t_end_s),
+        "altitude_km": f(w.altitude_m) / 1e3,
+        "precession": str(w.precession),
+        "lambda_deg_s": f(w.lambda_rad_s) * _DEG,
+    }
     if math.isfinite(w.ratio):
         msg.update(omega_deg_s=f(w.omega_rad_s) * _DEG, ratio=f(w.ratio))
         if w.matched_label is not None:
-            msg.update(nearest_ratio=str(w.matched_label), nearest_ratio_value=f(w.nearest_value),
-                       excitable=bool(w.excitable))
+            msg.update(
+                nearest_ratio=str(w.matched_label), nearest_ratio_value=f(w.nearest_value), excitable=bool(w.excitable)
+            )
         if math.isfinite(w.ratio_tol):
             msg["ratio_tolerance"] = f(w.ratio_tol)
         if math.isfinite(w.critical_rate_rad_s):
             msg["critical_rate_deg_s"] = f(w.critical_rate_rad_s) * _DEG
-    msg.update(omega_x_deg_s=f(w.omega_x_rad_s) * _DEG, alpha_max_deg=f(w.alpha_max_rad) * _DEG,
-               alpha_min_deg=f(w.alpha_min_rad) * _DEG, alpha_growth_deg=f(w.alpha_growth_rad) * _DEG,
-               resonance=bool(flag))
+    msg.update(
+        omega_x_deg_s=f(w.omega_x_rad_s) * _DEG,
+        alpha_max_deg=f(w.alpha_max_rad) * _DEG,
+        alpha_min_deg=f(w.alpha_min_rad) * _DEG,
+        alpha_growth_deg=f(w.alpha_growth_rad) * _DEG,
+        resonance=bool(flag),
+    )
     return msg
 
 
@@ -203,8 +279,14 @@ def _color(r, g, b, a=1.0) -> dict:
 
 
 def _entity(stamp: dict, frame: str, ident: str, **prims) -> dict:
-    e = {"timestamp": stamp, "frame_id": frame, "id": ident, "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": True,
-         "metadata": prims.pop("metadata", [])}
+    e = {
+        "timestamp": stamp,
+        "frame_id": frame,
+        "id": ident,
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": True,
+        "metadata": prims.pop("metadata", []),
+    }
     for key in ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"):
         e[key] = prims.get(key, [])
     return e
@@ -219,17 +301,37 @@ def scene_message(log_time_ns: int, box: SatelliteBox) -> dict:
     (lx, ly, lz), (cx, cy, cz) = box
     stamp = foxglove_time(log_time_ns)
     plate = _len(0.04 * lx)
-    body = _entity(stamp, "body", "satellite", cubes=[
-        {"pose": _pose(cx, cy, cz), "size": {"x": lx, "y": ly, "z": lz}, "color": _color(0.75, 0.75, 0.8, 0.85)},
-        {"pose": _pose(_len(cx + 0.5 * lx + 0.5 * plate), cy, cz),
-         "size": {"x": plate, "y": _len(0.9 * ly), "z": _len(0.9 * lz)}, "color": _color(0.85, 0.1, 0.1, 1.0)},
-    ], metadata=[{"key": "front_face", "value": "+x (red)"}])
+    body = _entity(
+        stamp,
+        "body",
+        "satellite",
+        cubes=[
+            {"pose": _pose(cx, cy, cz), "size": {"x": lx, "y": ly, "z": lz}, "color": _color(0.75, 0.75, 0.8, 0.85)},
+            {
+                "pose": _pose(_len(cx + 0.5 * lx + 0.5 * plate), cy, cz),
+                "size": {"x": plate, "y": _len(0.9 * ly), "z": _len(0.9 * lz)},
+                "color": _color(0.85, 0.1, 0.1, 1.0),
+            },
+        ],
+        metadata=[{"key": "front_face", "value": "+x (red)"}],
+    )
     tip = 0.6 * lx + 0.5 * max(ly, lz)
-    flow = _entity(stamp, "trajectory", "flow", arrows=[
-        {"pose": _pose(x=_len(tip + 1.3 * lx), q=(0.0, 0.0, 0.0, 1.0)), "shaft_length": lx,
-         "shaft_diameter": _len(0.06 * lx), "head_length": _len(0.3 * lx), "head_diameter": _len(0.15 * lx),
-         "color": _color(0.1, 0.4, 0.95, 1.0)},
-    ], metadata=[{"key": "direction", "value": "-X_k: incoming flow relative to the body"}])
+    flow = _entity(
+        stamp,
+        "trajectory",
+        "flow",
+        arrows=[
+            {
+                "pose": _pose(x=_len(tip + 1.3 * lx), q=(0.0, 0.0, 0.0, 1.0)),
+                "shaft_length": lx,
+                "shaft_diameter": _len(0.06 * lx),
+                "head_length": _len(0.3 * lx),
+                "head_diameter": _len(0.15 * lx),
+                "color": _color(0.1, 0.4, 0.95, 1.0),
+            },
+        ],
+        metadata=[{"key": "direction", "value": "-X_k: incoming flow relative to the body"}],
+    )
     return {"deletions": [], "entities": [body, flow]}
 
 
@@ -258,20 +360,27 @@ class SimulationLog:
         Metadata and attachments (:func:`cubesat_res.outputs.mcap.provenance.mcap_provenance`).
     """
 
-    def __init__(self, path, *, epoch_ns: int, log_every: int = 1, box: Optional[SatelliteBox] = None,
-                 provenance=None):
+    def __init__(self, path, *, epoch_ns: int, log_every: int = 1, box: Optional[SatelliteBox] = None, provenance=None):
         from cubesat_res.outputs.mcap.provenance import UNITS_METADATA, topic_units
 
-        self.log = McapLog(path, metadata=getattr(provenance, "metadata", ()),
-                           attachments=getattr(provenance, "attachments", ()))
+        self.log = McapLog(
+            path, metadata=getattr(provenance, "metadata", ()), attachments=getattr(provenance, "attachments", ())
+        )
         self.epoch_ns, self.every, self.box = int(epoch_ns), max(1, int(log_every)), box
-        topics = [("/state", STATE_SCHEMA_NAME, STATE_SCHEMA),
-                  ("/tf", FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema("FrameTransform")),
-                  *([("/scene", SCENE_UPDATE_SCHEMA_NAME, foxglove_schema("SceneUpdate"))] if box is not None else []),
-                  ("/resonance", RESONANCE_SCHEMA_NAME, RESONANCE_SCHEMA)]
+        topics = [
+            ("/state", STATE_SCHEMA_NAME, STATE_SCHEMA),
+            ("/tf", FRAME_TRANSFORM_SCHEMA_NAME, foxglove_schema("FrameTransform")),
+            *([("/scene", SCENE_UPDATE_SCHEMA_NAME, foxglove_schema("SceneUpdate"))] if box is not None else []),
+            ("/resonance", RESONANCE_SCHEMA_NAME, RESONANCE_SCHEMA),
+        ]
         ids = {topic: self.log.add_topic(topic, name, schema) for topic, name, schema in topics}
         self.log.add_metadata(UNITS_METADATA, topic_units(topics))
-        self.c_state, self.c_tf, self.c_res, self.c_scene = ids["/state"], ids["/tf"], ids["/resonance"], ids.get("/scene")
+        self.c_state, self.c_tf, self.c_res, self.c_scene = (
+            ids["/state"],
+            ids["/tf"],
+            ids["/resonance"],
+            ids.get("/scene"),
+        )
         self._k = 0  # global index of the next output sample
         self._next_scene_ns = self.epoch_ns
         self.messages = 0
@@ -291,8 +400,10 @@ class SimulationLog:
                 n = idx.size
                 cids += [np.full(n, self.c_state), np.full(n, self.c_tf)]
                 times += [t, t]
-                payloads += [state_payloads(chunk, idx),
-                             tf_payloads(t, np.round(chunk.quaternion[idx], LOG_DECIMALS["quaternion"]))]
+                payloads += [
+                    state_payloads(chunk, idx),
+                    tf_payloads(t, np.round(chunk.quaternion[idx], LOG_DECIMALS["quaternion"])),
+                ]
                 if self.c_scene is not None and self.box is not None:  # /scene exists exactly when a box is given
                     while self._next_scene_ns <= t[-1]:
                         ts = max(self._next_scene_ns, int(t[0]))
@@ -318,9 +429,14 @@ class SimulationLog:
         if last is not None:  # the final state, also when the log step does not divide the run
             idx = np.array([last.t_s.size - 1])
             t = times_ns(last.t_s[idx], self.epoch_ns)
-            self.log.write_block(np.array([self.c_state, self.c_tf]), np.concatenate([t, t]),
-                                 [*state_payloads(last, idx),
-                                  *tf_payloads(t, np.round(last.quaternion[idx], LOG_DECIMALS["quaternion"]))])
+            self.log.write_block(
+                np.array([self.c_state, self.c_tf]),
+                np.concatenate([t, t]),
+                [
+                    *state_payloads(last, idx),
+                    *tf_payloads(t, np.round(last.quaternion[idx], LOG_DECIMALS["quaternion"])),
+                ],
+            )
             self.messages += 2
             self._unlogged_last = None
         return self.log.finish()

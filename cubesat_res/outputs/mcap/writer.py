@@ -38,8 +38,9 @@ import numpy as np
 
 _NS = 1_000_000_000
 _MAGIC = b"\x89MCAP0\r\n"
-_MESSAGE_HEADER = np.dtype([("op", "u1"), ("len", "<u8"), ("channel", "<u2"), ("seq", "<u4"), ("log", "<u8"),
-                            ("pub", "<u8")])  # opcode 0x05; len = 22 + payload (spec: Message)
+_MESSAGE_HEADER = np.dtype(
+    [("op", "u1"), ("len", "<u8"), ("channel", "<u2"), ("seq", "<u4"), ("log", "<u8"), ("pub", "<u8")]
+)  # opcode 0x05; len = 22 + payload (spec: Message)
 _INDEX_ENTRY = np.dtype([("log", "<u8"), ("offset", "<u8")])
 _CHUNK_BYTES = 1 << 20
 
@@ -112,8 +113,16 @@ class McapLog:
         Uncompressed size at which a chunk is closed.
     """
 
-    def __init__(self, path, *, profile: str = "", library: Optional[str] = None, chunk_bytes: Optional[int] = None,
-                 metadata: Iterable[tuple[str, dict]] = (), attachments: Iterable[tuple[str, str, bytes, int]] = ()):
+    def __init__(
+        self,
+        path,
+        *,
+        profile: str = "",
+        library: Optional[str] = None,
+        chunk_bytes: Optional[int] = None,
+        metadata: Iterable[tuple[str, dict]] = (),
+        attachments: Iterable[tuple[str, str, bytes, int]] = (),
+    ):
         import zstandard
         from mcap.data_stream import RecordBuilder
         from mcap.records import Header
@@ -167,8 +176,11 @@ class McapLog:
         rb = RecordBuilder()
         Metadata(name=name, metadata={str(k): str(v) for k, v in values.items()}).write(rb)
         self._flush_chunk()
-        self._submit(self._write_indexed, rb.end(),
-                     lambda offset, length: self._metadata_indexes.append(MetadataIndex(offset, length, name)))
+        self._submit(
+            self._write_indexed,
+            rb.end(),
+            lambda offset, length: self._metadata_indexes.append(MetadataIndex(offset, length, name)),
+        )
 
     def add_attachment(self, name: str, media_type: str, data: bytes, log_time_ns: int = 0) -> None:
         """An ``Attachment`` record (with its CRC; indexed in the summary); created at ``log_time_ns``."""
@@ -176,12 +188,25 @@ class McapLog:
         from mcap.records import Attachment, AttachmentIndex
 
         rb = RecordBuilder()
-        Attachment(create_time=int(log_time_ns), log_time=int(log_time_ns), name=name, media_type=media_type,
-                   data=bytes(data)).write(rb)  # the record class appends the CRC-32 of its fields
+        Attachment(
+            create_time=int(log_time_ns), log_time=int(log_time_ns), name=name, media_type=media_type, data=bytes(data)
+        ).write(rb)  # the record class appends the CRC-32 of its fields
         self._flush_chunk()
-        self._submit(self._write_indexed, rb.end(), lambda offset, length: self._attachment_indexes.append(
-            AttachmentIndex(offset=offset, length=length, log_time=int(log_time_ns), create_time=int(log_time_ns),
-                            data_size=len(data), name=name, media_type=media_type)))
+        self._submit(
+            self._write_indexed,
+            rb.end(),
+            lambda offset, length: self._attachment_indexes.append(
+                AttachmentIndex(
+                    offset=offset,
+                    length=length,
+                    log_time=int(log_time_ns),
+                    create_time=int(log_time_ns),
+                    data_size=len(data),
+                    name=name,
+                    media_type=media_type,
+                )
+            ),
+        )
 
     def _write_indexed(self, record: bytes, index) -> None:
         """(writer thread) Write one record and pass its offset and length to ``index``."""
@@ -206,8 +231,9 @@ class McapLog:
             schema.write(rb)
         elif schema.data != data:
             raise ValueError(f"MCAP schema {schema_name!r} given two different definitions (topic {topic})")
-        channel = Channel(id=len(self._channels) + 1, topic=topic, message_encoding="json", metadata={},
-                          schema_id=schema.id)
+        channel = Channel(
+            id=len(self._channels) + 1, topic=topic, message_encoding="json", metadata={}, schema_id=schema.id
+        )
         self._channels[topic] = channel
         self._seq[channel.id] = 0
         self._counts[channel.id] = 0
@@ -230,8 +256,9 @@ class McapLog:
         """Append one message (the topic must have been added)."""
         import orjson
 
-        self.write_block(np.array([self._channels[topic].id]), np.array([int(log_time_ns)], dtype=np.int64),
-                         [orjson.dumps(message)])
+        self.write_block(
+            np.array([self._channels[topic].id]), np.array([int(log_time_ns)], dtype=np.int64), [orjson.dumps(message)]
+        )
 
     def write_block(self, channel_ids: np.ndarray, log_times_ns: np.ndarray, payloads: list) -> None:
         """Append messages given as arrays of channel ids and log times [ns] and a list of JSON payloads
@@ -268,9 +295,16 @@ class McapLog:
             self._seq[int(c)] += k
             self._counts[int(c)] += k
         head = np.empty(n, dtype=_MESSAGE_HEADER)
-        head["op"], head["len"], head["channel"], head["seq"], head["log"], head["pub"] = 5, lengths + 22, cid, seq, lt, lt
+        head["op"], head["len"], head["channel"], head["seq"], head["log"], head["pub"] = (
+            5,
+            lengths + 22,
+            cid,
+            seq,
+            lt,
+            lt,
+        )
         hb = head.tobytes()
-        records = b"".join([hb[31 * i:31 * i + 31] + p for i, p in enumerate(payloads)])
+        records = b"".join([hb[31 * i : 31 * i + 31] + p for i, p in enumerate(payloads)])
         offsets = np.concatenate([[0], np.cumsum(lengths + 31)[:-1]]).astype(np.uint64)
         self._submit(self._write_chunk, records, cid, lt, offsets)
 
@@ -282,19 +316,33 @@ class McapLog:
         compressed = self._zstd.compress(records)
         t0, t1 = int(lt.min()), int(lt.max())
         rb = RecordBuilder()
-        Chunk(compression="zstd", data=compressed, message_start_time=t0, message_end_time=t1,
-              uncompressed_crc=zlib.crc32(records), uncompressed_size=len(records)).write(rb)
+        Chunk(
+            compression="zstd",
+            data=compressed,
+            message_start_time=t0,
+            message_end_time=t1,
+            uncompressed_crc=zlib.crc32(records),
+            uncompressed_size=len(records),
+        ).write(rb)
         chunk_bytes = rb.end()
         chunk_start = self._fh.tell()
         self._out(chunk_bytes)
         index_start = self._fh.tell()
         parts, index_offsets = message_indexes(cid, lt, offsets, index_start)
         self._out(b"".join(parts))
-        self._chunk_indexes.append(ChunkIndex(
-            message_start_time=t0, message_end_time=t1, chunk_start_offset=chunk_start,
-            chunk_length=len(chunk_bytes), message_index_offsets=index_offsets,
-            message_index_length=sum(map(len, parts)), compression="zstd", compressed_size=len(compressed),
-            uncompressed_size=len(records)))
+        self._chunk_indexes.append(
+            ChunkIndex(
+                message_start_time=t0,
+                message_end_time=t1,
+                chunk_start_offset=chunk_start,
+                chunk_length=len(chunk_bytes),
+                message_index_offsets=index_offsets,
+                message_index_length=sum(map(len, parts)),
+                compression="zstd",
+                compressed_size=len(compressed),
+                uncompressed_size=len(records),
+            )
+        )
 
     # -- end ------------------------------------------------------------------------------
     def finish(self) -> Path:
@@ -323,24 +371,34 @@ class McapLog:
         DataEnd(data_section_crc=self._data_crc).write(rb)
         self._fh.write(rb.end())
         summary_start = self._fh.tell()
-        stats = Statistics(message_count=sum(self._counts.values()), schema_count=len(self._schemas),
-                           channel_count=len(self._channels), attachment_count=len(self._attachment_indexes),
-                           metadata_count=len(self._metadata_indexes), chunk_count=len(self._chunk_indexes),
-                           message_start_time=self._t_first or 0, message_end_time=max(self._t_last, 0),
-                           channel_message_counts=dict(self._counts))
+        stats = Statistics(
+            message_count=sum(self._counts.values()),
+            schema_count=len(self._schemas),
+            channel_count=len(self._channels),
+            attachment_count=len(self._attachment_indexes),
+            metadata_count=len(self._metadata_indexes),
+            chunk_count=len(self._chunk_indexes),
+            message_start_time=self._t_first or 0,
+            message_end_time=max(self._t_last, 0),
+            channel_message_counts=dict(self._counts),
+        )
         summary, groups = b"", []
-        for opcode, records in ((Opcode.SCHEMA, list(self._schemas.values())),
-                                (Opcode.CHANNEL, list(self._channels.values())),
-                                (Opcode.STATISTICS, [stats]), (Opcode.METADATA_INDEX, self._metadata_indexes),
-                                (Opcode.ATTACHMENT_INDEX, self._attachment_indexes),
-                                (Opcode.CHUNK_INDEX, self._chunk_indexes)):
+        for opcode, records in (
+            (Opcode.SCHEMA, list(self._schemas.values())),
+            (Opcode.CHANNEL, list(self._channels.values())),
+            (Opcode.STATISTICS, [stats]),
+            (Opcode.METADATA_INDEX, self._metadata_indexes),
+            (Opcode.ATTACHMENT_INDEX, self._attachment_indexes),
+            (Opcode.CHUNK_INDEX, self._chunk_indexes),
+        ):
             if not records:
                 continue
             for r in records:
                 r.write(rb)
             group = rb.end()
-            groups.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + len(summary),
-                                        group_length=len(group)))
+            groups.append(
+                SummaryOffset(group_opcode=opcode, group_start=summary_start + len(summary), group_length=len(group))
+            )
             summary += group
         offset_start = summary_start + len(summary)
         for g in groups:
@@ -376,8 +434,7 @@ class McapLog:
             self.abort()
 
 
-def write_topics(path, topics: Iterable[tuple[str, str, dict, Iterable[tuple[int, dict]]]], *,
-                 provenance=None) -> Path:
+def write_topics(path, topics: Iterable[tuple[str, str, dict, Iterable[tuple[int, dict]]]], *, provenance=None) -> Path:
     """Write an MCAP file from ``(topic, schema_name, json_schema, messages)`` entries.
 
     Messages are ``(log_time_ns, dict)`` pairs, in time order within each topic; the topics are
@@ -391,8 +448,9 @@ def write_topics(path, topics: Iterable[tuple[str, str, dict, Iterable[tuple[int
     from cubesat_res.outputs.mcap.provenance import UNITS_METADATA, topic_units
 
     topics = list(topics)
-    with McapLog(path, metadata=getattr(provenance, "metadata", ()),
-                 attachments=getattr(provenance, "attachments", ())) as log:
+    with McapLog(
+        path, metadata=getattr(provenance, "metadata", ()), attachments=getattr(provenance, "attachments", ())
+    ) as log:
         ids = [log.add_topic(topic, schema_name, schema) for topic, schema_name, schema, _ in topics]
         log.add_metadata(UNITS_METADATA, topic_units([entry[:3] for entry in topics]))
 

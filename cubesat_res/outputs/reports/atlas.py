@@ -19,17 +19,41 @@ import math
 from pathlib import Path
 
 from cubesat_res.analysis.atlas import MIN_CLEAR_CELLS
-from cubesat_res.units import deg_to_rad
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports.outcome_csv import OutcomeCsv, csv_float, csv_number
+from cubesat_res.units import deg_to_rad
 
 _DEG = 180.0 / math.pi
 
-COLUMNS = ("altitude_km", "spin_deg_s", "alpha_max_deg", "alpha_growth_deg", "lambda_over_omega", "locked_ratio",
-           "precession", "resonant", "locked_precession", "valid", "invalid_reason", "wall_s", "cell", "late_growth_deg",
-           "locked_excitable")
-BAND_COLUMNS = ("altitude_km", "spin_lo_deg_s", "spin_hi_deg_s", "width_deg_s", "cells", "peak_growth_deg",
-                "peak_spin_deg_s", "locked_ratio", "precession", "eq29_rate_deg_s")
+COLUMNS = (
+    "altitude_km",
+    "spin_deg_s",
+    "alpha_max_deg",
+    "alpha_growth_deg",
+    "lambda_over_omega",
+    "locked_ratio",
+    "precession",
+    "resonant",
+    "locked_precession",
+    "valid",
+    "invalid_reason",
+    "wall_s",
+    "cell",
+    "late_growth_deg",
+    "locked_excitable",
+)
+BAND_COLUMNS = (
+    "altitude_km",
+    "spin_lo_deg_s",
+    "spin_hi_deg_s",
+    "width_deg_s",
+    "cells",
+    "peak_growth_deg",
+    "peak_spin_deg_s",
+    "locked_ratio",
+    "precession",
+    "eq29_rate_deg_s",
+)
 
 
 class AtlasCsv(OutcomeCsv):
@@ -41,11 +65,23 @@ class AtlasCsv(OutcomeCsv):
         super().__init__(path, COLUMNS)
 
     def row(self, o) -> list[str]:
-        return [csv_number(round(o.altitude_m / 1e3, 9)), csv_number(round(o.spin_rad_s * _DEG, 9)),
-                csv_number(o.alpha_max_rad * _DEG), csv_number(o.alpha_growth_rad * _DEG),
-                csv_number(o.lambda_over_omega), o.locked_ratio, o.precession, "true" if o.resonant else "false",
-                o.locked_precession, "true" if o.valid else "false", o.reason, f"{o.wall_s:.6f}", str(o.index),
-                csv_number(o.late_growth_rad * _DEG), "true" if o.locked_excitable else "false"]
+        return [
+            csv_number(round(o.altitude_m / 1e3, 9)),
+            csv_number(round(o.spin_rad_s * _DEG, 9)),
+            csv_number(o.alpha_max_rad * _DEG),
+            csv_number(o.alpha_growth_rad * _DEG),
+            csv_number(o.lambda_over_omega),
+            o.locked_ratio,
+            o.precession,
+            "true" if o.resonant else "false",
+            o.locked_precession,
+            "true" if o.valid else "false",
+            o.reason,
+            f"{o.wall_s:.6f}",
+            str(o.index),
+            csv_number(o.late_growth_rad * _DEG),
+            "true" if o.locked_excitable else "false",
+        ]
 
     def read(self, plan) -> list:
         """The complete rows as :class:`~cubesat_res.analysis.atlas.CellOutcome` (a torn last line is dropped);
@@ -60,28 +96,48 @@ class AtlasCsv(OutcomeCsv):
             if not 0 <= k < plan.n_cells:
                 continue
             t = plan.task(k)
-            out[k] = CellOutcome(index=k, altitude_m=t.altitude_km * 1e3, spin_rad_s=deg_to_rad(t.spin_deg_s),
-                                 valid=valid == "true", reason=reason, alpha_max_rad=f(amax) / _DEG,
-                                 alpha_growth_rad=f(growth) / _DEG, lambda_over_omega=f(lam), locked_ratio=ratio,
-                                 locked_precession=lprec, precession=prec, resonant=resonant == "true",
-                                 wall_s=float(wall), late_growth_rad=f(late) / _DEG, locked_excitable=lex == "true")
+            out[k] = CellOutcome(
+                index=k,
+                altitude_m=t.altitude_km * 1e3,
+                spin_rad_s=deg_to_rad(t.spin_deg_s),
+                valid=valid == "true",
+                reason=reason,
+                alpha_max_rad=f(amax) / _DEG,
+                alpha_growth_rad=f(growth) / _DEG,
+                lambda_over_omega=f(lam),
+                locked_ratio=ratio,
+                locked_precession=lprec,
+                precession=prec,
+                resonant=resonant == "true",
+                wall_s=float(wall),
+                late_growth_rad=f(late) / _DEG,
+                locked_excitable=lex == "true",
+            )
         return [out[k] for k in sorted(out)]
 
 
 def write_manifest(folder: Path, plan) -> Path:
     """``manifest.json``: what ``--resume`` must find unchanged."""
-    return write_json_atomic(Path(folder) / "manifest.json", dict(
-        scenario=plan.name, fingerprint=plan.fingerprint, cells=plan.n_cells, duration_s=plan.duration_s))
+    return write_json_atomic(
+        Path(folder) / "manifest.json",
+        dict(scenario=plan.name, fingerprint=plan.fingerprint, cells=plan.n_cells, duration_s=plan.duration_s),
+    )
 
 
 def band_row(b, *, json: bool = False) -> dict:
     """One band in file units; ``json``: no locked ratio is null (CSV: empty)."""
-    return dict(altitude_km=b.altitude_m / 1e3, spin_lo_deg_s=b.spin_lo_rad_s * _DEG,
-                spin_hi_deg_s=b.spin_hi_rad_s * _DEG, width_deg_s=b.width_rad_s * _DEG, cells=b.cells,
-                peak_growth_deg=b.peak_growth_rad * _DEG, peak_spin_deg_s=b.peak_spin_rad_s * _DEG,
-                locked_ratio=(b.ratio or None) if json else b.ratio,
-                precession=(b.precession or None) if json else b.precession,
-                eq29_rate_deg_s=b.eq29_rate_rad_s * _DEG)
+    return dict(
+        altitude_km=b.altitude_m / 1e3,
+        spin_lo_deg_s=b.spin_lo_rad_s * _DEG,
+        spin_hi_deg_s=b.spin_hi_rad_s * _DEG,
+        width_deg_s=b.width_rad_s * _DEG,
+        cells=b.cells,
+        peak_growth_deg=b.peak_growth_rad * _DEG,
+        peak_spin_deg_s=b.peak_spin_rad_s * _DEG,
+        locked_ratio=(b.ratio or None) if json else b.ratio,
+        precession=(b.precession or None) if json else b.precession,
+        eq29_rate_deg_s=b.eq29_rate_rad_s * _DEG,
+    )
 
 
 def bands_csv(result) -> str:
@@ -99,17 +155,26 @@ def atlas_dict(result) -> dict:
     """``atlas.json``: grid, settings, bands, clear windows, the engine's metadata."""
     p = result.plan
     return dict(
-        scenario=p.name, partial=result.partial, fingerprint=p.fingerprint,
+        scenario=p.name,
+        partial=result.partial,
+        fingerprint=p.fingerprint,
         grid=dict(altitude_km=list(p.altitudes_km), spin_deg_s=list(p.spins_deg_s), cells=p.n_cells),
-        duration_s=p.duration_s, growth_deg=p.growth_rad * _DEG, orbital_decay=False,
-        counts=dict(cells=len(result.outcomes), valid=sum(o.valid for o in result.outcomes),
-                    resonant=result.resonant_cells),
+        duration_s=p.duration_s,
+        growth_deg=p.growth_rad * _DEG,
+        orbital_decay=False,
+        counts=dict(
+            cells=len(result.outcomes), valid=sum(o.valid for o in result.outcomes), resonant=result.resonant_cells
+        ),
         bands=[band_row(b, json=True) for b in result.bands],
         spin_step_deg_s=spin_step_deg_s(p),
-        clear_spin_windows_deg_s=None if result.partial else [[lo * _DEG, hi * _DEG]
-                                                              for lo, hi in result.clear_windows_rad_s],
+        clear_spin_windows_deg_s=None
+        if result.partial
+        else [[lo * _DEG, hi * _DEG] for lo, hi in result.clear_windows_rad_s],
         clear_windows=None if result.partial else [window_row(p, lo, hi) for lo, hi in result.clear_windows_rad_s],
-        statically_unstable=p.unstable, wall_s=result.wall_s, **result.extra)
+        statically_unstable=p.unstable,
+        wall_s=result.wall_s,
+        **result.extra,
+    )
 
 
 def spin_step_deg_s(plan) -> float | None:
@@ -129,36 +194,48 @@ def bands_text(result) -> str:
     """The console report: the bands table beside eq. (29), then the clear spin windows."""
     p = result.plan
     done = len(result.outcomes)
-    head = (f"{p.name}: atlas {len(p.altitudes_km)} altitudes {p.altitudes_km[0]:g}–{p.altitudes_km[-1]:g} km x "
-            f"{len(p.spins_deg_s)} spins {p.spins_deg_s[0]:g}–{p.spins_deg_s[-1]:g} °/s, {p.duration_s:g} s per cell "
-            f"at fixed altitude; {done}/{p.n_cells} cells" + (" (PARTIAL: interrupted)" if result.partial else "")
-            + f", {result.resonant_cells} resonant (locked to an excitable ratio, or late growth > "
-              f"{p.growth_rad * _DEG:g}°)")
+    head = (
+        f"{p.name}: atlas {len(p.altitudes_km)} altitudes {p.altitudes_km[0]:g}–{p.altitudes_km[-1]:g} km x "
+        f"{len(p.spins_deg_s)} spins {p.spins_deg_s[0]:g}–{p.spins_deg_s[-1]:g} °/s, {p.duration_s:g} s per cell "
+        f"at fixed altitude; {done}/{p.n_cells} cells"
+        + (" (PARTIAL: interrupted)" if result.partial else "")
+        + f", {result.resonant_cells} resonant (locked to an excitable ratio, or late growth > "
+        f"{p.growth_rad * _DEG:g}°)"
+    )
     lines = [head]
     if p.unstable is not None:
         lines.append(f"design {p.unstable}: no spin is safe (it tumbles whatever the spin)")
     if not result.bands:
         lines.append("no resonant band")
     else:
-        lines.append(f"{'H [km]':>8} {'spin lo':>8} {'spin hi':>8} {'width':>7} {'peak growth':>11} "
-                     f"{'ratio':>6} {'precession':>10} {'eq.(29)':>8}   [°/s, deg]")
+        lines.append(
+            f"{'H [km]':>8} {'spin lo':>8} {'spin hi':>8} {'width':>7} {'peak growth':>11} "
+            f"{'ratio':>6} {'precession':>10} {'eq.(29)':>8}   [°/s, deg]"
+        )
         for b in result.bands:
             d = band_row(b)
             eq = f"{d['eq29_rate_deg_s']:8.4f}" if math.isfinite(d["eq29_rate_deg_s"]) else f"{'—':>8}"
-            lines.append(f"{d['altitude_km']:8.2f} {d['spin_lo_deg_s']:8.4f} {d['spin_hi_deg_s']:8.4f} "
-                         f"{d['width_deg_s']:7.4f} {d['peak_growth_deg']:11.1f} {d['locked_ratio'] or '—':>6} "
-                         f"{d['precession'] or '—':>10} {eq}")
+            lines.append(
+                f"{d['altitude_km']:8.2f} {d['spin_lo_deg_s']:8.4f} {d['spin_hi_deg_s']:8.4f} "
+                f"{d['width_deg_s']:7.4f} {d['peak_growth_deg']:11.1f} {d['locked_ratio'] or '—':>6} "
+                f"{d['precession'] or '—':>10} {eq}"
+            )
     step = spin_step_deg_s(p)
     grid = f"grid spacing {step:g} °/s" if step is not None else "a single spin"
     if result.partial:
         lines.append("clear windows undetermined (partial): not every spin was run at every altitude")
     elif result.clear_windows_rad_s:
         rows = [window_row(p, lo, hi) for lo, hi in result.clear_windows_rad_s]
-        lines.append(f"spin windows clear of every band at every altitude [°/s] ({grid}; at least "
-                     f"{MIN_CLEAR_CELLS} cells): " + ", ".join(
-                         f"{r['spin_lo_deg_s']:.4g}–{r['spin_hi_deg_s']:.4g} (width {r['width_deg_s']:.4g}, "
-                         f"{r['cells']} cells)" for r in rows))
+        lines.append(
+            f"spin windows clear of every band at every altitude [°/s] ({grid}; at least "
+            f"{MIN_CLEAR_CELLS} cells): "
+            + ", ".join(
+                f"{r['spin_lo_deg_s']:.4g}–{r['spin_hi_deg_s']:.4g} (width {r['width_deg_s']:.4g}, {r['cells']} cells)"
+                for r in rows
+            )
+        )
     else:
-        lines.append(f"no spin window of at least {MIN_CLEAR_CELLS} cells ({grid}) is clear of every band at "
-                     "every altitude")
+        lines.append(
+            f"no spin window of at least {MIN_CLEAR_CELLS} cells ({grid}) is clear of every band at every altitude"
+        )
     return "\n".join(lines)

@@ -26,9 +26,11 @@ def atmosphere_label(describe: dict) -> str:
         else:
             f107, f107a, ap = describe.get("f107"), describe.get("f107a"), describe.get("ap")
             preset = ""
-        return (f"nrlmsis ({preset}F10.7 = {f107:g} sfu, F10.7a = {f107a:g} sfu, "
-                f"Ap = {ap:g}, {str(describe.get('date')).removesuffix('Z')} UTC, "
-                f"lat {describe.get('latitude_deg', 0.0):g}°, lon {describe.get('longitude_deg', 0.0):g}°)")
+        return (
+            f"nrlmsis ({preset}F10.7 = {f107:g} sfu, F10.7a = {f107a:g} sfu, "
+            f"Ap = {ap:g}, {str(describe.get('date')).removesuffix('Z')} UTC, "
+            f"lat {describe.get('latitude_deg', 0.0):g}°, lon {describe.get('longitude_deg', 0.0):g}°)"
+        )
     if model == "table":
         alt = describe.get("altitude_km") or ()
         src = describe.get("file") or "inline"

@@ -21,9 +21,14 @@ def advice_dict(advice: CheckAdvice) -> dict[str, Any]:
     return {
         "clear_spin_windows_deg_s": [pair(a, b) for a, b in advice.windows_rad_s],
         "clear_in_band_deg_s": [pair(a, b) for a, b in advice.in_band_rad_s],
-        "crossed_in_band": [{"k_res": c.ratio_label, "precession": c.precession,
-                             "altitude_intervals_km": [[round(x / 1e3, 3), round(y / 1e3, 3)] for x, y in c.intervals_m]}
-                            for c in advice.crossings],
+        "crossed_in_band": [
+            {
+                "k_res": c.ratio_label,
+                "precession": c.precession,
+                "altitude_intervals_km": [[round(x / 1e3, 3), round(y / 1e3, 3)] for x, y in c.intervals_m],
+            }
+            for c in advice.crossings
+        ],
     }
 
 
@@ -33,13 +38,16 @@ def advice_text(result: CheckResult, advice: CheckAdvice) -> str:
     lines = [f"what would pass (margin {100 * result.margin:g} %, {a:g}–{b:g} km, {'+'.join(result.precessions)}):"]
     windows = ", ".join(_window_text(x, y) for x, y in advice.windows_rad_s)
     if advice.in_band_rad_s:
-        lines.append("  spins inside the band that stay clear: "
-                     + ", ".join(_window_text(x, y) for x, y in advice.in_band_rad_s))
+        lines.append(
+            "  spins inside the band that stay clear: " + ", ".join(_window_text(x, y) for x, y in advice.in_band_rad_s)
+        )
         lines.append(f"  all clear spin windows: {windows}")
     else:
         lines.append(f"  no spin in {lo:g}–{hi:g} °/s stays clear over {a:g}–{b:g} km; clear spin windows: {windows}")
-        lines.append(f"  a spin held in {lo:g}–{hi:g} °/s meets these curves (ratio, precession, altitudes where the "
-                     "curve is inside the band):")
+        lines.append(
+            f"  a spin held in {lo:g}–{hi:g} °/s meets these curves (ratio, precession, altitudes where the "
+            "curve is inside the band):"
+        )
         for c in advice.crossings:
             iv = ", ".join(f"{x / 1e3:.1f}–{y / 1e3:.1f} km" for x, y in c.intervals_m)
             lines.append(f"    {c.ratio_label:>5} {c.precession:<7} {iv}")

@@ -49,16 +49,26 @@ def formula_cases(result, level: Optional[str] = None) -> list[GateCase]:
             if f.precession != prec:
                 continue
             where = "inside the spin band" if f.inside_band else f"{_pct(f.closest_distance)} from the spin band"
-            message = (f"ratio {f.ratio_label} ({f.precession} precession) comes within the {_pct(result.margin)} "
-                       f"margin: {where} at {f.closest_altitude_m / 1e3:.1f} km "
-                       f"(critical rate {f.closest_rate_rad_s * _DEG:.4g} °/s, eq. (29))")
+            message = (
+                f"ratio {f.ratio_label} ({f.precession} precession) comes within the {_pct(result.margin)} "
+                f"margin: {where} at {f.closest_altitude_m / 1e3:.1f} km "
+                f"(critical rate {f.closest_rate_rad_s * _DEG:.4g} °/s, eq. (29))"
+            )
             spans = ", ".join(f"{a / 1e3:.1f}–{b / 1e3:.1f} km" for a, b in f.intervals_m)
-            details = (f"curve: ratio {f.ratio_label}, {f.precession} precession, causes {', '.join(f.causes) or '-'}\n"
-                       f"margin required: {_pct(result.margin)}; closest distance: {_pct(f.closest_distance)}\n"
-                       f"violated over: {spans}")
+            details = (
+                f"curve: ratio {f.ratio_label}, {f.precession} precession, causes {', '.join(f.causes) or '-'}\n"
+                f"margin required: {_pct(result.margin)}; closest distance: {_pct(f.closest_distance)}\n"
+                f"violated over: {spans}"
+            )
             failures.append((message, details))
-        cases.append(GateCase(f"{band} x {prec} precession{at}", f"check.formula.{result.satellite}",
-                              "requirements.spin_deg_s", tuple(failures)))
+        cases.append(
+            GateCase(
+                f"{band} x {prec} precession{at}",
+                f"check.formula.{result.satellite}",
+                "requirements.spin_deg_s",
+                tuple(failures),
+            )
+        )
     return cases
 
 
@@ -68,12 +78,25 @@ def probability_case(verdict, satellite: str) -> GateCase:
     lo, hi = verdict.ci95
     failures: tuple[tuple[str, str], ...] = ()
     if not verdict.passed:
-        message = (f"P(violation) = {verdict.p_violation:.4g}: the upper 95 % bound {hi:.4g} exceeds the limit "
-                   f"{verdict.max_probability:g}" if verdict.valid else "no valid sample")
-        failures = ((message, f"Wilson 95 % interval [{lo:.4g}, {hi:.4g}]; {verdict.violated} violated of "
-                              f"{verdict.valid} valid samples ({verdict.samples} run)"),)
-    return GateCase(f"P(violation) <= {verdict.max_probability:g}", f"check.monte-carlo.{satellite}",
-                    "requirements.max_violation_probability", failures)
+        message = (
+            f"P(violation) = {verdict.p_violation:.4g}: the upper 95 % bound {hi:.4g} exceeds the limit "
+            f"{verdict.max_probability:g}"
+            if verdict.valid
+            else "no valid sample"
+        )
+        failures = (
+            (
+                message,
+                f"Wilson 95 % interval [{lo:.4g}, {hi:.4g}]; {verdict.violated} violated of "
+                f"{verdict.valid} valid samples ({verdict.samples} run)",
+            ),
+        )
+    return GateCase(
+        f"P(violation) <= {verdict.max_probability:g}",
+        f"check.monte-carlo.{satellite}",
+        "requirements.max_violation_probability",
+        failures,
+    )
 
 
 def atlas_cases(result) -> list[GateCase]:
@@ -89,18 +112,35 @@ def atlas_cases(result) -> list[GateCase]:
                 continue
             curve = f"ratio {b.ratio} ({b.precession} precession)" if b.ratio else "no locked ratio"
             eq29 = f", eq. (29) rate {b.eq29_rate_rad_s * _DEG:.4g} °/s" if math.isfinite(b.eq29_rate_rad_s) else ""
-            message = (f"{b.cells} resonant cell(s) at {h_km:g} km, spin {b.spin_lo_rad_s * _DEG:.4g}–"
-                       f"{b.spin_hi_rad_s * _DEG:.4g} °/s: {curve}")
-            details = (f"curve: {curve}{eq29}\npeak α growth {b.peak_growth_rad * _DEG:.3g}° at "
-                       f"{b.peak_spin_rad_s * _DEG:.4g} °/s (resonant above {plan.growth_rad * _DEG:g}°)")
+            message = (
+                f"{b.cells} resonant cell(s) at {h_km:g} km, spin {b.spin_lo_rad_s * _DEG:.4g}–"
+                f"{b.spin_hi_rad_s * _DEG:.4g} °/s: {curve}"
+            )
+            details = (
+                f"curve: {curve}{eq29}\npeak α growth {b.peak_growth_rad * _DEG:.3g}° at "
+                f"{b.peak_spin_rad_s * _DEG:.4g} °/s (resonant above {plan.growth_rad * _DEG:g}°)"
+            )
             failures.append((message, details))
-        cases.append(GateCase(f"altitude {h_km:g} km x spin {s_lo:g}–{s_hi:g} °/s", f"check.atlas.{plan.name}",
-                              "requirements.spin_deg_s", tuple(failures)))
+        cases.append(
+            GateCase(
+                f"altitude {h_km:g} km x spin {s_lo:g}–{s_hi:g} °/s",
+                f"check.atlas.{plan.name}",
+                "requirements.spin_deg_s",
+                tuple(failures),
+            )
+        )
     return cases
 
 
-def junit_xml(suite: str, cases: Sequence[GateCase], *, file: str, lines: dict[str, int], time_s: float = 0.0,
-              properties: Iterable[tuple[str, str]] = ()) -> str:
+def junit_xml(
+    suite: str,
+    cases: Sequence[GateCase],
+    *,
+    file: str,
+    lines: dict[str, int],
+    time_s: float = 0.0,
+    properties: Iterable[tuple[str, str]] = (),
+) -> str:
     """The cases as a JUnit XML document: one ``<testsuite>`` in ``<testsuites>``, ``file``/``line`` on each case."""
     import xml.etree.ElementTree as ET
 
@@ -139,8 +179,9 @@ def github_annotations(cases: Sequence[GateCase], *, file: str, lines: dict[str,
         if c.requirement in lines:
             where += f",line={lines[c.requirement]}"
         for message, _ in c.failures:
-            out.append(f"::error {where},title={_escape_property('cubesat-res check: ' + c.name)}::"
-                       f"{_escape_data(message)}")
+            out.append(
+                f"::error {where},title={_escape_property('cubesat-res check: ' + c.name)}::{_escape_data(message)}"
+            )
     if not out:
         line = min(lines.values(), default=None)
         where = f"file={_escape_property(file)}" + (f",line={line}" if line is not None else "")

@@ -15,12 +15,11 @@ import numpy as np
 
 from cubesat_res.analysis.detumble import BDOT_MILESTONES_RAD_S, BdotResult
 from cubesat_res.analysis.passive_design import VERIFICATION_TOLERANCE, PassiveResult
-from cubesat_res.analysis.stabilise import RelayResult
 from cubesat_res.analysis.planar import PlanarResult
 from cubesat_res.analysis.reorient_plan import MethodResult, ReorientResult
+from cubesat_res.analysis.stabilise import RelayResult
 from cubesat_res.outputs.files import nan_to_none
 from cubesat_res.units import rad_to_deg
-
 
 
 # ------------------------------------------------------------------------------------------
@@ -37,11 +36,20 @@ def planar_summary(result: PlanarResult) -> dict:
         "overridden": list(c.overridden),
         "orbital_period_s": c.orbital_period_s,
         "balancing_angle_deg": None if result.balancing_angle_rad is None else rad_to_deg(result.balancing_angle_rad),
-        "equilibria": [{"alpha_deg": rad_to_deg(e.alpha_rad), "stable": e.stable,
-                        "frequency_rad_s": e.frequency_rad_s, "stiffness_per_s2": e.stiffness_per_s2,
-                        "kind": e.kind} for e in result.equilibria],
-        "initial_state": {"alpha_deg": rad_to_deg(result.portrait.initial_alpha_rad),
-                          "alpha_rate_deg_s": rad_to_deg(result.portrait.initial_rate_rad_s)},
+        "equilibria": [
+            {
+                "alpha_deg": rad_to_deg(e.alpha_rad),
+                "stable": e.stable,
+                "frequency_rad_s": e.frequency_rad_s,
+                "stiffness_per_s2": e.stiffness_per_s2,
+                "kind": e.kind,
+            }
+            for e in result.equilibria
+        ],
+        "initial_state": {
+            "alpha_deg": rad_to_deg(result.portrait.initial_alpha_rad),
+            "alpha_rate_deg_s": rad_to_deg(result.portrait.initial_rate_rad_s),
+        },
     }
 
 
@@ -66,11 +74,14 @@ def passive_summary(result: PassiveResult) -> dict:
         "linear_design_damping_per_s": result.linear_design_damping_per_s,
         "duration_s": result.duration_s,
         "orbits": result.duration_s / result.coefficients.orbital_period_s,
-        "target": None if result.angle_target_rad is None or result.rate_target_rad_s is None else {
-            "angle_deg": rad_to_deg(result.angle_target_rad), "rate_deg_s": rad_to_deg(result.rate_target_rad_s)},
-        "linear_angle_amplitude_deg": None if result.linear_angle_amplitude_rad is None
+        "target": None
+        if result.angle_target_rad is None or result.rate_target_rad_s is None
+        else {"angle_deg": rad_to_deg(result.angle_target_rad), "rate_deg_s": rad_to_deg(result.rate_target_rad_s)},
+        "linear_angle_amplitude_deg": None
+        if result.linear_angle_amplitude_rad is None
         else rad_to_deg(result.linear_angle_amplitude_rad),
-        "linear_rate_amplitude_deg_s": None if result.linear_rate_amplitude_rad_s is None
+        "linear_rate_amplitude_deg_s": None
+        if result.linear_rate_amplitude_rad_s is None
         else rad_to_deg(result.linear_rate_amplitude_rad_s),
         "final_angle_amplitude_deg": rad_to_deg(result.run.final_angle_amplitude_rad),
         "final_rate_amplitude_deg_s": rad_to_deg(result.run.final_rate_amplitude_rad_s),
@@ -87,8 +98,10 @@ def passive_summary(result: PassiveResult) -> dict:
             "damping_per_s": r.damping_per_s,
             "final_angle_amplitude_deg": rad_to_deg(r.final_angle_amplitude_rad),
             "final_rate_amplitude_deg_s": rad_to_deg(r.final_rate_amplitude_rad_s),
-            "target_met": bool(r.final_angle_amplitude_rad <= result.angle_target_rad
-                               and r.final_rate_amplitude_rad_s <= result.rate_target_rad_s),
+            "target_met": bool(
+                r.final_angle_amplitude_rad <= result.angle_target_rad
+                and r.final_rate_amplitude_rad_s <= result.rate_target_rad_s
+            ),
         }
     return out
 
@@ -105,8 +118,12 @@ def relay_summary(result: RelayResult) -> dict:
         "max_torque_Nm": result.max_torque_Nm,
         "max_torque_default": result.max_torque_default,
         "gains": {"angle_per_rad": result.gains[0], "rate_s_per_rad": result.gains[1]},
-        "target": {"alpha_deg": rad_to_deg(result.target[0]), "rate_deg_s": rad_to_deg(result.target[1]),
-                   "tolerance_deg": rad_to_deg(result.target[2]), "tolerance_deg_s": rad_to_deg(result.target[3])},
+        "target": {
+            "alpha_deg": rad_to_deg(result.target[0]),
+            "rate_deg_s": rad_to_deg(result.target[1]),
+            "tolerance_deg": rad_to_deg(result.target[2]),
+            "tolerance_deg_s": rad_to_deg(result.target[3]),
+        },
         "duration_s": result.duration_s,
         "time_to_target_s": run.time_to_target_s,
         "remains_in_target": run.remains_in_target,
@@ -117,7 +134,9 @@ def relay_summary(result: RelayResult) -> dict:
         "sliding_intervals_s": [[float(a), float(b)] for a, b in run.sliding_intervals_s],
         "final_alpha_deg": rad_to_deg(float(run.alpha_rad[-1])) if run.alpha_rad.size else None,
         "final_rate_deg_s": rad_to_deg(float(run.rate_rad_s[-1])) if run.rate_rad_s.size else None,
-        "closed_form": None if cf is None else {
+        "closed_form": None
+        if cf is None
+        else {
             "switch_times_s": [float(x) for x in cf.switch_times_s[:50]],
             "sliding_start_s": cf.sliding_start_s,
             "ends": cf.ends,
@@ -141,12 +160,14 @@ def bdot_summary(result: BdotResult) -> dict:
         "gain": result.gain,
         "designed": result.designed,
         "max_dipole_Am2": result.max_dipole_Am2,
-        "field": {"model": "dipole", "tilt_deg": rad_to_deg(result.tilt_rad)} if result.field_model == "dipole" else
-                 {"model": result.field_model, "generation": "IGRF-14", "epoch": result.field_epoch},
+        "field": {"model": "dipole", "tilt_deg": rad_to_deg(result.tilt_rad)}
+        if result.field_model == "dipole"
+        else {"model": result.field_model, "generation": "IGRF-14", "epoch": result.field_epoch},
         "inclination_deg": rad_to_deg(result.inclination_rad),
         "rate_measure": "absolute body rate |omega| (inertial)",
-        "target": None if result.target_rate_rad_s is None else {
-            "rate_deg_s": rad_to_deg(result.target_rate_rad_s), "time_s": result.target_time_s},
+        "target": None
+        if result.target_rate_rad_s is None
+        else {"rate_deg_s": rad_to_deg(result.target_rate_rad_s), "time_s": result.target_time_s},
         "time_to_target_s": r.time_to_target_s,
         "target_met": met,
         "textbook_example": result.textbook_example,
@@ -165,16 +186,20 @@ def bdot_summary(result: BdotResult) -> dict:
             "peak_dipole_Am2": result.planar_run.peak_dipole_Am2,
             "milestones_s": milestones(result.planar_run),
         },
-        "inclinations": [{
-            "inclination_deg": rad_to_deg(i),
-            "spatial_time_to_target_s": sp.time_to_target_s,
-            "spatial_final_rate_deg_s": rad_to_deg(sp.final_rate_rad_s),
-            "spatial_milestones_s": milestones(sp),
-            "planar_time_to_target_s": pl.time_to_target_s,
-            "planar_final_rate_deg_s": rad_to_deg(pl.final_rate_rad_s),
-        } for i, sp, pl in result.inclination_runs],
-        "design_trials": [{"gain": g, "time_to_target_s": t, "final_rate_deg_s": rad_to_deg(f)}
-                          for g, t, f in result.design_trials],
+        "inclinations": [
+            {
+                "inclination_deg": rad_to_deg(i),
+                "spatial_time_to_target_s": sp.time_to_target_s,
+                "spatial_final_rate_deg_s": rad_to_deg(sp.final_rate_rad_s),
+                "spatial_milestones_s": milestones(sp),
+                "planar_time_to_target_s": pl.time_to_target_s,
+                "planar_final_rate_deg_s": rad_to_deg(pl.final_rate_rad_s),
+            }
+            for i, sp, pl in result.inclination_runs
+        ],
+        "design_trials": [
+            {"gain": g, "time_to_target_s": t, "final_rate_deg_s": rad_to_deg(f)} for g, t, f in result.design_trials
+        ],
     }
 
 
@@ -241,14 +266,21 @@ def reorient_summary(result: ReorientResult) -> dict:
             "inverse_energy_N2m2s": inv.energy_N2m2s,
             "inverse_energy_saving_percent": 100.0 * (e_bb - inv.energy_N2m2s) / e_bb,  # < 0: it needs more
             "note": "inverse dynamics vs the analytic bang-bang at the same (time-optimal) duration; "
-                    "the inverse program breaks the torque limit there (feasible: false)",
+            "the inverse program breaks the torque limit there (feasible: false)",
         }
     return out
 
 
 #: Header of the ``reorient`` comparison table (edge units).
-REORIENT_TABLE_COLUMNS = ("method", "T [s]", "∫u² dt [N²m²s]", "max|u| [N m]", "Δα(T) [deg]", "Δα'(T) [deg/s]",
-                          "feasible")
+REORIENT_TABLE_COLUMNS = (
+    "method",
+    "T [s]",
+    "∫u² dt [N²m²s]",
+    "max|u| [N m]",
+    "Δα(T) [deg]",
+    "Δα'(T) [deg/s]",
+    "feasible",
+)
 
 
 def reorient_comparison_rows(result: ReorientResult) -> list[tuple[str, ...]]:
@@ -258,9 +290,17 @@ def reorient_comparison_rows(result: ReorientResult) -> list[tuple[str, ...]]:
         feas = "yes" if r.feasible else "NO (infeasible)"
         if r.converged is False:
             feas += ", not converged"
-        rows.append((k, f"{r.duration_s:.2f}", f"{r.energy_N2m2s:.4e}", f"{r.max_torque_Nm:.4e}",
-                     f"{rad_to_deg(r.final_alpha_error_rad):+.3e}", f"{rad_to_deg(r.final_rate_error_rad_s):+.3e}",
-                     feas))
+        rows.append(
+            (
+                k,
+                f"{r.duration_s:.2f}",
+                f"{r.energy_N2m2s:.4e}",
+                f"{r.max_torque_Nm:.4e}",
+                f"{rad_to_deg(r.final_alpha_error_rad):+.3e}",
+                f"{rad_to_deg(r.final_rate_error_rad_s):+.3e}",
+                feas,
+            )
+        )
     return rows
 
 
@@ -288,6 +328,7 @@ def summary(result) -> dict:
     try:
         fn = SUMMARIES[type(result)]
     except KeyError:
-        raise TypeError(f"no summary for {type(result).__name__}; one of "
-                        f"{', '.join(t.__name__ for t in SUMMARIES)} expected") from None
+        raise TypeError(
+            f"no summary for {type(result).__name__}; one of {', '.join(t.__name__ for t in SUMMARIES)} expected"
+        ) from None
     return fn(result)

@@ -18,10 +18,26 @@ from cubesat_res.outputs.files import temporary_sibling
 
 _DEG = 180.0 / math.pi
 
-COLUMNS = ("t_s", "altitude_km", "alpha_deg", "psi_deg", "phi_deg",
-           "omega_body_x_deg_s", "omega_body_y_deg_s", "omega_body_z_deg_s",
-           "omega_rel_x_deg_s", "omega_rel_y_deg_s", "omega_rel_z_deg_s", "R_deg_s", "G_deg_s", "precession",
-           "q_w", "q_x", "q_y", "q_z")
+COLUMNS = (
+    "t_s",
+    "altitude_km",
+    "alpha_deg",
+    "psi_deg",
+    "phi_deg",
+    "omega_body_x_deg_s",
+    "omega_body_y_deg_s",
+    "omega_body_z_deg_s",
+    "omega_rel_x_deg_s",
+    "omega_rel_y_deg_s",
+    "omega_rel_z_deg_s",
+    "R_deg_s",
+    "G_deg_s",
+    "precession",
+    "q_w",
+    "q_x",
+    "q_y",
+    "q_z",
+)
 
 #: printf formats per numeric column: 12 significant digits for time and the quaternion, 10 for the rest
 #: (1e-7 deg, 1e-7 km at 300 km): the integration error is larger, and no float noise is written.
@@ -48,10 +64,24 @@ class HistoryCsv:
         idx = np.flatnonzero(k % self.every == 0)
         if not idx.size:
             return
-        num = np.column_stack([chunk.t_s[idx], chunk.altitude_m[idx] / 1e3,
-                               np.column_stack([chunk.alpha_rad[idx], chunk.psi_rad[idx], chunk.phi_rad[idx],
-                                                chunk.omega_body_rad_s[idx], chunk.omega_rel_rad_s[idx],
-                                                chunk.r_rad_s[idx], chunk.g_rad_s[idx]]) * _DEG])
+        num = np.column_stack(
+            [
+                chunk.t_s[idx],
+                chunk.altitude_m[idx] / 1e3,
+                np.column_stack(
+                    [
+                        chunk.alpha_rad[idx],
+                        chunk.psi_rad[idx],
+                        chunk.phi_rad[idx],
+                        chunk.omega_body_rad_s[idx],
+                        chunk.omega_rel_rad_s[idx],
+                        chunk.r_rad_s[idx],
+                        chunk.g_rad_s[idx],
+                    ]
+                )
+                * _DEG,
+            ]
+        )
         prec = np.asarray(chunk.precession)[idx].tolist()
         quat = chunk.quaternion[idx]
         lines = []

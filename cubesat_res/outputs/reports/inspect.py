@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from cubesat_res.analysis.inspect import Inspection
-from cubesat_res.outputs.reports.atmosphere_label import atmosphere_label
 from cubesat_res.outputs.files import dumps_json, nan_to_none
+from cubesat_res.outputs.reports.atmosphere_label import atmosphere_label
 from cubesat_res.units import rad_to_deg
-
 
 #: Why ω_a has no value: no aerodynamic restoring moment (Barinova et al. 2021, eqs (10), (27)).
 UNSTABLE_NOTE = "statically unstable: centre of mass behind the centre of pressure, Δx ≤ 0, m0 ≥ 0"
@@ -33,8 +31,10 @@ def inspection_dict(r: Inspection) -> dict:
         "m_nk": r.m_nk,
         "causes_present": sorted(r.causes_present),
         "atmosphere": r.atmosphere,
-        "omega_a": [{"altitude_km": h / 1e3, "density_kg_m3": float(rho), "omega_a_deg_s": nan_to_none(rad_to_deg(float(w)))}
-                    for h, rho, w in zip(r.altitudes_m, r.density_kg_m3, r.omega_a_rad_s)],
+        "omega_a": [
+            {"altitude_km": h / 1e3, "density_kg_m3": float(rho), "omega_a_deg_s": nan_to_none(rad_to_deg(float(w)))}
+            for h, rho, w in zip(r.altitudes_m, r.density_kg_m3, r.omega_a_rad_s)
+        ],
     }
     if r.initial is not None:
         d["initial"] = {
@@ -54,11 +54,16 @@ def side_ratio_note(r: Inspection) -> list[str]:
         return []
     s = e[1] * e[2]
     ky, kz = e[0] * e[2] / s, e[0] * e[1] / s
-    lines = [f"    the front face is {e[1]:.4g} × {e[2]:.4g} m, not square: the side faces normal to y have "
-             f"area / S = {ky:.4g}, those normal to z {kz:.4g};"]
+    lines = [
+        f"    the front face is {e[1]:.4g} × {e[2]:.4g} m, not square: the side faces normal to y have "
+        f"area / S = {ky:.4g}, those normal to z {kz:.4g};"
+    ]
     if np.isclose(r.side_area_ratio, max(ky, kz), rtol=1e-9):
-        return lines + [f"    the model has one k_s for both pairs (eq. (2)): the larger side face is taken, "
-                        f"k_s = {max(ky, kz):.4g}", "    (give satellite.side_area_ratio to choose another value)"]
+        return lines + [
+            f"    the model has one k_s for both pairs (eq. (2)): the larger side face is taken, "
+            f"k_s = {max(ky, kz):.4g}",
+            "    (give satellite.side_area_ratio to choose another value)",
+        ]
     return lines + [f"    the model has one k_s for both pairs (eq. (2)): the file gives k_s = {r.side_area_ratio:.4g}"]
 
 
@@ -73,8 +78,8 @@ def inspection_text(r: Inspection) -> str:
         f"{r.name}",
         f"  mass                      {r.mass_kg:.6g} kg",
         f"  centre of mass offset Δ   ({c[0]:.6g}, {c[1]:.6g}, {c[2]:.6g}) m  (from the geometric centre, body axes)",
-        "  inertia tensor [kg m²]    " + "\n                            ".join(
-            "  ".join(f"{v + 0.0:11.6g}" for v in row) for row in r.inertia_kg_m2),
+        "  inertia tensor [kg m²]    "
+        + "\n                            ".join("  ".join(f"{v + 0.0:11.6g}" for v in row) for row in r.inertia_kg_m2),
         f"  principal moments         {pm} kg m²",
         f"  Īx = Ix/In                {r.ix_bar:.6g}",
         f"  Δi = (Iz − Iy)/In         {r.delta_i:.6g}",

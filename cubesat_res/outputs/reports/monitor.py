@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from cubesat_res.outputs.files import dumps_json
-import json
 import math
 from typing import Any
 
 from cubesat_res.analysis.monitor import DAY_S, MonitorResult
-from cubesat_res.units import rad_to_deg
 from cubesat_res.models.resonance import PRECESSIONS
+from cubesat_res.outputs.files import dumps_json
+from cubesat_res.units import rad_to_deg
 
 
 def monitor_dict(r: MonitorResult) -> dict[str, Any]:
@@ -19,27 +18,59 @@ def monitor_dict(r: MonitorResult) -> dict[str, Any]:
         "status": r.status,
         "satellite": r.satellite,
         "telemetry": r.source,
-        "latest": {"time": r.time_last_iso, "t_s": r.t_last_s, "altitude_km": round(r.altitude_m / 1e3, 6),
-                   "omega_x_deg_s": round(rad_to_deg(r.omega_x_rad_s), 6), "precession": r.precession},
+        "latest": {
+            "time": r.time_last_iso,
+            "t_s": r.t_last_s,
+            "altitude_km": round(r.altitude_m / 1e3, 6),
+            "omega_x_deg_s": round(rad_to_deg(r.omega_x_rad_s), 6),
+            "precession": r.precession,
+        },
         "watched_precession": list(r.watched),
         "margin_pct": 100.0 * r.margin,
-        "nearest": {p: (None if d is None else {"k_res": d.ratio_label, "omega_crit_deg_s": round(rad_to_deg(d.omega_crit_rad_s), 6),
-                                                "distance_pct": round(100.0 * d.distance, 3)})
-                    for p, d in r.nearest.items()},
-        "within_margin": [{"k_res": d.ratio_label, "precession": d.precession,
-                           "omega_crit_deg_s": round(rad_to_deg(d.omega_crit_rad_s), 6),
-                           "distance_pct": round(100.0 * d.distance, 3)} for d in r.within_margin],
-        "trend": {"window_days": tr.window_s / DAY_S, "samples": tr.n_samples, "span_days": tr.span_s / DAY_S,
-                  "altitude_km_per_day": tr.altitude_rate_m_s * DAY_S / 1e3,
-                  "omega_x_deg_s_per_day": rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S),
-                  "altitude_r2": _finite(tr.altitude_fit.r2), "omega_x_r2": _finite(tr.omega_x_fit.r2),
-                  "poor_fit": list(tr.poor_fits)},
+        "nearest": {
+            p: (
+                None
+                if d is None
+                else {
+                    "k_res": d.ratio_label,
+                    "omega_crit_deg_s": round(rad_to_deg(d.omega_crit_rad_s), 6),
+                    "distance_pct": round(100.0 * d.distance, 3),
+                }
+            )
+            for p, d in r.nearest.items()
+        },
+        "within_margin": [
+            {
+                "k_res": d.ratio_label,
+                "precession": d.precession,
+                "omega_crit_deg_s": round(rad_to_deg(d.omega_crit_rad_s), 6),
+                "distance_pct": round(100.0 * d.distance, 3),
+            }
+            for d in r.within_margin
+        ],
+        "trend": {
+            "window_days": tr.window_s / DAY_S,
+            "samples": tr.n_samples,
+            "span_days": tr.span_s / DAY_S,
+            "altitude_km_per_day": tr.altitude_rate_m_s * DAY_S / 1e3,
+            "omega_x_deg_s_per_day": rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S),
+            "altitude_r2": _finite(tr.altitude_fit.r2),
+            "omega_x_r2": _finite(tr.omega_x_fit.r2),
+            "poor_fit": list(tr.poor_fits),
+        },
         "horizon_days": r.horizon_s / DAY_S,
         "prediction_days": r.prediction_end_s / DAY_S,
         "prediction_stop": r.prediction_stop,
-        "crossings": [{"k_res": c.ratio_label, "precession": c.precession,
-                       "days_from_last": round(c.t_from_last_s / DAY_S, 4), "altitude_km": round(c.altitude_m / 1e3, 3),
-                       "omega_x_deg_s": round(rad_to_deg(c.omega_x_rad_s), 6)} for c in r.crossings],
+        "crossings": [
+            {
+                "k_res": c.ratio_label,
+                "precession": c.precession,
+                "days_from_last": round(c.t_from_last_s / DAY_S, 4),
+                "altitude_km": round(c.altitude_m / 1e3, 3),
+                "omega_x_deg_s": round(rad_to_deg(c.omega_x_rad_s), 6),
+            }
+            for c in r.crossings
+        ],
         "bad_rows": [{"line": b.line, "reason": b.reason} for b in r.bad_rows],
     }
 
@@ -53,10 +84,15 @@ def _poor_fit_line(tr) -> str:
     for name in tr.poor_fits:
         q = tr.altitude_fit if name == "altitude" else tr.omega_x_fit
         scale, unit = (1e-3, "km") if name == "altitude" else (180.0 / math.pi, "°/s")
-        parts.append(f"{name} R² = {q.r2:.3f}, latest sample {q.last_residual * scale:+.4g} {unit} off the line "
-                     f"(RMS residual {q.rms_residual * scale:.3g} {unit})")
-    return ("  warning: the straight-line trend fits poorly (" + "; ".join(parts)
-            + "): the track curves, the predicted crossings are uncertain; try a shorter --window")
+        parts.append(
+            f"{name} R² = {q.r2:.3f}, latest sample {q.last_residual * scale:+.4g} {unit} off the line "
+            f"(RMS residual {q.rms_residual * scale:.3g} {unit})"
+        )
+    return (
+        "  warning: the straight-line trend fits poorly ("
+        + "; ".join(parts)
+        + "): the track curves, the predicted crossings are uncertain; try a shorter --window"
+    )
 
 
 def monitor_json(r: MonitorResult) -> str:
@@ -67,30 +103,45 @@ def monitor_text(r: MonitorResult) -> str:
     tr = r.trend
     when = r.time_last_iso or f"t = {r.t_last_s:g} s"
     prec = r.precession or "unknown (both types watched)"
-    lines = [f"{r.satellite}: telemetry {r.source}, latest {when}: H = {r.altitude_m / 1e3:.3f} km, "
-             f"omega_x = {rad_to_deg(r.omega_x_rad_s):.4f} °/s, precession {prec}",
-             f"{'WARNING' if r.warning else 'CLEAR'}: margin {100 * r.margin:g} %, horizon {r.horizon_s / DAY_S:g} days"]
+    lines = [
+        f"{r.satellite}: telemetry {r.source}, latest {when}: H = {r.altitude_m / 1e3:.3f} km, "
+        f"omega_x = {rad_to_deg(r.omega_x_rad_s):.4f} °/s, precession {prec}",
+        f"{'WARNING' if r.warning else 'CLEAR'}: margin {100 * r.margin:g} %, horizon {r.horizon_s / DAY_S:g} days",
+    ]
     lines.append("nearest excitable critical curve (Barinova et al. 2021, eq. (29)):")
     for p in PRECESSIONS:
         d = r.nearest.get(p)
         mark = "" if p in r.watched else "  (not this precession type)"
-        lines.append(f"  {p:>7}: " + ("none" if d is None else
-                     f"k_res {d.ratio_label:>5}, omega_crit {rad_to_deg(d.omega_crit_rad_s):.4f} °/s, "
-                     f"distance {100 * d.distance:.1f} %") + mark)
+        lines.append(
+            f"  {p:>7}: "
+            + (
+                "none"
+                if d is None
+                else f"k_res {d.ratio_label:>5}, omega_crit {rad_to_deg(d.omega_crit_rad_s):.4f} °/s, "
+                f"distance {100 * d.distance:.1f} %"
+            )
+            + mark
+        )
     for d in r.within_margin:
         lines.append(f"  inside the margin now: {d.ratio_label} {d.precession} ({100 * d.distance:.1f} %)")
-    lines.append(f"trend over {tr.span_s / DAY_S:.3g} days ({tr.n_samples} samples, window {tr.window_s / DAY_S:g} days): "
-                 f"altitude {tr.altitude_rate_m_s * DAY_S / 1e3:+.3f} km/day, "
-                 f"omega_x {rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S):+.5f} °/s per day")
+    lines.append(
+        f"trend over {tr.span_s / DAY_S:.3g} days ({tr.n_samples} samples, window {tr.window_s / DAY_S:g} days): "
+        f"altitude {tr.altitude_rate_m_s * DAY_S / 1e3:+.3f} km/day, "
+        f"omega_x {rad_to_deg(tr.omega_x_rate_rad_s2 * DAY_S):+.5f} °/s per day"
+    )
     if tr.poor_fits:
         lines.append(_poor_fit_line(tr))
     if r.crossings:
         for c in r.crossings:
-            lines.append(f"  meets {c.ratio_label} {c.precession} in {c.t_from_last_s / DAY_S:.2f} days at "
-                         f"H = {c.altitude_m / 1e3:.2f} km, omega_x = {rad_to_deg(c.omega_x_rad_s):.4f} °/s")
+            lines.append(
+                f"  meets {c.ratio_label} {c.precession} in {c.t_from_last_s / DAY_S:.2f} days at "
+                f"H = {c.altitude_m / 1e3:.2f} km, omega_x = {rad_to_deg(c.omega_x_rad_s):.4f} °/s"
+            )
     else:
-        lines.append(f"  no excitable curve met within {r.prediction_end_s / DAY_S:.3g} days"
-                     + (" (the prediction leaves the atmosphere model's range)" if r.prediction_stop != "horizon" else ""))
+        lines.append(
+            f"  no excitable curve met within {r.prediction_end_s / DAY_S:.3g} days"
+            + (" (the prediction leaves the atmosphere model's range)" if r.prediction_stop != "horizon" else "")
+        )
     if r.bad_rows:
         lines.append(f"bad rows ({len(r.bad_rows)}, skipped):")
         lines += [f"  line {b.line}: {b.reason}" for b in r.bad_rows[:20]]

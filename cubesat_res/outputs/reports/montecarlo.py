@@ -22,9 +22,21 @@ from cubesat_res.outputs.reports.outcome_csv import OutcomeCsv, csv_float, csv_n
 
 _DEG = 180.0 / math.pi
 
-RESULT_COLUMNS = ("valid", "alpha_max_deg", "t_exceed_s", "violated", "precession_start", "resonance_ratio",
-                  "resonance_precession", "resonance_t_s", "resonance_altitude_km", "end_altitude_km", "wall_s",
-                  "resonances", "invalid_reason")
+RESULT_COLUMNS = (
+    "valid",
+    "alpha_max_deg",
+    "t_exceed_s",
+    "violated",
+    "precession_start",
+    "resonance_ratio",
+    "resonance_precession",
+    "resonance_t_s",
+    "resonance_altitude_km",
+    "end_altitude_km",
+    "wall_s",
+    "resonances",
+    "invalid_reason",
+)
 
 
 def columns(paths) -> list[str]:
@@ -43,11 +55,23 @@ class SamplesCsv(OutcomeCsv):
 
     def row(self, o) -> list[str]:
         n = csv_number
-        return [str(o.index), *(n(o.values[p]) for p in self.paths), "true" if o.valid else "false",
-                n(o.alpha_max_rad * _DEG), n(o.t_exceed_s), "true" if o.violated else "false", o.precession_start,
-                o.resonance_ratio, o.resonance_precession, n(o.resonance_t_s), n(o.resonance_altitude_m / 1e3),
-                n(o.end_altitude_m / 1e3), f"{o.wall_s:.6f}", ";".join(f"{a} {b}" for a, b in o.resonances),
-                o.reason]
+        return [
+            str(o.index),
+            *(n(o.values[p]) for p in self.paths),
+            "true" if o.valid else "false",
+            n(o.alpha_max_rad * _DEG),
+            n(o.t_exceed_s),
+            "true" if o.violated else "false",
+            o.precession_start,
+            o.resonance_ratio,
+            o.resonance_precession,
+            n(o.resonance_t_s),
+            n(o.resonance_altitude_m / 1e3),
+            n(o.end_altitude_m / 1e3),
+            f"{o.wall_s:.6f}",
+            ";".join(f"{a} {b}" for a, b in o.resonances),
+            o.reason,
+        ]
 
     def read(self) -> list:
         """The complete rows as :class:`~cubesat_res.analysis.montecarlo.SampleOutcome` (a torn last line is
@@ -60,21 +84,39 @@ class SamplesCsv(OutcomeCsv):
         for r in self.rows():
             i = int(r[0])
             vals = {p: float(r[1 + j]) for j, p in enumerate(self.paths)}
-            (valid, amax, tex, viol, prec, _rr, _rp, rt, ralt, endalt, wall, allres, reason) = r[1 + n_p:]
+            (valid, amax, tex, viol, prec, _rr, _rp, rt, ralt, endalt, wall, allres, reason) = r[1 + n_p :]
             events = tuple(tuple(e.split(" ", 1)) for e in allres.split(";") if e)
-            out[i] = SampleOutcome(index=i, values=vals, valid=valid == "true", reason=reason,
-                                   alpha_max_rad=f(amax) / _DEG, t_exceed_s=f(tex), violated=viol == "true",
-                                   precession_start=prec, resonances=events, resonance_t_s=f(rt),
-                                   resonance_altitude_m=f(ralt) * 1e3, end_altitude_m=f(endalt) * 1e3,
-                                   wall_s=float(wall))
+            out[i] = SampleOutcome(
+                index=i,
+                values=vals,
+                valid=valid == "true",
+                reason=reason,
+                alpha_max_rad=f(amax) / _DEG,
+                t_exceed_s=f(tex),
+                violated=viol == "true",
+                precession_start=prec,
+                resonances=events,
+                resonance_t_s=f(rt),
+                resonance_altitude_m=f(ralt) * 1e3,
+                end_altitude_m=f(endalt) * 1e3,
+                wall_s=float(wall),
+            )
         return [out[i] for i in sorted(out)]
 
 
 def write_manifest(folder: Path, plan) -> Path:
     """``manifest.json``: what ``--resume`` must find unchanged, and the sample count it extends to."""
-    return write_json_atomic(Path(folder) / "manifest.json", dict(
-        scenario=plan.name, fingerprint=plan.fingerprint, seed=plan.seed, sampling=plan.sampling,
-        dispersions=list(plan.paths), samples=plan.samples))
+    return write_json_atomic(
+        Path(folder) / "manifest.json",
+        dict(
+            scenario=plan.name,
+            fingerprint=plan.fingerprint,
+            seed=plan.seed,
+            sampling=plan.sampling,
+            dispersions=list(plan.paths),
+            samples=plan.samples,
+        ),
+    )
 
 
 def read_manifest(folder: Path) -> dict | None:
@@ -90,28 +132,49 @@ def read_manifest(folder: Path) -> dict | None:
 def summary_dict(s) -> dict:
     """``summary.json`` of a :class:`~cubesat_res.analysis.montecarlo.MonteCarloSummary` (degrees at the edge)."""
     return dict(
-        scenario=s.name, partial=s.partial, seed=s.seed, sampling=s.sampling, fingerprint=s.fingerprint,
-        duration_s=s.duration_s, start_altitude_km=s.start_altitude_m / 1e3, alpha_limit_deg=float(f"{s.alpha_limit_rad * _DEG:.12g}"), samples_planned=s.samples_planned,
+        scenario=s.name,
+        partial=s.partial,
+        seed=s.seed,
+        sampling=s.sampling,
+        fingerprint=s.fingerprint,
+        duration_s=s.duration_s,
+        start_altitude_km=s.start_altitude_m / 1e3,
+        alpha_limit_deg=float(f"{s.alpha_limit_rad * _DEG:.12g}"),
+        samples_planned=s.samples_planned,
         counts=dict(samples=s.samples, valid=s.valid, invalid=s.invalid, violated=s.violated),
-        p_violation=s.p_violation, p_violation_ci95=list(s.p_violation_ci95),
+        p_violation=s.p_violation,
+        p_violation_ci95=list(s.p_violation_ci95),
         resonance_probability=s.resonance_probability,
         alpha_max_quantiles_deg={k: v * _DEG for k, v in s.alpha_max_quantiles_rad.items()},
-        sensitivity=[dict(path=x.path, spearman_alpha_max=x.spearman_alpha_max,
-                          **{"p_violation_by_value" if x.by_value else "p_violation_by_quartile": x.quartiles})
-                     for x in s.sensitivity],
-        invalid_reasons=s.invalid_reasons, statically_unstable=s.unstable, wall_s=s.wall_s, **s.extra)
+        sensitivity=[
+            dict(
+                path=x.path,
+                spearman_alpha_max=x.spearman_alpha_max,
+                **{"p_violation_by_value" if x.by_value else "p_violation_by_quartile": x.quartiles},
+            )
+            for x in s.sensitivity
+        ],
+        invalid_reasons=s.invalid_reasons,
+        statically_unstable=s.unstable,
+        wall_s=s.wall_s,
+        **s.extra,
+    )
 
 
 def summary_text(s) -> str:
     """Console report; ends with the probability, its interval and the top three drivers."""
     q = {k: v * _DEG for k, v in s.alpha_max_quantiles_rad.items()}
-    lines = [f"{s.name}: {s.samples} of {s.samples_planned} samples"
-             + (" (PARTIAL: interrupted)" if s.partial else "")
-             + f", {s.valid} valid, {s.invalid} invalid; {s.sampling} sampling, seed {s.seed}, "
-             f"{s.duration_s:g} s each, alpha limit {s.alpha_limit_rad * _DEG:g} deg"]
+    lines = [
+        f"{s.name}: {s.samples} of {s.samples_planned} samples"
+        + (" (PARTIAL: interrupted)" if s.partial else "")
+        + f", {s.valid} valid, {s.invalid} invalid; {s.sampling} sampling, seed {s.seed}, "
+        f"{s.duration_s:g} s each, alpha limit {s.alpha_limit_rad * _DEG:g} deg"
+    ]
     if s.unstable is not None:
-        lines.append(f"nominal design {s.unstable}: it tumbles whatever the dispersions "
-                     "(a sample with Δx ≤ 0 counts as a violation)")
+        lines.append(
+            f"nominal design {s.unstable}: it tumbles whatever the dispersions "
+            "(a sample with Δx ≤ 0 counts as a violation)"
+        )
     if s.valid:
         lines.append("alpha max quantiles [deg]: " + ", ".join(f"{k} {v:.1f}" for k, v in q.items()))
     for r, p in list(s.resonance_probability.items())[:6]:
@@ -120,12 +183,16 @@ def summary_text(s) -> str:
         lines.append(f"invalid ({c}): {reason}")
     lo, hi = s.p_violation_ci95
     p = format_probability(s.p_violation, 4)
-    lines.append(f"P(violation: alpha > {s.alpha_limit_rad * _DEG:g} deg) = {p}, 95 % interval "
-                 f"[{lo:.4f}, {hi:.4f}] (Wilson), {s.violated}/{s.valid}")
+    lines.append(
+        f"P(violation: alpha > {s.alpha_limit_rad * _DEG:g} deg) = {p}, 95 % interval "
+        f"[{lo:.4f}, {hi:.4f}] (Wilson), {s.violated}/{s.valid}"
+    )
     drivers = s.top_drivers
     if drivers:
-        lines.append("top drivers (Spearman rho with alpha max): "
-                     + ", ".join(f"{d.path} {d.spearman_alpha_max:+.2f}" for d in drivers))
+        lines.append(
+            "top drivers (Spearman rho with alpha max): "
+            + ", ".join(f"{d.path} {d.spearman_alpha_max:+.2f}" for d in drivers)
+        )
     return "\n".join(lines)
 
 
@@ -134,8 +201,10 @@ def sample_yaml(mapping: dict, values: dict, *, source: str, seed: int, sampling
     scenario (``mapping``, file units), ready for ``simulate``."""
     import yaml
 
-    head = [f"# Sample {index} of the Monte Carlo ensemble {source} ({sampling} sampling, seed {seed}),",
-            "# written as a scenario of its own: `cubesat-res simulate` of this file reruns the sample.",
-            "# Dispersed values:"]
+    head = [
+        f"# Sample {index} of the Monte Carlo ensemble {source} ({sampling} sampling, seed {seed}),",
+        "# written as a scenario of its own: `cubesat-res simulate` of this file reruns the sample.",
+        "# Dispersed values:",
+    ]
     head += [f"#   {path}: {value!r}" for path, value in values.items()]
     return "\n".join(head) + "\n" + yaml.safe_dump(mapping, sort_keys=False, allow_unicode=True)

@@ -66,7 +66,7 @@ class OutcomeCsv:
         with open(self.path, encoding="utf-8", newline="") as fh:
             text = fh.read()
         if not text.endswith("\n"):
-            text = text[:text.rfind("\n") + 1]
+            text = text[: text.rfind("\n") + 1]
         reader = csv.reader(io.StringIO(text))
         if next(reader, None) != self.header:
             raise ValueError(f"{self.path}: {self.foreign_header_message}")
@@ -74,5 +74,6 @@ class OutcomeCsv:
 
     def rewrite(self, outcomes) -> None:
         """Replace the file by ``outcomes`` in task order (atomic)."""
-        write_text_atomic(self.path, ",".join(self.header) + "\n"
-                          + self._lines(sorted(outcomes, key=lambda o: o.index)))
+        write_text_atomic(
+            self.path, ",".join(self.header) + "\n" + self._lines(sorted(outcomes, key=lambda o: o.index))
+        )

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-
 from typing import Optional
 
 from cubesat_res.outputs.files import nan_to_none
@@ -12,9 +11,17 @@ from cubesat_res.units import rad_to_deg
 _STOP = {"completed": "completed", "altitude_floor": "altitude floor reached", "interrupted": "interrupted"}
 
 
-def simulation_summary(result, *, scenario_name: str, interrupted_phase: Optional[str] = None,
-                       outputs: Optional[dict] = None, charts_failed=(), log_step_s: Optional[float] = None,
-                       epoch: Optional[str] = None, gate: Optional[dict] = None) -> dict:
+def simulation_summary(
+    result,
+    *,
+    scenario_name: str,
+    interrupted_phase: Optional[str] = None,
+    outputs: Optional[dict] = None,
+    charts_failed=(),
+    log_step_s: Optional[float] = None,
+    epoch: Optional[str] = None,
+    gate: Optional[dict] = None,
+) -> dict:
     """The ``summary.json`` content of a ``simulate`` run (units in the key names).
 
     Parameters
@@ -61,17 +68,38 @@ def simulation_summary(result, *, scenario_name: str, interrupted_phase: Optiona
         "precessions": list(st.precessions),
         "quaternion_norm_drift": result.quaternion_norm_drift,
         "window_s": det.window_s,
-        "windows": [{"t_start_s": w.t_start_s, "t_end_s": w.t_end_s, "altitude_km": w.altitude_m / 1e3,
-                     "alpha_max_deg": rad_to_deg(w.alpha_max_rad), "alpha_min_deg": rad_to_deg(w.alpha_min_rad),
-                     "lambda_over_omega": w.ratio, "nearest_ratio": w.matched_label, "excitable": w.excitable,
-                     "precession": w.precession, "ratio_sigma": nan_to_none(w.ratio_sigma),
-                     "resolved": not math.isnan(w.ratio_tol),
-                     "ratio_tolerance": nan_to_none(w.ratio_tol)} for w in det.windows],
-        "resonances": [{"t_s": e.t_s, "t_end_s": e.t_end_s, "altitude_km": e.altitude_m / 1e3, "ratio": e.label,
-                        "precession": e.precession, "alpha_max_before_deg": rad_to_deg(e.alpha_max_start_rad),
-                        "alpha_max_peak_deg": rad_to_deg(e.alpha_max_peak_rad),
-                        "amplitude_growth_deg": rad_to_deg(e.growth_rad), "excitable": e.excitable,
-                        "ratio_tolerance": nan_to_none(e.ratio_tol)} for e in det.events],
+        "windows": [
+            {
+                "t_start_s": w.t_start_s,
+                "t_end_s": w.t_end_s,
+                "altitude_km": w.altitude_m / 1e3,
+                "alpha_max_deg": rad_to_deg(w.alpha_max_rad),
+                "alpha_min_deg": rad_to_deg(w.alpha_min_rad),
+                "lambda_over_omega": w.ratio,
+                "nearest_ratio": w.matched_label,
+                "excitable": w.excitable,
+                "precession": w.precession,
+                "ratio_sigma": nan_to_none(w.ratio_sigma),
+                "resolved": not math.isnan(w.ratio_tol),
+                "ratio_tolerance": nan_to_none(w.ratio_tol),
+            }
+            for w in det.windows
+        ],
+        "resonances": [
+            {
+                "t_s": e.t_s,
+                "t_end_s": e.t_end_s,
+                "altitude_km": e.altitude_m / 1e3,
+                "ratio": e.label,
+                "precession": e.precession,
+                "alpha_max_before_deg": rad_to_deg(e.alpha_max_start_rad),
+                "alpha_max_peak_deg": rad_to_deg(e.alpha_max_peak_rad),
+                "amplitude_growth_deg": rad_to_deg(e.growth_rad),
+                "excitable": e.excitable,
+                "ratio_tolerance": nan_to_none(e.ratio_tol),
+            }
+            for e in det.events
+        ],
         "stop_reason": _STOP.get(result.stop_reason, result.stop_reason),
         "interrupted": bool(interrupted),
         "interrupted_phase": interrupted_phase,
