@@ -169,10 +169,9 @@ def plan_atlas(
     ScenarioError
         ``<source>: <field>: <what is allowed>``.
     """
-    from cubesat_res.analysis.montecarlo import scenario_mapping
     from cubesat_res.analysis.simulate import build_setup
     from cubesat_res.config import Atlas, validate_scenario
-    from cubesat_res.ensemble.sampling import apply_overrides
+    from cubesat_res.ensemble.sampling import apply_overrides, scenario_mapping
 
     if scenario.orbit is None or scenario.initial_state is None:
         missing = "orbit" if scenario.orbit is None else "initial_state"

@@ -141,11 +141,6 @@ class SampleTasks(Sequence):
         return out
 
 
-def scenario_mapping(scenario) -> dict:
-    """The validated scenario as a plain mapping in file units (validates back to the same scenario)."""
-    return scenario.model_dump(mode="json", by_alias=True, exclude_none=True)
-
-
 def plan_montecarlo(
     scenario, source: str = "<scenario>", *, samples: Optional[int] = None, seed: Optional[int] = None
 ) -> MonteCarloPlan:
@@ -177,7 +172,7 @@ def plan_montecarlo(
         setup = build_setup(scenario, duration_s=mc.duration_s)
     except ScenarioError as exc:  # the file, then what the setup names (the scenario) and says
         raise ScenarioError(str(exc), source=source) from None
-    base = scenario_mapping(scenario)
+    base = sampling.scenario_mapping(scenario)
     base.pop("monte_carlo", None)
     base.pop("dispersions", None)
     disp = tuple(scenario.dispersions.items())

@@ -175,3 +175,8 @@ def overridden(base: dict, values: dict[str, Any]) -> dict:
             node = child
         node[int(parts[-1]) if isinstance(node, list) else parts[-1]] = value
     return data
+
+
+def scenario_mapping(scenario) -> dict:
+    """The validated scenario as a plain mapping in file units (validates back to the same scenario)."""
+    return scenario.model_dump(mode="json", by_alias=True, exclude_none=True)

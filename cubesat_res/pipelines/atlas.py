@@ -17,10 +17,9 @@ from cubesat_res.analysis.atlas import AtlasPlan, AtlasResult, assemble, run_atl
 from cubesat_res.errors import ScenarioError
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
 from cubesat_res.outputs.reports import atlas as af
-from cubesat_res.outputs.reports.montecarlo import read_manifest
 from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX
 from cubesat_res.pipelines.run_set import RunSet
-from cubesat_res.pipelines.run_store import open_table, run_appending
+from cubesat_res.pipelines.run_store import open_table, read_manifest, run_appending
 from cubesat_res.provenance import with_provenance
 
 

@@ -22,7 +22,7 @@ from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports import montecarlo as mcf
 from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX
 from cubesat_res.pipelines.run_set import RunSet
-from cubesat_res.pipelines.run_store import open_table, run_appending
+from cubesat_res.pipelines.run_store import open_table, read_manifest, run_appending
 from cubesat_res.provenance import with_provenance
 
 
@@ -46,7 +46,7 @@ def previous_samples(plan: MonteCarloPlan, folder: Path) -> list:
     ScenarioError
         No earlier run there, or one of a different scenario, dispersions or seed.
     """
-    manifest = mcf.read_manifest(folder)
+    manifest = read_manifest(folder)
     csv_path = folder / "samples.csv"
     if manifest is None or not csv_path.exists():
         raise ScenarioError(f"--resume: {folder} holds no earlier run (manifest.json and samples.csv)")
@@ -82,7 +82,7 @@ def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> 
                 "or leave it out)"
             )
         return plan
-    recorded = (mcf.read_manifest(folder) or {}).get("samples")
+    recorded = (read_manifest(folder) or {}).get("samples")
     target = max(finished, recorded if isinstance(recorded, int) and recorded > 0 else plan.samples)
     return replace(plan, samples=target)
 

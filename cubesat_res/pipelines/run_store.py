@@ -4,6 +4,7 @@ run the missing tasks appending each finished batch, keep everything finished on
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -59,3 +60,14 @@ def run_appending(
                 Path(fresh_folder).rmdir()
         raise
     return None
+
+
+def read_manifest(folder: Path) -> dict | None:
+    """The ``manifest.json`` of an ensemble run in ``folder`` (montecarlo, atlas), or ``None`` if absent or unreadable."""
+    path = Path(folder) / "manifest.json"
+    if not path.exists():
+        return None
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None

@@ -8,7 +8,7 @@
 (in ``bands.csv`` too); JSON files write those as null. Floats are written with ``repr`` so a row reads back bit for bit.
 Rows are appended as batches finish; a complete run rewrites the file in cell order.
 ``manifest.json`` (written before the first cell, read with
-:func:`cubesat_res.outputs.reports.montecarlo.read_manifest`) holds the fingerprint ``--resume`` checks.
+:func:`cubesat_res.pipelines.run_store.read_manifest`) holds the fingerprint ``--resume`` checks.
 """
 
 from __future__ import annotations

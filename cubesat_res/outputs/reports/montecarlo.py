@@ -12,7 +12,6 @@ first sample) holds what ``--resume`` checks: the plan's fingerprint and seed.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -117,16 +116,6 @@ def write_manifest(folder: Path, plan) -> Path:
             samples=plan.samples,
         ),
     )
-
-
-def read_manifest(folder: Path) -> dict | None:
-    path = Path(folder) / "manifest.json"
-    if not path.exists():
-        return None
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
 
 
 def summary_dict(s) -> dict:
