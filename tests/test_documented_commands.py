@@ -132,4 +132,12 @@ def test_documented_command_has_no_internal_error(workdir, line, fmt, monkeypatc
     assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)  # a crash, in-process
     assert "internal error" not in out, out[-2000:]
     assert "Traceback" not in out, out[-2000:]
+    if r.exit_code == 2:
+        # a documented line with a placeholder for the user's own file (``my-sat.yaml``, ``"$f"``) or a bare
+        # synopsis: bad input is the right answer there, as one line naming the file, or typer's usage
+        lines = [ln for ln in r.stderr.splitlines() if ln.strip()] if r.stderr_bytes is not None else []
+        usage = "Usage: cubesat-res" in out
+        missing_file = len(lines) == 1 and lines[0].startswith("cubesat-res: error: ") and "not found" in lines[0]
+        assert usage or missing_file, (r.exit_code, out[-2000:])
+        return
     assert r.exit_code in (0, 1), (r.exit_code, out[-2000:])
