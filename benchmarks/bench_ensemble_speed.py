@@ -252,8 +252,8 @@ class _CpuSplit:
 
     def __enter__(self):
         from cubesat_res import config
-        from cubesat_res.analysis import detect_stream as stream_detect
         from cubesat_res.analysis import simulate
+        from cubesat_res.detection import stream as stream_detect
         from cubesat_res.numerics import integrate
 
         self.cpu = {"integration": 0.0, "derived angles": 0.0, "detection": 0.0, "validation and setup": 0.0}

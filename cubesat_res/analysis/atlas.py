@@ -304,7 +304,7 @@ def is_resonant(
 
 def reduce_cell(result, task: CellTask, growth_rad: float, wall_s: float) -> CellOutcome:
     """The :class:`CellOutcome` of a :class:`~cubesat_res.analysis.simulate.SimulationResult`."""
-    from cubesat_res.analysis.detect import attack_angle_frequency, first_period_alpha_max, proper_rotation_rate
+    from cubesat_res.detection.windows import attack_angle_frequency, first_period_alpha_max, proper_rotation_rate
 
     det = result.detection
     amax = result.alpha_max_rad

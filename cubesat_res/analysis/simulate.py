@@ -5,7 +5,7 @@ The scenario is turned into the right-hand-side parameters of
 :data:`cubesat_res.numerics.integrate.INTEGRATORS`. The output states arrive in blocks and are
 turned into α, ψ, φ, ω_rel (Barinova et al. 2021, eqs (1)–(4)), R, G and the precession type
 (eq. (6)); each block goes to the resonance detector window by window
-(:mod:`cubesat_res.analysis.detect_stream`), to the binned chart series
+(:mod:`cubesat_res.detection.stream`), to the binned chart series
 (:mod:`cubesat_res.analysis.run_series`), to a caller's ``on_block`` (the MCAP log) and, only when
 asked, to a kept history, so memory does not grow with the duration.
 """
@@ -20,9 +20,10 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from cubesat_res import defaults
-from cubesat_res.analysis.detect import Detection, default_window_s
-from cubesat_res.analysis.detect_stream import StreamingDetector
 from cubesat_res.analysis.results import compact_repr
+from cubesat_res.detection.batch import Detection
+from cubesat_res.detection.stream import StreamingDetector
+from cubesat_res.detection.windows import default_window_s
 from cubesat_res.errors import ParameterError, ScenarioError, param
 from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
@@ -367,11 +368,11 @@ def derive_outputs(t_s, y, sat: SatelliteParams, q_prev=None):
 
 
 def derive_block(y, sat: SatelliteParams, q_prev=None, *, full: bool = True) -> dict:
-    """:func:`derive_outputs` by the compiled kernel (:func:`cubesat_res.analysis.reduce_kernels.derive_block_nb`,
+    """:func:`derive_outputs` by the compiled kernel (:func:`cubesat_res.detection.kernels.derive_block_nb`,
     the same numbers, tested), plus ``direct`` (G > R, bool). ``full`` False: only what a reduced run needs —
     α, φ, ω_rel, R, ``direct``, the drift and G of the first sample only (no quaternion, DCM row, ψ or
     precession strings)."""
-    from cubesat_res.analysis.reduce_kernels import derive_block_nb
+    from cubesat_res.detection.kernels import derive_block_nb
 
     y = np.ascontiguousarray(y, dtype=float)
     n = y.shape[0]

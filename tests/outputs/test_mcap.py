@@ -98,7 +98,7 @@ def test_every_schema_parses_in_foxglove():
 
 
 def test_resonance_messages_omit_undefined_values():
-    from cubesat_res.analysis.detect import WindowStats
+    from cubesat_res.detection.windows import WindowStats
     from cubesat_res.outputs.mcap.simulate import RESONANCE_SCHEMA, resonance_message
 
     w = WindowStats(

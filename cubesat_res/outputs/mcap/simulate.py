@@ -215,7 +215,7 @@ def tf_payloads(
 
 
 def resonance_message(w, flag: bool) -> dict:
-    """The ``/resonance`` message of a :class:`cubesat_res.analysis.detect.WindowStats` (undefined values omitted)."""
+    """The ``/resonance`` message of a :class:`cubesat_res.detection.windows.WindowStats` (undefined values omitted)."""
     f = float
     msg = {
         "t_start_s": f(w.t_start_s),

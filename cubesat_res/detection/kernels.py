@@ -7,12 +7,12 @@ as Python):
   (normalised quaternion, B, ψ, α, φ, ω_rel, R, G and the precession type of Barinova et al. 2021,
   eqs (1)–(6)) for a block of states, one pass per sample;
 - :func:`window_measures_nb`: per analysis window, the measurements of
-  :func:`cubesat_res.analysis.detect.detect_resonances` (λ, ω, σ_{λ/ω}, α growth, mean altitude and
+  :func:`cubesat_res.detection.batch.detect_resonances` (λ, ω, σ_{λ/ω}, α growth, mean altitude and
   ω_x, α max/min, the count of direct-precession samples) for many windows in one call.
 
 Both repeat the numpy reference operation for operation — the sums in numpy's pairwise order
 (:func:`_pairwise_sum`), ``np.unwrap``'s rule, ``np.interp`` and ``np.dot`` — so that their numbers equal
-the reference ones (tested on a set of runs, ``tests/analysis/test_reduce_kernels.py``).
+the reference ones (tested on a set of runs, ``tests/detection/test_kernels.py``).
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 """Resonance detection fed chunk by chunk, with memory bounded by one analysis window.
 
-The measurements per window are those of :func:`cubesat_res.analysis.detect.detect_resonances`, made by
-the compiled :func:`cubesat_res.analysis.reduce_kernels.window_measures_nb` for all the windows a block
+The measurements per window are those of :func:`cubesat_res.detection.batch.detect_resonances`, made by
+the compiled :func:`cubesat_res.detection.kernels.window_measures_nb` for all the windows a block
 completes in one call (the same numbers: the kernel repeats the reference operation for operation, tested),
-and :func:`~cubesat_res.analysis.detect.window_stats` turns them into λ/ω, the nearest ratio and its critical
-rate. The flagging rule is the detector's own :class:`~cubesat_res.analysis.detect.IncrementalFlagger`
+and :func:`~cubesat_res.detection.windows.window_stats` turns them into λ/ω, the nearest ratio and its critical
+rate. The flagging rule is the detector's own :class:`~cubesat_res.detection.flagging.IncrementalFlagger`
 (Barinova et al. 2021, §2: λ/ω locked to a ratio of the table while α max rises ``growth_threshold_rad``
 above the record before the run), applied window by window: a window's ``resonance`` flag is known when the
 window ends (causal), and the events equal the batch detector's (tested).
@@ -17,8 +17,10 @@ from typing import Optional
 
 import numpy as np
 
-from cubesat_res.analysis import reduce_kernels as rk
-from cubesat_res.analysis.detect import Detection, IncrementalFlagger, WindowStats, window_stats
+from cubesat_res.detection import kernels as rk
+from cubesat_res.detection.batch import Detection
+from cubesat_res.detection.flagging import IncrementalFlagger
+from cubesat_res.detection.windows import WindowStats, window_stats
 from cubesat_res.models import resonance as res
 
 #: Per-sample fields a window keeps: t [s], α, φ [rad], altitude [m], ω_rel,x [rad/s], direct precession

@@ -8,7 +8,8 @@ import math
 
 import pytest
 
-from cubesat_res.analysis.detect import IncrementalFlagger, WindowStats
+from cubesat_res.detection.flagging import IncrementalFlagger
+from cubesat_res.detection.windows import WindowStats
 
 DEG = math.pi / 180.0
 W = 1000.0  # window length [s]
@@ -56,7 +57,7 @@ def test_a_long_unresolved_stretch_ends_the_event():
 
 
 def test_a_short_unresolved_gap_does_not_end_the_event():
-    from cubesat_res.analysis.detect import MAX_UNRESOLVED_WINDOWS
+    from cubesat_res.detection.flagging import MAX_UNRESOLVED_WINDOWS
 
     gap = MAX_UNRESOLVED_WINDOWS
     windows = [_w(0, 30), _w(1, 34)] + [_w(2 + k, 35, resolved=False) for k in range(gap)] + [_w(2 + gap, 45)]

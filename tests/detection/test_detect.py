@@ -6,9 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cubesat_res.analysis import detect
 from cubesat_res.analysis.simulate import simulate
 from cubesat_res.config import load_scenario
+from cubesat_res.detection import batch, flagging, windows
 from cubesat_res.models import resonance as res
 
 SCEN = Path(__file__).resolve().parents[2] / "scenarios"
@@ -21,13 +21,13 @@ def test_frequency_estimators_on_synthetic_signals():
     om, lam = 0.021, -0.013
     a = math.radians(30) + math.radians(10) * np.sin(om * t + 0.3)
     phi = np.angle(np.exp(1j * (lam * t + 1.0)))
-    assert detect.attack_angle_frequency(t, a) == pytest.approx(om, rel=1e-3)
-    assert detect.proper_rotation_rate(t, phi) == pytest.approx(lam, rel=1e-9)
+    assert windows.attack_angle_frequency(t, a) == pytest.approx(om, rel=1e-3)
+    assert windows.proper_rotation_rate(t, phi) == pytest.approx(lam, rel=1e-9)
     # growing envelope: the per-period maxima trend is positive and of the right size (±10 %)
     env = math.radians(10) * (1 + t / 3000.0)
-    g = detect.amplitude_growth(t, math.radians(30) + env * np.sin(om * t))
+    g = windows.amplitude_growth(t, math.radians(30) + env * np.sin(om * t))
     assert g == pytest.approx(math.radians(10), rel=0.1)
-    assert abs(detect.amplitude_growth(t, a)) < math.radians(0.1)
+    assert abs(windows.amplitude_growth(t, a)) < math.radians(0.1)
 
 
 def _run(name):
@@ -83,7 +83,7 @@ def test_bounded_beat_flagged_at_most_once():
     # windows repeating the same α max after a first rise give one event, not one per beat
     # (locked runs separated by unlocked windows, so each run is judged on its own)
     def mk(i, amax, ratio):
-        return detect.WindowStats(
+        return windows.WindowStats(
             i * 100.0,
             (i + 1) * 100.0,
             3e5,
@@ -104,7 +104,7 @@ def test_bounded_beat_flagged_at_most_once():
 
     seq = [(36, 0.0), (50, 0.01), (40, 0.1), (50, 0.0), (41, 0.1), (51, 0.0), (40, 0.1), (58, 0.0)]
     ws = [mk(i, a, r) for i, (a, r) in enumerate(seq)]
-    ev = detect._flag(ws, 0.03, math.radians(3.0), math.radians(30.0))
+    ev = flagging.flag_events(ws, 0.03, math.radians(3.0), math.radians(30.0))
     # first rise 30 -> 50 flagged; the repeats at 50, 51 are not; a real new rise to 58 is
     assert [round(math.degrees(e.alpha_max_peak_rad)) for e in ev] == [50, 58]
 
@@ -125,7 +125,7 @@ def _synthetic(per_period_ratio, alpha_max_deg, period_s=300.0, step_s=5.0):
 
 def _detect(t, alpha, phi, sat, precession="direct", window_s=1800.0):
     n = t.size
-    return detect.detect_resonances(
+    return batch.detect_resonances(
         t,
         alpha,
         phi,

@@ -2,7 +2,7 @@
 
 :func:`cubesat_res.analysis.simulate.derive_block` against :func:`~cubesat_res.analysis.simulate.derive_outputs`,
 and the streaming detector (compiled window measurements) against the batch detector
-:func:`cubesat_res.analysis.detect.detect_resonances` (numpy), on paper cases and on dispersed ensemble
+:func:`cubesat_res.detection.batch.detect_resonances` (numpy), on paper cases and on dispersed ensemble
 samples. The kernels repeat numpy's operations in numpy's order, so the comparison is exact (``==``, NaN
 equal to NaN): any reordering of a sum shows up as a last-bit difference.
 """
@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cubesat_res.analysis import reduce_kernels as rk
-from cubesat_res.analysis.detect import detect_resonances
 from cubesat_res.analysis.simulate import build_setup, derive_block, derive_outputs, run_setup
 from cubesat_res.config import load_scenario, validate_scenario
+from cubesat_res.detection import kernels as rk
+from cubesat_res.detection.batch import detect_resonances
 from cubesat_res.ensemble import sampling
 from cubesat_res.numerics.integrate import integrate_dopri853
 
