@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import json
 import math
 import os
 import shutil
@@ -494,6 +495,46 @@ def _big(tmp, n):
     w_small = big_run(tmp, n // 10)
     w = big_run(tmp, n)
     print(f"    linearity: wall({n}) / wall({n // 10}) = {w / w_small:.2f} (10 = linear; start-up counts once)")
+    files_at_scale(tmp, n, 100_000)
+
+
+def files_at_scale(tmp: Path, n_run: int, n_rows: int):
+    """[7]: the run folder of [6] grown to ``n_rows`` finished rows (its rows repeated under new sample
+    indices: the outcomes are copies, the file sizes and shapes real), then ``montecarlo --resume`` on it
+    with charts: it integrates nothing (every sample is finished) and reads the table (torn-row check
+    included), summarises and draws the charts; wall time of the whole command and of reading the table."""
+    import csv
+
+    _, path = dispersed_plan(tmp, n_run)
+    src, out = tmp / f"big-{n_run}", tmp / f"rows-{n_rows}"
+    shutil.copytree(src, out)
+    with (src / "samples.csv").open(newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], rows[1:]
+    with (out / "samples.csv").open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(header)
+        for i in range(n_rows):
+            w.writerow([str(i), *body[i % len(body)][1:]])
+    size_mb = (out / "samples.csv").stat().st_size / 1e6
+    argv = [sys.executable, "-m", "cubesat_res.cli", "montecarlo", str(path), "-n", str(n_rows), "--resume"]
+    t = time.perf_counter()
+    p = subprocess.run(
+        [*argv, "--out", str(out), "-q"], capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT))
+    )
+    wall = time.perf_counter() - t
+    pngs = sorted(f.name for f in out.glob("*.png"))
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8")) if (out / "summary.json").exists() else {}
+    from cubesat_res.outputs.reports import montecarlo as mcf
+
+    t = time.perf_counter()
+    n_read = len(mcf.SamplesCsv(out / "samples.csv", dispersed_plan(tmp, n_rows)[0].paths).read())
+    t_read = time.perf_counter() - t
+    print(
+        f"[7] {n_rows} finished rows ({size_mb:.1f} MB samples.csv, rows of [6] repeated): montecarlo --resume "
+        f"with charts {wall:.1f} s wall (exit {p.returncode}; summary of {summary.get('counts', {}).get('samples', '?')} samples, "
+        f"{len(pngs)} PNGs); reading the table alone {t_read:.2f} s ({n_read} rows)"
+    )
 
 
 if __name__ == "__main__":
