@@ -37,7 +37,6 @@ from cubesat_res.config.schema_ensemble import (
     MonteCarlo,
     NormalParams,
     TruncNormalParams,
-    numeric_field_exists,
 )
 from cubesat_res.config.schema_environment import (
     Atmosphere,
@@ -55,6 +54,7 @@ from cubesat_res.config.schema_scenario import (
     Requirements,
     Scenario,
     Simulation,
+    numeric_field_exists,
     scenario_json_schema,
 )
 

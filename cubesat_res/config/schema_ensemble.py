@@ -9,11 +9,11 @@ distribution, in the unit of that field; a path that names no numeric field is r
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
-from pydantic import AfterValidator, BaseModel, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
-from cubesat_res.config.fields import Number, PositiveFloat, _Model, model_candidates
+from cubesat_res.config.fields import Number, PositiveFloat, _Model
 from cubesat_res.units import deg_to_rad
 
 
@@ -94,57 +94,9 @@ class Dispersion(_Model):
 DISTRIBUTION_KINDS = ("uniform", "normal", "truncnormal", "lognormal", "choice")
 
 
-def numeric_field_exists(path: str) -> bool:
-    """Whether a dotted path (``initial_state.rates_deg_s.x``, ``satellite.components.0.mass_kg``)
-    names a numeric field of the scenario schema (a field of any member of a tagged union counts)."""
-    from cubesat_res.config.schema_scenario import (
-        Scenario,  # the whole schema (imports this module)
-    )
-
-    annotations: list[Any] = [Scenario]
-    for part in path.split("."):
-        nxt: list[Any] = []
-        for ann in annotations:
-            if part.isdigit():  # an item of a tuple of models
-                nxt.extend(a for a in _leaf_types(ann) if isinstance(a, type) and issubclass(a, BaseModel))
-                continue
-            for model in model_candidates(ann):
-                field = next((f for n, f in model.model_fields.items() if part in (n, f.alias)), None)
-                if field is not None:
-                    nxt.append(field.annotation)
-        if not nxt:
-            return False
-        annotations = nxt
-    return any(a in (float, int) for ann in annotations for a in _leaf_types(ann))
-
-
-def _leaf_types(ann: Any) -> list[Any]:
-    """The types inside an annotation (through Optional, Union, Annotated, tuple[...])."""
-    import typing
-
-    out, stack = [], [ann]
-    while stack:
-        a = stack.pop()
-        if isinstance(a, type) and issubclass(a, BaseModel):
-            out.append(a)
-        elif typing.get_args(a) and typing.get_origin(a) is not Literal:
-            stack.extend(typing.get_args(a))
-        else:
-            out.append(a)
-    return out
-
-
-def _check_dispersion_paths(value: dict[str, Dispersion]) -> dict[str, Dispersion]:
-    for path in value:
-        if path.split(".")[0] in ("monte_carlo", "dispersions", "name") or not numeric_field_exists(path):
-            raise ValueError(
-                f"{path!r} is not a numeric field of the scenario (a dotted path such as "
-                "initial_state.rates_deg_s.x or environment.atmosphere.density_scale)"
-            )
-    return value
-
-
-Dispersions = Annotated[dict[str, Dispersion], AfterValidator(_check_dispersion_paths)]
+#: dotted field path -> distribution; the paths are checked against the whole scenario schema by
+#: :class:`cubesat_res.config.schema_scenario.Scenario` (this module is below it)
+Dispersions = dict[str, Dispersion]
 
 
 # Atlas: the full model's resonance map over altitude x spin (``atlas``, ``check --method atlas``)

@@ -10,6 +10,8 @@ import numpy as np
 from pydantic import Field, field_validator, model_validator
 
 from cubesat_res import defaults
+from cubesat_res.config.field_paths import check_dispersion_paths
+from cubesat_res.config.field_paths import numeric_field_exists as _numeric_field_exists
 from cubesat_res.config.fields import _KM, Number, PositiveFloat, _Model
 from cubesat_res.config.schema_control import Control, ControlNone
 from cubesat_res.config.schema_ensemble import Atlas, Dispersions, MonteCarlo
@@ -167,6 +169,11 @@ class Scenario(_Model):
         "are taken at it",
     )
 
+    @field_validator("dispersions")
+    @classmethod
+    def _dispersion_paths(cls, v: Dispersions | None) -> Dispersions | None:
+        return None if v is None else check_dispersion_paths(cls, v)
+
     @field_validator("epoch")
     @classmethod
     def _utc(cls, v: datetime) -> datetime:
@@ -231,3 +238,8 @@ def scenario_json_schema() -> dict[str, Any]:
     schema["title"] = "cubesat-res scenario"
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return schema
+
+
+def numeric_field_exists(path: str) -> bool:
+    """Whether a dotted path (``initial_state.rates_deg_s.x``) names a numeric field of :class:`Scenario`."""
+    return _numeric_field_exists(Scenario, path)
