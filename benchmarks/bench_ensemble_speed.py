@@ -252,7 +252,7 @@ class _CpuSplit:
 
     def __enter__(self):
         from cubesat_res import config
-        from cubesat_res.analysis import simulate
+        from cubesat_res.analysis import simulate, simulate_reduction
         from cubesat_res.detection import stream as stream_detect
         from cubesat_res.numerics import integrate
 
@@ -260,7 +260,7 @@ class _CpuSplit:
         self.saved = []
         for owner, name, key in (
             (integrate, "_dop853_chunk", "integration"),
-            (simulate, "derive_block", "derived angles"),
+            (simulate_reduction, "derive_block", "derived angles"),
             (stream_detect.StreamingDetector, "feed", "detection"),
             (stream_detect.StreamingDetector, "finish", "detection"),
             (config, "validate_scenario", "validation and setup"),

@@ -104,6 +104,7 @@ def main() -> None:
     import numpy as np
 
     from cubesat_res.analysis import simulate as sm
+    from cubesat_res.analysis.simulate_types import SimulationSetup
     from cubesat_res.config import load_scenario
     from cubesat_res.models.frames import euler_from_quat
     from cubesat_res.numerics.integrate import integrate_dopri853
@@ -142,7 +143,7 @@ def main() -> None:
     if not args.skip_decay:
         sc320 = sc.model_copy(update={"orbit": sc.orbit.model_copy(update={"altitude_km": 320.0})})
         st = sm.build_setup(sc320, duration_s=5.0e7)
-        st = sm.SimulationSetup(**{**st.__dict__, "output_step_s": 60.0})
+        st = SimulationSetup(**{**st.__dict__, "output_step_s": 60.0})
         t0 = time.perf_counter()
         rd = sm.run_setup(st, keep_history=False)
         print(

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from cubesat_res.analysis.passive_design import PassiveResult
     from cubesat_res.analysis.planar import PlanarResult
     from cubesat_res.analysis.reorient_plan import ReorientResult
-    from cubesat_res.analysis.simulate import SimulationResult
+    from cubesat_res.analysis.simulate_types import SimulationResult
     from cubesat_res.analysis.stabilise import RelayResult
     from cubesat_res.config import Scenario
 

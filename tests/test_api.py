@@ -155,10 +155,11 @@ def test_results_are_frozen_with_a_short_repr(results, name):
 
 
 def test_simulation_history_fields_are_explicit_and_typed(results):
-    from cubesat_res.analysis.simulate import _HISTORY_FIELDS, SimulationResult
+    from cubesat_res.analysis.derived_outputs import HISTORY_FIELDS
+    from cubesat_res.analysis.simulate_types import SimulationResult
 
     run = results["simulate"]
-    for name in _HISTORY_FIELDS:
+    for name in HISTORY_FIELDS:
         assert name in vars(SimulationResult) and vars(SimulationResult)[name].__doc__  # a documented attribute
         assert len(getattr(run, name)) == run.stats.n_samples
     assert "history" not in repr(run)  # the arrays stay out of the repr

@@ -25,7 +25,7 @@ def optional_module(name: str) -> Any:
 
 
 def simulation_dataset(result: Any) -> Any:
-    """A :class:`~cubesat_res.analysis.simulate.SimulationResult`'s kept history over ``time_s``.
+    """A :class:`~cubesat_res.analysis.simulate_types.SimulationResult`'s kept history over ``time_s``.
 
     Variables: ``altitude_m``, ``u_rad``, ``alpha_rad``, ``psi_rad``, ``phi_rad``, ``r_rad_s``,
     ``g_rad_s``, ``precession``, ``quaternion`` (time × component w, x, y, z), ``omega_body_rad_s`` and

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Callable, Optional
 from cubesat_res.errors import Interrupted, ScenarioError
 
 if TYPE_CHECKING:
-    from cubesat_res.analysis.simulate import SimulationResult
+    from cubesat_res.analysis.simulate_types import SimulationResult
 
 
 @dataclass(frozen=True)

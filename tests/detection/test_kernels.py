@@ -1,6 +1,6 @@
 """The compiled reductions equal their numpy references: derived angles, window measurements, events.
 
-:func:`cubesat_res.analysis.simulate.derive_block` against :func:`~cubesat_res.analysis.simulate.derive_outputs`,
+:func:`cubesat_res.analysis.derived_outputs.derive_block` against :func:`~cubesat_res.analysis.derived_outputs.derive_outputs`,
 and the streaming detector (compiled window measurements) against the batch detector
 :func:`cubesat_res.detection.batch.detect_resonances` (numpy), on paper cases and on dispersed ensemble
 samples. The kernels repeat numpy's operations in numpy's order, so the comparison is exact (``==``, NaN
@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cubesat_res.analysis.simulate import build_setup, derive_block, derive_outputs, run_setup
+from cubesat_res.analysis.derived_outputs import derive_block, derive_outputs
+from cubesat_res.analysis.simulate import build_setup, run_setup
 from cubesat_res.config import load_scenario, validate_scenario
 from cubesat_res.detection import kernels as rk
 from cubesat_res.detection.batch import detect_resonances

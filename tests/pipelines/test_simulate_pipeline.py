@@ -250,12 +250,13 @@ def test_streaming_detection_equals_the_batch_detector(scenario, window_s):
     # the windows and events found block by block are exactly those of detect_resonances on the
     # whole history (also for a window that is not a multiple of the output step)
     from cubesat_res.analysis import simulate as sm
+    from cubesat_res.analysis.simulate_types import SimulationSetup
     from cubesat_res.config import load_scenario
     from cubesat_res.detection import batch as detect
 
     st = sm.build_setup(load_scenario(SCEN / scenario), duration_s=30000.0)
     if window_s is not None:
-        st = sm.SimulationSetup(**{**st.__dict__, "window_s": window_s})
+        st = SimulationSetup(**{**st.__dict__, "window_s": window_s})
     r = sm.run_setup(st, chunk_s=700.0)
     batch = detect.detect_resonances(
         r.t_s,

@@ -158,7 +158,7 @@ _STATE_TEMPLATE = (
 
 def state_payloads(chunk, index: Optional[np.ndarray] = None) -> list:
     """JSON payloads of ``/state`` for the samples ``index`` of a
-    :class:`cubesat_res.analysis.simulate.StateChunk` (all by default)."""
+    :class:`cubesat_res.analysis.derived_outputs.StateChunk` (all by default)."""
     import orjson
 
     s = slice(None) if index is None else index

@@ -26,7 +26,7 @@ def simulation_summary(
 
     Parameters
     ----------
-    result : cubesat_res.analysis.simulate.SimulationResult
+    result : cubesat_res.analysis.simulate_types.SimulationResult
         The run.
     scenario_name : str
         Scenario name.
