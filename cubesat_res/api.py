@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from cubesat_res.analysis.montecarlo import MonteCarloResult
     from cubesat_res.analysis.passive_design import PassiveResult
     from cubesat_res.analysis.planar import PlanarResult
-    from cubesat_res.analysis.reorient_plan import ReorientResult
+    from cubesat_res.analysis.reorient.problem import ReorientResult
     from cubesat_res.analysis.simulate_types import SimulationResult
     from cubesat_res.analysis.stabilise import RelayResult
     from cubesat_res.config import Scenario
@@ -324,7 +324,8 @@ def reorient(
     -------
     ReorientResult
     """
-    from cubesat_res.analysis.reorient_plan import analyse, problem_from_scenario
+    from cubesat_res.analysis.reorient.plan import analyse
+    from cubesat_res.analysis.reorient.problem import problem_from_scenario
 
     sc = _scenario(scenario, allow_satellite=False)
     sc.require("orbit")

@@ -77,10 +77,11 @@ REORIENT_KEYS = {
 
 @pytest.fixture(scope="module")
 def appendix_b():
-    from cubesat_res.analysis import reorient_plan as ar
+    from cubesat_res.analysis.reorient.plan import run_all
+    from cubesat_res.analysis.reorient.problem import problem_from_scenario
     from cubesat_res.config import load_scenario
 
-    return ar.run_all(ar.problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml")))
+    return run_all(problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml")))
 
 
 @pytest.mark.parametrize(

@@ -220,13 +220,14 @@ def section_density() -> None:
 
 
 def section_reorient() -> None:
-    from cubesat_res.analysis import reorient_plan as ar
+    from cubesat_res.analysis.reorient.plan import run_all
+    from cubesat_res.analysis.reorient.problem import problem_from_scenario
     from cubesat_res.config import load_scenario
 
-    p = ar.problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml"))
+    p = problem_from_scenario(load_scenario(ROOT / "scenarios" / "reorient-appendix-b-all.yaml"))
     print("## reorientation, T appendix B")
     print("| method | T [s] | ∫u² dt [N²m²s] | max |u| [N·m] | feasible |")
-    for key, m in ar.run_all(p).items():
+    for key, m in run_all(p).items():
         print(
             f"| {key} | {m.duration_s:.2f} | {m.energy_N2m2s:.4g} | {m.max_torque_Nm:.4g} |"
             f" {'yes' if m.feasible else 'no'} |"

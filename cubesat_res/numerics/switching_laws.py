@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cubesat_res.models import reorient as reorient_model
 from cubesat_res.models.control_laws import relay as relay_model
+from cubesat_res.models.reorient import time_optimal as reorient_model
 
 
 @dataclass(frozen=True)

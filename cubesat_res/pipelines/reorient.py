@@ -44,7 +44,8 @@ def run_reorient(sc, source: Path, opts: ReorientOptions, console: Optional[Cons
     lines on stderr."""
     import json
 
-    from cubesat_res.analysis.reorient_plan import analyse, problem_from_scenario, verdict
+    from cubesat_res.analysis.reorient.plan import analyse, verdict
+    from cubesat_res.analysis.reorient.problem import problem_from_scenario
     from cubesat_res.errors import InfeasibleError
     from cubesat_res.outputs.charts.reorient_plan import phase_portrait_figure, torque_figure
     from cubesat_res.outputs.mcap.control import reorient_topics
@@ -107,7 +108,8 @@ def _fly_spatial(sc, result, out_dir: Path, opts: ReorientOptions, prov, files, 
     """Fly every method on the spatial model; MCAP per method, chart, spatial-summary.json, each committed to
     this run's set (a later run without ``--fly spatial`` removes them). Returns the ``MISSED:`` lines of a
     failed flight verdict (empty when it passes)."""
-    from cubesat_res.analysis import reorient_flight as rs
+    from cubesat_res.analysis.reorient import flight as rs
+    from cubesat_res.analysis.reorient.spin_scan import largest_spin
     from cubesat_res.outputs.charts.reorient_flight import write_spatial_plot
     from cubesat_res.outputs.files import write_json_atomic
     from cubesat_res.outputs.mcap.reorient_flight import spatial_flight_topics
@@ -121,7 +123,7 @@ def _fly_spatial(sc, result, out_dir: Path, opts: ReorientOptions, prov, files, 
     scans = []
     if scan_max is not None:
         scans = [
-            rs.largest_spin(setup, result.problem, r, max_spin_rad_s=math.radians(scan_max))
+            largest_spin(setup, result.problem, r, max_spin_rad_s=math.radians(scan_max))
             for r in result.methods.values()
         ]
     sat = sc.satellite.derived()

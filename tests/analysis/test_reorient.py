@@ -11,8 +11,18 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cubesat_res.analysis import reorient_plan as ar
-from cubesat_res.models import reorient as rm
+from cubesat_res.analysis.reorient.plan_inverse import inverse_max_torque_Nm, run_inverse
+from cubesat_res.analysis.reorient.plan_min_energy import run_min_energy, solve_min_energy
+from cubesat_res.analysis.reorient.plan_time_optimal import run_time_optimal
+from cubesat_res.analysis.reorient.problem import ReorientProblem
+from cubesat_res.models.reorient.inverse_dynamics import cubic_coefficients, cubic_state, inverse_dynamics_torque
+from cubesat_res.models.reorient.min_energy import min_energy_bc, min_energy_rhs, min_energy_rhs_scaled
+from cubesat_res.models.reorient.time_optimal import (
+    bang_bang_torque,
+    switching_function,
+    time_optimal_program,
+    time_optimal_state,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
@@ -26,7 +36,7 @@ RATE_TOL = 1e-8  # rad/s, the required boundary-condition tolerance
 
 def problem(a0=math.pi, v0=2 * DEG, aT=0.0, vT=0.0, k_a=1.256e-5, k_g=3.05e-6, T=1400.0):
     """Appendix-B-like problem; default k_a, |k_g| are the 415 km USSA76 values of the scenario."""
-    return ar.ReorientProblem(a0, v0, aT, vT, U_MAX, J_N, k_a, k_g, T)
+    return ReorientProblem(a0, v0, aT, vT, U_MAX, J_N, k_a, k_g, T)
 
 
 angles = st.floats(-math.pi, 2 * math.pi)
@@ -41,8 +51,8 @@ rates = st.floats(-0.03, 0.03)
 def test_cubic_meets_the_four_boundary_conditions(a0, v0, aT, vT, T):
     # T 3.12 via T 3.13–3.15; required tolerances (1e-6 rad, 1e-8 rad/s); the closed form is exact
     # up to rounding (~1e-15 relative of T α', i.e. far below both).
-    c = rm.cubic_coefficients(a0, v0, aT, vT, T)
-    a, v, _, _ = rm.cubic_state(np.array([0.0, T]), c)
+    c = cubic_coefficients(a0, v0, aT, vT, T)
+    a, v, _, _ = cubic_state(np.array([0.0, T]), c)
     assert abs(a[0] - a0) < ANGLE_TOL and abs(a[1] - aT) < ANGLE_TOL
     assert abs(v[0] - v0) < RATE_TOL and abs(v[1] - vT) < RATE_TOL
 
@@ -51,35 +61,35 @@ def test_cubic_solves_the_textbook_linear_system():
     # T 3.15 written as the 4x4 system of the textbook (t0 = 0); the closed form must solve it.
     a0, v0, aT, vT, T = math.pi, 2 * DEG, 0.0, 0.0, 1400.0
     A = np.array([[1, 0, 0, 0], [1, T, T**2, T**3], [0, 1, 0, 0], [0, 1, 2 * T, 3 * T**2]], dtype=float)
-    c = rm.cubic_coefficients(a0, v0, aT, vT, T)
+    c = cubic_coefficients(a0, v0, aT, vT, T)
     np.testing.assert_allclose(A @ c, [a0, aT, v0, vT], rtol=0, atol=1e-12)  # rounding of T³ c4 ~ 1e-14 rad
 
 
 def test_inverse_torque_is_inertia_times_missing_acceleration():
     # T 3.16: u = J_n (α̃'' − f(α̃)); at α̃ = π the disturbance vanishes (sin π = 0), so u(0) = J_n 2 c3.
-    c = rm.cubic_coefficients(math.pi, 2 * DEG, 0.0, 0.0, 1400.0)
-    u0 = float(rm.inverse_dynamics_torque(0.0, c, 1.256e-5, 3.05e-6, J_N))
+    c = cubic_coefficients(math.pi, 2 * DEG, 0.0, 0.0, 1400.0)
+    u0 = float(inverse_dynamics_torque(0.0, c, 1.256e-5, 3.05e-6, J_N))
     assert u0 == pytest.approx(J_N * 2.0 * c[2], rel=1e-9, abs=1e-20)  # sin(π) ~ 1e-16 leaves ~1e-21 N m
 
 
 def test_inverse_program_flown_on_the_plant_reaches_the_target():
     # The program's torque u(t), flown open-loop on the planar model (solve_ivp rtol 1e-10), must meet the
     # boundary conditions to the required tolerances: a check of T 3.16 against planar_rhs (signs, J_n).
-    r = ar.run_inverse(problem())
+    r = run_inverse(problem())
     assert r.feasible
     assert abs(r.final_alpha_error_rad) < ANGLE_TOL and abs(r.final_rate_error_rad_s) < RATE_TOL
 
 
 def test_shortest_feasible_duration_is_on_the_torque_limit():
     p = problem(T=300.0)
-    r = ar.run_inverse(p)
+    r = run_inverse(p)
     assert not r.feasible and r.max_torque_Nm > U_MAX
     t_min = r.details["shortest_feasible_duration_s"]
     # bisection to 1e-6 relative: just above the boundary it is feasible, 0.1 % below it is not
-    assert ar.inverse_max_torque_Nm(p, t_min) <= U_MAX * (1 + 1e-9)
-    assert ar.inverse_max_torque_Nm(p, 0.999 * t_min) > U_MAX
+    assert inverse_max_torque_Nm(p, t_min) <= U_MAX * (1 + 1e-9)
+    assert inverse_max_torque_Nm(p, 0.999 * t_min) > U_MAX
     # no program can beat the double-integrator minimum time by more than the disturbances allow
-    t_star = rm.time_optimal_program(p.alpha0_rad, p.rate0_rad_s, 0.0, 0.0, U_MAX, J_N).duration_s
+    t_star = time_optimal_program(p.alpha0_rad, p.rate0_rad_s, 0.0, 0.0, U_MAX, J_N).duration_s
     assert t_min > t_star
 
 
@@ -101,10 +111,10 @@ def _textbook_minimum_time(x, v, a):
 def test_time_optimal_duration_equals_the_analytic_formula(a0, v0, aT):
     # T 3.24–3.28 with α'^T = 0 against the classical formula; both are closed forms (rounding ~1e-12 s).
     a = U_MAX / J_N
-    prog = rm.time_optimal_program(a0, v0, aT, 0.0, U_MAX, J_N)
+    prog = time_optimal_program(a0, v0, aT, 0.0, U_MAX, J_N)
     assert prog.duration_s == pytest.approx(_textbook_minimum_time(a0 - aT, v0, a), rel=1e-9, abs=1e-9)
     # the analytic program ends at the target (T 3.24 evaluated at T*)
-    alpha, rate, _ = rm.time_optimal_state(np.array([prog.duration_s]), prog)
+    alpha, rate, _ = time_optimal_state(np.array([prog.duration_s]), prog)
     assert abs(alpha[0] - aT) < ANGLE_TOL and abs(rate[0]) < RATE_TOL
 
 
@@ -113,8 +123,8 @@ def test_textbook_switching_law_form_for_zero_target_rate():
     a = U_MAX / J_N
     for x, v in [(1.0, 0.01), (-0.3, 0.02), (0.2, -0.04), (-2.0, -0.01)]:
         expected = -U_MAX * np.sign(x + v * abs(v) / (2 * U_MAX / J_N))
-        assert float(rm.bang_bang_torque(x, v, 0.0, U_MAX, J_N)) == expected
-        assert float(rm.switching_function(x, v, 0.0, a)) == pytest.approx(x + v * abs(v) / (2 * a), rel=1e-14)
+        assert float(bang_bang_torque(x, v, 0.0, U_MAX, J_N)) == expected
+        assert float(switching_function(x, v, 0.0, a)) == pytest.approx(x + v * abs(v) / (2 * a), rel=1e-14)
 
 
 @settings(max_examples=25, deadline=None)
@@ -127,7 +137,7 @@ def test_bang_bang_reaches_the_target_on_the_double_integrator(a0, v0, aT, vT):
     # (|Δα| < ANGLE_TOL, |Δα'| < RATE_TOL), up to sqrt(2 ANGLE_TOL/a) + RATE_TOL/a ≈ 0.09 s before the
     # analytic end (a = u_max/J_n) — that is all that separates them for a start near the target.
     p = problem(a0, v0, aT, vT, k_a=0.0, k_g=0.0)
-    r = ar.run_time_optimal(p)
+    r = run_time_optimal(p)
     assert r.feasible and r.details["reached"]
     assert abs(r.final_alpha_error_rad) < ANGLE_TOL and abs(r.final_rate_error_rad_s) < RATE_TOL
     a = U_MAX / J_N
@@ -139,7 +149,7 @@ def test_bang_bang_reaches_the_target_on_the_double_integrator(a0, v0, aT, vT):
 def test_bang_bang_on_the_appendix_b_plant_reaches_the_target_later():
     # With the aerodynamic and gravity terms the double-integrator law still brings α to 0 (the target is an
     # equilibrium, so the miss shrinks at each pass); it needs some extra time and extra switches.
-    r = ar.run_time_optimal(problem())
+    r = run_time_optimal(problem())
     assert r.details["reached"]
     assert abs(r.final_alpha_error_rad) < ANGLE_TOL and abs(r.final_rate_error_rad_s) < RATE_TOL
     assert r.details["extra_time_s"] > 0 and r.details["switches"] > 1
@@ -148,7 +158,7 @@ def test_bang_bang_on_the_appendix_b_plant_reaches_the_target_later():
 def test_bang_bang_slides_along_the_curve_when_the_disturbance_opposes():
     # k_a = 0, |k_g| > 0: α = 0 is unstable (docs/model.md#planar-model), f opposes the braking on the last arc, so
     # u_eq = u_max − J_n f lies inside the limit and the relay chatters along the curve (Filippov sliding).
-    r = ar.run_time_optimal(problem(k_a=0.0, k_g=3e-6))
+    r = run_time_optimal(problem(k_a=0.0, k_g=3e-6))
     assert r.details["reached"] and r.details["sliding_time_s"] > 0
     assert abs(r.final_alpha_error_rad) < ANGLE_TOL and abs(r.final_rate_error_rad_s) < RATE_TOL
     assert np.all(np.abs(r.trajectory.torque_Nm) <= U_MAX * (1 + 1e-9))
@@ -161,7 +171,7 @@ def test_min_energy_equals_the_cubic_without_disturbances():
     # For α'' = u/J_n the minimiser of ∫u² with fixed end states is the cubic (u linear in t): solve_bvp
     # started from it must stay on it. Tolerance 1e-6 of max |u|: solve_bvp tol 1e-7 on O(100) scaled values.
     p = problem(k_a=0.0, k_g=0.0)
-    inv, me = ar.run_inverse(p), ar.run_min_energy(p)
+    inv, me = run_inverse(p), run_min_energy(p)
     assert me.converged
     np.testing.assert_allclose(me.trajectory.torque_Nm, inv.trajectory.torque_Nm, rtol=0, atol=1e-6 * inv.max_torque_Nm)
     assert me.energy_N2m2s == pytest.approx(inv.energy_N2m2s, rel=1e-6)
@@ -177,28 +187,28 @@ def test_min_energy_equals_the_cubic_from_a_perturbed_start():
     tau = np.linspace(0, 1, 11)
     guess = np.vstack([0.5 + 1.5 * tau, np.full_like(tau, 1.5), np.zeros_like(tau), np.zeros_like(tau)])
     sol = solve_bvp(
-        lambda x, z: rm.min_energy_rhs_scaled(x, z, T, 0.0, 0.0),
-        lambda za, zb: rm.min_energy_bc(za, zb, 0.5, 0.0, 2.0, 0.01, T),
+        lambda x, z: min_energy_rhs_scaled(x, z, T, 0.0, 0.0),
+        lambda za, zb: min_energy_bc(za, zb, 0.5, 0.0, 2.0, 0.01, T),
         tau,
         guess,
         tol=1e-8,
     )
     assert sol.success
-    c = rm.cubic_coefficients(0.5, 0.0, 2.0, 0.01, T)
-    u_cubic = rm.inverse_dynamics_torque(tau * T, c, 0.0, 0.0, J_N)
+    c = cubic_coefficients(0.5, 0.0, 2.0, 0.01, T)
+    u_cubic = inverse_dynamics_torque(tau * T, c, 0.0, 0.0, J_N)
     np.testing.assert_allclose(J_N * sol.sol(tau)[2] / T**2, u_cubic, rtol=0, atol=1e-6 * np.max(np.abs(u_cubic)))
 
 
 def test_min_energy_meets_the_boundary_conditions():
     # T 3.30 on the BVP solution and on the program flown open-loop on the plant; the required tolerances.
     p = problem()
-    sol, start, _ = ar.solve_min_energy(p, p.duration_s)
+    sol, start, _ = solve_min_energy(p, p.duration_s)
     assert start != "none"
     z0, z1 = sol.sol(0.0), sol.sol(1.0)
     T = p.duration_s
     assert abs(z0[0] - p.alpha0_rad) < ANGLE_TOL and abs(z1[0] - p.alpha_target_rad) < ANGLE_TOL
     assert abs(z0[1] / T - p.rate0_rad_s) < RATE_TOL and abs(z1[1] / T - p.rate_target_rad_s) < RATE_TOL
-    r = ar.run_min_energy(p)
+    r = run_min_energy(p)
     assert abs(r.final_alpha_error_rad) < ANGLE_TOL and abs(r.final_rate_error_rad_s) < RATE_TOL
 
 
@@ -206,9 +216,9 @@ def test_min_energy_physical_and_scaled_rhs_agree():
     # The scaled system is the same T 3.35: z' = T × physical derivative, mapped by the scaling.
     T, ka, kg = 900.0, 1.2e-5, 3e-6
     y = np.array([0.7, 0.01, 3e-12, -2e-10])  # α, α', ψ1, ψ2
-    d = rm.min_energy_rhs(0.0, y, ka, kg, J_N)
+    d = min_energy_rhs(0.0, y, ka, kg, J_N)
     z = np.array([y[0], T * y[1], T**2 * y[3] / J_N**2, T**3 * y[2] / J_N**2])
-    dz = rm.min_energy_rhs_scaled(0.0, z, T, ka, kg)
+    dz = min_energy_rhs_scaled(0.0, z, T, ka, kg)
     expected = T * np.array([d[0], T * d[1], T**2 * d[3] / J_N**2, T**3 * d[2] / J_N**2])
     np.testing.assert_allclose(dz, expected, rtol=1e-12)
 
@@ -229,7 +239,7 @@ def test_min_energy_never_costs_more_than_inverse_dynamics(a0, v0, aT, vT, T, k_
     # cubic (which is one admissible program). Tolerance 1e-6 relative: the quadrature and solve_bvp's
     # tolerance (1e-7 on the scaled control) bound the energy error well below it.
     p = problem(a0, v0, aT, vT, k_a=k_a, k_g=k_g, T=T)
-    inv, me = ar.run_inverse(p, search=False), ar.run_min_energy(p)
+    inv, me = run_inverse(p, search=False), run_min_energy(p)
     assert me.converged
     assert me.energy_N2m2s <= inv.energy_N2m2s * (1 + 1e-6)
 
@@ -238,7 +248,7 @@ def test_appendix_b_min_energy_is_close_to_inverse_dynamics():
     # Belokonov & Kramlikh 2022, §3.4.2 (Figs 3.13–3.14): the inverse-dynamics control lies close to the
     # minimum-energy one. "Close" made concrete: energies within 10 %, and min-energy strictly lower.
     p = problem()
-    inv, me = ar.run_inverse(p), ar.run_min_energy(p)
+    inv, me = run_inverse(p), run_min_energy(p)
     assert me.energy_N2m2s < inv.energy_N2m2s < 1.10 * me.energy_N2m2s
 
 
@@ -372,9 +382,10 @@ def test_cli_all_exit_1_only_when_no_method_is_feasible(tmp_path):
 
 
 def test_verdict_all_fails_when_every_method_fails():
-    from cubesat_res.analysis.reorient_plan import MethodResult, ReorientResult, Trajectory, verdict
+    from cubesat_res.analysis.reorient.plan import verdict
+    from cubesat_res.analysis.reorient.problem import MethodResult, ReorientResult, Trajectory
 
-    p = ar.ReorientProblem(math.pi, 0.0, 0.0, 0.0, 5e-6, 0.03, 0.0, 0.0, 1400.0)
+    p = ReorientProblem(math.pi, 0.0, 0.0, 0.0, 5e-6, 0.03, 0.0, 0.0, 1400.0)
     one = Trajectory(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
     bad = {
         k: MethodResult(k, 1.0, 1.0, 2 * p.max_torque_Nm, 0.0, 0.0, False, one)

@@ -8,12 +8,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cubesat_res.analysis import reorient_flight as rs
-from cubesat_res.analysis import reorient_plan as ar
+from cubesat_res.analysis.reorient import flight as rs
+from cubesat_res.analysis.reorient.plan_inverse import run_inverse
+from cubesat_res.analysis.reorient.plan_time_optimal import run_time_optimal
+from cubesat_res.analysis.reorient.problem import problem_from_scenario
 from cubesat_res.config import load_scenario
-from cubesat_res.models import reorient as rm
 from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models.frames import dcm_from_euler
+from cubesat_res.models.reorient.inverse_dynamics import cubic_state
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
@@ -62,14 +64,14 @@ def test_zero_spin_reproduces_planar_with_gravity_gradient(tmp_path):
     torque of the box, with S̃(α), is not the planar sine fit m_nk sin α, so aerodynamics is switched off).
     """
     sc = _scenario(tmp_path, False, True)
-    p = ar.problem_from_scenario(sc)
+    p = problem_from_scenario(sc)
     assert p.k_a_per_s2 == 0.0 and p.k_g_per_s2 > 0.0
     setup = rs.setup_from_scenario(sc)
-    inv = ar.run_inverse(p)
+    inv = run_inverse(p)
     f = rs.fly_method(setup, p, inv)
     # the plant follows the cubic exactly under u = J_n(α̃'' − f(α̃)); 1e-6 rad is the planar
     # boundary-condition tolerance of the reorient tests (observed ≈ 1e-9 rad: rtol 1e-10, 20001-node table)
-    alpha_prog, rate_prog, _, _ = rm.cubic_state(f.t_s, inv.details["cubic_coefficients"])
+    alpha_prog, rate_prog, _, _ = cubic_state(f.t_s, inv.details["cubic_coefficients"])
     assert np.max(np.abs(f.pitch_rad - alpha_prog)) < 1e-6
     assert np.max(np.abs(f.pitch_rate_rad_s - rate_prog)) < 1e-8
     assert abs(f.final_alpha_error_rad - inv.final_alpha_error_rad) < 1e-6
@@ -78,7 +80,7 @@ def test_zero_spin_reproduces_planar_with_gravity_gradient(tmp_path):
     assert np.max(np.abs(f.omega_rel_rad_s[:, [0, 2]])) < 1e-12
     assert f.reached
 
-    to = ar.run_time_optimal(p)
+    to = run_time_optimal(p)
     g = rs.fly_method(setup, p, to)
     # closed loop: the relay regularised by ε = 1e-5 rad holds the state within a few ε of the curve;
     # the planar flight ends on the target to 1e-7 rad, so the spatial end error is bounded by ~10 ε
@@ -95,10 +97,10 @@ def test_work_and_angular_momentum_bookkeeping(tmp_path):
     error ~1e-7 for these smooth integrands; asserted to 1e-5 of the change.
     """
     sc = _scenario(tmp_path, False, False)
-    p = ar.problem_from_scenario(sc)
+    p = problem_from_scenario(sc)
     setup = rs.setup_from_scenario(sc)
     setup = rs.SpatialSetup(setup.sat, setup.environment, setup.altitude_m, setup.box, 0.5 * DEG, 0.1 * DEG)
-    inv = ar.run_inverse(p)
+    inv = run_inverse(p)
     f = rs.fly_method(setup, p, inv, samples=20000)
     inertia = np.asarray(setup.sat.inertia_kg_m2)
     w = f.omega_body_rad_s
@@ -117,9 +119,9 @@ def test_work_and_angular_momentum_bookkeeping(tmp_path):
 def test_spin_makes_the_open_loop_plan_miss():
     """Appendix B: a 1 °/s spin carries the pitch torque out of the plane; the program misses the box."""
     sc = load_scenario(SCENARIOS / "reorient-appendix-b-inverse.yaml")
-    p = ar.problem_from_scenario(sc)
+    p = problem_from_scenario(sc)
     setup = rs.setup_from_scenario(sc)
-    inv = ar.run_inverse(p)
+    inv = run_inverse(p)
     f = rs.fly_method(setup, p, inv, spin_rad_s=1.0 * DEG, samples=400)
     assert not f.reached
     assert abs(f.final_tilt_rad) > 1.0 * DEG

@@ -34,7 +34,7 @@ control:
 
 
 def _problem(path):
-    from cubesat_res.analysis.reorient_plan import problem_from_scenario
+    from cubesat_res.analysis.reorient.problem import problem_from_scenario
     from cubesat_res.config.loader import load_scenario
 
     return problem_from_scenario(load_scenario(path))
@@ -43,7 +43,7 @@ def _problem(path):
 def test_a_satellite_that_cannot_stop_is_not_unwound(tmp_path):
     # u_max 100x smaller than the book's: stopping from +1 °/s takes 3447°; the old plan went to 0° and swung
     # out to ~3570° before unwinding ten turns.
-    from cubesat_res.analysis.reorient_plan import analyse
+    from cubesat_res.analysis.reorient.plan import analyse
 
     p = _problem(_scenario(tmp_path, 120, 1, u_max="5.0e-8", aero="false"))
     assert p.target_turns == 10
@@ -56,7 +56,7 @@ def test_a_satellite_that_cannot_stop_is_not_unwound(tmp_path):
 
 def test_inverse_and_min_energy_plan_to_the_nearest_equivalent(tmp_path):
     # From 120° at +1 °/s to 0° (book satellite and torque): the old plans swung to 315–345° and back to 0°.
-    from cubesat_res.analysis.reorient_plan import analyse
+    from cubesat_res.analysis.reorient.plan import analyse
 
     p = _problem(_scenario(tmp_path, 120, 1))
     assert math.degrees(p.alpha_target_rad) % 360.0 == pytest.approx(0.0, abs=1e-9)

@@ -41,7 +41,7 @@ CASES = {
     "damp": (["damp", str(SC / "damp-relay.yaml"), "--out", "{out}"], "cubesat_res.analysis.damp.analyse_damp"),
     "reorient": (
         ["reorient", str(SC / "reorient-appendix-b-inverse.yaml"), "-m", "inverse", "--out", "{out}"],
-        "cubesat_res.analysis.reorient_plan.analyse",
+        "cubesat_res.analysis.reorient.plan.analyse",
     ),
     "monitor": (["monitor", str(SC / "telemetry-example.csv")], "cubesat_res.analysis.monitor.monitor_track"),
     "montecarlo": (

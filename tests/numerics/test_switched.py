@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from cubesat_res.models import reorient as rm
 from cubesat_res.models.control_laws import relay
 from cubesat_res.models.planar import restoring_acceleration
+from cubesat_res.models.reorient import time_optimal as rm
 from cubesat_res.numerics.switched import TANGENCY_RTOL, OutputGrid, PerArcSamples, Plant, Target, integrate_switched
 from cubesat_res.numerics.switching_laws import RelaySwitchingLine, TimeOptimalSwitchingCurve
 

@@ -8,7 +8,7 @@ Two laws, each an ``@njit`` function with the signature of the branches of
   uniform grid, zero outside it (open-loop flight of an inverse-dynamics or minimum-energy program,
   T eqs (3.16), (3.33));
 - :func:`pitch_bang_bang_torque_nb`: the time-optimal feedback u = −u_max sign(s(α − α^T, α'))
-  (T eq. (3.28); :func:`cubesat_res.models.reorient.switching_function`) with α, α' the pitch angle and
+  (T eq. (3.28); :func:`cubesat_res.models.reorient.time_optimal.switching_function`) with α, α' the pitch angle and
   its rate measured from the spatial attitude (:func:`pitch_angle_rate_nb`). The relay is regularised
   by a boundary layer, u = −u_max clip(s/ε, −1, 1), so that the adaptive integrator does not chatter
   along the switching curve; ε [rad] is a parameter (1e-5 rad by default in the analysis).
@@ -34,7 +34,7 @@ from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 
 if TYPE_CHECKING:
-    from cubesat_res.models.reorient import TimeOptimalProgram
+    from cubesat_res.models.reorient.time_optimal import TimeOptimalProgram
 
 
 class PitchTableParams(NamedTuple):
@@ -244,7 +244,7 @@ def bang_bang_params(
         u_max [N m].
     transverse_inertia_kg_m2 : float
         J_n [kg m²] (a = u_max / J_n).
-    program : cubesat_res.models.reorient.TimeOptimalProgram
+    program : cubesat_res.models.reorient.time_optimal.TimeOptimalProgram
         The analytic program (reference for the branch of θ).
     boundary_layer_rad : float
         ε > 0 [rad].

@@ -31,7 +31,7 @@ def _label(key, r) -> str:
 
 
 def phase_portrait_figure(result):
-    """Phase portraits α'(α) of all methods in ``result`` (a :class:`~cubesat_res.analysis.reorient_plan.ReorientResult`)."""
+    """Phase portraits α'(α) of all methods in ``result`` (a :class:`~cubesat_res.analysis.reorient.problem.ReorientResult`)."""
     plt = _pyplot()
     p = result.problem
     fig, ax = plt.subplots(figsize=(9, 6.5), constrained_layout=True)

@@ -39,7 +39,7 @@ def _control(flight, epoch_ns):
 
 def spatial_flight_topics(flight, sat, epoch_ns: int = 0):
     """``(topic, schema_name, schema, messages)`` entries of one
-    :class:`~cubesat_res.analysis.reorient_flight.SpatialFlight` (``sat``: its SatelliteParams)."""
+    :class:`~cubesat_res.analysis.reorient.flight.SpatialFlight` (``sat``: its SatelliteParams)."""
     return spatial_run_topics(flight.t_s, flight.y, sat, epoch_ns) + [
         ("/control", PITCH_CONTROL_SCHEMA_NAME, PITCH_CONTROL_SCHEMA, _control(flight, epoch_ns))
     ]

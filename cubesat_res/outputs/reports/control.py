@@ -16,7 +16,7 @@ import numpy as np
 from cubesat_res.analysis.detumble import BDOT_MILESTONES_RAD_S, BdotResult
 from cubesat_res.analysis.passive_design import VERIFICATION_TOLERANCE, PassiveResult
 from cubesat_res.analysis.planar import PlanarResult
-from cubesat_res.analysis.reorient_plan import MethodResult, ReorientResult
+from cubesat_res.analysis.reorient.problem import MethodResult, ReorientResult
 from cubesat_res.analysis.stabilise import RelayResult
 from cubesat_res.outputs.files import nan_to_none
 from cubesat_res.units import rad_to_deg

@@ -257,7 +257,7 @@ def damp_text(summary: dict[str, Any]) -> str:
 def reorient_text(result, summary: dict[str, Any], method: str) -> str:
     """The ``reorient`` text report: the method comparison table and one line per method's details.
 
-    ``result`` is an :class:`~cubesat_res.analysis.reorient_plan.ReorientResult`, ``summary`` its JSON summary.
+    ``result`` is an :class:`~cubesat_res.analysis.reorient.problem.ReorientResult`, ``summary`` its JSON summary.
     """
     from cubesat_res.outputs.reports.control import REORIENT_TABLE_COLUMNS, reorient_comparison_rows
 

@@ -1,6 +1,6 @@
 """Planned reorientation flown on the spatial model of ``simulate`` (``reorient --fly spatial``).
 
-The planar programs of :mod:`cubesat_res.analysis.reorient_plan` (Belokonov & Kramlikh 2022, §3.3–3.4) assume
+The planar programs of :mod:`cubesat_res.analysis.reorient.plan` (Belokonov & Kramlikh 2022, §3.3–3.4) assume
 that the body pitch axis y stays along the orbit normal. Here their torque is applied about body y in
 the full spatial right-hand side (:func:`cubesat_res.models.dynamics.rhs_nb`: spin, transverse rates,
 products of inertia, aerodynamic torque of the box with S̃(α, φ), gravity gradient with the full
@@ -15,7 +15,7 @@ tensor) through its control seam:
 Each flight lasts the planar method's duration (for time-optimal, the planar closed-loop time to the
 target). The result is the state at its end: pitch angle θ (the planar α), its rate, the out-of-plane
 tilt of the long axis, ψ, α, φ and the rates, and whether the target box (scenario
-``control.target_box``) holds. :func:`largest_spin` scans the spin ω_x for the largest value at which a
+``control.target_box``) holds. :func:`cubesat_res.analysis.reorient.spin_scan.largest_spin` scans the spin ω_x for the largest value at which a
 method still lands in the box.
 """
 
@@ -28,16 +28,18 @@ from typing import TYPE_CHECKING, Mapping
 import numpy as np
 
 from cubesat_res import defaults
-from cubesat_res.analysis.reorient_plan import MethodResult, ReorientProblem, ReorientResult
+from cubesat_res.analysis.reorient.problem import MethodResult, ReorientProblem, ReorientResult
 from cubesat_res.errors import ScenarioError
 from cubesat_res.models import dynamics as dyn
-from cubesat_res.models import reorient as rm
 from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models.control_laws.registry import CONTROL_LAWS
+from cubesat_res.models.reorient.inverse_dynamics import inverse_dynamics_torque
+from cubesat_res.models.reorient.time_optimal import time_optimal_program
 
 if TYPE_CHECKING:
     from cubesat_res.config.schema_environment import Environment
     from cubesat_res.models.satellite import SatelliteParams
+
 
 BOUNDARY_LAYER_RAD = 1e-5  # ε of the regularised relay: a switch crosses it in < 1 ms at the Appendix-B rates
 RTOL = defaults.CONTROL_RTOL
@@ -144,23 +146,6 @@ class SpatialReorientResult:
 
 
 @dataclass(frozen=True)
-class SpinScan:
-    """Largest initial spin ω_x [rad/s] for which ``method`` still lands in the box.
-
-    ``largest_spin_rad_s`` is None when even zero spin misses; ``grid_rad_s``/``reached`` are the coarse
-    grid and its outcomes, ``bracket_rad_s`` the final bisection interval (reached, missed) — None
-    when the whole grid is reached.
-    """
-
-    method: str
-    largest_spin_rad_s: float | None
-    bracket_rad_s: tuple[float, float] | None
-    grid_rad_s: tuple[float, ...]
-    reached: tuple[bool, ...]
-    final_alpha_error_rad: tuple[float, ...]
-
-
-@dataclass(frozen=True)
 class SpatialSetup:
     """What the flights need from a scenario: satellite, environment, altitude [m], box, initial rates [rad/s]."""
 
@@ -199,7 +184,7 @@ def _torque_table(p: ReorientProblem, r: MethodResult):
     coeffs = r.details.get("cubic_coefficients")
     if coeffs is not None:
         t = np.linspace(0.0, r.duration_s, TABLE_SAMPLES)
-        u = rm.inverse_dynamics_torque(t, coeffs, p.k_a_per_s2, p.k_g_per_s2, p.transverse_inertia_kg_m2)
+        u = inverse_dynamics_torque(t, coeffs, p.k_a_per_s2, p.k_g_per_s2, p.transverse_inertia_kg_m2)
         return u, 0.0, float(t[1] - t[0])
     tr = r.trajectory
     t = np.linspace(0.0, r.duration_s, max(tr.time_s.size, 2))
@@ -210,7 +195,7 @@ def _params(setup: SpatialSetup, p: ReorientProblem, r: MethodResult):
     from cubesat_res.analysis.simulate import spatial_params
 
     if r.method in CLOSED_LOOP:
-        prog = rm.time_optimal_program(
+        prog = time_optimal_program(
             p.alpha0_rad,
             p.rate0_rad_s,
             p.alpha_target_rad,
@@ -347,11 +332,11 @@ def fly(setup: SpatialSetup, planar: ReorientResult) -> SpatialReorientResult:
 def missed_lines(result: SpatialReorientResult, method: str) -> list[str]:
     """``MISSED:`` lines when the spatial flight fails its verdict (exit 1), else an empty list.
 
-    The rule of :func:`cubesat_res.analysis.reorient_plan.verdict`: a single method fails when its flight misses the
-    target box; ``all`` fails when every flight of :data:`~cubesat_res.analysis.reorient_plan.VERDICT_METHODS` misses
+    The rule of :func:`cubesat_res.analysis.reorient.plan.verdict`: a single method fails when its flight misses the
+    target box; ``all`` fails when every flight of :data:`~cubesat_res.analysis.reorient.plan.VERDICT_METHODS` misses
     (``inverse-at-time-optimal`` breaks the torque limit by design and does not count).
     """
-    from cubesat_res.analysis.reorient_plan import VERDICT_METHODS
+    from cubesat_res.analysis.reorient.plan import VERDICT_METHODS
 
     keys = [method] if method != "all" else [k for k in VERDICT_METHODS if k in result.flights]
     missed = [result.flights[k] for k in keys if k in result.flights and not result.flights[k].reached]
@@ -365,42 +350,3 @@ def missed_lines(result: SpatialReorientResult, method: str) -> list[str]:
         f"{result.box.rate_rad_s * deg:g} deg/s)"
         for f in missed
     ]
-
-
-def largest_spin(
-    setup: SpatialSetup,
-    p: ReorientProblem,
-    r: MethodResult,
-    *,
-    max_spin_rad_s: float,
-    grid_points: int = 11,
-    tolerance_rad_s: float | None = None,
-) -> SpinScan:
-    """Largest ω_x ∈ [0, max_spin_rad_s] for which ``r`` flown spatially still lands in the target box.
-
-    A coarse uniform grid of ``grid_points`` spins (from 0), then bisection between the last reached grid
-    point below the first miss and that miss, to ``tolerance_rad_s`` (default 0.1 % of the bracket's upper
-    end). The
-    arrival need not be monotonic in ω_x: the answer is the edge of the first reached interval from zero.
-    """
-    grid = np.linspace(0.0, max_spin_rad_s, grid_points)
-    ok, errs = [], []
-    for w in grid:
-        f = fly_method(setup, p, r, spin_rad_s=float(w), samples=200)
-        ok.append(f.reached)
-        errs.append(f.final_alpha_error_rad)
-        if not f.reached:
-            break
-    n = len(ok)
-    if not ok[0]:
-        return SpinScan(r.method, None, None, tuple(grid[:n]), tuple(ok), tuple(errs))
-    if all(ok) and n == grid.size:
-        return SpinScan(r.method, float(grid[-1]), None, tuple(grid), tuple(ok), tuple(errs))
-    lo, hi = float(grid[n - 2]), float(grid[n - 1])
-    while hi - lo > (tolerance_rad_s if tolerance_rad_s is not None else 1e-3 * hi):
-        mid = 0.5 * (lo + hi)
-        if fly_method(setup, p, r, spin_rad_s=mid, samples=200).reached:
-            lo = mid
-        else:
-            hi = mid
-    return SpinScan(r.method, lo, (lo, hi), tuple(grid[:n]), tuple(ok), tuple(errs))
