@@ -119,7 +119,8 @@ def run_simulation(
     """Run ``setup`` and write its outputs into ``opts.out_dir`` (see the module docstring)."""
     from cubesat_res.analysis.simulate import run_setup
     from cubesat_res.outputs.files import write_json_atomic
-    from cubesat_res.outputs.mcap.simulate import SimulationLog, satellite_box
+    from cubesat_res.outputs.mcap.scene import satellite_box
+    from cubesat_res.outputs.mcap.simulate import SimulationLog
     from cubesat_res.outputs.reports.simulate import simulation_summary
     from cubesat_res.pipelines.run_set import RunSet
     from cubesat_res.pipelines.workers.forked import helpers_supported

@@ -13,7 +13,8 @@ from mcap.reader import make_reader
 from cubesat_res.analysis.simulate import build_setup, run_setup
 from cubesat_res.config import load_scenario
 from cubesat_res.outputs.mcap import writer as mcap_log
-from cubesat_res.outputs.mcap.simulate import SimulationLog, satellite_box
+from cubesat_res.outputs.mcap.scene import satellite_box
+from cubesat_res.outputs.mcap.simulate import SimulationLog
 
 ROOT = Path(__file__).resolve().parents[2]
 SCEN = ROOT / "scenarios"

@@ -69,7 +69,8 @@ def small_chunks(monkeypatch):
 def _chunked_simulate(path: Path, duration=6000.0) -> Path:
     from cubesat_res.analysis.simulate import build_setup, run_setup
     from cubesat_res.config import load_scenario
-    from cubesat_res.outputs.mcap.simulate import SimulationLog, satellite_box
+    from cubesat_res.outputs.mcap.scene import satellite_box
+    from cubesat_res.outputs.mcap.simulate import SimulationLog
 
     setup = build_setup(load_scenario(SCEN / "fig07-reverse-3-4-fixed.yaml"), duration_s=duration)
     log = SimulationLog(path, epoch_ns=0, box=satellite_box(setup.sat))

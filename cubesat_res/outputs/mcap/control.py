@@ -168,13 +168,11 @@ def spatial_run_topics(t_s, y, sat=None, epoch_ns: int = 0) -> list:
         Log time of t = 0 [ns since the Unix epoch].
     """
     from cubesat_res.analysis.derived_outputs import continuous_quaternions, state_chunk
+    from cubesat_res.outputs.mcap.scene import satellite_box, scene_message, scene_times_ns
     from cubesat_res.outputs.mcap.simulate import (
         LOG_DECIMALS,
         STATE_SCHEMA,
         STATE_SCHEMA_NAME,
-        satellite_box,
-        scene_message,
-        scene_times_ns,
         state_payloads,
         tf_payloads,
     )
