@@ -24,11 +24,7 @@ from typing import Callable
 from cubesat_res.analysis.reorient.plan_inverse import run_inverse
 from cubesat_res.analysis.reorient.plan_min_energy import run_min_energy
 from cubesat_res.analysis.reorient.plan_time_optimal import run_time_optimal
-from cubesat_res.analysis.reorient.problem import (
-    MethodResult,
-    ReorientProblem,
-    ReorientResult,
-)
+from cubesat_res.analysis.reorient.problem import MethodResult, ReorientProblem, ReorientResult
 from cubesat_res.errors import ParameterError, param
 from cubesat_res.units import rad_to_deg
 

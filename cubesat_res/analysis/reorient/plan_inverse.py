@@ -8,18 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from cubesat_res.analysis.reorient.problem import (
-    MethodResult,
-    ReorientProblem,
-    Trajectory,
-    required_duration,
-)
-from cubesat_res.analysis.reorient.program_check import (
-    DENSE_POINTS,
-    FEASIBILITY_RTOL,
-    fly_open_loop,
-    program_energy,
-)
+from cubesat_res.analysis.reorient.problem import MethodResult, ReorientProblem, Trajectory, required_duration
+from cubesat_res.analysis.reorient.program_check import DENSE_POINTS, FEASIBILITY_RTOL, fly_open_loop, program_energy
 from cubesat_res.errors import InfeasibleError
 from cubesat_res.models.reorient.inverse_dynamics import cubic_coefficients, cubic_state, inverse_dynamics_torque
 from cubesat_res.models.reorient.time_optimal import time_optimal_program

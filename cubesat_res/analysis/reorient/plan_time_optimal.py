@@ -9,15 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from cubesat_res.analysis.reorient.problem import (
-    MethodResult,
-    ReorientProblem,
-    Trajectory,
-)
-from cubesat_res.analysis.reorient.program_check import (
-    FLIGHT_ATOL,
-    FLIGHT_RTOL,
-)
+from cubesat_res.analysis.reorient.problem import MethodResult, ReorientProblem, Trajectory
+from cubesat_res.analysis.reorient.program_check import FLIGHT_ATOL, FLIGHT_RTOL
 from cubesat_res.models.planar import restoring_acceleration
 from cubesat_res.models.reorient.time_optimal import time_optimal_program
 from cubesat_res.numerics.switched import PerArcSamples, Plant, Target, integrate_switched

@@ -196,6 +196,7 @@ def nearest_equivalent_target(p: ReorientProblem) -> ReorientProblem:
 
 
 def required_duration(p: ReorientProblem, method: str) -> float:
+    """The manoeuvre time T of ``p`` [s]; raises ParameterError naming ``method`` when ``control.duration_s`` is unset."""
     if p.duration_s is None:
         raise ParameterError(f"control.duration_s is required for {param('method')} {method}", source=p.name)
     return p.duration_s

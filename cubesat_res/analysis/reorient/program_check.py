@@ -12,9 +12,7 @@ from typing import Callable
 import numpy as np
 
 from cubesat_res import defaults
-from cubesat_res.analysis.reorient.problem import (
-    ReorientProblem,
-)
+from cubesat_res.analysis.reorient.problem import ReorientProblem
 from cubesat_res.models.planar import planar_rhs
 
 DENSE_POINTS = 20001  # grid for max |u| and the energy quadrature (Simpson); u is smooth on it
@@ -24,6 +22,7 @@ FEASIBILITY_RTOL = 1e-9  # |u| ≤ u_max (1 + this): rounding, not a physical ma
 
 
 def program_energy(time_s: np.ndarray, torque_Nm: np.ndarray) -> float:
+    """∫u² dt of a torque program sampled at ``time_s`` [s] (Simpson) [N² m² s]."""
     from scipy.integrate import simpson
 
     return float(simpson(torque_Nm * torque_Nm, x=time_s))
