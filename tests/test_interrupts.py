@@ -84,7 +84,7 @@ def test_ctrl_c_in_reorient_fly_spatial_exits_130(tmp_path, monkeypatch):
 
 def test_no_sigterm_flag_survives_a_run(monkeypatch):
     """A SIGTERM in an earlier run must not turn a later Ctrl-C into exit 143 (no process-wide flag)."""
-    from cubesat_res.analysis.detumble import run_bdot_spatial
+    from cubesat_res.analysis.detumble_runs import run_bdot_spatial
     from cubesat_res.config import load_scenario
 
     try:

@@ -2,7 +2,7 @@
 
 Integrated arc by arc with an event at the switching line; a Filippov sliding mode is detected and
 followed on the line instead of chattering; in the linearised high-orbit case the closed-form arcs
-(:mod:`cubesat_res.models.control_laws.relay`) are compared.
+(:mod:`cubesat_res.models.control_laws.relay_linearised`) are compared.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from cubesat_res.analysis.planar import well_of
 from cubesat_res.analysis.results import compact_repr
 from cubesat_res.errors import IntegrationError, ScenarioError
 from cubesat_res.models import planar
-from cubesat_res.models.control_laws import relay as relay_model
+from cubesat_res.models.control_laws.relay_linearised import LinearRelayArcs, linear_relay_arcs
 from cubesat_res.numerics.switched import OutputGrid, Plant, integrate_switched
 from cubesat_res.numerics.switching_laws import RelaySwitchingLine
 
@@ -212,7 +212,7 @@ class RelayResult:
         (α_k [rad], α'_k [rad/s], tol [rad], tol [rad/s]).
     run : RelayRun
         Nonlinear run.
-    closed_form : cubesat_res.models.control_laws.relay.LinearRelayArcs or None
+    closed_form : cubesat_res.models.control_laws.relay_linearised.LinearRelayArcs or None
         The linearised closed-form arcs (T 3.9), for the high-orbit case (k_a = 0) about the local vertical.
     closed_form_max_switch_time_error_s : float or None
         Largest difference between the closed-form and the nonlinear switching times (same count compared).
@@ -226,7 +226,7 @@ class RelayResult:
     target: tuple
     duration_s: float
     run: RelayRun
-    closed_form: relay_model.LinearRelayArcs | None
+    closed_form: LinearRelayArcs | None
     closed_form_max_switch_time_error_s: float | None
     closed_form_compared: int
 
@@ -282,7 +282,7 @@ def analyse_relay(scenario) -> RelayResult:
     cf, err, n_cmp = None, None, 0
     if c.k_a_per_s2 == 0.0 and c.k_g_per_s2 > 0.0:
         w = well_of(a0, 0.0, c.k_g_per_s2)
-        cf = relay_model.linear_relay_arcs(
+        cf = linear_relay_arcs(
             a0,
             r0,
             w.equilibrium.alpha_rad,

@@ -8,7 +8,7 @@ import pytest
 
 from cubesat_res.analysis.stabilise import analyse_relay, integrate_relay
 from cubesat_res.config import load_scenario
-from cubesat_res.models.control_laws import relay
+from cubesat_res.models.control_laws import relay, relay_linearised
 from cubesat_res.outputs.reports.control import relay_summary
 
 SCEN = Path(__file__).resolve().parents[2] / "scenarios"
@@ -21,7 +21,7 @@ M = KG * JN  # twice the peak gravity-gradient torque |k_g| J_n / 2
 def test_closed_form_matches_linearised_integration(a0, r0):
     # T 3.9 arcs against solve_ivp on the same linearised model (T 3.8) with event location:
     # switching times agree to 1e-4 s (integration tolerance 1e-12), and both find the sliding entry
-    cf = relay.linear_relay_arcs(a0, r0, math.pi / 2, KG, JN, M, 1.0, 100.0, math.pi / 2, 0.0, 6000.0)
+    cf = relay_linearised.linear_relay_arcs(a0, r0, math.pi / 2, KG, JN, M, 1.0, 100.0, math.pi / 2, 0.0, 6000.0)
     run = integrate_relay(
         a0,
         r0,
@@ -51,7 +51,7 @@ def test_arc_is_exact_solution():
     t = np.linspace(10, 3000, 30)
     h = 0.5
     u = -M
-    a = lambda tt: relay.linear_arc(tt, 1.2, 1e-3, math.pi / 2, KG, u, JN)[0]
+    a = lambda tt: relay_linearised.linear_arc(tt, 1.2, 1e-3, math.pi / 2, KG, u, JN)[0]
     acc = (a(t + h) - 2 * a(t) + a(t - h)) / h**2
     assert np.allclose(acc, -KG * (a(t) - math.pi / 2) + u / JN, rtol=1e-5, atol=1e-12)
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cubesat_res.models import reorient as rm
-from cubesat_res.models.control_laws import relay
+from cubesat_res.models.control_laws import relay, relay_linearised
 from cubesat_res.models.planar import restoring_acceleration
 from cubesat_res.numerics.switched import TANGENCY_RTOL, OutputGrid, PerArcSamples, Plant, Target, integrate_switched
 from cubesat_res.numerics.switching_laws import RelaySwitchingLine, TimeOptimalSwitchingCurve
@@ -120,7 +120,7 @@ def test_relay_switch_times_equal_the_closed_form_arcs(a0, r0):
     # the integrator at rtol 1e-12. Over arcs of ~1000 s the integration error of the ellipse (rtol 1e-12)
     # moves a crossing by ~1e-9 s (measured ≤ 3.2e-9 s; event location itself is ~1e-13 s): tolerance 1e-7 s,
     # α at the switches 1e-11 rad (measured 5e-13 rad); the sliding entry at the same instant.
-    cf = relay.linear_relay_arcs(a0, r0, math.pi / 2, KG, JN, M_RELAY, 1.0, 100.0, math.pi / 2, 0.0, 6000.0)
+    cf = relay_linearised.linear_relay_arcs(a0, r0, math.pi / 2, KG, JN, M_RELAY, 1.0, 100.0, math.pi / 2, 0.0, 6000.0)
     plant = Plant(lambda alpha: -KG * (alpha - math.pi / 2), JN)
     run = integrate_switched(
         plant,

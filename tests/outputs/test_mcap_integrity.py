@@ -15,6 +15,7 @@ from mcap.reader import make_reader
 from mcap_checks import assert_sound, library_problems, schema_problems
 from mcap_doctor import CHUNK, doctor, records
 
+from cubesat_res.outputs.mcap import records as mcap_records
 from cubesat_res.outputs.mcap import writer as mcap_log
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -119,9 +120,9 @@ def test_every_chunk_and_message_index_checked(small_chunks, tmp_path):
 
 
 def _shift_index_offsets(monkeypatch):
-    real = mcap_log.message_indexes
+    real = mcap_records.message_indexes
     monkeypatch.setattr(
-        mcap_log, "message_indexes", lambda cid, lt, offsets, start: real(cid, lt, offsets + np.uint64(7), start)
+        mcap_records, "message_indexes", lambda cid, lt, offsets, start: real(cid, lt, offsets + np.uint64(7), start)
     )
 
 
@@ -150,7 +151,7 @@ def _statistics_plus_5(monkeypatch):
 
 
 def _no_message_indexes(monkeypatch):
-    monkeypatch.setattr(mcap_log, "message_indexes", lambda cid, lt, offsets, start: ([], {}))
+    monkeypatch.setattr(mcap_records, "message_indexes", lambda cid, lt, offsets, start: ([], {}))
 
 
 @pytest.mark.parametrize(

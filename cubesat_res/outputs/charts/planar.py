@@ -226,7 +226,7 @@ def bdot_figure(result):
     ax = axes[1, 1]
     if result.inclination_runs:
         inc = [rad_to_deg(i) for i, _, _ in result.inclination_runs]
-        from cubesat_res.analysis.detumble import BDOT_MILESTONES_RAD_S
+        from cubesat_res.analysis.detumble_runs import BDOT_MILESTONES_RAD_S
 
         milestone = BDOT_MILESTONES_RAD_S[1]  # 0.5 °/s
         sp = [s.milestone_times_s[milestone] for _, s, _ in result.inclination_runs]

@@ -2,20 +2,14 @@
 
 :class:`McapLog` writes the file itself, chunk by chunk, after the MCAP specification
 (https://mcap.dev/spec: header, metadata and attachments, schemas and channels, chunks with their
-message indexes, data end, summary with schemas, channels, statistics, metadata, attachment and chunk
-indexes, summary offsets, footer); the non-message records are serialised by the ``mcap`` package's
-record classes, the message records of a block are packed with numpy, so a block of N messages costs
-no per-message Python beyond its JSON.
-
-Every CRC the specification defines is written (CRC-32, ``zlib.crc32``): each chunk's
-``uncompressed_crc``, each attachment's ``crc``, the data-section CRC in ``DataEnd`` (every byte from
-the start of the file up to that record) and the footer's ``summary_crc`` (from the start of the
-summary to the footer's ``summary_offset_start``). A schema name stands for one definition: adding a
-topic with a different schema under a name already used raises ``ValueError``.
-Messages must be added in log-time order (checked): the file is in time order, topics interleaved.
-The file is written under ``<name>.part`` and renamed by :meth:`McapLog.finish`; the context manager
-finishes it on a normal exit and on ``KeyboardInterrupt`` (a valid file with what was written) and
-removes it on any other error.
+message indexes, data end, summary, summary offsets, footer; the records' byte layout is
+:mod:`cubesat_res.outputs.mcap.records`). Every CRC the specification defines is written (CRC-32): each
+chunk's, each attachment's, the data section's in ``DataEnd`` and the footer's ``summary_crc``.
+A schema name stands for one definition: adding a topic with a different schema under a name already
+used raises ``ValueError``. Messages must be added in log-time order (checked): the file is in time
+order, topics interleaved. The file is written under ``<name>.part`` and renamed by
+:meth:`McapLog.finish`; the context manager finishes it on a normal exit and on ``KeyboardInterrupt``
+(a valid file with what was written) and removes it on any other error.
 
 Log times are ``epoch + t`` in ns since the Unix epoch (the scenario's ``epoch``).
 The simulate topics are written by :class:`cubesat_res.outputs.mcap.simulate.SimulationLog`.
@@ -26,7 +20,6 @@ from __future__ import annotations
 import heapq
 import json
 import os
-import struct
 import zlib
 from concurrent.futures import Future, ThreadPoolExecutor
 from functools import lru_cache
@@ -36,12 +29,9 @@ from typing import Any, Iterable, Optional
 
 import numpy as np
 
+from cubesat_res.outputs.mcap.records import MAGIC, chunk_records, message_records, summary_and_footer
+
 _NS = 1_000_000_000
-_MAGIC = b"\x89MCAP0\r\n"
-_MESSAGE_HEADER = np.dtype(
-    [("op", "u1"), ("len", "<u8"), ("channel", "<u2"), ("seq", "<u4"), ("log", "<u8"), ("pub", "<u8")]
-)  # opcode 0x05; len = 22 + payload (spec: Message)
-_INDEX_ENTRY = np.dtype([("log", "<u8"), ("offset", "<u8")])
 _CHUNK_BYTES = 1 << 20
 
 
@@ -77,29 +67,6 @@ def times_ns(t_s: np.ndarray, epoch_ns: int = 0) -> np.ndarray:
 def foxglove_time(t_ns: int) -> dict[str, int]:
     """``{sec, nsec}`` of a log time in ns (foxglove ``time``)."""
     return {"sec": int(t_ns // _NS), "nsec": int(t_ns % _NS)}
-
-
-def message_indexes(cid: np.ndarray, lt: np.ndarray, offsets: np.ndarray, start: int) -> tuple[list, dict]:
-    """The ``MessageIndex`` records of one chunk (one per channel, in channel order) and their file offsets.
-
-    Parameters
-    ----------
-    cid, lt, offsets : numpy.ndarray, shape (n,)
-        Channel id, log time [ns] and offset in the uncompressed chunk of each message, in chunk order.
-    start : int
-        File offset of the first record [bytes].
-    """
-    parts, where, pos = [], {}, int(start)
-    for c in np.unique(cid).tolist():
-        m = cid == c
-        entries = np.empty(int(np.count_nonzero(m)), dtype=_INDEX_ENTRY)
-        entries["log"], entries["offset"] = lt[m], offsets[m]
-        body = struct.pack("<HI", c, entries.nbytes) + entries.tobytes()
-        rec = b"\x07" + struct.pack("<Q", len(body)) + body  # opcode 0x07 MessageIndex
-        where[int(c)] = pos
-        pos += len(rec)
-        parts.append(rec)
-    return parts, where
 
 
 class McapLog:
@@ -156,7 +123,7 @@ class McapLog:
         self._finished = False
         rb = RecordBuilder()
         Header(profile=profile, library=library if library is not None else f"cubesat-res {__version__}").write(rb)
-        self._out(_MAGIC + rb.end())
+        self._out(MAGIC + rb.end())
         for name, values in metadata:
             self.add_metadata(name, values)
         for name, media_type, data, log_time_ns in attachments:
@@ -285,64 +252,24 @@ class McapLog:
         lt = np.concatenate([p[1] for p in self._pending]).astype(np.uint64)
         payloads = [x for p in self._pending for x in p[2]]
         self._pending, self._pending_bytes = [], 0
-        n = cid.size
-        lengths = np.fromiter(map(len, payloads), dtype=np.int64, count=n)
-        seq = np.empty(n, dtype=np.uint32)
+        seq = np.empty(cid.size, dtype=np.uint32)
         for c in np.unique(cid):
             m = cid == c
             k = int(np.count_nonzero(m))
             seq[m] = np.arange(self._seq[int(c)], self._seq[int(c)] + k, dtype=np.uint32)
             self._seq[int(c)] += k
             self._counts[int(c)] += k
-        head = np.empty(n, dtype=_MESSAGE_HEADER)
-        head["op"], head["len"], head["channel"], head["seq"], head["log"], head["pub"] = (
-            5,
-            lengths + 22,
-            cid,
-            seq,
-            lt,
-            lt,
-        )
-        hb = head.tobytes()
-        records = b"".join([hb[31 * i : 31 * i + 31] + p for i, p in enumerate(payloads)])
-        offsets = np.concatenate([[0], np.cumsum(lengths + 31)[:-1]]).astype(np.uint64)
+        records, offsets = message_records(cid, lt, seq, payloads)
         self._submit(self._write_chunk, records, cid, lt, offsets)
 
     def _write_chunk(self, records: bytes, cid: np.ndarray, lt: np.ndarray, offsets: np.ndarray) -> None:
         """(writer thread) Compress and write one chunk, its message indexes, and keep its chunk index."""
-        from mcap.data_stream import RecordBuilder
-        from mcap.records import Chunk, ChunkIndex
-
-        compressed = self._zstd.compress(records)
-        t0, t1 = int(lt.min()), int(lt.max())
-        rb = RecordBuilder()
-        Chunk(
-            compression="zstd",
-            data=compressed,
-            message_start_time=t0,
-            message_end_time=t1,
-            uncompressed_crc=zlib.crc32(records),
-            uncompressed_size=len(records),
-        ).write(rb)
-        chunk_bytes = rb.end()
-        chunk_start = self._fh.tell()
-        self._out(chunk_bytes)
-        index_start = self._fh.tell()
-        parts, index_offsets = message_indexes(cid, lt, offsets, index_start)
-        self._out(b"".join(parts))
-        self._chunk_indexes.append(
-            ChunkIndex(
-                message_start_time=t0,
-                message_end_time=t1,
-                chunk_start_offset=chunk_start,
-                chunk_length=len(chunk_bytes),
-                message_index_offsets=index_offsets,
-                message_index_length=sum(map(len, parts)),
-                compression="zstd",
-                compressed_size=len(compressed),
-                uncompressed_size=len(records),
-            )
+        chunk, indexes, chunk_index = chunk_records(
+            self._zstd.compress(records), records, cid, lt, offsets, self._fh.tell()
         )
+        self._out(chunk)
+        self._out(indexes)
+        self._chunk_indexes.append(chunk_index)
 
     # -- end ------------------------------------------------------------------------------
     def finish(self) -> Path:
@@ -353,7 +280,7 @@ class McapLog:
         """
         from mcap.data_stream import RecordBuilder
         from mcap.opcode import Opcode
-        from mcap.records import DataEnd, Statistics, SummaryOffset
+        from mcap.records import DataEnd, Statistics
 
         if self._finished:
             return self.path
@@ -382,32 +309,15 @@ class McapLog:
             message_end_time=max(self._t_last, 0),
             channel_message_counts=dict(self._counts),
         )
-        summary, groups = b"", []
-        for opcode, records in (
+        groups = [
             (Opcode.SCHEMA, list(self._schemas.values())),
             (Opcode.CHANNEL, list(self._channels.values())),
             (Opcode.STATISTICS, [stats]),
             (Opcode.METADATA_INDEX, self._metadata_indexes),
             (Opcode.ATTACHMENT_INDEX, self._attachment_indexes),
             (Opcode.CHUNK_INDEX, self._chunk_indexes),
-        ):
-            if not records:
-                continue
-            for r in records:
-                r.write(rb)
-            group = rb.end()
-            groups.append(
-                SummaryOffset(group_opcode=opcode, group_start=summary_start + len(summary), group_length=len(group))
-            )
-            summary += group
-        offset_start = summary_start + len(summary)
-        for g in groups:
-            g.write(rb)
-        summary += rb.end()
-        # Footer: summary_start, summary_offset_start, then the CRC of the summary up to and with those fields
-        footer_head = bytes([Opcode.FOOTER]) + struct.pack("<QQQ", 20, summary_start, offset_start)
-        crc = zlib.crc32(footer_head, zlib.crc32(summary))
-        self._fh.write(summary + footer_head + struct.pack("<I", crc) + _MAGIC)
+        ]
+        self._fh.write(summary_and_footer(summary_start, groups))
         self._fh.close()
         os.replace(self._tmp, self.path)
         self._finished = True

@@ -13,7 +13,8 @@ from typing import Callable
 
 import numpy as np
 
-from cubesat_res.analysis.detumble import BDOT_MILESTONES_RAD_S, BdotResult
+from cubesat_res.analysis.detumble import BdotResult
+from cubesat_res.analysis.detumble_runs import BDOT_MILESTONES_RAD_S
 from cubesat_res.analysis.passive_design import VERIFICATION_TOLERANCE, PassiveResult
 from cubesat_res.analysis.planar import PlanarResult
 from cubesat_res.analysis.reorient_plan import MethodResult, ReorientResult
