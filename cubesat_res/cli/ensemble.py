@@ -3,23 +3,29 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import typer
 
 from cubesat_res.cli.core import ReportFormat, _console, _domain_errors, _exit, _load, app
 
+#: A progress bar fed with the finished batches of an ensemble: ``(update(outcomes), stop())``.
+Progress = tuple[Callable[[Sequence[Any]], None], Callable[[], None]]
+
 
 # --------------------------------------------------------------------------------------------
 # montecarlo
 # --------------------------------------------------------------------------------------------
-def _ensemble_progress(label: str, total: int, quiet: bool, counter: str, count):
+def _ensemble_progress(
+    label: str, total: int, quiet: bool, counter: str, count: Callable[[Sequence[Any]], int]
+) -> Progress:
     """A rich progress bar (tasks done, ``counter`` so far, ETA) fed with finished batches of an ensemble;
     ``count(outcomes)`` says how many of a batch to add to the counter."""
-    state: dict = {"n": 0}
+    state: dict[str, Any] = {"n": 0}
 
-    def update(outcomes) -> None:
+    def update(outcomes: Sequence[Any]) -> None:
         if quiet:
             return
         if "bar" not in state:
@@ -47,17 +53,19 @@ def _ensemble_progress(label: str, total: int, quiet: bool, counter: str, count)
     return update, stop
 
 
-def _mc_progress(total: int, quiet: bool):
+def _mc_progress(total: int, quiet: bool) -> Progress:
     """The montecarlo bar: samples done, violations so far, ETA."""
     return _ensemble_progress("montecarlo", total, quiet, "violations", lambda outs: sum(o.violated for o in outs))
 
 
-def _progress(kind: str, total: int):
+def _progress(kind: str, total: int) -> Progress:
     """The progress bar of ``check --method monte-carlo | atlas`` (``kind``: montecarlo | atlas)."""
     return _mc_progress(total, False) if kind == "montecarlo" else _atlas_progress(total, False)
 
 
-def _check_engine_flags(workers, batch_size, scheduler, out=None) -> None:
+def _check_engine_flags(
+    workers: Optional[int], batch_size: Optional[int], scheduler: Optional[str], out: Optional[Path] = None
+) -> None:
     """The ensemble engine's flags and ``--out``, shared by montecarlo and atlas: one-line errors (exit 2)."""
     from cubesat_res.cli.parsing import output_folder
     from cubesat_res.errors import ScenarioError
@@ -144,7 +152,7 @@ def montecarlo_cmd(
 # --------------------------------------------------------------------------------------------
 # atlas
 # --------------------------------------------------------------------------------------------
-def _grid_flag(text: Optional[str], flag: str, default_step: float):
+def _grid_flag(text: Optional[str], flag: str, default_step: float) -> Optional[tuple[float, float, float]]:
     """``LO:HI[:STEP]`` of an atlas flag as (lo, hi, step) in file units, or None."""
     if text is None:
         return None
@@ -157,7 +165,7 @@ def _grid_flag(text: Optional[str], flag: str, default_step: float):
     return (lo, hi, rest[0] if rest else default_step)
 
 
-def _atlas_progress(total: int, quiet: bool):
+def _atlas_progress(total: int, quiet: bool) -> Progress:
     return _ensemble_progress("atlas", total, quiet, "resonant", lambda outs: sum(o.valid and o.resonant for o in outs))
 
 

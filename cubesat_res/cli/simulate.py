@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from enum import Enum
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import typer
 
@@ -78,11 +79,11 @@ def simulate_cmd(
     )
 
 
-def _progress_bar(total_s: float, quiet: bool):
+def _progress_bar(total_s: float, quiet: bool) -> tuple[Callable[[float], None], Callable[[], None]]:
     """simulate's bar on stderr (simulated seconds, ETA), shown once the run has taken a second."""
     import time
 
-    state: dict = {}
+    state: dict[str, Any] = {}
     wall0 = time.perf_counter()
 
     def update(t_s: float) -> None:

@@ -40,10 +40,12 @@ and an entry in that registry (see its docstring); this module does not change.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.control_laws.registry import (  # noqa: F401 - the seam's names, re-exported
     CONTROL_BDOT,
     CONTROL_LAWS,
@@ -84,7 +86,7 @@ P_RHO_TABLE = P_RHO_H0 + 3  # ln ρ [ln(kg/m^3)] at the nodes follow
 
 
 @njit(cache=True)
-def density_nb(altitude_m, p):
+def density_nb(altitude_m: float, p: FloatArray) -> float:
     """Density from the ln ρ table in ``p`` [kg/m^3], linear in ln ρ, extrapolated at the ends.
 
     Parameters
@@ -109,7 +111,7 @@ def density_nb(altitude_m, p):
 
 
 @njit(cache=True)
-def rhs_nb(t, y, p, dydt):
+def rhs_nb(t: float, y: FloatArray, p: FloatArray, dydt: FloatArray) -> None:
     """Right-hand side of the spatial motion, written into ``dydt`` (docs/model.md#frames-and-angles, docs/model.md#kinematics, docs/model.md#mass-properties-and-torques).
 
     Parameters
@@ -127,7 +129,7 @@ def rhs_nb(t, y, p, dydt):
 
 
 @njit(cache=True)
-def rhs_branch_nb(t, y, p, signs, dydt):
+def rhs_branch_nb(t: float, y: FloatArray, p: FloatArray, signs: FloatArray, dydt: FloatArray) -> None:
     """:func:`rhs_nb` on one smooth branch: S̃ with the signs of the flow direction's body components held fixed.
 
     S̃ = |b11| + k_s (|b21| + |b31|) (Barinova et al. 2021, eq. (2)) has kinks where a component of
@@ -153,7 +155,7 @@ def rhs_branch_nb(t, y, p, signs, dydt):
 
 
 @njit(cache=True)
-def switching_nb(y, p, out):
+def switching_nb(y: FloatArray, p: FloatArray, out: FloatArray) -> int:
     """The switching functions of the right-hand side: the flow direction's body components (b11, b21, b31).
 
     Parameters
@@ -180,7 +182,9 @@ def switching_nb(y, p, out):
 
 
 @njit(cache=True)
-def _rhs_core(t, y, p, frozen, sx, sy, sz, dydt):
+def _rhs_core(
+    t: float, y: FloatArray, p: FloatArray, frozen: bool, sx: float, sy: float, sz: float, dydt: FloatArray
+) -> None:
     """:func:`rhs_nb` (``frozen`` False: S̃ with |·|) or :func:`rhs_branch_nb` (True: the signs sx, sy, sz)."""
     qw, qx, qy, qz = y[0], y[1], y[2], y[3]
     wx, wy, wz = y[4], y[5], y[6]
@@ -255,7 +259,7 @@ def _rhs_core(t, y, p, frozen, sx, sy, sz, dydt):
     dydt[8] = omega0
 
 
-def rhs(t, y, p):
+def rhs(t: float, y: ArrayLike, p: FloatArray) -> FloatArray:
     """Python-callable wrapper of :func:`rhs_nb` returning a new array (for scipy's solvers).
 
     Parameters
@@ -277,7 +281,7 @@ def rhs(t, y, p):
     return out
 
 
-def orbital_rate_rad_s(altitude_m):
+def orbital_rate_rad_s(altitude_m: ArrayLike) -> FloatArray:
     """ω0 = sqrt(μ / (R_E + H)³) [rad/s] (docs/model.md#frames-and-angles).
 
     Parameters
@@ -290,16 +294,16 @@ def orbital_rate_rad_s(altitude_m):
 
 def build_params(
     sat: SatelliteParams,
-    density_fn,
-    altitude_range_m,
+    density_fn: Callable[[ArrayLike], ArrayLike],
+    altitude_range_m: Sequence[float],
     *,
-    aerodynamics=True,
-    gravity_gradient=True,
-    orbital_decay=True,
-    control_law="none",
-    control_params=None,
-    table_step_m=50.0,
-):
+    aerodynamics: bool = True,
+    gravity_gradient: bool = True,
+    orbital_decay: bool = True,
+    control_law: str = "none",
+    control_params: ArrayLike | None = None,
+    table_step_m: float = 50.0,
+) -> FloatArray:
     """Assemble the parameter vector of :func:`rhs_nb`.
 
     Parameters
@@ -378,7 +382,16 @@ def build_params(
     return p
 
 
-def initial_state(psi_rad, alpha_rad, phi_rad, rates_rad_s, altitude_m, *, rates_frame="trajectory", u0_rad=0.0):
+def initial_state(
+    psi_rad: float,
+    alpha_rad: float,
+    phi_rad: float,
+    rates_rad_s: ArrayLike,
+    altitude_m: float,
+    *,
+    rates_frame: str = "trajectory",
+    u0_rad: float = 0.0,
+) -> FloatArray:
     """Initial state vector from the Euler angles and the body rates.
 
     Parameters

@@ -6,14 +6,13 @@ versions (``*_nb``) used by the right-hand side in :mod:`cubesat_res.models.dyna
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.frames import njit
 
 
-def projected_area_ratio(flow_dir_body, side_area_ratio):
+def projected_area_ratio(flow_dir_body: ArrayLike, side_area_ratio: float) -> FloatArray:
     """S̃ = |b11| + k_s (|b21| + |b31|): projected area over the front-face area S (Barinova et al. 2021, eq. (2)).
 
     Parameters
@@ -33,8 +32,13 @@ def projected_area_ratio(flow_dir_body, side_area_ratio):
 
 
 def aerodynamic_torque_Nm(
-    flow_dir_body, dynamic_pressure_pa, drag_coefficient, reference_area_m2, side_area_ratio, com_offset_m
-):
+    flow_dir_body: ArrayLike,
+    dynamic_pressure_pa: ArrayLike,
+    drag_coefficient: float,
+    reference_area_m2: float,
+    side_area_ratio: float,
+    com_offset_m: ArrayLike,
+) -> FloatArray:
     """Aerodynamic torque about the centre of mass, ``M_a = c0 q S S̃ (Δ × e_v)`` (Barinova et al. 2021, eq. (2)).
 
     Free-molecular flow with fully inelastic impact: the drag ``−c0 q S S̃ e_v`` acts at the
@@ -68,7 +72,9 @@ def aerodynamic_torque_Nm(
     return k[..., None] * np.cross(np.asarray(com_offset_m, dtype=float), ev)
 
 
-def gravity_gradient_torque_Nm(radial_dir_body, inertia_kg_m2, omega0_rad_s):
+def gravity_gradient_torque_Nm(
+    radial_dir_body: ArrayLike, inertia_kg_m2: ArrayLike, omega0_rad_s: ArrayLike
+) -> FloatArray:
     """Gravity-gradient torque ``M_g = 3 μ/r³ e_r × (I e_r)`` (docs/model.md#mass-properties-and-torques; 3μ/r³ = 3 ω0²).
 
     Parameters
@@ -91,46 +97,22 @@ def gravity_gradient_torque_Nm(radial_dir_body, inertia_kg_m2, omega0_rad_s):
 
 
 @njit(cache=True)
-def aerodynamic_torque_nb(evx, evy, evz, dynamic_pressure_pa, c0_s_m2, side_area_ratio, dx, dy, dz):
-    """Scalar numba version of :func:`aerodynamic_torque_Nm` (Barinova et al. 2021, eq. (2)).
-
-    Parameters
-    ----------
-    evx, evy, evz : float
-        ``e_v`` in body axes [-].
-    dynamic_pressure_pa : float
-        q [Pa].
-    c0_s_m2 : float
-        c0 · S [m^2].
-    side_area_ratio : float
-        k_s [-].
-    dx, dy, dz : float
-        Δ, body axes [m].
-
-    Returns
-    -------
-    tuple
-        (M_x, M_y, M_z) [N m], S̃ [-].
-    """
-    return aerodynamic_torque_signed_nb(
-        evx,
-        evy,
-        evz,
-        math.copysign(1.0, evx),
-        math.copysign(1.0, evy),
-        math.copysign(1.0, evz),
-        dynamic_pressure_pa,
-        c0_s_m2,
-        side_area_ratio,
-        dx,
-        dy,
-        dz,
-    )
-
-
-@njit(cache=True)
-def aerodynamic_torque_signed_nb(evx, evy, evz, sx, sy, sz, dynamic_pressure_pa, c0_s_m2, side_area_ratio, dx, dy, dz):
-    """:func:`aerodynamic_torque_nb` with the signs of the ``e_v`` components given (Barinova et al. 2021, eq. (2)).
+def aerodynamic_torque_signed_nb(
+    evx: float,
+    evy: float,
+    evz: float,
+    sx: float,
+    sy: float,
+    sz: float,
+    dynamic_pressure_pa: float,
+    c0_s_m2: float,
+    side_area_ratio: float,
+    dx: float,
+    dy: float,
+    dz: float,
+) -> tuple[float, float, float, float]:
+    """Scalar numba version of :func:`aerodynamic_torque_Nm` with the signs of the ``e_v`` components given
+    (Barinova et al. 2021, eq. (2)).
 
     ``S̃ = sx b11 + k_s (sy b21 + sz b31)``: with ``s = sign(e_v)`` this is eq. (2) exactly (``|x| = sign(x) x``);
     with the signs held fixed it is the smooth branch of S̃ on one side of the kinks ``b_i1 = 0``, which an
@@ -162,7 +144,9 @@ def aerodynamic_torque_signed_nb(evx, evy, evz, sx, sy, sz, dynamic_pressure_pa,
 
 
 @njit(cache=True)
-def gravity_gradient_torque_nb(erx, ery, erz, inertia, omega0_sq):
+def gravity_gradient_torque_nb(
+    erx: float, ery: float, erz: float, inertia: FloatArray, omega0_sq: float
+) -> tuple[float, float, float]:
     """Scalar numba version of :func:`gravity_gradient_torque_Nm`.
 
     Parameters

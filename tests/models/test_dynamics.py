@@ -49,8 +49,9 @@ def test_aerodynamic_torque_component_form_and_restoring_sign():
         -k * (delta[1] * b[0, 0] - delta[0] * b[1, 0]),
     ]
     np.testing.assert_allclose(m, expected, rtol=1e-14)
-    # numba version identical
-    mx, my, mz, st_nb = torques.aerodynamic_torque_nb(*ev, q, c0 * s, ks, *delta)
+    # numba version (the signs of e_v taken, as the right-hand side takes them) identical
+    signs = [math.copysign(1.0, x) for x in ev]
+    mx, my, mz, st_nb = torques.aerodynamic_torque_signed_nb(*ev, *signs, q, c0 * s, ks, *delta)
     np.testing.assert_allclose([mx, my, mz], m, rtol=1e-14)
     assert st_nb == pytest.approx(st, rel=1e-15)
     # restoring: φ = ψ = 0, α > 0 → M_y < 0 (ω_rel,y = α' there, docs/model.md#kinematics)
