@@ -1,7 +1,8 @@
 """Reading scenario files: YAML and CSV, paths relative to the file, ``{base: PATH, ...}`` merges.
 
-:func:`load_scenario` turns any failure into a one-line :class:`~cubesat_res.errors.ScenarioError`
-naming the file, the field path and the allowed values or range.
+:func:`load_scenario` turns any failure into a :class:`~cubesat_res.errors.ScenarioError` whose ``source`` is the
+file (the scenario or the file it references) and ``field`` the field path where one is known; it renders as one
+line naming the file, the field path and the allowed values or range.
 """
 
 from __future__ import annotations
@@ -49,26 +50,32 @@ def _construct_mapping_once(loader: _StrictLoader, node: yaml.MappingNode, deep:
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping_once)
 
 
+def _file_error(path: str | Path, message: str, field: str | None = None) -> ScenarioError:
+    """A :class:`~cubesat_res.errors.ScenarioError` about the file ``path`` (its ``source``) and, where known, the
+    ``field``; every part one line (a path or a YAML problem may hold any character)."""
+    return ScenarioError(
+        _one_line(message), source=_one_line(str(path)), field=None if field is None else _one_line(field)
+    )
+
+
 def _read_yaml(path: Path, what: str = "file") -> Any:
     try:
         data = path.read_bytes()
     except ValueError:
-        raise ScenarioError(f"{path!s}: cannot open {what}: the path is not valid (e.g. it holds a NUL byte)") from None
+        raise _file_error(path, f"cannot open {what}: the path is not valid (e.g. it holds a NUL byte)") from None
     except FileNotFoundError:
-        raise ScenarioError(f"{path}: {what} not found") from None
+        raise _file_error(path, f"{what} not found") from None
     except IsADirectoryError:
-        raise ScenarioError(f"{path}: is a directory, expected a YAML {what}") from None
+        raise _file_error(path, f"is a directory, expected a YAML {what}") from None
     except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
+        raise _file_error(path, f"cannot read {what}: {exc.strerror or exc}") from None
     if b"\0" in data:
-        raise ScenarioError(
-            f"{path}: not a YAML text file (binary data: it holds NUL bytes); expected a UTF-8 YAML {what}"
-        )
+        raise _file_error(path, f"not a YAML text file (binary data: it holds NUL bytes); expected a UTF-8 YAML {what}")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ScenarioError(
-            f"{path}: not a UTF-8 text file (byte {exc.start} cannot be decoded); expected a UTF-8 YAML {what}"
+        raise _file_error(
+            path, f"not a UTF-8 text file (byte {exc.start} cannot be decoded); expected a UTF-8 YAML {what}"
         ) from None
     try:
         return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
@@ -78,16 +85,14 @@ def _read_yaml(path: Path, what: str = "file") -> Any:
             if exc.first_line == exc.second_line
             else f"at lines {exc.first_line} and {exc.second_line}"
         )
-        raise ScenarioError(
-            f"{path}: key {exc.key!r} given twice, {where} (a key may appear once per mapping)"
-        ) from None
+        raise _file_error(path, f"key {exc.key!r} given twice, {where} (a key may appear once per mapping)") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         line = f" line {mark.line + 1}, column {mark.column + 1}:" if mark is not None else ""
-        raise ScenarioError(f"{path}: YAML syntax error at{line} {problem}") from None
+        raise _file_error(path, f"YAML syntax error at{line} {problem}") from None
     except Exception as exc:  # PyYAML raises assorted errors on malformed tagged scalars
-        raise ScenarioError(f"{path}: cannot parse YAML: {type(exc).__name__}: {exc}") from None
+        raise _file_error(path, f"cannot parse YAML: {type(exc).__name__}: {exc}") from None
 
 
 def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -100,12 +105,12 @@ def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
 def _resolve_reference(value: Any, here: Path, field: str, depth: int = 0) -> Any:
     """Replace a path (or ``{base: path, ...}``) by the mapping in that file, relative to ``here``."""
     if depth > 8:
-        raise ScenarioError(f"{here}: {field}: references nest too deeply (a cycle?)")
+        raise _file_error(here, "references nest too deeply (a cycle?)", field)
     if isinstance(value, str):
         try:
             ref = (here.parent / value).resolve()
         except (ValueError, OSError):
-            raise ScenarioError(f"{here}: {field}: invalid path {value!r}") from None
+            raise _file_error(here, f"invalid path {value!r}", field) from None
         data = _read_yaml(ref, f"{field} file referenced from {here}")
         if isinstance(data, dict) and field in data and isinstance(data[field], (dict, str)) and len(data) <= 2:
             data = data[field]  # a file holding {satellite: ...} or {environment: ...}
@@ -113,12 +118,15 @@ def _resolve_reference(value: Any, here: Path, field: str, depth: int = 0) -> An
     if isinstance(value, dict) and "base" in value:
         base = value["base"]
         if not isinstance(base, str):
-            raise ScenarioError(f"{here}: {field}.base: must be a path to a {field} file")
+            raise _file_error(here, f"must be a path to a {field} file", f"{field}.base")
         resolved = _resolve_reference(base, here, field, depth + 1)
         if not isinstance(resolved, dict):
-            raise ScenarioError(f"{here}: {field}.base: {base} does not hold a mapping")
+            raise _file_error(here, f"{base} does not hold a mapping", f"{field}.base")
         return _deep_merge(resolved, {k: v for k, v in value.items() if k != "base"})
     return value
+
+
+_TABLE_FIELD = "environment.atmosphere.file"
 
 
 def _load_table_file(env: Any, here: Path) -> Any:
@@ -129,18 +137,16 @@ def _load_table_file(env: Any, here: Path) -> Any:
         try:
             path = (here.parent / atm["file"]).resolve()
         except (ValueError, OSError):
-            raise ScenarioError(f"{here}: environment.atmosphere.file: invalid path {atm['file']!r}") from None
+            raise _file_error(here, f"invalid path {atm['file']!r}", _TABLE_FIELD) from None
         try:
             with path.open(newline="", encoding="utf-8") as fh:
                 rows = list(csv.DictReader(fh))
             alt = [float(r["altitude_km"]) for r in rows]
             rho = [float(r["density_kg_m3"]) for r in rows]
         except FileNotFoundError:
-            raise ScenarioError(f"{here}: environment.atmosphere.file: {path} not found") from None
+            raise _file_error(here, f"{path} not found", _TABLE_FIELD) from None
         except (KeyError, ValueError, TypeError, OSError, UnicodeDecodeError) as exc:
-            raise ScenarioError(
-                f"{path}: environment.atmosphere.file: need CSV columns altitude_km,density_kg_m3 ({exc})"
-            ) from None
+            raise _file_error(path, f"need CSV columns altitude_km,density_kg_m3 ({exc})", _TABLE_FIELD) from None
         env = dict(env, atmosphere=dict(atm, altitude_km=alt, density_kg_m3=rho))
     return env
 
@@ -171,14 +177,14 @@ def _load_scenario(path: str | Path, *, allow_satellite: bool = True) -> Scenari
     path = Path(path)
     data = _read_yaml(path)
     if data is None:
-        raise ScenarioError(f"{path}: the file is empty")
+        raise _file_error(path, "the file is empty")
     if not isinstance(data, dict):
-        raise ScenarioError(f"{path}: (top level): expected a mapping of sections, got {type(data).__name__}")
+        raise _file_error(path, f"expected a mapping of sections, got {type(data).__name__}", "(top level)")
     if any(not isinstance(k, str) for k in data):
-        raise ScenarioError(f"{path}: (top level): keys must be strings")
+        raise _file_error(path, "keys must be strings", "(top level)")
     if _is_satellite_mapping(data):
         if not allow_satellite:
-            raise ScenarioError(f"{path}: satellite: field required (this command needs a scenario)")
+            raise _file_error(path, "field required (this command needs a scenario)", "satellite")
         data = {"satellite": data, "name": _safe_name(data.get("name"), path)}
     else:
         data = dict(data)
@@ -203,7 +209,7 @@ def validate_scenario(data: dict[str, Any], path: str | Path = "<scenario>") -> 
     except ValidationError as exc:
         raise validation_error(Path(path), exc, data) from None
     except (ValueError, TypeError, ArithmeticError, np.linalg.LinAlgError, RecursionError) as exc:
-        raise ScenarioError(_one_line(f"{path}: {exc}")) from None
+        raise _file_error(path, str(exc)) from None
 
 
 def default_satellite_path() -> Path:

@@ -409,6 +409,24 @@ def test_usage_errors_are_one_clean_line(args):
     assert "Traceback" not in p.stderr
 
 
+@pytest.mark.parametrize(
+    ("text", "rest"),
+    [
+        (None, "file not found"),
+        ("name: s\norbit: {altitude_km: 300\nfoo: [\n", "YAML syntax error at line 3, column 4:"),
+        ("name: s\nsatellite: {mass_kg: 2}\norbit: {altitude_km: 300, bogus: 1}\n", "orbit.bogus: unknown key"),
+    ],
+    ids=["missing-file", "yaml-syntax", "validation"],
+)
+def test_a_bad_scenario_file_is_one_line_naming_it(runner, tmp_path, text, rest):
+    path = tmp_path / "s.yaml"
+    if text is not None:
+        path.write_text(text, encoding="utf-8")
+    line = assert_clean_error(run(runner, "simulate", path, "--out", tmp_path / "out"))
+    assert line.startswith(f"cubesat-res: error: {path}: {rest}"), line
+    assert list(tmp_path.iterdir()) == ([path] if text is not None else [])
+
+
 def test_failed_command_leaves_no_output_file(runner, tmp_path):
     out = tmp_path / "out.txt"
     png = tmp_path / "out.png"

@@ -278,6 +278,46 @@ def test_yaml_tab_indentation_has_line_number(tmp_path):
     _expect(tmp_path, SAT_REF + "orbit:\n\taltitude_km: 300\n", "line 3")
 
 
+@pytest.mark.parametrize(
+    ("text", "field", "fragment"),
+    [
+        (None, None, "file not found"),
+        (SAT_REF + "orbit: {altitude_km: 300\nfoo: [\n", None, "YAML syntax error at line 3"),
+        (SAT_REF + "name: a\nname: b\n", None, "key 'name' given twice"),
+        ("", None, "the file is empty"),
+        ("- 1\n- 2\n", "(top level)", "expected a mapping of sections, got list"),
+        (SAT_REF + "environment: {base: 3}\n", "environment.base", "must be a path to a"),
+        (
+            SAT_REF + "environment: {atmosphere: {model: table, file: nope.csv}}\n",
+            "environment.atmosphere.file",
+            "nope.csv not found",
+        ),
+    ],
+    ids=["missing", "yaml-syntax", "key-twice", "empty", "not-a-mapping", "reference", "table-file"],
+)
+def test_read_and_parse_errors_carry_the_file_as_source(tmp_path, text, field, fragment):
+    # the loader's own errors are structured like a validation error: the file in .source, the field in .field,
+    # the message without them; the CLI renders the parts as the one line <file>: <field>: <message>
+    path = tmp_path / "case.yaml"
+    if text is not None:
+        path.write_text(text, encoding="utf-8")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    exc = info.value
+    assert (exc.source, exc.field) == (str(path), field)
+    assert fragment in exc.message and str(path) not in exc.message
+    assert str(exc) == ": ".join(x for x in (str(path), field, exc.message) if x)
+
+
+def test_a_missing_referenced_file_is_the_source(tmp_path):
+    path = _write(tmp_path, "satellite: nope/missing-sat.yaml\n")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    exc = info.value
+    assert exc.source == str((tmp_path / "nope" / "missing-sat.yaml").resolve())
+    assert exc.message == f"satellite file referenced from {path} not found"
+
+
 def test_misspelt_rates_frame_lists_allowed_values(tmp_path):
     _expect(
         tmp_path,
