@@ -13,6 +13,6 @@ FloatArray: TypeAlias = npt.NDArray[np.float64]
 ArrayLike: TypeAlias = npt.ArrayLike
 #: A float or a float array, for inputs used in arithmetic directly (without ``np.asarray``).
 Floats: TypeAlias = FloatArray | float
-#: The rotation matrix R (body -> trajectory frame) row-major, as the compiled right-hand side passes it to a
-#: control law (the 9-tuple of :func:`cubesat_res.models.frames.body_to_traj_nb`) or as a float array.
-RotationRows: TypeAlias = FloatArray | tuple[float, ...]
+#: The rotation matrix R (body -> trajectory frame), its 9 entries row-major, as the compiled right-hand side passes
+#: it to a control law (the tuple of :func:`cubesat_res.models.frames.body_to_traj_nb`) or as a float array.
+Rotation9: TypeAlias = FloatArray | tuple[float, ...]
