@@ -28,35 +28,18 @@ segments are kept in the result for anything that needs the motion between sampl
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Protocol
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
 from cubesat_res import defaults
 from cubesat_res.errors import IntegrationError
+from cubesat_res.numerics.switched_run import ARC, RIDING, SLIDING, Segment, SwitchedRun
+
+if TYPE_CHECKING:
+    from cubesat_res.numerics.switching_laws import SwitchingFunction
 
 TANGENCY_RTOL = 1e-9  # |ṡ| below this fraction of its terms is "tangent": rounding, not a direction
-ARC, SLIDING, RIDING = "arc", "sliding", "riding"
-
-
-class SwitchingFunction(Protocol):
-    """What the integrator needs of a switching function s(α, α') (u = −M sign(s))."""
-
-    def value(self, alpha_rad: float, rate_rad_s: float) -> float:
-        """s."""
-
-    def gradient(self, alpha_rad: float, rate_rad_s: float) -> tuple[float, float]:
-        """(∂s/∂α, ∂s/∂α')."""
-
-    def branch(self, alpha_rad: float, rate_rad_s: float) -> int:
-        """Label of the piece of the line the point is on (held fixed along a sliding segment)."""
-
-    def sliding_acceleration(self, alpha_rad: float, rate_rad_s: float, branch: int) -> float:
-        """α'' that keeps ṡ = 0 on that piece of s = 0, −s_α α'/s_α' [rad/s²]."""
-
-    @property
-    def branch_event(self) -> Callable[[float, float], float] | None:
-        """Optional function of (α, α') whose zero ends a sliding segment (None: no such point)."""
 
 
 @dataclass(frozen=True)
@@ -119,73 +102,31 @@ class PerArcSamples:
         return np.linspace(t0_s, t1_s, n)
 
 
-@dataclass(frozen=True, eq=False)
-class Segment:
-    """One segment on [t0_s, t1_s] with its dense solution.
+def solve_segment(
+    rhs: Callable[..., Any],
+    t0_s: float,
+    end_time_s: float,
+    y0: np.ndarray,
+    events: list,
+    rtol: float,
+    atol: float,
+    what: str,
+) -> Any:
+    """One segment from ``t0_s`` by ``scipy.integrate.solve_ivp`` (DOP853, dense output, terminal ``events``).
 
-    ``kind`` is "arc" (u = ``torque_sign`` M), "sliding" (Filippov, u = u_eq, ``torque_sign`` 0) or "riding":
-    on the line with the tangent field u = ``torque_sign`` M (= u_eq), e.g. the last arc of the time-optimal
-    program, which lies on its switching curve; it is followed like a sliding segment but is not one.
+    Raises
+    ------
+    IntegrationError
+        The solver failed (``what``: "arc" or "sliding segment", for the message).
     """
+    from scipy.integrate import solve_ivp
 
-    t0_s: float
-    t1_s: float
-    kind: str
-    torque_sign: int
-    start_state: tuple[float, float]
-    solution: Any  # scipy's OdeSolution (callable on times)
-
-    def state(self, time_s) -> np.ndarray:
-        """(α [rad], α' [rad/s]) at ``time_s`` (array) inside the segment, shape (2, n)."""
-        t = np.atleast_1d(np.asarray(time_s, dtype=float))
-        if self.t1_s <= self.t0_s:
-            return np.repeat(np.asarray(self.start_state, dtype=float)[:, None], t.size, axis=1)
-        return np.asarray(self.solution(t))
-
-
-@dataclass(frozen=True, eq=False)
-class SwitchedRun:
-    """Result of :func:`integrate_switched`.
-
-    Attributes
-    ----------
-    t_s, alpha_rad, rate_rad_s, torque_Nm : numpy.ndarray
-        Samples [s], [rad], [rad/s], [N m] (the equivalent control, within ±M, while sliding).
-    sliding : numpy.ndarray of bool
-        Samples on a sliding segment.
-    switch_times_s, switch_alpha_rad, switch_rate_rad_s : numpy.ndarray
-        Crossings of s = 0 where u changed sign [s], [rad], [rad/s].
-    sliding_intervals_s : list of (float, float)
-        Sliding segments [s].
-    sliding_exits : int
-        Sliding or riding segments left because |u_eq| exceeded M.
-    segments : tuple of Segment
-        All segments in time order.
-    end_time_s : float
-        Time the run ended [s].
-    final_state : (float, float)
-        (α [rad], α' [rad/s]) at ``end_time_s``.
-    reached : bool
-        Stopped at the :class:`Target`.
-    stop_reason : str
-        "target", "time" or "max_switches".
-    """
-
-    t_s: np.ndarray
-    alpha_rad: np.ndarray
-    rate_rad_s: np.ndarray
-    torque_Nm: np.ndarray
-    sliding: np.ndarray
-    switch_times_s: np.ndarray
-    switch_alpha_rad: np.ndarray
-    switch_rate_rad_s: np.ndarray
-    sliding_intervals_s: list
-    sliding_exits: int
-    segments: tuple
-    end_time_s: float
-    final_state: tuple
-    reached: bool
-    stop_reason: str
+    sol = solve_ivp(
+        rhs, (t0_s, end_time_s), y0, method="DOP853", rtol=rtol, atol=atol, events=events, dense_output=True
+    )
+    if sol.status < 0:
+        raise IntegrationError(f"switched-control {what} failed at t = {t0_s:.6g} s: {sol.message}")
+    return sol
 
 
 def integrate_switched(
@@ -225,8 +166,6 @@ def integrate_switched(
     max_switches : int
         The run stops (``stop_reason`` "max_switches") after this many switches.
     """
-    from scipy.integrate import solve_ivp
-
     M, J, f = float(max_torque_Nm), plant.transverse_inertia_kg_m2, plant.restoring
     sw = switching
 
@@ -309,18 +248,7 @@ def integrate_switched(
 
             ev_cross.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
             ev_cross.direction = 1.0 if sign == 1 else -1.0  # type: ignore[attr-defined]
-            sol = solve_ivp(
-                rhs,
-                (t, end_time_s),
-                y,
-                method="DOP853",
-                rtol=rtol,
-                atol=atol,
-                events=[ev_cross] + target_events,
-                dense_output=True,
-            )
-            if sol.status < 0:
-                raise IntegrationError(f"switched-control arc failed at t = {t:.6g} s: {sol.message}")
+            sol = solve_segment(rhs, t, end_time_s, y, [ev_cross] + target_events, rtol, atol, "arc")
             end_t, end_y, hit = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float), sol.status == 1
             found = first_target_hit(sol, 1)
             if found is not None and found[0] <= end_t:
@@ -360,18 +288,7 @@ def integrate_switched(
 
                 ev_branch.terminal = True  # type: ignore[attr-defined]  # scipy reads the event's attributes
                 events.append(ev_branch)
-            sol = solve_ivp(
-                rhs_line,
-                (t, end_time_s),
-                y,
-                method="DOP853",
-                rtol=rtol,
-                atol=atol,
-                events=events + target_events,
-                dense_output=True,
-            )
-            if sol.status < 0:
-                raise IntegrationError(f"switched-control sliding segment failed at t = {t:.6g} s: {sol.message}")
+            sol = solve_segment(rhs_line, t, end_time_s, y, events + target_events, rtol, atol, "sliding segment")
             end_t, end_y = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
             found = first_target_hit(sol, len(events))
             if found is not None and found[0] <= end_t:

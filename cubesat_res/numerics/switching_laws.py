@@ -13,11 +13,32 @@ angles [rad], rates [rad/s].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable, Protocol
 
 import numpy as np
 
 from cubesat_res.models import reorient as reorient_model
 from cubesat_res.models.control_laws import relay as relay_model
+
+
+class SwitchingFunction(Protocol):
+    """What the integrator needs of a switching function s(α, α') (u = −M sign(s))."""
+
+    def value(self, alpha_rad: float, rate_rad_s: float) -> float:
+        """s."""
+
+    def gradient(self, alpha_rad: float, rate_rad_s: float) -> tuple[float, float]:
+        """(∂s/∂α, ∂s/∂α')."""
+
+    def branch(self, alpha_rad: float, rate_rad_s: float) -> int:
+        """Label of the piece of the line the point is on (held fixed along a sliding segment)."""
+
+    def sliding_acceleration(self, alpha_rad: float, rate_rad_s: float, branch: int) -> float:
+        """α'' that keeps ṡ = 0 on that piece of s = 0, −s_α α'/s_α' [rad/s²]."""
+
+    @property
+    def branch_event(self) -> Callable[[float, float], float] | None:
+        """Optional function of (α, α') whose zero ends a sliding segment (None: no such point)."""
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,8 @@ from cubesat_res.models import dynamics as dyn
 from cubesat_res.models import frames
 from cubesat_res.models.satellite import SatelliteParams
 from cubesat_res.numerics import integrate as integ
+from cubesat_res.numerics import ivp
+from cubesat_res.numerics.scipy_reference import integrate_scipy
 
 SAT = SatelliteParams(
     "SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]), np.array([0.05, 0.0, 0.0])
@@ -38,7 +40,7 @@ def test_step_for_step_against_scipy_dop853():
     p, y0 = fig07_setup(aerodynamics=False, orbital_decay=False)
     kw = dict(rtol=1e-6, atol=1e-9, output_step_s=10.0, record_steps=True, first_step_s=50.0)
     a = integ.integrate_dopri853(p, y0, 0.0, 4000.0, **kw)
-    b = integ.integrate_scipy(p, y0, 0.0, 4000.0, **kw)
+    b = integrate_scipy(p, y0, 0.0, 4000.0, **kw)
     assert a.n_steps == b.n_steps
     assert a.n_rhs == b.n_rhs or abs(a.n_rhs - b.n_rhs) <= 3 * a.n_steps  # scipy adds dense stages per step too
     np.testing.assert_allclose(a.step_times_s, b.step_times_s, rtol=1e-7)  # measured 9e-9: summation order
@@ -49,9 +51,9 @@ def test_initial_step_rule_matches_scipy():
     from scipy.integrate import DOP853
 
     p, y0 = fig07_setup()
-    atol = integ.atol_vector(1e-12)
+    atol = ivp.atol_vector(1e-12)
     solver = DOP853(lambda t, y: dyn.rhs(t, y, p), 0.0, y0, 1e4, rtol=1e-9, atol=atol)
-    h = integ.initial_step(lambda t, y: dyn.rhs(t, y, p), 0.0, y0, dyn.rhs(0.0, y0, p), 1e4, 1e-9, atol, np.inf)
+    h = ivp.initial_step(lambda t, y: dyn.rhs(t, y, p), 0.0, y0, dyn.rhs(0.0, y0, p), 1e4, 1e-9, atol, np.inf)
     assert h == pytest.approx(solver.h_abs, rel=1e-12)
 
 
@@ -59,7 +61,7 @@ def test_full_model_agrees_with_scipy_path():
     # The full model (|·| kinks in S̃): both paths at rtol 1e-10 agree in α within 1e-5 rad over 3000 s.
     p, y0 = fig07_setup()
     a = integ.integrate_dopri853(p, y0, 0.0, 3000.0, rtol=1e-10, atol=1e-13, output_step_s=5.0)
-    b = integ.integrate_scipy(p, y0, 0.0, 3000.0, rtol=1e-10, atol=1e-13, output_step_s=5.0)
+    b = integrate_scipy(p, y0, 0.0, 3000.0, rtol=1e-10, atol=1e-13, output_step_s=5.0)
     assert a.t_s.shape == b.t_s.shape
     alpha_a = frames.euler_from_quat(a.y[:, :4])[1]
     alpha_b = frames.euler_from_quat(b.y[:, :4])[1]
@@ -81,9 +83,9 @@ def test_altitude_floor_event():
     p = dyn.build_params(SAT, lambda h: 1e3 * exp_density(h), (2.0e5, 3.0e5))
     y0 = dyn.initial_state(0.0, 0.2, 0.0, np.zeros(3), 3.0e5)
     floor = 2.99e5
-    for fn in (integ.integrate_dopri853, integ.integrate_scipy):
+    for fn in (integ.integrate_dopri853, integrate_scipy):
         r = fn(p, y0, 0.0, 1.0e5, output_step_s=10.0, floor_altitude_m=floor)
-        assert r.stop_reason == integ.STOP_FLOOR
+        assert r.stop_reason == ivp.STOP_FLOOR
         assert r.y[-1, dyn.IDX_ALT] == pytest.approx(floor, abs=1e-6)
         assert r.t_s[-1] == pytest.approx(r.t_end_s) and r.t_end_s < 1.0e5
         assert np.all(np.diff(r.t_s) > 0) and np.all(r.y[:-1, dyn.IDX_ALT] >= floor)
@@ -100,13 +102,13 @@ def test_interruption_raises_with_what_was_integrated(signal_exc, code):
         if len(calls) == 3:
             raise signal_exc
 
-    for fn in (integ.integrate_dopri853, integ.integrate_scipy):
+    for fn in (integ.integrate_dopri853, integrate_scipy):
         calls.clear()
         with pytest.raises(Interrupted) as info:
             fn(p, y0, 0.0, 20000.0, chunk_s=500.0, progress=progress)
         r = info.value.partial
         assert info.value.exit_code == code
-        assert r.stop_reason == integ.STOP_INTERRUPTED
+        assert r.stop_reason == ivp.STOP_INTERRUPTED
         assert 1000.0 <= r.t_s[-1] < 20000.0
         assert np.all(np.isfinite(r.y))
 
@@ -128,9 +130,17 @@ def test_defaults_are_shared_by_config_analysis_and_numerics():
     from cubesat_res import defaults
     from cubesat_res.config.schema_scenario import Simulation
 
-    sig = inspect.signature(integ.integrate_dopri853).parameters
-    assert sig["rtol"].default == defaults.RTOL and sig["atol"].default == defaults.ATOL
-    assert sig["output_step_s"].default == defaults.OUTPUT_STEP_S
+    opts = ivp.IntegrationOptions()  # the keywords (and defaults) of both integrators
+    assert opts.rtol == defaults.RTOL and opts.atol == defaults.ATOL
+    assert opts.output_step_s == defaults.OUTPUT_STEP_S
+    assert set(inspect.signature(integ.integrate_dopri853).parameters) == {
+        "p",
+        "y0",
+        "t0_s",
+        "t_end_s",
+        "locate_kinks",
+        "options",
+    }
     fields = Simulation.model_fields
     assert fields["rtol"].default == defaults.RTOL and fields["atol"].default == defaults.ATOL
     assert fields["output_step_s"].default == defaults.OUTPUT_STEP_S
