@@ -14,13 +14,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Literal, Optional, Union
 
 if TYPE_CHECKING:
-    from cubesat_res.analysis.atlas import AtlasResult
+    from cubesat_res.analysis.atlas_map import AtlasResult
     from cubesat_res.analysis.check import CheckResult
     from cubesat_res.analysis.critical import CriticalResult
     from cubesat_res.analysis.detumble import BdotResult
     from cubesat_res.analysis.inspect import Inspection
     from cubesat_res.analysis.monitor import MonitorResult
-    from cubesat_res.analysis.montecarlo import MonteCarloResult
+    from cubesat_res.analysis.montecarlo_summary import MonteCarloResult
     from cubesat_res.analysis.passive_design import PassiveResult
     from cubesat_res.analysis.planar import PlanarResult
     from cubesat_res.analysis.reorient_plan import ReorientResult
@@ -179,7 +179,8 @@ def montecarlo(
     MonteCarloResult
         ``summary``, ``outcomes``; ``to_pandas()`` gives the samples as a ``pandas.DataFrame``.
     """
-    from cubesat_res.analysis.montecarlo import MonteCarloResult, plan_montecarlo, run_montecarlo, summarise
+    from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo
+    from cubesat_res.analysis.montecarlo_summary import MonteCarloResult, summarise
 
     sc = _scenario(scenario, allow_satellite=False)
     plan = plan_montecarlo(sc, sc.name, samples=samples, seed=seed)
@@ -215,7 +216,8 @@ def atlas(
     """
     import time
 
-    from cubesat_res.analysis.atlas import assemble, plan_atlas, run_atlas
+    from cubesat_res.analysis.atlas import plan_atlas, run_atlas
+    from cubesat_res.analysis.atlas_map import assemble
 
     sc = _scenario(scenario, allow_satellite=False)
     plan = plan_atlas(

@@ -289,7 +289,8 @@ import cubesat_res as cr
 from cubesat_res.outputs.charts.figures import save_figure
 from cubesat_res.outputs.charts.critical import critical_figure
 from cubesat_res.outputs.charts.montecarlo import alpha_max_figure
-from cubesat_res.analysis.montecarlo import SampleOutcome, MonteCarloSummary
+from cubesat_res.analysis.montecarlo import SampleOutcome
+from cubesat_res.analysis.montecarlo_summary import MonteCarloSummary
 save_figure(critical_figure(cr.critical_rates(None, (300, 310)), (0.5, 3.0)), {str(tmp_path / "c.png")!r})
 outs = [SampleOutcome(index=i, values={{}}, valid=True, alpha_max_rad=0.1 * i, violated=i > 2) for i in range(5)]
 s = MonteCarloSummary(name="x", samples_planned=5, samples=5, valid=5, invalid=0, violated=2, p_violation=0.4,

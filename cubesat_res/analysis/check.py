@@ -254,7 +254,7 @@ class ProbabilityCheck:
 
 
 def check_probability(summary, max_probability: float) -> ProbabilityCheck:
-    """Gate a :class:`~cubesat_res.analysis.montecarlo.MonteCarloSummary` on ``max_probability`` [-]."""
+    """Gate a :class:`~cubesat_res.analysis.montecarlo_summary.MonteCarloSummary` on ``max_probability`` [-]."""
     return ProbabilityCheck(
         p_violation=summary.p_violation,
         ci95=tuple(summary.p_violation_ci95),

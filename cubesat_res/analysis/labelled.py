@@ -49,7 +49,7 @@ def simulation_dataset(result: Any) -> Any:
 
 
 def atlas_dataset(result: Any) -> Any:
-    """An :class:`~cubesat_res.analysis.atlas.AtlasResult` over dims (``altitude``, ``spin``).
+    """An :class:`~cubesat_res.analysis.atlas_map.AtlasResult` over dims (``altitude``, ``spin``).
 
     Coordinates ``altitude`` [m] and ``spin`` [rad/s] (with ``altitude_km`` and ``spin_deg_s`` beside them);
     variables ``alpha_max_rad``, ``alpha_growth_rad``, ``lambda_over_omega``, ``resonant`` (NaN: a cell
@@ -129,7 +129,7 @@ def montecarlo_frame(outcomes: Any, paths: tuple[str, ...]) -> Any:
 
 
 def summary_series(summary: Any) -> Any:
-    """The scalar fields of a :class:`~cubesat_res.analysis.montecarlo.MonteCarloSummary` as a ``pandas.Series``."""
+    """The scalar fields of a :class:`~cubesat_res.analysis.montecarlo_summary.MonteCarloSummary` as a ``pandas.Series``."""
     pd = optional_module("pandas")
     lo, hi = summary.p_violation_ci95
     values = dict(

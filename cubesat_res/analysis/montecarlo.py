@@ -6,25 +6,28 @@ dispersed values from :func:`cubesat_res.ensemble.sampling.sample_values` — is
 :func:`evaluate_sample` through the same scenario validation, :func:`~cubesat_res.analysis.simulate.build_setup`
 and :func:`~cubesat_res.analysis.simulate.run_setup` as ``simulate`` (same compiled right-hand side,
 integrator and resonance detector) and reduced to a :class:`SampleOutcome`; no time history leaves
-the worker. :func:`summarise` turns the outcomes into P(violation) with its Wilson interval, the
+the worker. :func:`cubesat_res.analysis.montecarlo_summary.summarise` turns the outcomes into P(violation) with its Wilson interval, the
 probability of each resonant ratio, α_max quantiles and a rank-correlation sensitivity table.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import Any, Iterable, Optional
+from dataclasses import dataclass
+from typing import Any, Callable, Iterable, Optional
 
 import numpy as np
 
-from cubesat_res.analysis.results import compact_repr
+from cubesat_res.analysis.ensemble_plans import (
+    plan_fingerprint,
+    probe_template,
+    reason,
+    scenario_template,
+    task_scenario,
+)
 from cubesat_res.ensemble import sampling
-from cubesat_res.ensemble.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
 from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, param
 
 #: Simulated time per block of a sample [s]: the step sequence does not depend on it (the integrator
@@ -32,9 +35,6 @@ from cubesat_res.errors import CubesatResError, ParameterError, ScenarioError, p
 #: (fewer blocks: fewer Python calls; a block of ~8 600 output rows stays below the size where each
 #: allocation is a fresh mapping whose pages fault in, ~1 ms per 17 000 rows).
 SAMPLE_CHUNK_S = 43200.0
-
-#: α_max quantiles reported [-].
-ALPHA_QUANTILES = (0.05, 0.5, 0.95, 0.99)
 
 
 @dataclass(frozen=True)
@@ -157,7 +157,7 @@ def plan_montecarlo(
         ``<source>: <field>: <what is allowed>``.
     """
     from cubesat_res.analysis.simulate import build_setup
-    from cubesat_res.config import MonteCarlo, validate_scenario
+    from cubesat_res.config import MonteCarlo
 
     if not scenario.dispersions:
         raise ScenarioError("dispersions: montecarlo needs at least one dispersed field", source=str(source))
@@ -172,9 +172,7 @@ def plan_montecarlo(
         setup = build_setup(scenario, duration_s=mc.duration_s)
     except ScenarioError as exc:  # the file, then what the setup names (the scenario) and says
         raise ScenarioError(str(exc), source=source) from None
-    base = sampling.scenario_mapping(scenario)
-    base.pop("monte_carlo", None)
-    base.pop("dispersions", None)
+    base = scenario_template(scenario, drop=("monte_carlo", "dispersions"))
     disp = tuple(scenario.dispersions.items())
     for path, d in disp:
         for end in sampling.support(d):
@@ -182,13 +180,11 @@ def plan_montecarlo(
             if d.kind == "lognormal" and end == 0.0:
                 probe = 1e-12 * d.params.median
             try:
-                build_setup(
-                    validate_scenario(sampling.apply_overrides(base, {path: probe}), source), duration_s=mc.duration_s
-                )
+                probe_template(base, {path: probe}, source, mc.duration_s)
             except ScenarioError as exc:
                 raise ScenarioError(
                     f"dispersions.{path}: the {d.kind} distribution can give {probe:g}, "
-                    f"which gives an invalid scenario ({_reason(exc, source)}); narrow its support "
+                    f"which gives an invalid scenario ({reason(exc, source)}); narrow its support "
                     "(uniform, truncnormal, lognormal or choice)",
                     source=str(source),
                 ) from None
@@ -201,7 +197,7 @@ def plan_montecarlo(
         alpha_limit_deg=mc.alpha_limit_deg,
         duration_s=setup.duration_s,
     )
-    fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()
+    fingerprint = plan_fingerprint(ident)
     from cubesat_res.models.resonance import static_instability
 
     return MonteCarloPlan(
@@ -241,11 +237,6 @@ def sample_scenario(plan: MonteCarloPlan, index: int) -> tuple[dict, dict]:
     return mapping, dict(task.values)
 
 
-def _reason(exc: CubesatResError, source: str) -> str:
-    """What ``exc`` says about ``source``, without naming it again."""
-    return exc.render(source="") if exc.source == source else str(exc)
-
-
 def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
     """Run one sample through ``simulate``'s validation, setup, integrator and detector; reduce it.
 
@@ -256,12 +247,11 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
     from dataclasses import replace
 
     from cubesat_res.analysis.simulate import build_setup, run_setup
-    from cubesat_res.config import validate_scenario
     from cubesat_res.models.resonance import static_instability
 
     wall0 = time.perf_counter()
     try:
-        sc = validate_scenario(sampling.overridden(context.base, task.values), "sample")
+        sc = task_scenario(context.base, task.values, "sample")
         result = run_setup(
             build_setup(sc, duration_s=context.duration_s),
             keep_history=False,
@@ -274,7 +264,7 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
             index=task.index,
             values=task.values,
             valid=False,
-            reason=_reason(exc, "sample"),
+            reason=reason(exc, "sample"),
             wall_s=time.perf_counter() - wall0,
         )
     out = reduce_result(result, task, context.alpha_limit_rad, time.perf_counter() - wall0)
@@ -307,137 +297,6 @@ def reduce_result(result, task: SampleTask, alpha_limit_rad: float, wall_s: floa
     )
 
 
-# --------------------------------------------------------------------------------------------
-# reduction
-# --------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Sensitivity:
-    """Rank correlation of one dispersed field with α_max and P(violation) per quartile of the field (per value
-    when the field is drawn from a list, ``by_value``)."""
-
-    path: str
-    spearman_alpha_max: float
-    quartiles: list
-    by_value: bool = False
-
-
-@compact_repr
-@dataclass(frozen=True)
-class MonteCarloSummary:
-    """Reduced ensemble (SI units, radians)."""
-
-    name: str
-    samples_planned: int
-    samples: int
-    valid: int
-    invalid: int
-    violated: int
-    p_violation: float
-    p_violation_ci95: tuple[float, float]
-    partial: bool
-    alpha_limit_rad: float
-    alpha_max_quantiles_rad: dict
-    resonance_probability: dict  # "label precession" -> fraction of valid samples with that event
-    sensitivity: tuple[Sensitivity, ...]
-    invalid_reasons: dict
-    seed: int
-    sampling: str
-    fingerprint: str
-    duration_s: float
-    start_altitude_m: float = math.nan  # the base scenario's (a dispersed altitude varies per sample)
-    wall_s: float = 0.0
-    extra: dict = field(default_factory=dict)
-    unstable: Optional[str] = None  # why the nominal design is statically unstable (None: it is stable)
-
-    @property
-    def top_drivers(self) -> tuple[Sensitivity, ...]:
-        """The three fields with the largest |Spearman ρ| with α_max."""
-        ok = [s for s in self.sensitivity if math.isfinite(s.spearman_alpha_max)]
-        return tuple(sorted(ok, key=lambda s: -abs(s.spearman_alpha_max))[:3])
-
-
-@compact_repr
-@dataclass(frozen=True)
-class MonteCarloResult:
-    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index."""
-
-    summary: MonteCarloSummary
-    outcomes: tuple[SampleOutcome, ...]
-    paths: tuple[str, ...]  # the dispersed fields, in file order
-
-    _repr_properties = ("p_violation",)
-
-    @property
-    def p_violation(self) -> float:
-        """Fraction of valid samples whose α exceeded the limit [-]."""
-        return self.summary.p_violation
-
-    def to_pandas(self) -> Any:
-        """The samples as a ``pandas.DataFrame`` (index ``sample``; the dispersed fields in file units, then the
-        outcome in SI), the summary's scalars in ``frame.attrs["summary"]`` (needs the ``notebook`` extra)."""
-        from cubesat_res.analysis.labelled import montecarlo_frame, summary_series
-
-        frame = montecarlo_frame(self.outcomes, self.paths)
-        frame.attrs["summary"] = summary_series(self.summary).to_dict()
-        return frame
-
-
-def summarise(
-    plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partial: bool = False, wall_s: float = 0.0
-) -> MonteCarloSummary:
-    """Counts, P(violation) with its 95 % Wilson interval, ratio probabilities, quantiles, sensitivity."""
-    valid = [o for o in outcomes if o.valid]
-    n_valid = len(valid)
-    k = sum(o.violated for o in valid)
-    lo, hi = wilson_interval(k, n_valid)
-    amax = np.array([o.alpha_max_rad for o in valid])
-    viol = np.array([o.violated for o in valid], dtype=bool)
-    quant = {f"p{int(round(q * 100))}": (float(np.quantile(amax, q)) if n_valid else math.nan) for q in ALPHA_QUANTILES}
-    ratios: dict[str, int] = {}
-    for o in valid:
-        for key in sorted({f"{lab} {prec}" for lab, prec in o.resonances}):
-            ratios[key] = ratios.get(key, 0) + 1
-    reasons: dict[str, int] = {}
-    for o in outcomes:
-        if not o.valid:
-            reasons[o.reason] = reasons.get(o.reason, 0) + 1
-    sens = []
-    for path, disp in plan.dispersions:
-        x = np.array([o.values[path] for o in valid], dtype=float)
-        by_value = getattr(disp, "kind", None) == "choice"  # a list of values: a bin per value, not quartiles
-        sens.append(
-            Sensitivity(
-                path=path,
-                spearman_alpha_max=spearman_rho(x, amax) if n_valid else math.nan,
-                quartiles=(value_rates if by_value else quartile_rates)(x, viol),
-                by_value=by_value,
-            )
-        )
-    return MonteCarloSummary(
-        name=plan.name,
-        samples_planned=plan.samples,
-        samples=len(outcomes),
-        valid=n_valid,
-        invalid=len(outcomes) - n_valid,
-        violated=int(k),
-        p_violation=(k / n_valid if n_valid else math.nan),
-        p_violation_ci95=(lo, hi),
-        partial=partial,
-        alpha_limit_rad=plan.alpha_limit_rad,
-        alpha_max_quantiles_rad=quant,
-        resonance_probability={r: c / n_valid for r, c in sorted(ratios.items(), key=lambda kv: -kv[1])},
-        sensitivity=tuple(sens),
-        invalid_reasons=reasons,
-        seed=plan.seed,
-        sampling=plan.sampling,
-        fingerprint=plan.fingerprint,
-        duration_s=plan.duration_s,
-        start_altitude_m=plan.start_altitude_m,
-        wall_s=wall_s,
-        unstable=plan.unstable,
-    )
-
-
 def run_montecarlo(
     plan: MonteCarloPlan,
     *,
@@ -445,26 +304,27 @@ def run_montecarlo(
     scheduler: Optional[str] = None,
     batch_size: Optional[int] = None,
     done: Iterable[int] = (),
-    on_batch=None,
-):
-    """Run the samples of ``plan`` not in ``done`` on the ensemble engine.
+    on_batch: Optional[Callable[[Sequence[Any]], None]] = None,
+) -> list[SampleOutcome]:
+    """Run the samples of ``plan`` not in ``done`` on the ensemble engine
+    (:func:`~cubesat_res.ensemble.engine.run_collected`).
 
     ``on_batch(outcomes)`` is called with each finished batch (in completion order), e.g. to
     append it to ``samples.csv`` and advance a progress bar. Returns the new outcomes sorted by
     sample index (one small record per sample). KeyboardInterrupt propagates after the workers
     are stopped; every batch passed to ``on_batch`` before it is complete.
     """
-    from cubesat_res.ensemble.engine import run_ensemble
+    from cubesat_res.ensemble.engine import run_collected
 
-    tasks = plan.tasks(0, plan.samples, skip=done)
-    out: list[SampleOutcome] = []
-    for batch in run_ensemble(
-        tasks, evaluate_sample, plan.context, workers=workers, scheduler=scheduler, batch_size=batch_size
-    ):
-        out.extend(batch.outcomes)
-        if on_batch is not None:
-            on_batch(batch.outcomes)
-    return sorted(out, key=lambda o: o.index)
+    return run_collected(
+        plan.tasks(0, plan.samples, skip=done),
+        evaluate_sample,
+        plan.context,
+        workers=workers,
+        scheduler=scheduler,
+        batch_size=batch_size,
+        on_batch=on_batch,
+    )
 
 
 def critical_rates_at_start(plan: MonteCarloPlan, scenario) -> list[tuple[str, str, float]]:

@@ -154,6 +154,30 @@ def run_ensemble(
     return EXECUTORS[executor_name(n_workers, scheduler)](batches, evaluate, context, n_workers, scheduler)
 
 
+def run_collected(
+    tasks: Sequence,
+    evaluate: Callable,
+    context: Any,
+    *,
+    workers: Optional[int] = None,
+    scheduler: Optional[str] = None,
+    batch_size: Optional[int] = None,
+    on_batch: Optional[Callable[[Sequence[Any]], None]] = None,
+) -> list:
+    """:func:`run_ensemble` of ``tasks``, each finished batch passed to ``on_batch(outcomes)`` (in completion
+    order, e.g. to append it to the run's table); returns the outcomes sorted by their ``index``.
+
+    KeyboardInterrupt propagates after the workers are stopped; every batch passed to ``on_batch`` before it
+    is complete.
+    """
+    out: list = []
+    for batch in run_ensemble(tasks, evaluate, context, workers=workers, scheduler=scheduler, batch_size=batch_size):
+        out.extend(batch.outcomes)
+        if on_batch is not None:
+            on_batch(batch.outcomes)
+    return sorted(out, key=lambda o: o.index)
+
+
 class _Batches:
     """``(start, tasks[start:start + size])`` for start = 0, size, 2 size, …, made on iteration."""
 

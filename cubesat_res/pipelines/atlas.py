@@ -1,8 +1,8 @@
 """Run an :class:`~cubesat_res.analysis.atlas.AtlasPlan` into an output folder, resumably.
 
-Same contract as :mod:`cubesat_res.pipelines.montecarlo`: ``atlas.csv`` grows batch by batch;
-an interrupt (Ctrl-C, SIGTERM) keeps every finished cell, and the bands, ``atlas.json`` (marked
-partial) and the map are made from them; ``resume=True`` checks ``manifest.json`` (same
+Same contract as :mod:`cubesat_res.pipelines.montecarlo` (both over :mod:`cubesat_res.pipelines.ensemble_run`):
+``atlas.csv`` grows batch by batch; an interrupt (Ctrl-C, SIGTERM) keeps every finished cell, and the bands,
+``atlas.json`` (marked partial) and the map are made from them; ``resume=True`` checks ``manifest.json`` (same
 fingerprint: same scenario, grid, duration and growth threshold) and runs only the missing cells.
 """
 
@@ -11,15 +11,22 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Any, Callable, Optional
 
-from cubesat_res.analysis.atlas import AtlasPlan, AtlasResult, assemble, run_atlas
-from cubesat_res.errors import ScenarioError
+from cubesat_res.analysis.atlas import AtlasPlan, CellOutcome, run_atlas
+from cubesat_res.analysis.atlas_map import AtlasResult, assemble
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
 from cubesat_res.outputs.reports import atlas as af
-from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX
+from cubesat_res.pipelines.console import CommandReport, Console
+from cubesat_res.pipelines.ensemble_run import (
+    Progress,
+    finish_command,
+    no_progress,
+    previous_outcomes,
+    run_into_table,
+    with_progress,
+)
 from cubesat_res.pipelines.run_set import RunSet
-from cubesat_res.pipelines.run_store import open_table, read_manifest, run_appending
 from cubesat_res.provenance import with_provenance
 
 
@@ -34,7 +41,7 @@ class AtlasRun:
     files: Optional[RunSet] = None  # the run's files in ``folder`` (the caller commits the map it adds)
 
 
-def previous_cells(plan: AtlasPlan, folder: Path) -> list:
+def previous_cells(plan: AtlasPlan, folder: Path) -> list[CellOutcome]:
     """The finished cells of an earlier run of the same plan in ``folder`` (for ``--resume``).
 
     Raises
@@ -42,24 +49,21 @@ def previous_cells(plan: AtlasPlan, folder: Path) -> list:
     ScenarioError
         No earlier run there, or one of a different scenario, grid, duration or threshold.
     """
-    manifest = read_manifest(folder)
-    csv_path = folder / "atlas.csv"
-    if manifest is None or not csv_path.exists():
-        raise ScenarioError(f"--resume: {folder} holds no earlier atlas (manifest.json and atlas.csv)")
-    if manifest.get("fingerprint") != plan.fingerprint:
-        raise ScenarioError(
-            f"--resume: {folder} was run with a different scenario, grid, duration or growth "
-            "threshold; refusing to mix the cells"
-        )
-    try:
-        return af.AtlasCsv(csv_path).read(plan)
-    except ValueError as exc:
-        raise ScenarioError(f"--resume: {exc}") from None
+    return previous_outcomes(
+        folder,
+        "atlas.csv",
+        "atlas",
+        same_run=lambda manifest: manifest.get("fingerprint") == plan.fingerprint,
+        different=lambda manifest: (
+            "a different scenario, grid, duration or growth threshold; refusing to mix the cells"
+        ),
+        read=lambda path: af.AtlasCsv(path).read(plan),
+    )
 
 
 def execute_atlas(
     plan: AtlasPlan,
-    scenario,
+    scenario: Any,
     folder: Path,
     *,
     workers: Optional[int] = None,
@@ -75,34 +79,26 @@ def execute_atlas(
     caller to turn into its exit code.
     """
     folder = Path(folder)
-    created = not folder.exists()
-    files = RunSet(folder, "atlas", resume=resume)
     csv_file = af.AtlasCsv(folder / "atlas.csv")
-    old = open_table(
+    run = run_into_table(
         folder,
+        "atlas",
         csv_file,
         resume=resume,
         previous=lambda: previous_cells(plan, folder),
-        write_manifest=lambda: files.commit(af.write_manifest(folder, plan)),
-    )
-    files.commit(csv_file.path)
-    wall0 = time.perf_counter()
-    interrupt = run_appending(
-        lambda done, on_batch: run_atlas(
+        write_manifest=lambda: af.write_manifest(folder, plan),
+        run=lambda done, on_batch: run_atlas(
             plan, workers=workers, scheduler=scheduler, batch_size=batch_size, done=done, on_batch=on_batch
         ),
-        csv_file,
-        old,
         progress=progress,
-        fresh_files=() if resume else (folder / "atlas.csv", folder / "manifest.json", folder / RUN_INDEX),
-        fresh_folder=folder if created else None,
     )
+    old = run.old
     outcomes = csv_file.read(plan)
-    partial = interrupt is not None or len(outcomes) < plan.n_cells
+    partial = run.interrupt is not None or len(outcomes) < plan.n_cells
     from cubesat_res.ensemble.engine import default_workers, executor_name
 
     n_workers = workers or default_workers()
-    wall = time.perf_counter() - wall0
+    wall = time.perf_counter() - run.started
     ran = len(outcomes) - len(old)
     extra = dict(
         engine=dict(
@@ -118,9 +114,9 @@ def execute_atlas(
     result = assemble(plan, outcomes, scenario, partial=partial, wall_s=wall, extra=extra)
     if not partial:
         csv_file.rewrite(outcomes)
-    files.commit(write_text_atomic(folder / "bands.csv", af.bands_csv(result)))
-    files.commit(write_json_atomic(folder / "atlas.json", with_provenance(af.atlas_dict(result))))
-    return AtlasRun(result=result, folder=folder, resumed_cells=len(old), interrupt=interrupt, files=files)
+    run.files.commit(write_text_atomic(folder / "bands.csv", af.bands_csv(result)))
+    run.files.commit(write_json_atomic(folder / "atlas.json", with_provenance(af.atlas_dict(result))))
+    return AtlasRun(result=result, folder=folder, resumed_cells=len(old), interrupt=run.interrupt, files=run.files)
 
 
 @dataclass(frozen=True)
@@ -145,19 +141,11 @@ class AtlasOptions:
 
 
 def run_atlas_command(
-    sc,
-    source: Path,
-    opts: AtlasOptions,
-    console,
-    *,
-    progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None)),
-):
+    sc: Any, source: Path, opts: AtlasOptions, console: Console, *, progress: Progress = no_progress
+) -> CommandReport:
     """Plan, run (resumably) into the folder, draw the map, report; an interrupt is re-raised after the report
     of the finished cells. ``progress(total)`` returns ``(update, stop)`` (the CLI's bar)."""
-    import json
-
     from cubesat_res.analysis.atlas import plan_atlas
-    from cubesat_res.outputs.files import json_safe
     from cubesat_res.pipelines.run_set import check_out_folder
 
     plan = plan_atlas(
@@ -170,9 +158,10 @@ def run_atlas_command(
     )
     folder = opts.out if opts.out is not None else Path("runs") / f"{sc.name}-atlas"
     check_out_folder(folder, "atlas", resume=opts.resume, overwrite=opts.overwrite)
-    update, stop = progress(plan.n_cells)
-    try:
-        run = execute_atlas(
+    run = with_progress(
+        progress,
+        plan.n_cells,
+        lambda update: execute_atlas(
             plan,
             sc,
             folder,
@@ -181,28 +170,23 @@ def run_atlas_command(
             resume=opts.resume,
             batch_size=opts.batch_size,
             progress=update,
-        )
-    finally:
-        stop()
+        ),
+    )
     png = None
     if opts.plots and run.result.outcomes:
         from cubesat_res.outputs.charts.atlas import write_atlas_plot
 
+        assert run.files is not None, "execute_atlas() always returns the run's files"
         png = run.files.commit(write_atlas_plot(run.result, folder))
-    if opts.fmt == "json":
-        console.emit(json.dumps(json_safe(with_provenance(af.atlas_dict(run.result))), indent=1, ensure_ascii=False))
-    else:
-        console.emit(af.bands_text(run.result))
-    console.note(
-        f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
-        + (f" and {png}" if png else "")
-    )
-    if run.interrupt is not None:
-        console.note(
-            "cubesat-res: interrupted; atlas.csv keeps the finished cells, the map and atlas.json are "
-            "partial (continue with --resume)"
-        )
-        raise run.interrupt
-    return console.report(
-        files=[folder / "atlas.csv", folder / "bands.csv", folder / "atlas.json", png], result=run.result
+    return finish_command(
+        console,
+        fmt=opts.fmt,
+        document=lambda: af.atlas_dict(run.result),
+        text=lambda: af.bands_text(run.result),
+        wrote=f"wrote {folder / 'atlas.csv'}, {folder / 'bands.csv'}, {folder / 'atlas.json'}"
+        + (f" and {png}" if png else ""),
+        interrupt=run.interrupt,
+        kept="atlas.csv keeps the finished cells, the map and atlas.json are partial",
+        files=[folder / "atlas.csv", folder / "bands.csv", folder / "atlas.json", png],
+        result=run.result,
     )

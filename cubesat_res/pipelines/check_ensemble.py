@@ -34,7 +34,8 @@ def run_check_monte_carlo(
 ) -> CommandReport:
     """Exit status 1 when the upper 95 % bound of P(violation) exceeds the requirement."""
     from cubesat_res.analysis.check import check_probability
-    from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo, summarise
+    from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo
+    from cubesat_res.analysis.montecarlo_summary import summarise
     from cubesat_res.errors import ScenarioError
 
     console = console if console is not None else Console()
@@ -104,7 +105,8 @@ def run_check_atlas(
     import json
     import time
 
-    from cubesat_res.analysis.atlas import assemble, default_grid, plan_atlas, run_atlas
+    from cubesat_res.analysis.atlas import default_grid, plan_atlas, run_atlas
+    from cubesat_res.analysis.atlas_map import assemble
     from cubesat_res.errors import ScenarioError
     from cubesat_res.outputs.reports.atlas import band_row, bands_text, window_row
 

@@ -3,6 +3,7 @@
 ``samples.csv`` grows batch by batch; an interrupt (Ctrl-C, SIGTERM) keeps every finished sample
 and writes a summary marked partial; ``resume=True`` checks ``manifest.json`` (same fingerprint:
 same scenario, dispersions, seed, sampling, limit and duration) and runs only the missing samples.
+The run store's part is :mod:`cubesat_res.pipelines.ensemble_run` (shared with ``atlas``).
 A resume never drops a finished sample: it extends the run to the requested count (by default the
 count the run was started or last resumed with, ``manifest.json``'s ``samples``) and refuses a
 count below the samples already finished.
@@ -13,16 +14,25 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Any, Callable, Optional
 
-from cubesat_res.analysis.montecarlo import MonteCarloPlan, MonteCarloSummary, run_montecarlo, summarise
+from cubesat_res.analysis.montecarlo import MonteCarloPlan, SampleOutcome, run_montecarlo
+from cubesat_res.analysis.montecarlo_summary import MonteCarloSummary, summarise
 from cubesat_res.ensemble.engine import default_workers, executor_name
 from cubesat_res.errors import ScenarioError
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports import montecarlo as mcf
-from cubesat_res.pipelines.run_set import INDEX as RUN_INDEX
+from cubesat_res.pipelines.console import CommandReport, Console
+from cubesat_res.pipelines.ensemble_run import (
+    Progress,
+    finish_command,
+    no_progress,
+    previous_outcomes,
+    run_into_table,
+    with_progress,
+)
 from cubesat_res.pipelines.run_set import RunSet
-from cubesat_res.pipelines.run_store import open_table, read_manifest, run_appending
+from cubesat_res.pipelines.run_store import read_manifest
 from cubesat_res.provenance import with_provenance
 
 
@@ -31,14 +41,14 @@ class MonteCarloRun:
     """What a run produced: the summary, its files, the outcomes and the interrupt that stopped it (if any)."""
 
     summary: MonteCarloSummary
-    outcomes: list
+    outcomes: list[SampleOutcome]
     folder: Path
     resumed_from: int
     interrupt: Optional[BaseException]
     files: Optional[RunSet] = None  # the run's files in ``folder`` (the caller commits the charts it adds)
 
 
-def previous_samples(plan: MonteCarloPlan, folder: Path) -> list:
+def previous_samples(plan: MonteCarloPlan, folder: Path) -> list[SampleOutcome]:
     """The finished samples of an earlier run of the same plan in ``folder`` (for ``--resume``).
 
     Raises
@@ -46,19 +56,16 @@ def previous_samples(plan: MonteCarloPlan, folder: Path) -> list:
     ScenarioError
         No earlier run there, or one of a different scenario, dispersions or seed.
     """
-    manifest = read_manifest(folder)
-    csv_path = folder / "samples.csv"
-    if manifest is None or not csv_path.exists():
-        raise ScenarioError(f"--resume: {folder} holds no earlier run (manifest.json and samples.csv)")
-    if manifest.get("fingerprint") != plan.fingerprint or manifest.get("seed") != plan.seed:
-        raise ScenarioError(
-            f"--resume: {folder} was run with a different scenario, dispersions or seed "
-            f"(seed {manifest.get('seed')}); refusing to mix the samples"
-        )
-    try:
-        return mcf.SamplesCsv(csv_path, plan.paths).read()
-    except ValueError as exc:
-        raise ScenarioError(f"--resume: {exc}") from None
+    return previous_outcomes(
+        folder,
+        "samples.csv",
+        "run",
+        same_run=lambda manifest: manifest.get("fingerprint") == plan.fingerprint and manifest.get("seed") == plan.seed,
+        different=lambda manifest: (
+            f"a different scenario, dispersions or seed (seed {manifest.get('seed')}); refusing to mix the samples"
+        ),
+        read=lambda path: mcf.SamplesCsv(path, plan.paths).read(),
+    )
 
 
 def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> MonteCarloPlan:
@@ -106,35 +113,26 @@ def execute(
     (``samples_given``: ``plan.samples`` was asked for explicitly).
     """
     folder = Path(folder)
-    created = not folder.exists()
     if resume:
         plan = resumed_plan(plan, folder, samples_given=samples_given)
-    files = RunSet(folder, "montecarlo", resume=resume)
     csv_file = mcf.SamplesCsv(folder / "samples.csv", plan.paths)
-    old = open_table(
+    run = run_into_table(
         folder,
+        "montecarlo",
         csv_file,
         resume=resume,
         previous=lambda: previous_samples(plan, folder),
-        write_manifest=lambda: files.commit(mcf.write_manifest(folder, plan)),
-    )
-    if resume:
-        mcf.write_manifest(folder, plan)  # the count this run extends to
-    files.commit(csv_file.path)
-    wall0 = time.perf_counter()
-    interrupt = run_appending(
-        lambda done, on_batch: run_montecarlo(
+        write_manifest=lambda: mcf.write_manifest(folder, plan),
+        run=lambda done, on_batch: run_montecarlo(
             plan, workers=workers, scheduler=scheduler, batch_size=batch_size, done=done, on_batch=on_batch
         ),
-        csv_file,
-        old,
         progress=progress,
-        fresh_files=() if resume else (folder / "samples.csv", folder / "manifest.json", folder / RUN_INDEX),
-        fresh_folder=folder if created else None,
+        manifest_on_resume=True,  # the count this run extends to
     )
+    old, interrupt, files = run.old, run.interrupt, run.files
     outcomes = [o for o in csv_file.read() if o.index < plan.samples]
     partial = interrupt is not None or len(outcomes) < plan.samples
-    summary = summarise(plan, outcomes, partial=partial, wall_s=time.perf_counter() - wall0)
+    summary = summarise(plan, outcomes, partial=partial, wall_s=time.perf_counter() - run.started)
     n_workers = workers if workers is not None else default_workers()
     summary = replace(
         summary,
@@ -174,19 +172,11 @@ class MonteCarloOptions:
 
 
 def run_montecarlo_command(
-    sc,
-    source: Path,
-    opts: MonteCarloOptions,
-    console,
-    *,
-    progress: Callable = lambda total: ((lambda outcomes: None), (lambda: None)),
-):
+    sc: Any, source: Path, opts: MonteCarloOptions, console: Console, *, progress: Progress = no_progress
+) -> CommandReport:
     """Plan, run (resumably) into the folder, draw the charts, report; an interrupt is re-raised after the
     report of the finished samples. ``progress(total)`` returns ``(update, stop)`` (the CLI's bar)."""
-    import json
-
     from cubesat_res.analysis.montecarlo import critical_rates_at_start, plan_montecarlo
-    from cubesat_res.outputs.files import json_safe
     from cubesat_res.pipelines.run_set import check_out_folder
 
     plan = plan_montecarlo(sc, str(source), samples=opts.samples, seed=opts.seed)
@@ -196,9 +186,10 @@ def run_montecarlo_command(
     check_out_folder(folder, "montecarlo", resume=opts.resume, overwrite=opts.overwrite)
     if opts.resume:
         plan = resumed_plan(plan, folder, samples_given=opts.samples is not None)
-    update, stop = progress(plan.samples)
-    try:
-        run = execute(
+    run = with_progress(
+        progress,
+        plan.samples,
+        lambda update: execute(
             plan,
             folder,
             workers=opts.workers,
@@ -206,9 +197,8 @@ def run_montecarlo_command(
             resume=opts.resume,
             batch_size=opts.batch_size,
             progress=update,
-        )
-    finally:
-        stop()
+        ),
+    )
     pngs = []
     if opts.plots and run.interrupt is None:
         from cubesat_res.outputs.charts.montecarlo import write_montecarlo_plots
@@ -223,25 +213,20 @@ def run_montecarlo_command(
                 run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc)
             )
         ]
-    if opts.fmt == "json":
-        console.emit(
-            json.dumps(json_safe(with_provenance(mcf.summary_dict(run.summary))), indent=1, ensure_ascii=False)
-        )
-    else:
-        console.emit(mcf.summary_text(run.summary))
-    console.note(
-        f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}" + (f" and {len(pngs)} PNGs" if pngs else "")
+    return finish_command(
+        console,
+        fmt=opts.fmt,
+        document=lambda: mcf.summary_dict(run.summary),
+        text=lambda: mcf.summary_text(run.summary),
+        wrote=f"wrote {folder / 'samples.csv'}, {folder / 'summary.json'}" + (f" and {len(pngs)} PNGs" if pngs else ""),
+        interrupt=run.interrupt,
+        kept="samples.csv keeps the finished samples, summary.json is partial",
+        files=[folder / "samples.csv", folder / "summary.json", *pngs],
+        result=run,
     )
-    if run.interrupt is not None:
-        console.note(
-            "cubesat-res: interrupted; samples.csv keeps the finished samples, summary.json is partial "
-            "(continue with --resume)"
-        )
-        raise run.interrupt
-    return console.report(files=[folder / "samples.csv", folder / "summary.json", *pngs], result=run)
 
 
-def _export_sample(plan: MonteCarloPlan, index: int, folder: Path, source: Path, console):
+def _export_sample(plan: MonteCarloPlan, index: int, folder: Path, source: Path, console: Console) -> CommandReport:
     """``montecarlo --export-sample I``: sample I as a scenario YAML in ``folder``."""
     from cubesat_res.analysis.montecarlo import sample_scenario
     from cubesat_res.outputs.files import write_text_atomic

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Any, Callable, Optional, Sequence
 
 
 def open_table(
@@ -25,7 +25,7 @@ def open_table(
 
 
 def run_appending(
-    run: Callable[[set, Callable[[list], None]], None],
+    run: Callable[[set, Callable[[Sequence[Any]], None]], object],
     csv_file,
     old: list,
     *,

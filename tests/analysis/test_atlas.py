@@ -11,8 +11,9 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cubesat_res.analysis import atlas
-from cubesat_res.analysis.atlas import CellOutcome, clear_windows, find_bands, grid_axis, plan_atlas
+from cubesat_res.analysis import atlas, atlas_map
+from cubesat_res.analysis.atlas import CellOutcome, grid_axis, plan_atlas
+from cubesat_res.analysis.atlas_map import clear_windows, find_bands
 from cubesat_res.cli import app
 from cubesat_res.config import load_scenario
 
@@ -131,7 +132,7 @@ def test_bands_are_contiguous_runs_per_altitude_and_clear_windows_their_compleme
     assert got == [(300, 0.33, 0.35, 3), (300, 0.38, 0.38, 1), (310, 0.34, 0.35, 2), (320, 0.40, 0.40, 1)]
     assert bands[0].peak_growth_rad == pytest.approx(math.radians(35)) and bands[0].ratio == "3/4"
     # the eq. (29) rate beside each band is the 3/4 reverse curve at the band's altitude
-    crit = atlas.eq29_rate_rad_s("3/4", "reverse", 310e3, sat, sc.environment.atmosphere.density_function())
+    crit = atlas_map.eq29_rate_rad_s("3/4", "reverse", 310e3, sat, sc.environment.atmosphere.density_function())
     assert bands[2].eq29_rate_rad_s == crit and 0.3 < crit / DEG < 0.4
     windows = [(round(a / DEG, 9), round(b / DEG, 9)) for a, b in clear_windows(plan, _synthetic(plan, resonant))]
     assert windows == [(0.30, 0.32), (0.36, 0.37)]  # 0.39 alone (one cell) is no window
@@ -274,7 +275,7 @@ def test_check_atlas_fails_inside_the_band_and_passes_outside(tmp_path):
 def _scan(name: str):
     sc = load_scenario(SCEN / name, allow_satellite=False)
     plan = plan_atlas(sc, name)
-    return atlas.assemble(plan, atlas.run_atlas(plan), sc, partial=False, wall_s=0.0)
+    return atlas_map.assemble(plan, atlas.run_atlas(plan), sc, partial=False, wall_s=0.0)
 
 
 @pytest.mark.slow

@@ -14,7 +14,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from cubesat_res.analysis.atlas import CellOutcome, assemble, clear_windows, plan_atlas, run_atlas
+from cubesat_res.analysis.atlas import CellOutcome, plan_atlas, run_atlas
+from cubesat_res.analysis.atlas_map import assemble, clear_windows
 from cubesat_res.config import load_scenario
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -125,7 +126,7 @@ def test_text_and_json_report_width_spacing_and_null_ratios(tmp_path):
 
 
 def test_band_without_ratio_is_null_in_json_and_empty_in_csv():
-    from cubesat_res.analysis.atlas import Band
+    from cubesat_res.analysis.atlas_map import Band
     from cubesat_res.outputs.reports.atlas import BAND_COLUMNS, band_row, bands_csv
 
     b = Band(320e3, 1.0 * DEG, 1.2 * DEG, 3, 30 * DEG, 1.1 * DEG, "", "", math.nan)

@@ -18,7 +18,8 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo, summarise
+from cubesat_res.analysis.montecarlo import plan_montecarlo, run_montecarlo
+from cubesat_res.analysis.montecarlo_summary import summarise
 from cubesat_res.cli import app
 from cubesat_res.config import load_scenario
 from cubesat_res.ensemble import sampling

@@ -342,7 +342,7 @@ def test_atlas_map_outlines_not_washes():
 # montecarlo
 # ------------------------------------------------------------------------------------------
 def _mc_summary(rows, n=200, p=0.0):
-    from cubesat_res.analysis.montecarlo import Sensitivity
+    from cubesat_res.analysis.montecarlo_summary import Sensitivity
 
     return SimpleNamespace(
         sensitivity=tuple(Sensitivity(path, rho, []) for path, rho in rows),

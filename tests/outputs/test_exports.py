@@ -113,7 +113,8 @@ def test_montecarlo_text_prints_small_probabilities():
 
 
 def test_quartiles_of_a_choice_field_by_value():
-    from cubesat_res.analysis.montecarlo import SampleOutcome, plan_montecarlo, summarise
+    from cubesat_res.analysis.montecarlo import SampleOutcome, plan_montecarlo
+    from cubesat_res.analysis.montecarlo_summary import summarise
     from cubesat_res.config import load_scenario
 
     plan = plan_montecarlo(load_scenario(SCEN / "montecarlo-samsat-218d.yaml"), samples=8)

@@ -18,7 +18,7 @@ import io
 import math
 from pathlib import Path
 
-from cubesat_res.analysis.atlas import MIN_CLEAR_CELLS
+from cubesat_res.analysis.atlas_map import MIN_CLEAR_CELLS
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports.outcome_csv import OutcomeCsv, csv_float, csv_number
 from cubesat_res.units import deg_to_rad

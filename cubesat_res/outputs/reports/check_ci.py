@@ -100,7 +100,7 @@ def probability_case(verdict, satellite: str) -> GateCase:
 
 
 def atlas_cases(result) -> list[GateCase]:
-    """One case per altitude row of an :class:`~cubesat_res.analysis.atlas.AtlasResult`; a failure per band of
+    """One case per altitude row of an :class:`~cubesat_res.analysis.atlas_map.AtlasResult`; a failure per band of
     resonant cells with its locked ratio."""
     plan = result.plan
     s_lo, s_hi = plan.spins_deg_s[0], plan.spins_deg_s[-1]

@@ -119,7 +119,7 @@ def write_manifest(folder: Path, plan) -> Path:
 
 
 def summary_dict(s) -> dict:
-    """``summary.json`` of a :class:`~cubesat_res.analysis.montecarlo.MonteCarloSummary` (degrees at the edge)."""
+    """``summary.json`` of a :class:`~cubesat_res.analysis.montecarlo_summary.MonteCarloSummary` (degrees at the edge)."""
     return dict(
         scenario=s.name,
         partial=s.partial,

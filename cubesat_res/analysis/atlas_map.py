@@ -1,0 +1,232 @@
+"""The atlas's map from its cells (:mod:`cubesat_res.analysis.atlas`): contiguous resonant spin bands per altitude
+with the ratio they lock to and that ratio's eq. (29) rate (Barinova et al. 2021) side by side, the spin windows
+clear of every band over the whole altitude range, and the :class:`AtlasResult` that holds them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass
+from typing import Any, Optional, Sequence
+
+import numpy as np
+
+from cubesat_res.analysis.atlas import AtlasPlan, CellOutcome
+from cubesat_res.analysis.results import compact_repr
+
+
+@dataclass(frozen=True)
+class Band:
+    """A contiguous run of resonant cells at one altitude (SI units, radians).
+
+    ``ratio``/``precession``: the locked ratio most cells of the band report ("" if the detector
+    flagged none); ``eq29_rate_rad_s``: that ratio's critical rate at this altitude (Barinova et
+    al. 2021, eq. (29)), NaN without a ratio or a real solution.
+    """
+
+    altitude_m: float
+    spin_lo_rad_s: float
+    spin_hi_rad_s: float
+    cells: int
+    peak_growth_rad: float
+    peak_spin_rad_s: float
+    ratio: str
+    precession: str
+    eq29_rate_rad_s: float
+
+    @property
+    def width_rad_s(self) -> float:
+        return self.spin_hi_rad_s - self.spin_lo_rad_s
+
+
+def eq29_rate_rad_s(label: str, precession: str, altitude_m: float, sat, density_fn) -> float:
+    """Eq. (29) rate of the ratio ``label`` at ``altitude_m`` [rad/s] (NaN if unknown or no real solution)."""
+    from cubesat_res.models import resonance as res
+
+    ratio = next((r for r in res.ratios_for(precession) if r.label == label), None) if label else None
+    if ratio is None:
+        return math.nan
+    rho = float(np.asarray(density_fn(np.array([altitude_m])), dtype=float).ravel()[0])
+    om_a = res.omega_a_rad_s(altitude_m, rho, sat)
+    return float(res.critical_rate_rad_s(ratio.value, precession, om_a, res.relative_axial_inertia(sat)))
+
+
+def find_bands(plan: AtlasPlan, outcomes: Sequence[CellOutcome], sat, density_fn) -> list[Band]:
+    """Every contiguous resonant spin interval per altitude (a missing or invalid cell ends a run).
+
+    Parameters
+    ----------
+    plan : AtlasPlan
+    outcomes : sequence of CellOutcome
+        Any subset of the plan's cells (a partial map gives the bands of what was run).
+    sat : SatelliteParams
+        For eq. (29).
+    density_fn : callable
+        ρ(H) [kg/m^3] for H [m].
+    """
+    n_spin = len(plan.spins_deg_s)
+    by_index = {o.index: o for o in outcomes}
+    bands = []
+    for i, h_km in enumerate(plan.altitudes_km):
+        run: list[CellOutcome] = []
+        for j in range(n_spin + 1):
+            o = by_index.get(i * n_spin + j) if j < n_spin else None
+            if o is not None and o.valid and o.resonant:
+                run.append(o)
+                continue
+            if run:
+                bands.append(_band(run, h_km * 1e3, sat, density_fn))
+                run = []
+    return bands
+
+
+def _band(run: list[CellOutcome], altitude_m: float, sat, density_fn) -> Band:
+    peak = max(run, key=lambda o: o.alpha_growth_rad)
+    votes = Counter((o.locked_ratio, o.locked_precession) for o in run if o.locked_ratio)
+    if votes:
+        best = max(votes.values())
+        tied = [k for k, v in votes.items() if v == best]
+        label, prec = (
+            (peak.locked_ratio, peak.locked_precession)
+            if (peak.locked_ratio, peak.locked_precession) in tied
+            else tied[0]
+        )
+    else:
+        label, prec = "", ""
+    return Band(
+        altitude_m=altitude_m,
+        spin_lo_rad_s=run[0].spin_rad_s,
+        spin_hi_rad_s=run[-1].spin_rad_s,
+        cells=len(run),
+        peak_growth_rad=peak.alpha_growth_rad,
+        peak_spin_rad_s=peak.spin_rad_s,
+        ratio=label,
+        precession=prec,
+        eq29_rate_rad_s=eq29_rate_rad_s(label, prec, altitude_m, sat, density_fn) if label else math.nan,
+    )
+
+
+#: The narrowest clear window reported [cells].
+MIN_CLEAR_CELLS = 2
+
+
+def clear_windows(
+    plan: AtlasPlan, outcomes: Sequence[CellOutcome], bands: Sequence[Band] = ()
+) -> list[tuple[float, float]]:
+    """Spin windows [lo, hi] [rad/s] clear of every band over the whole altitude range.
+
+    A window is at least :data:`MIN_CLEAR_CELLS` adjacent clear spins. A spin is clear when its cell is run,
+    valid and non-resonant at every altitude of the grid and
+    no band sweeps across it between two adjacent grid altitudes: bands locked to the same ratio
+    at adjacent altitudes are taken to move continuously from one to the other, so the spins
+    between them are blocked too (a coarse altitude grid must not leave gaps between the steps
+    of one band).
+    """
+    n_spin = len(plan.spins_deg_s)
+    spins = plan.spins_rad_s
+    by_index = {o.index: o for o in outcomes}
+    ok = np.array(
+        [
+            all(
+                (c := by_index.get(i * n_spin + j)) is not None and c.valid and not c.resonant
+                for i in range(len(plan.altitudes_km))
+            )
+            for j in range(n_spin)
+        ],
+        dtype=bool,
+    )
+    alts = plan.altitudes_m
+    for b1 in bands:
+        i = int(np.argmin(np.abs(alts - b1.altitude_m)))
+        if i + 1 >= alts.size:
+            continue
+        for b2 in bands:
+            if b2.altitude_m == alts[i + 1] and b2.ratio and (b2.ratio, b2.precession) == (b1.ratio, b1.precession):
+                lo = min(b1.spin_lo_rad_s, b2.spin_lo_rad_s)
+                hi = max(b1.spin_hi_rad_s, b2.spin_hi_rad_s)
+                ok &= ~((spins >= lo - 1e-12) & (spins <= hi + 1e-12))
+    out, start = [], None
+    for j, good in enumerate(list(ok) + [False]):
+        if good and start is None:
+            start = j
+        elif not good and start is not None:
+            if j - start >= MIN_CLEAR_CELLS:  # one clear cell between resonant ones is no window to aim at
+                out.append((float(spins[start]), float(spins[j - 1])))
+            start = None
+    return out
+
+
+@compact_repr
+@dataclass(frozen=True)
+class AtlasResult:
+    """The map: the plan, the cells run, the bands, whether it is complete."""
+
+    plan: AtlasPlan
+    outcomes: tuple[CellOutcome, ...]
+    bands: tuple[Band, ...]
+    clear_windows_rad_s: tuple[tuple[float, float], ...]
+    partial: bool
+    wall_s: float
+    excitable_curves: tuple  # ((label, precession, rate_rad_s over plan.altitudes), ...) of the start precession types
+    extra: dict
+
+    _repr_properties = ("resonant_cells",)
+
+    @property
+    def resonant_cells(self) -> int:
+        return sum(o.valid and o.resonant for o in self.outcomes)
+
+    def to_xarray(self) -> Any:
+        """The map as an ``xarray.Dataset`` over (altitude, spin): α max, growth, λ/ω, the locked ratio, the
+        verdict per cell (:func:`cubesat_res.analysis.labelled.atlas_dataset`; needs the ``notebook`` extra)."""
+        from cubesat_res.analysis.labelled import atlas_dataset
+
+        return atlas_dataset(self)
+
+    def grid(self, attr: str) -> np.ndarray:
+        """A (n_alt, n_spin) array of an outcome attribute (NaN where a cell was not run or is invalid)."""
+        n_spin = len(self.plan.spins_deg_s)
+        z = np.full((len(self.plan.altitudes_km), n_spin), np.nan)
+        for o in self.outcomes:
+            if o.valid:
+                z[divmod(o.index, n_spin)] = float(getattr(o, attr))
+        return z
+
+
+def assemble(
+    plan: AtlasPlan,
+    outcomes: Sequence[CellOutcome],
+    scenario,
+    *,
+    partial: bool,
+    wall_s: float,
+    extra: Optional[dict] = None,
+) -> AtlasResult:
+    """Bands, clear windows and the eq. (29) curves of the excitable ratios of the start precession types.
+
+    A partial map has no clear windows (a spin not run at every altitude is undetermined)."""
+    from cubesat_res.analysis.critical import critical_curves
+
+    atm = scenario.environment.atmosphere
+    sat = scenario.satellite.derived()
+    density_fn = atm.density_function()
+    outcomes = tuple(sorted(outcomes, key=lambda o: o.index))
+    precs = sorted({o.precession for o in outcomes if o.valid and o.precession}) or ["direct", "reverse"]
+    crit = critical_curves(sat, density_fn, plan.altitudes_m, atm.describe())
+    curves = tuple(
+        (c.ratio.label, c.precession, c.rate_rad_s)
+        for c in crit.curves
+        if c.excitable and c.precession in precs and c.has_solution
+    )
+    bands = tuple(find_bands(plan, outcomes, sat, density_fn))
+    return AtlasResult(
+        plan=plan,
+        outcomes=outcomes,
+        bands=bands,
+        clear_windows_rad_s=() if plan.unstable or partial else tuple(clear_windows(plan, outcomes, bands)),
+        partial=partial,
+        wall_s=wall_s,
+        excitable_curves=curves,
+        extra=dict(extra or {}),
+    )

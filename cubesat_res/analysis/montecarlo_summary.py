@@ -1,0 +1,148 @@
+"""The reduction of a Monte Carlo ensemble (:mod:`cubesat_res.analysis.montecarlo`): P(violation) with its Wilson
+interval, the probability of each resonant ratio, α_max quantiles and a rank-correlation sensitivity table
+(:class:`MonteCarloSummary`), and the API's :class:`MonteCarloResult`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+
+from cubesat_res.analysis.montecarlo import MonteCarloPlan, SampleOutcome
+from cubesat_res.analysis.results import compact_repr
+from cubesat_res.ensemble.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
+
+#: α_max quantiles reported [-].
+ALPHA_QUANTILES = (0.05, 0.5, 0.95, 0.99)
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Rank correlation of one dispersed field with α_max and P(violation) per quartile of the field (per value
+    when the field is drawn from a list, ``by_value``)."""
+
+    path: str
+    spearman_alpha_max: float
+    quartiles: list
+    by_value: bool = False
+
+
+@compact_repr
+@dataclass(frozen=True)
+class MonteCarloSummary:
+    """Reduced ensemble (SI units, radians)."""
+
+    name: str
+    samples_planned: int
+    samples: int
+    valid: int
+    invalid: int
+    violated: int
+    p_violation: float
+    p_violation_ci95: tuple[float, float]
+    partial: bool
+    alpha_limit_rad: float
+    alpha_max_quantiles_rad: dict
+    resonance_probability: dict  # "label precession" -> fraction of valid samples with that event
+    sensitivity: tuple[Sensitivity, ...]
+    invalid_reasons: dict
+    seed: int
+    sampling: str
+    fingerprint: str
+    duration_s: float
+    start_altitude_m: float = math.nan  # the base scenario's (a dispersed altitude varies per sample)
+    wall_s: float = 0.0
+    extra: dict = field(default_factory=dict)
+    unstable: Optional[str] = None  # why the nominal design is statically unstable (None: it is stable)
+
+    @property
+    def top_drivers(self) -> tuple[Sensitivity, ...]:
+        """The three fields with the largest |Spearman ρ| with α_max."""
+        ok = [s for s in self.sensitivity if math.isfinite(s.spearman_alpha_max)]
+        return tuple(sorted(ok, key=lambda s: -abs(s.spearman_alpha_max))[:3])
+
+
+@compact_repr
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index."""
+
+    summary: MonteCarloSummary
+    outcomes: tuple[SampleOutcome, ...]
+    paths: tuple[str, ...]  # the dispersed fields, in file order
+
+    _repr_properties = ("p_violation",)
+
+    @property
+    def p_violation(self) -> float:
+        """Fraction of valid samples whose α exceeded the limit [-]."""
+        return self.summary.p_violation
+
+    def to_pandas(self) -> Any:
+        """The samples as a ``pandas.DataFrame`` (index ``sample``; the dispersed fields in file units, then the
+        outcome in SI), the summary's scalars in ``frame.attrs["summary"]`` (needs the ``notebook`` extra)."""
+        from cubesat_res.analysis.labelled import montecarlo_frame, summary_series
+
+        frame = montecarlo_frame(self.outcomes, self.paths)
+        frame.attrs["summary"] = summary_series(self.summary).to_dict()
+        return frame
+
+
+def summarise(
+    plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partial: bool = False, wall_s: float = 0.0
+) -> MonteCarloSummary:
+    """Counts, P(violation) with its 95 % Wilson interval, ratio probabilities, quantiles, sensitivity."""
+    valid = [o for o in outcomes if o.valid]
+    n_valid = len(valid)
+    k = sum(o.violated for o in valid)
+    lo, hi = wilson_interval(k, n_valid)
+    amax = np.array([o.alpha_max_rad for o in valid])
+    viol = np.array([o.violated for o in valid], dtype=bool)
+    quant = {f"p{int(round(q * 100))}": (float(np.quantile(amax, q)) if n_valid else math.nan) for q in ALPHA_QUANTILES}
+    ratios: dict[str, int] = {}
+    for o in valid:
+        for key in sorted({f"{lab} {prec}" for lab, prec in o.resonances}):
+            ratios[key] = ratios.get(key, 0) + 1
+    reasons: dict[str, int] = {}
+    for o in outcomes:
+        if not o.valid:
+            reasons[o.reason] = reasons.get(o.reason, 0) + 1
+    sens = []
+    for path, disp in plan.dispersions:
+        x = np.array([o.values[path] for o in valid], dtype=float)
+        by_value = getattr(disp, "kind", None) == "choice"  # a list of values: a bin per value, not quartiles
+        sens.append(
+            Sensitivity(
+                path=path,
+                spearman_alpha_max=spearman_rho(x, amax) if n_valid else math.nan,
+                quartiles=(value_rates if by_value else quartile_rates)(x, viol),
+                by_value=by_value,
+            )
+        )
+    return MonteCarloSummary(
+        name=plan.name,
+        samples_planned=plan.samples,
+        samples=len(outcomes),
+        valid=n_valid,
+        invalid=len(outcomes) - n_valid,
+        violated=int(k),
+        p_violation=(k / n_valid if n_valid else math.nan),
+        p_violation_ci95=(lo, hi),
+        partial=partial,
+        alpha_limit_rad=plan.alpha_limit_rad,
+        alpha_max_quantiles_rad=quant,
+        resonance_probability={r: c / n_valid for r, c in sorted(ratios.items(), key=lambda kv: -kv[1])},
+        sensitivity=tuple(sens),
+        invalid_reasons=reasons,
+        seed=plan.seed,
+        sampling=plan.sampling,
+        fingerprint=plan.fingerprint,
+        duration_s=plan.duration_s,
+        start_altitude_m=plan.start_altitude_m,
+        wall_s=wall_s,
+        unstable=plan.unstable,
+    )
