@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike
 from cubesat_res import defaults
 from cubesat_res.errors import IntegrationError
 from cubesat_res.models.dynamics import N_STATE, rhs, switching_nb
+from cubesat_res.numerics import ivp
 from cubesat_res.numerics.dop853_loop import (
     _FLOOR,
     _NONFINITE,
@@ -47,18 +48,6 @@ from cubesat_res.numerics.dop853_loop import (
     C_STATUS,
     C_STEPS,
     _dop853_chunk,
-)
-from cubesat_res.numerics.ivp import (
-    STOP_COMPLETED,
-    STOP_FLOOR,
-    STOP_INTERRUPTED,
-    IntegrationOptions,
-    IntegrationResult,
-    atol_vector,
-    check_args,
-    finished,
-    grid_size,
-    initial_step,
 )
 from cubesat_res.numerics.scipy_reference import integrate_scipy
 
@@ -86,7 +75,7 @@ def integrate_dopri853(
     *,
     locate_kinks: bool = True,
     **options: Any,
-) -> IntegrationResult:
+) -> ivp.IntegrationResult:
     """Integrate :func:`rhs_nb` with the compiled DOP853 loop.
 
     Parameters
@@ -107,7 +96,7 @@ def integrate_dopri853(
 
     Returns
     -------
-    IntegrationResult
+    cubesat_res.numerics.ivp.IntegrationResult
 
     Raises
     ------
@@ -116,22 +105,22 @@ def integrate_dopri853(
     TypeError
         A keyword that is not an option.
     """
-    o = IntegrationOptions(**options)
-    check_args(t0_s, t_end_s, o.output_step_s, o.rtol, o.atol)
+    o = ivp.IntegrationOptions(**options)
+    ivp.check_args(t0_s, t_end_s, o.output_step_s, o.rtol, o.atol)
     A, B, C, E3, E5, D, _ = _tableau()
     p = np.ascontiguousarray(p, dtype=float)
     y = np.array(y0, dtype=float)
     if y.shape != (N_STATE,):
         raise IntegrationError(f"y0 must have {N_STATE} entries")
-    atol_v = atol_vector(o.atol)
+    atol_v = ivp.atol_vector(o.atol)
     f = rhs(t0_s, y, p)
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(f))):
         raise IntegrationError(f"non-finite initial state or derivative at t = {t0_s:.6g} s")
     if o.first_step_s is not None:
         h0 = min(float(o.first_step_s), t_end_s - t0_s)
     else:
-        h0 = initial_step(lambda t, yy: rhs(t, yy, p), t0_s, y, f, t_end_s, o.rtol, atol_v, o.max_step_s)
-    n_out = grid_size(t0_s, t_end_s, o.output_step_s)
+        h0 = ivp.initial_step(lambda t, yy: rhs(t, yy, p), t0_s, y, f, t_end_s, o.rtol, atol_v, o.max_step_s)
+    n_out = ivp.grid_size(t0_s, t_end_s, o.output_step_s)
     if o.on_output is not None:
         n_out = min(n_out, int(o.chunk_s / o.output_step_s) + 16)
     out_y = np.empty((n_out, N_STATE))
@@ -145,7 +134,7 @@ def integrate_dopri853(
     counters[C_NFEV] = 2
     state = np.array([float(t0_s), h0, np.nan])
     step_log = np.empty(defaults.STEP_LOG_START if o.record_steps else 0)
-    stop = STOP_COMPLETED
+    stop = ivp.STOP_COMPLETED
     interrupt = None
     wall0 = time.perf_counter()
     emitted_s = -np.inf  # last time handed to o.on_output
@@ -200,7 +189,7 @@ def integrate_dopri853(
             if o.progress is not None:
                 o.progress(float(state[0]))
     except KeyboardInterrupt as exc:
-        stop = STOP_INTERRUPTED
+        stop = ivp.STOP_INTERRUPTED
         interrupt = exc
     wall = time.perf_counter() - wall0
     status = int(counters[C_STATUS])
@@ -214,14 +203,14 @@ def integrate_dopri853(
         if t_last > emitted_s:  # the event or interruption sample
             o.on_output(np.array([t_last]), y[None, :].copy())
         steps = int(counters[C_STEPS])
-        return finished(
-            IntegrationResult(
+        return ivp.finished(
+            ivp.IntegrationResult(
                 t_s=np.array([t_last]),
                 y=y[None, :].copy(),
                 n_steps=steps,
                 n_rejected=int(counters[C_REJECTED]),
                 n_rhs=int(counters[C_NFEV]),
-                stop_reason=STOP_FLOOR if status == _FLOOR else stop,
+                stop_reason=ivp.STOP_FLOOR if status == _FLOOR else stop,
                 t_end_s=float(state[0]),
                 wall_s=wall,
                 n_kinks=int(counters[C_KINKS]),
@@ -233,19 +222,19 @@ def integrate_dopri853(
     t_out = t0_s + o.output_step_s * np.arange(k)
     y_out = out_y[:k]
     if status == _FLOOR:
-        stop = STOP_FLOOR
+        stop = ivp.STOP_FLOOR
         t_ev = float(state[2])
         if k == 0 or t_ev > t_out[-1]:
             t_out = np.append(t_out, t_ev)
             y_out = np.vstack([y_out, y[None, :]])
-    elif stop == STOP_INTERRUPTED and k > 0 and float(state[0]) > t_out[-1]:
+    elif stop == ivp.STOP_INTERRUPTED and k > 0 and float(state[0]) > t_out[-1]:
         t_out = np.append(t_out, float(state[0]))
         y_out = np.vstack([y_out, y[None, :]])
     else:
         y_out = y_out.copy()
     steps = int(counters[C_STEPS])
-    return finished(
-        IntegrationResult(
+    return ivp.finished(
+        ivp.IntegrationResult(
             t_s=t_out,
             y=y_out,
             n_steps=steps,
@@ -262,4 +251,7 @@ def integrate_dopri853(
 
 
 #: Integrators by name (scenario ``simulation.integrator``, CLI ``--integrator``).
-INTEGRATORS: dict[str, Callable[..., IntegrationResult]] = {"dopri853": integrate_dopri853, "scipy": integrate_scipy}
+INTEGRATORS: dict[str, Callable[..., ivp.IntegrationResult]] = {
+    "dopri853": integrate_dopri853,
+    "scipy": integrate_scipy,
+}

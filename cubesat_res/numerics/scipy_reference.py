@@ -13,20 +13,10 @@ from numpy.typing import ArrayLike
 
 from cubesat_res.errors import IntegrationError
 from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs
-from cubesat_res.numerics.ivp import (
-    STOP_COMPLETED,
-    STOP_FLOOR,
-    STOP_INTERRUPTED,
-    IntegrationOptions,
-    IntegrationResult,
-    atol_vector,
-    check_args,
-    finished,
-    grid_size,
-)
+from cubesat_res.numerics import ivp
 
 
-def integrate_scipy(p: ArrayLike, y0: ArrayLike, t0_s: float, t_end_s: float, **options: Any) -> IntegrationResult:
+def integrate_scipy(p: ArrayLike, y0: ArrayLike, t0_s: float, t_end_s: float, **options: Any) -> ivp.IntegrationResult:
     """Integrate the same right-hand side with scipy's ``DOP853`` (``solve_ivp``'s solver), stepped from Python.
 
     Same parameters (the keywords of :class:`~cubesat_res.numerics.ivp.IntegrationOptions`) and result as
@@ -36,8 +26,8 @@ def integrate_scipy(p: ArrayLike, y0: ArrayLike, t0_s: float, t_end_s: float, **
     """
     from scipy.integrate import DOP853
 
-    o = IntegrationOptions(**options)
-    check_args(t0_s, t_end_s, o.output_step_s, o.rtol, o.atol)
+    o = ivp.IntegrationOptions(**options)
+    ivp.check_args(t0_s, t_end_s, o.output_step_s, o.rtol, o.atol)
     p = np.ascontiguousarray(p, dtype=float)
     y0 = np.array(y0, dtype=float)
     if not np.all(np.isfinite(y0)):
@@ -48,16 +38,16 @@ def integrate_scipy(p: ArrayLike, y0: ArrayLike, t0_s: float, t_end_s: float, **
         y0,
         float(t_end_s),
         rtol=o.rtol,
-        atol=atol_vector(o.atol),
+        atol=ivp.atol_vector(o.atol),
         max_step=o.max_step_s,
         first_step=o.first_step_s,
     )
-    n_out = grid_size(t0_s, t_end_s, o.output_step_s)
+    n_out = ivp.grid_size(t0_s, t_end_s, o.output_step_s)
     out_y = np.empty((n_out, N_STATE))
     k = 0
     steps: list[float] = []
     n_steps = 0
-    stop = STOP_COMPLETED
+    stop = ivp.STOP_COMPLETED
     t_next_progress = t0_s + o.chunk_s
     t_ev: Any = None  # the floor event's time [s], once located
     interrupt: Optional[BaseException] = None
@@ -93,20 +83,20 @@ def integrate_scipy(p: ArrayLike, y0: ArrayLike, t0_s: float, t_end_s: float, **
                     out_y[k] = dense(t0_s + k * o.output_step_s)
                     k += 1
             if t_ev is not None:
-                stop = STOP_FLOOR
+                stop = ivp.STOP_FLOOR
                 y_ev = dense(t_ev)
                 break
             if o.progress is not None and solver.t >= t_next_progress:
                 o.progress(float(solver.t))
                 t_next_progress += o.chunk_s
     except KeyboardInterrupt as exc:
-        stop = STOP_INTERRUPTED
+        stop = ivp.STOP_INTERRUPTED
         interrupt = exc
     wall = time.perf_counter() - wall0
     t_out = t0_s + o.output_step_s * np.arange(k)
     y_out = out_y[:k].copy()
     t_reached = float(solver.t)
-    if stop == STOP_FLOOR and (k == 0 or t_ev > t_out[-1]):
+    if stop == ivp.STOP_FLOOR and (k == 0 or t_ev > t_out[-1]):
         t_out = np.append(t_out, t_ev)
         y_out = np.vstack([y_out, y_ev[None, :]])
         t_reached = float(t_ev)
@@ -116,8 +106,8 @@ def integrate_scipy(p: ArrayLike, y0: ArrayLike, t0_s: float, t_end_s: float, **
         if t_out.size:
             o.on_output(t_out, y_out)
         t_out, y_out = t_out[-1:], y_out[-1:]
-    return finished(
-        IntegrationResult(
+    return ivp.finished(
+        ivp.IntegrationResult(
             t_s=t_out,
             y=y_out,
             n_steps=n_steps,

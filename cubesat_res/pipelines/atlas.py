@@ -13,52 +13,26 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Optional
 
-from cubesat_res.analysis.atlas import AtlasPlan, CellOutcome, run_atlas
+from cubesat_res.analysis.atlas import AtlasPlan, run_atlas
 from cubesat_res.analysis.atlas_map import AtlasResult, assemble
 from cubesat_res.outputs.files import write_json_atomic, write_text_atomic
 from cubesat_res.outputs.reports import atlas as af
+from cubesat_res.pipelines import ensemble_run
 from cubesat_res.pipelines.console import CommandReport, Console
-from cubesat_res.pipelines.ensemble_run import (
-    Progress,
-    finish_command,
-    no_progress,
-    previous_outcomes,
-    run_into_table,
-    with_progress,
-)
-from cubesat_res.pipelines.run_set import RunSet
+from cubesat_res.pipelines.ensemble_run import Progress, no_progress
 from cubesat_res.provenance import with_provenance
 
 
 @dataclass(frozen=True)
-class AtlasRun:
-    """What a run produced: the map, its folder, the cells resumed and the interrupt that stopped it (if any)."""
+class AtlasRun(ensemble_run.EnsembleRun):
+    """What a run produced: the map and the cells resumed, beside the folder, interrupt and files."""
 
     result: AtlasResult
-    folder: Path
     resumed_cells: int
-    interrupt: Optional[BaseException]
-    files: Optional[RunSet] = None  # the run's files in ``folder`` (the caller commits the map it adds)
 
 
-def previous_cells(plan: AtlasPlan, folder: Path) -> list[CellOutcome]:
-    """The finished cells of an earlier run of the same plan in ``folder`` (for ``--resume``).
-
-    Raises
-    ------
-    ScenarioError
-        No earlier run there, or one of a different scenario, grid, duration or threshold.
-    """
-    return previous_outcomes(
-        folder,
-        "atlas.csv",
-        "atlas",
-        same_run=lambda manifest: manifest.get("fingerprint") == plan.fingerprint,
-        different=lambda manifest: (
-            "a different scenario, grid, duration or growth threshold; refusing to mix the cells"
-        ),
-        read=lambda path: af.AtlasCsv(path).read(plan),
-    )
+#: The atlas's part in the run store.
+ATLAS_RUNS = ensemble_run.Ensemble(command="atlas", noun="atlas", runner=run_atlas, files=af)
 
 
 def execute_atlas(
@@ -66,32 +40,20 @@ def execute_atlas(
     scenario: Any,
     folder: Path,
     *,
-    workers: Optional[int] = None,
-    scheduler: Optional[str] = None,
+    engine: ensemble_run.EngineSettings = ensemble_run.EngineSettings(),
     resume: bool = False,
-    batch_size: Optional[int] = None,
     progress: Optional[Callable[[list], None]] = None,
 ) -> AtlasRun:
-    """Run the plan's missing cells into ``folder``; write ``bands.csv`` and ``atlas.json``.
+    """Run the plan's missing cells into ``folder`` on ``engine``; write ``bands.csv`` and ``atlas.json``.
 
     ``progress(outcomes)`` is called with each finished batch (after it is on disk). An interrupt
     is caught, the partial files written, and returned in :attr:`AtlasRun.interrupt` for the
     caller to turn into its exit code.
     """
     folder = Path(folder)
-    csv_file = af.AtlasCsv(folder / "atlas.csv")
-    run = run_into_table(
-        folder,
-        "atlas",
-        csv_file,
-        resume=resume,
-        previous=lambda: previous_cells(plan, folder),
-        write_manifest=lambda: af.write_manifest(folder, plan),
-        run=lambda done, on_batch: run_atlas(
-            plan, workers=workers, scheduler=scheduler, batch_size=batch_size, done=done, on_batch=on_batch
-        ),
-        progress=progress,
-    )
+    run = ensemble_run.run_into_table(ATLAS_RUNS, folder, plan, engine=engine, resume=resume, progress=progress)
+    csv_file = run.table
+    workers, scheduler, batch_size = engine.workers, engine.scheduler, engine.batch_size
     old = run.old
     outcomes = csv_file.read(plan)
     partial = run.interrupt is not None or len(outcomes) < plan.n_cells
@@ -120,24 +82,15 @@ def execute_atlas(
 
 
 @dataclass(frozen=True)
-class AtlasOptions:
+class AtlasOptions(ensemble_run.EnsembleOptions):
     """The ``atlas`` command: ``altitude_km``/``spin_deg_s`` the grid (lo, hi, step) in km and °/s (None: the
     file's atlas section, else its requirements, else the defaults); ``duration_s``, ``growth_deg`` override
-    the section; ``workers``, ``scheduler``, ``batch_size`` go to the engine; ``out`` the folder (None:
-    ``runs/<name>-atlas/``); ``resume``/``overwrite``; ``plots`` draw atlas.png; ``fmt`` text | json."""
+    the section; the ensemble options (``out`` None: ``runs/<name>-atlas/``; ``plots`` draw atlas.png)."""
 
     altitude_km: Optional[tuple[float, float, float]] = None
     spin_deg_s: Optional[tuple[float, float, float]] = None
     duration_s: Optional[float] = None
     growth_deg: Optional[float] = None
-    workers: Optional[int] = None
-    scheduler: Optional[str] = None
-    out: Optional[Path] = None
-    resume: bool = False
-    overwrite: bool = False
-    plots: bool = True
-    batch_size: Optional[int] = None
-    fmt: str = "text"
 
 
 def run_atlas_command(
@@ -158,17 +111,15 @@ def run_atlas_command(
     )
     folder = opts.out if opts.out is not None else Path("runs") / f"{sc.name}-atlas"
     check_out_folder(folder, "atlas", resume=opts.resume, overwrite=opts.overwrite)
-    run = with_progress(
+    run = ensemble_run.with_progress(
         progress,
         plan.n_cells,
         lambda update: execute_atlas(
             plan,
             sc,
             folder,
-            workers=opts.workers,
-            scheduler=opts.scheduler,
+            engine=opts.engine,
             resume=opts.resume,
-            batch_size=opts.batch_size,
             progress=update,
         ),
     )
@@ -176,9 +127,8 @@ def run_atlas_command(
     if opts.plots and run.result.outcomes:
         from cubesat_res.outputs.charts.atlas import write_atlas_plot
 
-        assert run.files is not None, "execute_atlas() always returns the run's files"
         png = run.files.commit(write_atlas_plot(run.result, folder))
-    return finish_command(
+    return ensemble_run.finish_command(
         console,
         fmt=opts.fmt,
         document=lambda: af.atlas_dict(run.result),

@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Optional, Sequence, TypeVar
+from typing import Any, Callable, Optional, Protocol, TypeVar
 
 from cubesat_res.errors import ScenarioError
 from cubesat_res.pipelines.console import CommandReport, Console
@@ -28,20 +28,79 @@ def no_progress(total: int) -> tuple[Callable[[list], None], Callable[[], None]]
     return (lambda outcomes: None), (lambda: None)
 
 
-def previous_outcomes(
-    folder: Path,
-    table: str,
-    what: str,
-    *,
-    same_run: Callable[[dict], bool],
-    different: Callable[[dict], str],
-    read: Callable[[Path], list],
-) -> list:
-    """The finished outcomes of an earlier run of the same plan in ``folder`` (for ``--resume``).
+@dataclass(frozen=True)
+class EnsembleRun:
+    """What a run of an ensemble command produced (the fields of ``montecarlo``'s and ``atlas``'s runs): its
+    folder, the interrupt that stopped it (None: it ran to the end) and its files in the folder (the caller
+    commits the charts it adds)."""
 
-    ``table`` is the outcome table's file name, ``what`` the run's name in the message; ``same_run(manifest)``
-    tells whether the earlier run's ``manifest.json`` is of this plan, ``different(manifest)`` what differs
-    (for the message); ``read(path)`` reads the table.
+    folder: Path
+    interrupt: Optional[BaseException]
+    files: RunSet
+
+
+@dataclass(frozen=True)
+class EngineSettings:
+    """How an ensemble's tasks run (:func:`cubesat_res.ensemble.engine.run_ensemble`): ``workers`` (None: all
+    local cores), ``scheduler`` (None: local processes; "local" or a Dask address), ``batch_size`` (None: auto)."""
+
+    workers: Optional[int] = None
+    scheduler: Optional[str] = None
+    batch_size: Optional[int] = None
+
+
+@dataclass(frozen=True)
+class EnsembleOptions:
+    """What every ensemble command takes: ``workers``, ``scheduler`` and ``batch_size`` go to the engine
+    (:attr:`engine`); ``out`` the folder (None: the command's default under ``runs/``); ``resume``/``overwrite``
+    what to do with an earlier run there; ``plots`` draw the PNGs; ``fmt`` text | json."""
+
+    workers: Optional[int] = None
+    scheduler: Optional[str] = None
+    out: Optional[Path] = None
+    resume: bool = False
+    overwrite: bool = False
+    plots: bool = True
+    batch_size: Optional[int] = None
+    fmt: str = "text"
+
+    @property
+    def engine(self) -> EngineSettings:
+        return EngineSettings(self.workers, self.scheduler, self.batch_size)
+
+
+class EnsembleFiles(Protocol):
+    """An ensemble's file formats as the run store uses them (its module in ``outputs/reports/``)."""
+
+    def outcome_table(self, folder: Path, plan: Any) -> Any:
+        """The run's outcome table in ``folder`` (an :class:`~cubesat_res.outputs.reports.outcome_csv.OutcomeCsv`)."""
+
+    def read_outcomes(self, table: Any, plan: Any) -> list:
+        """The complete rows of ``table`` as outcomes (ValueError on a foreign header)."""
+
+    def write_manifest(self, folder: Path, plan: Any) -> Path:
+        """Write ``manifest.json``: what a resume must find unchanged."""
+
+    def manifest_mismatch(self, manifest: dict, plan: Any) -> Optional[str]:
+        """What differs between an earlier run's manifest and ``plan`` (None: a run of this plan)."""
+
+
+@dataclass(frozen=True)
+class Ensemble:
+    """An ensemble command's part in the run store: ``command`` (its name in the run index), ``noun`` (what a run
+    is called in the ``--resume`` messages), ``runner(plan, workers=, scheduler=, batch_size=, done=, on_batch=)``
+    (runs the plan's tasks not in ``done``), ``files`` (its formats); with ``manifest_on_resume`` a resume
+    rewrites the manifest too."""
+
+    command: str
+    noun: str
+    runner: Callable[..., object]
+    files: EnsembleFiles
+    manifest_on_resume: bool = False
+
+
+def previous_outcomes(ensemble: Ensemble, plan: Any, folder: Path) -> list:
+    """The finished outcomes of an earlier run of the same plan in ``folder`` (for ``--resume``).
 
     Raises
     ------
@@ -49,22 +108,27 @@ def previous_outcomes(
         No earlier run there, one of another plan, or a table that does not read.
     """
     manifest = read_manifest(folder)
-    csv_path = folder / table
-    if manifest is None or not csv_path.exists():
-        raise ScenarioError(f"--resume: {folder} holds no earlier {what} (manifest.json and {table})")
-    if not same_run(manifest):
-        raise ScenarioError(f"--resume: {folder} was run with {different(manifest)}")
+    table = ensemble.files.outcome_table(folder, plan)
+    if manifest is None or not table.path.exists():
+        raise ScenarioError(
+            f"--resume: {folder} holds no earlier {ensemble.noun} (manifest.json and {table.path.name})"
+        )
+    different = ensemble.files.manifest_mismatch(manifest, plan)
+    if different is not None:
+        raise ScenarioError(f"--resume: {folder} was run with {different}")
     try:
-        return read(csv_path)
+        return ensemble.files.read_outcomes(table, plan)
     except ValueError as exc:
         raise ScenarioError(f"--resume: {exc}") from None
 
 
 @dataclass(frozen=True)
 class TableRun:
-    """One run of an ensemble into its folder: the run's files, the outcomes already there (a resume), the
-    interrupt that stopped it (None: it ran to the end) and ``time.perf_counter()`` when its tasks started."""
+    """One run of an ensemble into its folder: the outcome table, the run's files, the outcomes already there
+    (a resume), the interrupt that stopped it (None: it ran to the end) and ``time.perf_counter()`` when its
+    tasks started."""
 
+    table: Any
     files: RunSet
     old: list
     interrupt: Optional[BaseException]
@@ -72,42 +136,50 @@ class TableRun:
 
 
 def run_into_table(
+    ensemble: Ensemble,
     folder: Path,
-    command: str,
-    csv_file: Any,
+    plan: Any,
     *,
+    engine: EngineSettings,
     resume: bool,
-    previous: Callable[[], list],
-    write_manifest: Callable[[], Path],
-    run: Callable[[set, Callable[[Sequence[Any]], None]], object],
     progress: Optional[Callable[[list], None]] = None,
-    manifest_on_resume: bool = False,
 ) -> TableRun:
-    """Open (or, with ``resume``, reopen) ``folder``'s outcome table ``csv_file`` and run ``run(done, on_batch)``
-    with every finished batch appended to it (:func:`~cubesat_res.pipelines.run_store.run_appending`).
+    """Open (or, with ``resume``, reopen: :func:`previous_outcomes`) ``folder``'s outcome table and run the missing
+    tasks of ``plan`` with :attr:`Ensemble.runner` on ``engine``, every finished batch appended to the table
+    (:func:`~cubesat_res.pipelines.run_store.run_appending`), then passed to ``progress(outcomes)``.
 
-    ``previous()`` gives the outcomes of the earlier run (resume), ``write_manifest()`` writes ``manifest.json``
-    (a fresh run; with ``manifest_on_resume`` a resume rewrites it too). A failure before the first batch of a
-    fresh run leaves no half-made run.
+    A failure before the first batch of a fresh run leaves no half-made run.
     """
+    csv_file = ensemble.files.outcome_table(folder, plan)
     created = not folder.exists()
-    files = RunSet(folder, command, resume=resume)
+    files = RunSet(folder, ensemble.command, resume=resume)
     old = open_table(
-        folder, csv_file, resume=resume, previous=previous, write_manifest=lambda: files.commit(write_manifest())
+        folder,
+        csv_file,
+        resume=resume,
+        previous=lambda: previous_outcomes(ensemble, plan, folder),
+        write_manifest=lambda: files.commit(ensemble.files.write_manifest(folder, plan)),
     )
-    if resume and manifest_on_resume:
-        write_manifest()
+    if resume and ensemble.manifest_on_resume:
+        ensemble.files.write_manifest(folder, plan)
     files.commit(csv_file.path)
     started = time.perf_counter()
     interrupt = run_appending(
-        run,
+        lambda done, on_batch: ensemble.runner(
+            plan,
+            workers=engine.workers,
+            scheduler=engine.scheduler,
+            batch_size=engine.batch_size,
+            done=done,
+            on_batch=on_batch,
+        ),
         csv_file,
         old,
         progress=progress,
         fresh_files=() if resume else (csv_file.path, folder / "manifest.json", folder / RUN_INDEX),
         fresh_folder=folder if created else None,
     )
-    return TableRun(files=files, old=old, interrupt=interrupt, started=started)
+    return TableRun(table=csv_file, files=files, old=old, interrupt=interrupt, started=started)
 
 
 def with_progress(progress: Progress, total: int, run: Callable[[Callable[[list], None]], T]) -> T:

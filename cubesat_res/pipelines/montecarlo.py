@@ -22,50 +22,26 @@ from cubesat_res.ensemble.engine import default_workers, executor_name
 from cubesat_res.errors import ScenarioError
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports import montecarlo as mcf
+from cubesat_res.pipelines import ensemble_run
 from cubesat_res.pipelines.console import CommandReport, Console
-from cubesat_res.pipelines.ensemble_run import (
-    Progress,
-    finish_command,
-    no_progress,
-    previous_outcomes,
-    run_into_table,
-    with_progress,
-)
-from cubesat_res.pipelines.run_set import RunSet
+from cubesat_res.pipelines.ensemble_run import Progress, no_progress
 from cubesat_res.pipelines.run_store import read_manifest
 from cubesat_res.provenance import with_provenance
 
 
 @dataclass(frozen=True)
-class MonteCarloRun:
-    """What a run produced: the summary, its files, the outcomes and the interrupt that stopped it (if any)."""
+class MonteCarloRun(ensemble_run.EnsembleRun):
+    """What a run produced: the summary, the outcomes and the samples resumed, beside the folder, interrupt and files."""
 
     summary: MonteCarloSummary
     outcomes: list[SampleOutcome]
-    folder: Path
     resumed_from: int
-    interrupt: Optional[BaseException]
-    files: Optional[RunSet] = None  # the run's files in ``folder`` (the caller commits the charts it adds)
 
 
-def previous_samples(plan: MonteCarloPlan, folder: Path) -> list[SampleOutcome]:
-    """The finished samples of an earlier run of the same plan in ``folder`` (for ``--resume``).
-
-    Raises
-    ------
-    ScenarioError
-        No earlier run there, or one of a different scenario, dispersions or seed.
-    """
-    return previous_outcomes(
-        folder,
-        "samples.csv",
-        "run",
-        same_run=lambda manifest: manifest.get("fingerprint") == plan.fingerprint and manifest.get("seed") == plan.seed,
-        different=lambda manifest: (
-            f"a different scenario, dispersions or seed (seed {manifest.get('seed')}); refusing to mix the samples"
-        ),
-        read=lambda path: mcf.SamplesCsv(path, plan.paths).read(),
-    )
+#: Monte Carlo's part in the run store (a resume rewrites the manifest: the sample count it extends to).
+MONTECARLO_RUNS = ensemble_run.Ensemble(
+    command="montecarlo", noun="run", runner=run_montecarlo, files=mcf, manifest_on_resume=True
+)
 
 
 def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> MonteCarloPlan:
@@ -79,7 +55,7 @@ def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> 
     ScenarioError
         A requested count below the finished samples (a resume never drops one), or no matching run.
     """
-    old = previous_samples(plan, folder)
+    old = ensemble_run.previous_outcomes(MONTECARLO_RUNS, plan, folder)
     finished = max((o.index for o in old), default=-1) + 1
     if samples_given:
         if plan.samples < finished:
@@ -98,14 +74,12 @@ def execute(
     plan: MonteCarloPlan,
     folder: Path,
     *,
-    workers: Optional[int] = None,
-    scheduler: Optional[str] = None,
+    engine: ensemble_run.EngineSettings = ensemble_run.EngineSettings(),
     resume: bool = False,
-    batch_size: Optional[int] = None,
     progress: Optional[Callable[[list], None]] = None,
     samples_given: bool = True,
 ) -> MonteCarloRun:
-    """Run the plan's missing samples into ``folder`` and write ``summary.json``.
+    """Run the plan's missing samples into ``folder`` on ``engine`` and write ``summary.json``.
 
     ``progress(outcomes)`` is called with each finished batch (after it is on disk). An interrupt
     is caught, the partial summary written, and returned in :attr:`MonteCarloRun.interrupt` for
@@ -115,20 +89,9 @@ def execute(
     folder = Path(folder)
     if resume:
         plan = resumed_plan(plan, folder, samples_given=samples_given)
-    csv_file = mcf.SamplesCsv(folder / "samples.csv", plan.paths)
-    run = run_into_table(
-        folder,
-        "montecarlo",
-        csv_file,
-        resume=resume,
-        previous=lambda: previous_samples(plan, folder),
-        write_manifest=lambda: mcf.write_manifest(folder, plan),
-        run=lambda done, on_batch: run_montecarlo(
-            plan, workers=workers, scheduler=scheduler, batch_size=batch_size, done=done, on_batch=on_batch
-        ),
-        progress=progress,
-        manifest_on_resume=True,  # the count this run extends to
-    )
+    run = ensemble_run.run_into_table(MONTECARLO_RUNS, folder, plan, engine=engine, resume=resume, progress=progress)
+    csv_file = run.table
+    workers, scheduler = engine.workers, engine.scheduler
     old, interrupt, files = run.old, run.interrupt, run.files
     outcomes = [o for o in csv_file.read() if o.index < plan.samples]
     partial = interrupt is not None or len(outcomes) < plan.samples
@@ -152,22 +115,12 @@ def execute(
 
 
 @dataclass(frozen=True)
-class MonteCarloOptions:
-    """The ``montecarlo`` command: ``samples``/``seed`` override the file's; ``workers``, ``scheduler`` and
-    ``batch_size`` go to the engine; ``out`` the folder (None: ``runs/<name>-mc/``); ``resume``/``overwrite``
-    what to do with an earlier run there; ``plots`` draw the PNGs; ``fmt`` text | json; ``export_sample``
-    write that sample as a scenario YAML and run nothing."""
+class MonteCarloOptions(ensemble_run.EnsembleOptions):
+    """The ``montecarlo`` command: ``samples``/``seed`` override the file's; ``export_sample`` write that sample
+    as a scenario YAML and run nothing; the ensemble options (``out`` None: ``runs/<name>-mc/``)."""
 
     samples: Optional[int] = None
     seed: Optional[int] = None
-    workers: Optional[int] = None
-    scheduler: Optional[str] = None
-    out: Optional[Path] = None
-    resume: bool = False
-    overwrite: bool = False
-    plots: bool = True
-    batch_size: Optional[int] = None
-    fmt: str = "text"
     export_sample: Optional[int] = None
 
 
@@ -186,16 +139,14 @@ def run_montecarlo_command(
     check_out_folder(folder, "montecarlo", resume=opts.resume, overwrite=opts.overwrite)
     if opts.resume:
         plan = resumed_plan(plan, folder, samples_given=opts.samples is not None)
-    run = with_progress(
+    run = ensemble_run.with_progress(
         progress,
         plan.samples,
         lambda update: execute(
             plan,
             folder,
-            workers=opts.workers,
-            scheduler=opts.scheduler,
+            engine=opts.engine,
             resume=opts.resume,
-            batch_size=opts.batch_size,
             progress=update,
         ),
     )
@@ -206,14 +157,13 @@ def run_montecarlo_command(
         path = "initial_state.rates_deg_s.x"
         base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
         wx = [o.values.get(path, base_wx) for o in run.outcomes]
-        assert run.files is not None, "execute() always returns the run's files"
         pngs = [
             run.files.commit(p)
             for p in write_montecarlo_plots(
                 run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc)
             )
         ]
-    return finish_command(
+    return ensemble_run.finish_command(
         console,
         fmt=opts.fmt,
         document=lambda: mcf.summary_dict(run.summary),

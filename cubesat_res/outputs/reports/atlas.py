@@ -124,6 +124,23 @@ def write_manifest(folder: Path, plan) -> Path:
     )
 
 
+def outcome_table(folder: Path, plan) -> AtlasCsv:
+    """The run's ``atlas.csv`` in ``folder``."""
+    return AtlasCsv(Path(folder) / "atlas.csv")
+
+
+def read_outcomes(table: AtlasCsv, plan) -> list:
+    """The cells of ``table`` on ``plan``'s grid (:meth:`AtlasCsv.read`)."""
+    return table.read(plan)
+
+
+def manifest_mismatch(manifest: dict, plan) -> str | None:
+    """What differs between an earlier run's ``manifest.json`` and ``plan`` (None: a run of this plan)."""
+    if manifest.get("fingerprint") != plan.fingerprint:
+        return "a different scenario, grid, duration or growth threshold; refusing to mix the cells"
+    return None
+
+
 def band_row(b, *, json: bool = False) -> dict:
     """One band in file units; ``json``: no locked ratio is null (CSV: empty)."""
     return dict(

@@ -118,6 +118,23 @@ def write_manifest(folder: Path, plan) -> Path:
     )
 
 
+def outcome_table(folder: Path, plan) -> SamplesCsv:
+    """The run's ``samples.csv`` in ``folder`` (one column per dispersed field of ``plan``)."""
+    return SamplesCsv(Path(folder) / "samples.csv", plan.paths)
+
+
+def read_outcomes(table: SamplesCsv, plan) -> list:
+    """The samples of ``table`` (:meth:`SamplesCsv.read`)."""
+    return table.read()
+
+
+def manifest_mismatch(manifest: dict, plan) -> str | None:
+    """What differs between an earlier run's ``manifest.json`` and ``plan`` (None: a run of this plan)."""
+    if manifest.get("fingerprint") != plan.fingerprint or manifest.get("seed") != plan.seed:
+        return f"a different scenario, dispersions or seed (seed {manifest.get('seed')}); refusing to mix the samples"
+    return None
+
+
 def summary_dict(s) -> dict:
     """``summary.json`` of a :class:`~cubesat_res.analysis.montecarlo_summary.MonteCarloSummary` (degrees at the edge)."""
     return dict(
