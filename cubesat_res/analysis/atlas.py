@@ -7,8 +7,9 @@ initial-state template) becomes an :class:`AtlasPlan` (:func:`plan_atlas`): a gr
 fixed altitude (``orbital_decay: false``) through the same validation,
 :func:`~cubesat_res.analysis.simulate.build_setup`, compiled integrator and resonance detector as
 ``simulate`` (:func:`evaluate_cell`, run on the ensemble engine of ``montecarlo``) and is reduced
-to a :class:`CellOutcome`. :func:`cubesat_res.analysis.atlas_map.find_bands` turns the resonant cells into contiguous spin bands
-per altitude with the ratio they lock to and that ratio's eq. (29) rate, side by side.
+to a :class:`CellOutcome`. :func:`cubesat_res.analysis.atlas_map.find_bands` turns the resonant cells
+into contiguous spin bands per altitude with the ratio they lock to and that ratio's eq. (29) rate,
+side by side.
 """
 
 from __future__ import annotations

@@ -6,8 +6,9 @@ dispersed values from :func:`cubesat_res.ensemble.sampling.sample_values` — is
 :func:`evaluate_sample` through the same scenario validation, :func:`~cubesat_res.analysis.simulate.build_setup`
 and :func:`~cubesat_res.analysis.simulate.run_setup` as ``simulate`` (same compiled right-hand side,
 integrator and resonance detector) and reduced to a :class:`SampleOutcome`; no time history leaves
-the worker. :func:`cubesat_res.analysis.montecarlo_summary.summarise` turns the outcomes into P(violation) with its Wilson interval, the
-probability of each resonant ratio, α_max quantiles and a rank-correlation sensitivity table.
+the worker. :func:`cubesat_res.analysis.montecarlo_summary.summarise` turns the outcomes into
+P(violation) with its Wilson interval, the probability of each resonant ratio, α_max quantiles and a
+rank-correlation sensitivity table.
 """
 
 from __future__ import annotations
