@@ -15,13 +15,16 @@ Two integrators, chosen by name through :data:`INTEGRATORS`:
   bit for bit to scipy's copy, tested); on a smooth right-hand side the loop reproduces scipy's
   ``DOP853`` step for step (tested).
 - ``"scipy"``: scipy's ``DOP853`` solver (the solver behind ``solve_ivp(method="DOP853")``)
-  stepped from Python on the same right-hand side, for cross-checks.
+  stepped from Python on the same right-hand side, for cross-checks
+  (:mod:`cubesat_res.numerics.scipy_reference`).
+
+Both take the keywords of :class:`~cubesat_res.numerics.ivp.IntegrationOptions` and return an
+:class:`~cubesat_res.numerics.ivp.IntegrationResult` (:mod:`cubesat_res.numerics.ivp`).
 
 Both run in chunks of simulated time so a caller can show progress, stop at an altitude floor
 (an event located on the dense output by bisection) and stop on Ctrl-C keeping what was
 integrated: an interruption raises :class:`cubesat_res.errors.Interrupted` whose ``partial`` is the
-:class:`IntegrationResult` up to the stop (``stop_reason`` "interrupted"). Chunking does not change the
-steps taken. Default tolerances and steps: :mod:`cubesat_res.defaults`.
+result up to the stop (``stop_reason`` "interrupted"). Chunking does not change the steps taken. Default tolerances and steps: :mod:`cubesat_res.defaults`.
 """
 
 from __future__ import annotations
@@ -101,7 +104,7 @@ def integrate_dopri853(
     Raises
     ------
     cubesat_res.errors.Interrupted
-        On Ctrl-C or SIGTERM, with the :class:`IntegrationResult` up to the stop as ``partial``.
+        On Ctrl-C or SIGTERM, with the result up to the stop as ``partial``.
     TypeError
         A keyword that is not an option.
     """
