@@ -18,7 +18,7 @@ import io
 import math
 from pathlib import Path
 
-from cubesat_res.analysis.atlas import MIN_CLEAR_CELLS
+from cubesat_res.analysis.atlas_map import MIN_CLEAR_CELLS
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports.outcome_csv import OutcomeCsv, csv_float, csv_number
 from cubesat_res.units import deg_to_rad
@@ -122,6 +122,23 @@ def write_manifest(folder: Path, plan) -> Path:
         Path(folder) / "manifest.json",
         dict(scenario=plan.name, fingerprint=plan.fingerprint, cells=plan.n_cells, duration_s=plan.duration_s),
     )
+
+
+def outcome_table(folder: Path, plan) -> AtlasCsv:
+    """The run's ``atlas.csv`` in ``folder``."""
+    return AtlasCsv(Path(folder) / "atlas.csv")
+
+
+def read_outcomes(table: AtlasCsv, plan) -> list:
+    """The cells of ``table`` on ``plan``'s grid (:meth:`AtlasCsv.read`)."""
+    return table.read(plan)
+
+
+def manifest_mismatch(manifest: dict, plan) -> str | None:
+    """What differs between an earlier run's ``manifest.json`` and ``plan`` (None: a run of this plan)."""
+    if manifest.get("fingerprint") != plan.fingerprint:
+        return "a different scenario, grid, duration or growth threshold; refusing to mix the cells"
+    return None
 
 
 def band_row(b, *, json: bool = False) -> dict:
