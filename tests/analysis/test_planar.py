@@ -37,6 +37,9 @@ def test_balancing_angle_and_stability(k_a, k_g):
 @settings(max_examples=40, deadline=None)
 @given(coef, coef)
 def test_wells_bounded_by_saddles(k_a, k_g):
+    # k_a = |k_g| is the degenerate bifurcation point (Δk = 0): the balancing angle merges with α = 0 and
+    # the well has no depth (found by hypothesis at k_a = 6.948242117491027e-05, k_g one ulp above)
+    assume(abs(k_a - k_g) > 1e-9 * k_g)
     for w in wells(k_a, k_g):
         c = w.equilibrium.alpha_rad
         assert w.lower_rad < c < w.upper_rad
