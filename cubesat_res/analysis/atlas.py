@@ -295,7 +295,7 @@ def is_resonant(
 
 
 def reduce_cell(result, task: CellTask, growth_rad: float, wall_s: float) -> CellOutcome:
-    """The :class:`CellOutcome` of a :class:`~cubesat_res.analysis.simulate.SimulationResult`."""
+    """The :class:`CellOutcome` of a :class:`~cubesat_res.analysis.simulate_types.SimulationResult`."""
     from cubesat_res.detection.windows import attack_angle_frequency, first_period_alpha_max, proper_rotation_rate
 
     det = result.detection

@@ -273,7 +273,7 @@ def evaluate_sample(context: SampleContext, task: SampleTask) -> SampleOutcome:
 
 
 def reduce_result(result, task: SampleTask, alpha_limit_rad: float, wall_s: float) -> SampleOutcome:
-    """The :class:`SampleOutcome` of a :class:`~cubesat_res.analysis.simulate.SimulationResult`: the first
+    """The :class:`SampleOutcome` of a :class:`~cubesat_res.analysis.simulate_types.SimulationResult`: the first
     exceedance from the kept history, else from ``stats.t_exceed_s`` (a run made with ``alpha_limit_rad``)."""
     if result.history is not None:
         over = np.nonzero(result.alpha_rad > alpha_limit_rad)[0]

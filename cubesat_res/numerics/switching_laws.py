@@ -125,7 +125,7 @@ class TimeOptimalSwitchingCurve:
 
     def sliding_acceleration(self, alpha_rad, rate_rad_s, branch):
         """α'' = −s_α α'/s_α' = −b a [rad/s²] on branch b: the equivalent torque of
-        :func:`cubesat_res.models.reorient.sliding_torque` divided by J_n, plus f."""
+        :func:`cubesat_res.models.reorient.time_optimal.sliding_torque` divided by J_n, plus f."""
         return -float(branch) * self.control_accel_rad_s2
 
     def branch_event(self, alpha_rad, rate_rad_s):
