@@ -55,7 +55,7 @@ def execute_atlas(
     csv_file = run.table
     workers, scheduler, batch_size = engine.workers, engine.scheduler, engine.batch_size
     old = run.old
-    outcomes = csv_file.read(plan)
+    outcomes = run.outcomes(lambda: csv_file.read(plan))
     partial = run.interrupt is not None or len(outcomes) < plan.n_cells
     from cubesat_res.ensemble.engine import default_workers, executor_name
 
@@ -74,7 +74,7 @@ def execute_atlas(
         cells_per_s=ran / wall if wall > 0 else None,
     )
     result = assemble(plan, outcomes, scenario, partial=partial, wall_s=wall, extra=extra)
-    if not partial:
+    if not partial and run.needs_rewrite(len(outcomes)):
         csv_file.rewrite(outcomes)
     run.files.commit(write_text_atomic(folder / "bands.csv", af.bands_csv(result)))
     run.files.commit(write_json_atomic(folder / "atlas.json", with_provenance(af.atlas_dict(result))))

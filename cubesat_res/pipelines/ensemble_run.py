@@ -99,8 +99,10 @@ class Ensemble:
     manifest_on_resume: bool = False
 
 
-def previous_outcomes(ensemble: Ensemble, plan: Any, folder: Path) -> list:
-    """The finished outcomes of an earlier run of the same plan in ``folder`` (for ``--resume``).
+def previous_outcomes(ensemble: Ensemble, plan: Any, folder: Path, table: Any = None) -> list:
+    """The finished outcomes of an earlier run of the same plan in ``folder`` (for ``--resume``), read from
+    ``table`` (default: a new :meth:`EnsembleFiles.outcome_table` of the folder; pass the run's own to keep
+    what the read learnt, e.g. whether the rows were in task order).
 
     Raises
     ------
@@ -108,7 +110,7 @@ def previous_outcomes(ensemble: Ensemble, plan: Any, folder: Path) -> list:
         No earlier run there, one of another plan, or a table that does not read.
     """
     manifest = read_manifest(folder)
-    table = ensemble.files.outcome_table(folder, plan)
+    table = table if table is not None else ensemble.files.outcome_table(folder, plan)
     if manifest is None or not table.path.exists():
         raise ScenarioError(
             f"--resume: {folder} holds no earlier {ensemble.noun} (manifest.json and {table.path.name})"
@@ -133,6 +135,17 @@ class TableRun:
     old: list
     interrupt: Optional[BaseException]
     started: float
+    appended: int = 0  # outcomes this run appended to the table
+
+    def outcomes(self, read: Callable[[], list]) -> list:
+        """The outcomes the table holds now: those read at the resume when this run appended none (the same
+        rows, not read twice), else ``read()``."""
+        return list(self.old) if self.appended == 0 else read()
+
+    def needs_rewrite(self, kept: int) -> bool:
+        """Whether the table must be rewritten in task order to hold exactly the ``kept`` outcomes of a
+        complete run (not when nothing was appended to a table read in order)."""
+        return self.appended > 0 or not self.table.in_task_order or kept != len(self.old)
 
 
 def run_into_table(
@@ -143,27 +156,38 @@ def run_into_table(
     engine: EngineSettings,
     resume: bool,
     progress: Optional[Callable[[list], None]] = None,
+    previous: Optional[tuple[list, Any]] = None,
 ) -> TableRun:
     """Open (or, with ``resume``, reopen: :func:`previous_outcomes`) ``folder``'s outcome table and run the missing
     tasks of ``plan`` with :attr:`Ensemble.runner` on ``engine``, every finished batch appended to the table
     (:func:`~cubesat_res.pipelines.run_store.run_appending`), then passed to ``progress(outcomes)``.
 
-    A failure before the first batch of a fresh run leaves no half-made run.
+    A failure before the first batch of a fresh run leaves no half-made run. ``previous``: the outcomes of
+    the resume and the table they were read from, if the caller has read them already (not read again).
     """
-    csv_file = ensemble.files.outcome_table(folder, plan)
+    csv_file = previous[1] if previous is not None else ensemble.files.outcome_table(folder, plan)
     created = not folder.exists()
     files = RunSet(folder, ensemble.command, resume=resume)
     old = open_table(
         folder,
         csv_file,
         resume=resume,
-        previous=lambda: previous_outcomes(ensemble, plan, folder),
+        previous=(lambda: previous[0])
+        if previous is not None
+        else (lambda: previous_outcomes(ensemble, plan, folder, csv_file)),
         write_manifest=lambda: files.commit(ensemble.files.write_manifest(folder, plan)),
     )
     if resume and ensemble.manifest_on_resume:
         ensemble.files.write_manifest(folder, plan)
     files.commit(csv_file.path)
     started = time.perf_counter()
+    appended = [0]
+
+    def on_appended(outcomes: list) -> None:
+        appended[0] += len(outcomes)
+        if progress is not None:
+            progress(outcomes)
+
     interrupt = run_appending(
         lambda done, on_batch: ensemble.runner(
             plan,
@@ -175,11 +199,11 @@ def run_into_table(
         ),
         csv_file,
         old,
-        progress=progress,
+        progress=on_appended,
         fresh_files=() if resume else (csv_file.path, folder / "manifest.json", folder / RUN_INDEX),
         fresh_folder=folder if created else None,
     )
-    return TableRun(table=csv_file, files=files, old=old, interrupt=interrupt, started=started)
+    return TableRun(table=csv_file, files=files, old=old, interrupt=interrupt, started=started, appended=appended[0])
 
 
 def with_progress(progress: Progress, total: int, run: Callable[[Callable[[list], None]], T]) -> T:

@@ -44,8 +44,11 @@ MONTECARLO_RUNS = ensemble_run.Ensemble(
 )
 
 
-def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> MonteCarloPlan:
-    """The plan of a ``--resume`` in ``folder``: every finished sample kept, extended to the requested count.
+def resume_state(
+    plan: MonteCarloPlan, folder: Path, *, samples_given: bool
+) -> tuple[MonteCarloPlan, tuple[list, mcf.SamplesCsv]]:
+    """The plan of a ``--resume`` in ``folder`` — every finished sample kept, extended to the requested
+    count — and the finished samples with the table they were read from (read once).
 
     ``samples_given``: ``plan.samples`` was asked for (``--samples``); otherwise the run keeps the count
     it was started (or last resumed) with, and never fewer than the samples it has finished.
@@ -55,7 +58,8 @@ def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> 
     ScenarioError
         A requested count below the finished samples (a resume never drops one), or no matching run.
     """
-    old = ensemble_run.previous_outcomes(MONTECARLO_RUNS, plan, folder)
+    table = mcf.outcome_table(folder, plan)
+    old = ensemble_run.previous_outcomes(MONTECARLO_RUNS, plan, folder, table)
     finished = max((o.index for o in old), default=-1) + 1
     if samples_given:
         if plan.samples < finished:
@@ -64,10 +68,10 @@ def resumed_plan(plan: MonteCarloPlan, folder: Path, *, samples_given: bool) -> 
                 f"finished; --resume keeps every finished sample (give --samples >= {finished}, "
                 "or leave it out)"
             )
-        return plan
+        return plan, (old, table)
     recorded = (read_manifest(folder) or {}).get("samples")
     target = max(finished, recorded if isinstance(recorded, int) and recorded > 0 else plan.samples)
-    return replace(plan, samples=target)
+    return replace(plan, samples=target), (old, table)
 
 
 def execute(
@@ -78,22 +82,27 @@ def execute(
     resume: bool = False,
     progress: Optional[Callable[[list], None]] = None,
     samples_given: bool = True,
+    resumed: Optional[tuple[MonteCarloPlan, tuple[list, mcf.SamplesCsv]]] = None,
 ) -> MonteCarloRun:
     """Run the plan's missing samples into ``folder`` on ``engine`` and write ``summary.json``.
 
     ``progress(outcomes)`` is called with each finished batch (after it is on disk). An interrupt
     is caught, the partial summary written, and returned in :attr:`MonteCarloRun.interrupt` for
-    the caller to turn into its exit code. With ``resume``, the count is that of :func:`resumed_plan`
-    (``samples_given``: ``plan.samples`` was asked for explicitly).
+    the caller to turn into its exit code. With ``resume``, the count is that of :func:`resume_state`
+    (``samples_given``: ``plan.samples`` was asked for explicitly), or ``resumed``, the
+    :func:`resume_state` the caller has already read.
     """
     folder = Path(folder)
+    previous = None
     if resume:
-        plan = resumed_plan(plan, folder, samples_given=samples_given)
-    run = ensemble_run.run_into_table(MONTECARLO_RUNS, folder, plan, engine=engine, resume=resume, progress=progress)
+        plan, previous = resumed if resumed is not None else resume_state(plan, folder, samples_given=samples_given)
+    run = ensemble_run.run_into_table(
+        MONTECARLO_RUNS, folder, plan, engine=engine, resume=resume, progress=progress, previous=previous
+    )
     csv_file = run.table
     workers, scheduler = engine.workers, engine.scheduler
     old, interrupt, files = run.old, run.interrupt, run.files
-    outcomes = [o for o in csv_file.read() if o.index < plan.samples]
+    outcomes = [o for o in run.outcomes(csv_file.read) if o.index < plan.samples]
     partial = interrupt is not None or len(outcomes) < plan.samples
     summary = summarise(plan, outcomes, partial=partial, wall_s=time.perf_counter() - run.started)
     n_workers = workers if workers is not None else default_workers()
@@ -106,7 +115,7 @@ def execute(
             resumed_samples=len([o for o in old if o.index < plan.samples]),
         ),
     )
-    if not partial:
+    if not partial and run.needs_rewrite(len(outcomes)):
         csv_file.rewrite(outcomes)
     files.commit(write_json_atomic(folder / "summary.json", with_provenance(mcf.summary_dict(summary))))
     return MonteCarloRun(
@@ -137,8 +146,9 @@ def run_montecarlo_command(
     if opts.export_sample is not None:  # writes one scenario YAML and runs nothing: no run set to guard
         return _export_sample(plan, opts.export_sample, folder, source, console)
     check_out_folder(folder, "montecarlo", resume=opts.resume, overwrite=opts.overwrite)
-    if opts.resume:
-        plan = resumed_plan(plan, folder, samples_given=opts.samples is not None)
+    resumed = resume_state(plan, folder, samples_given=opts.samples is not None) if opts.resume else None
+    if resumed is not None:
+        plan = resumed[0]
     run = ensemble_run.with_progress(
         progress,
         plan.samples,
@@ -148,6 +158,7 @@ def run_montecarlo_command(
             engine=opts.engine,
             resume=opts.resume,
             progress=update,
+            resumed=resumed,
         ),
     )
     pngs = []

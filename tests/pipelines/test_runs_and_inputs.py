@@ -82,6 +82,40 @@ def test_resume_without_samples_keeps_every_finished_sample(tmp_path):
     assert summary["counts"]["samples"] == 6 and summary["samples_planned"] == 6 and summary["partial"] is False
 
 
+def test_resuming_a_complete_run_reads_its_table_once_and_leaves_it_alone(tmp_path, monkeypatch):
+    # 1e5-row tables: a resume of a finished run read samples.csv four times and rewrote it (14 s of a 14 s
+    # resume, benchmarks/bench_ensemble_speed.py [7]); now one read and no write when the rows are in order
+    from cubesat_res.outputs.reports import montecarlo as mcf
+    from cubesat_res.outputs.reports.outcome_csv import OutcomeCsv
+
+    scen, out = mc_scenario(tmp_path, samples=4), tmp_path / "run"
+    assert cli("mc", scen, "-j", "1", "--out", out, "--no-plots", "-q").exit_code == 0
+    table = out / "samples.csv"
+    before, mtime = table.read_bytes(), table.stat().st_mtime_ns
+    summary_before = json.loads((out / "summary.json").read_text())
+    reads, rewrites = [], []
+    real_read, real_rewrite = mcf.SamplesCsv.read, OutcomeCsv.rewrite
+    monkeypatch.setattr(mcf.SamplesCsv, "read", lambda self: reads.append(1) or real_read(self))
+    monkeypatch.setattr(OutcomeCsv, "rewrite", lambda self, o: rewrites.append(1) or real_rewrite(self, o))
+    r = cli("mc", scen, "-j", "1", "--out", out, "--resume", "--no-plots", "-q")
+    assert r.exit_code == 0, r.stderr
+    assert (len(reads), len(rewrites)) == (1, 0)
+    assert table.read_bytes() == before and table.stat().st_mtime_ns == mtime
+    after = json.loads((out / "summary.json").read_text())
+    for key in ("counts", "alpha_max_quantiles_deg", "p_violation", "sensitivity"):
+        assert after[key] == summary_before[key], key
+
+
+def test_resuming_a_complete_run_whose_rows_are_out_of_order_rewrites_them_in_order(tmp_path):
+    # a run killed after its last batch was appended but before the final rewrite: rows in completion order
+    scen, out = mc_scenario(tmp_path, samples=4), tmp_path / "run"
+    assert cli("mc", scen, "-j", "1", "--out", out, "--no-plots", "-q").exit_code == 0
+    lines = (out / "samples.csv").read_text(encoding="utf-8").splitlines(keepends=True)
+    (out / "samples.csv").write_text(lines[0] + "".join(reversed(lines[1:])), encoding="utf-8")
+    assert cli("mc", scen, "-j", "1", "--out", out, "--resume", "--no-plots", "-q").exit_code == 0
+    assert (out / "samples.csv").read_text(encoding="utf-8").splitlines(keepends=True) == lines
+
+
 def test_resume_refuses_to_shrink_and_extends_to_the_requested_count(tmp_path):
     scen, out = mc_scenario(tmp_path, samples=4), tmp_path / "run"
     assert cli("mc", scen, "-j", "1", "-n", "5", "--out", out, "--no-plots", "-q").exit_code == 0

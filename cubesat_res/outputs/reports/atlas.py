@@ -90,9 +90,11 @@ class AtlasCsv(OutcomeCsv):
 
         f = csv_float
         out = {}
+        order = []
         for r in self.rows():
             _h, _w, amax, growth, lam, ratio, prec, resonant, lprec, valid, reason, wall, cell, late, lex = r
             k = int(cell)
+            order.append(k)
             if not 0 <= k < plan.n_cells:
                 continue
             t = plan.task(k)
@@ -113,6 +115,7 @@ class AtlasCsv(OutcomeCsv):
                 late_growth_rad=f(late) / _DEG,
                 locked_excitable=lex == "true",
             )
+        self._note_order(order, len(out))
         return [out[k] for k in sorted(out)]
 
 

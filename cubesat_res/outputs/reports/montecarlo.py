@@ -79,9 +79,11 @@ class SamplesCsv(OutcomeCsv):
 
         f = csv_float
         out = {}
+        order = []
         n_p = len(self.paths)
         for r in self.rows():
             i = int(r[0])
+            order.append(i)
             vals = {p: float(r[1 + j]) for j, p in enumerate(self.paths)}
             (valid, amax, tex, viol, prec, _rr, _rp, rt, ralt, endalt, wall, allres, reason) = r[1 + n_p :]
             events = tuple(tuple(e.split(" ", 1)) for e in allres.split(";") if e)
@@ -100,6 +102,7 @@ class SamplesCsv(OutcomeCsv):
                 end_altitude_m=f(endalt) * 1e3,
                 wall_s=float(wall),
             )
+        self._note_order(order, len(out))
         return [out[i] for i in sorted(out)]
 
 

@@ -36,6 +36,15 @@ class OutcomeCsv:
     def __init__(self, path: str | Path, header: Sequence[str]):
         self.path = Path(path)
         self.header = list(header)
+        #: set by a subclass's ``read``: the rows it read were each task once, in task order (a rewrite would
+        #: change nothing); False until a read says so
+        self.in_task_order = False
+
+    def _note_order(self, indices_in_file_order: list[int], kept: int) -> None:
+        """Record whether the rows read (their task indices in file order; ``kept`` of them used) need a rewrite."""
+        self.in_task_order = kept == len(indices_in_file_order) and all(
+            a < b for a, b in zip(indices_in_file_order, indices_in_file_order[1:])
+        )
 
     def row(self, outcome) -> list[str]:  # pragma: no cover - abstract
         raise NotImplementedError
