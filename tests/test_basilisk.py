@@ -15,7 +15,7 @@ import pytest
 bsk = pytest.importorskip("Basilisk")
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M  # noqa: E402
-from cubesat_res.models import dynamics as dyn  # noqa: E402
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models import frames  # noqa: E402
 from cubesat_res.models.satellite import SatelliteParams  # noqa: E402
 from cubesat_res.numerics.integrate import integrate_dopri853  # noqa: E402
@@ -37,7 +37,7 @@ def exp_density(h):
 
 
 def _initial():
-    return dyn.initial_state(0.0, math.radians(30.0), 0.0, np.radians([0.35, 0.0, 0.0]), H0)
+    return dyn_in.initial_state(0.0, math.radians(30.0), 0.0, np.radians([0.35, 0.0, 0.0]), H0)
 
 
 def _run_basilisk(y0):
@@ -119,7 +119,7 @@ def _run_basilisk(y0):
 
 def test_alpha_agrees_with_basilisk_over_5000_s():
     y0 = _initial()
-    p = dyn.build_params(SAT, exp_density, (2.0e5, H0))
+    p = dyn_in.build_params(SAT, exp_density, (2.0e5, H0))
     ours = integrate_dopri853(p, y0, 0.0, T_END, rtol=1e-11, atol=1e-14, output_step_s=5.0)
     a_ours = frames.euler_from_quat(ours.y[:, 0:4])[1]
     t_b, a_b = _run_basilisk(y0)

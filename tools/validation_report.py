@@ -90,7 +90,7 @@ def run_case(name: str, density_factor: float = 1.0, duration_s: float | None = 
     """Simulate ``scenarios/<name>.yaml`` in-process, density × ``density_factor``; the SimulationResult."""
     from cubesat_res.analysis import simulate as sim
     from cubesat_res.config import load_scenario
-    from cubesat_res.models import dynamics as dyn
+    from cubesat_res.models import dynamics_inputs as dyn_in
 
     scenario = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
     setup = sim.build_setup(scenario, duration_s=duration_s)
@@ -105,7 +105,7 @@ def run_case(name: str, density_factor: float = 1.0, duration_s: float | None = 
         floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
         h0 = float(scenario.orbit.altitude_m)
         rng = (max(float(lo), min(floor - 1e3, h0)), h0) if env.orbital_decay else (h0, h0)
-        params = dyn.build_params(
+        params = dyn_in.build_params(
             setup.sat,
             scaled,
             rng,

@@ -152,7 +152,7 @@ def run_bdot_spatial(
     raan_rad : float or None
         Right ascension of the ascending node Ω [rad]; default ``orbit.raan_rad`` (0 when the orbit has none).
     """
-    from cubesat_res.models import dynamics
+    from cubesat_res.models import dynamics, dynamics_inputs
     from cubesat_res.models.control_laws.bdot import bdot_dipole_nb, bdot_params
     from cubesat_res.models.control_laws.registry import CONTROL_LAWS
     from cubesat_res.models.frames import body_to_traj_nb
@@ -189,7 +189,7 @@ def run_bdot_spatial(
     from cubesat_res.analysis.simulate import check_spatial_alpha
 
     check_spatial_alpha(initial_state)
-    y0 = dynamics.initial_state(
+    y0 = dynamics_inputs.initial_state(
         initial_state.psi_rad,
         initial_state.alpha_rad,
         initial_state.phi_rad,

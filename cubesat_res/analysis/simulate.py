@@ -1,7 +1,7 @@
 """Spatial attitude simulation of a scenario: the set-up and the run.
 
 :func:`build_setup` checks the scenario and turns it into the right-hand-side parameters of
-:func:`cubesat_res.models.dynamics.build_params` (:func:`spatial_params`) and the initial state;
+:func:`cubesat_res.models.dynamics_inputs.build_params` (:func:`spatial_params`) and the initial state;
 :func:`run_setup` integrates it with one of :data:`cubesat_res.numerics.integrate.INTEGRATORS`, streaming
 the output blocks through the reductions of :mod:`cubesat_res.analysis.simulate_reduction`, and returns
 a :class:`cubesat_res.analysis.simulate_types.SimulationResult`.
@@ -18,7 +18,7 @@ from cubesat_res import defaults
 from cubesat_res.analysis.simulate_reduction import RunAccumulator
 from cubesat_res.analysis.simulate_types import SimulationResult, SimulationSetup
 from cubesat_res.errors import ParameterError, ScenarioError, param
-from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models import frames
 
 #: [deg] The spatial model's range of the Euler angle α (the angle between the long axis and the velocity).
@@ -82,7 +82,7 @@ def build_setup(scenario, *, duration_s: Optional[float] = None, integrator: Opt
         # α' given separately adds its share of ω_rel (P eq. (4) with ψ' = φ' = 0)
         rates = rates + frames.euler_rates_to_omega_rel(0.0, st.alpha_rate_rad_s, 0.0, st.alpha_rad, st.phi_rad)
     check_spatial_alpha(st, scenario.name)
-    y0 = dyn.initial_state(
+    y0 = dyn_in.initial_state(
         st.psi_rad,
         st.alpha_rad,
         st.phi_rad,
@@ -224,13 +224,13 @@ def spatial_params(sat, env, altitude_m: float, *, control_law: str = "none", co
     altitude_m : float
         Initial altitude [m].
     control_law, control_params
-        As :func:`cubesat_res.models.dynamics.build_params`.
+        As :func:`cubesat_res.models.dynamics_inputs.build_params`.
     """
     lo, _ = env.atmosphere.altitude_range_m()
     floor = float(env.floor_altitude_km) * 1e3 if env.floor_altitude_km is not None else float(lo)
     table_lo = max(float(lo), min(floor - 1e3, altitude_m))
     h = float(altitude_m)
-    return dyn.build_params(
+    return dyn_in.build_params(
         sat,
         env.atmosphere.density_function(),
         (table_lo, h) if env.orbital_decay else (h, h),

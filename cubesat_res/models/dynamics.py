@@ -40,7 +40,6 @@ and an entry in that registry (see its docstring); this module does not change.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -55,8 +54,7 @@ from cubesat_res.models.control_laws.registry import (  # noqa: F401 - the seam'
     LAWS_BY_NAME,
     control_torque_nb,
 )
-from cubesat_res.models.frames import body_to_traj_nb, dcm_from_euler, njit, quat_from_dcm
-from cubesat_res.models.satellite import SatelliteParams
+from cubesat_res.models.frames import body_to_traj_nb, njit
 from cubesat_res.models.torques import aerodynamic_torque_signed_nb, gravity_gradient_torque_nb
 
 N_STATE = 9
@@ -290,137 +288,3 @@ def orbital_rate_rad_s(altitude_m: ArrayLike) -> FloatArray:
         H [m].
     """
     return np.sqrt(MU_EARTH_M3_S2 / (R_EARTH_M + np.asarray(altitude_m, dtype=float)) ** 3)
-
-
-def build_params(
-    sat: SatelliteParams,
-    density_fn: Callable[[ArrayLike], ArrayLike],
-    altitude_range_m: Sequence[float],
-    *,
-    aerodynamics: bool = True,
-    gravity_gradient: bool = True,
-    orbital_decay: bool = True,
-    control_law: str = "none",
-    control_params: ArrayLike | None = None,
-    table_step_m: float = 50.0,
-) -> FloatArray:
-    """Assemble the parameter vector of :func:`rhs_nb`.
-
-    Parameters
-    ----------
-    sat : SatelliteParams
-        Mass properties [kg, kg m^2], geometry [m, m^2], c0, k_s, Δ [m] (body axes).
-    density_fn : callable
-        ρ(H) [kg/m^3] for H [m], vectorised.
-    altitude_range_m : tuple of float
-        (H_lo, H_hi) [m] over which the density is tabulated; with ``orbital_decay`` False it must
-        be (H, H), the fixed altitude (constant density).
-    aerodynamics, gravity_gradient, orbital_decay : bool
-        Environment switches (scenario ``environment``).
-    control_law : str
-        A law name of :data:`cubesat_res.models.control_laws.registry.LAWS`.
-    control_params : array_like or NamedTuple, optional
-        The law's parameter block (its ``params`` record, or a vector of at most that many floats in slot
-        order; units defined by the law).
-    table_step_m : float
-        Node spacing of the ln ρ table [m]; 50 m keeps the linear-in-ln ρ interpolation error
-        below 1e-6 relative for scale heights above 30 km.
-
-    Returns
-    -------
-    numpy.ndarray
-        p (float64).
-    """
-    if control_law not in LAWS_BY_NAME:
-        raise ValueError(f"control_law must be one of {sorted(LAWS_BY_NAME)}, got {control_law!r}")
-    law = LAWS_BY_NAME[control_law]
-    inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
-    lo, hi = float(altitude_range_m[0]), float(altitude_range_m[1])
-    if not orbital_decay and lo != hi:
-        raise ValueError(
-            "with orbital_decay False the density is taken at one altitude: "
-            "give altitude_range_m = (H, H) with the fixed altitude H"
-        )
-    if orbital_decay and hi > lo:
-        n = int(math.ceil((hi - lo) / table_step_m)) + 1
-        nodes = lo + table_step_m * np.arange(n)
-        dh = table_step_m
-    else:
-        nodes = np.array([hi])
-        dh = 1.0
-    rho = np.asarray(density_fn(nodes), dtype=float).reshape(nodes.shape)
-    if not np.all(np.isfinite(rho)) or np.any(rho <= 0.0):
-        raise ValueError("the density model returned a non-positive or non-finite density")
-    p = np.zeros(P_RHO_TABLE + nodes.size)
-    p[P_INERTIA : P_INERTIA + 9] = inertia.ravel()
-    p[P_INERTIA_INV : P_INERTIA_INV + 9] = np.linalg.inv(inertia).ravel()
-    p[P_DELTA : P_DELTA + 3] = np.asarray(sat.com_offset_m, dtype=float)
-    p[P_C0S] = sat.drag_coefficient * sat.reference_area_m2
-    p[P_KS] = sat.side_area_ratio
-    p[P_MASS] = sat.mass_kg
-    p[P_AERO_ON] = float(bool(aerodynamics))
-    p[P_GG_ON] = float(bool(gravity_gradient))
-    p[P_DECAY_ON] = float(bool(orbital_decay))
-    p[P_MU] = MU_EARTH_M3_S2
-    p[P_RE] = R_EARTH_M
-    p[P_CONTROL_LAW] = law.law_id
-    if control_params is not None:
-        cp = np.asarray(
-            tuple(control_params) if isinstance(control_params, tuple) else control_params, dtype=float
-        ).ravel()
-        n_block = len(law.params._fields)
-        if cp.size > n_block:
-            raise ValueError(
-                f"the {control_law!r} law has {n_block} parameters "
-                f"({', '.join(law.params._fields) or 'none'}), got {cp.size}"
-            )
-        p[P_CONTROL : P_CONTROL + cp.size] = cp
-    p[P_RHO_H0] = nodes[0]
-    p[P_RHO_DH] = dh
-    p[P_RHO_N] = nodes.size
-    p[P_RHO_TABLE:] = np.log(rho)
-    return p
-
-
-def initial_state(
-    psi_rad: float,
-    alpha_rad: float,
-    phi_rad: float,
-    rates_rad_s: ArrayLike,
-    altitude_m: float,
-    *,
-    rates_frame: str = "trajectory",
-    u0_rad: float = 0.0,
-) -> FloatArray:
-    """Initial state vector from the Euler angles and the body rates.
-
-    Parameters
-    ----------
-    psi_rad, alpha_rad, phi_rad : float
-        ψ, α, φ [rad] (docs/model.md#frames-and-angles).
-    rates_rad_s : array_like, shape (3,)
-        Body rates in body axes [rad/s]: relative to the trajectory frame (``rates_frame =
-        "trajectory"``, the paper's convention, docs/model.md#kinematics) or absolute (``"inertial"``).
-    altitude_m : float
-        H0 [m].
-    rates_frame : str
-        "trajectory" | "inertial".
-    u0_rad : float
-        Initial argument of latitude [rad].
-
-    Returns
-    -------
-    numpy.ndarray, shape (N_STATE,)
-    """
-    b = dcm_from_euler(psi_rad, alpha_rad, phi_rad)
-    w = np.asarray(rates_rad_s, dtype=float).reshape(3)
-    if rates_frame == "trajectory":
-        w = w + float(orbital_rate_rad_s(altitude_m)) * b[:, 1]
-    elif rates_frame != "inertial":
-        raise ValueError(f"rates_frame must be 'trajectory' or 'inertial', got {rates_frame!r}")
-    y = np.empty(N_STATE)
-    y[0:4] = quat_from_dcm(b)
-    y[4:7] = w
-    y[7] = altitude_m
-    y[8] = u0_rad
-    return y

@@ -84,7 +84,7 @@ def integrate_dopri853(
     Parameters
     ----------
     p : numpy.ndarray
-        Right-hand-side parameters (:func:`cubesat_res.models.dynamics.build_params`).
+        Right-hand-side parameters (:func:`cubesat_res.models.dynamics_inputs.build_params`).
     y0 : array_like, shape (N_STATE,)
         Initial state.
     t0_s, t_end_s : float

@@ -72,13 +72,13 @@ def test_torque_free_body_loses_energy_monotonically():
     # the ideal B-dot law: the kinetic energy never increases (ω·M ≤ 0) and falls substantially
     from scipy.integrate import solve_ivp
 
-    from cubesat_res.models import dynamics
+    from cubesat_res.models import dynamics, dynamics_inputs
     from cubesat_res.models.frames import body_to_traj_nb
     from cubesat_res.models.satellite import SatelliteParams
 
     inertia = np.diag([0.007, 0.029, 0.031])
     sat = SatelliteParams("t", 4.3, 0.3, 0.01, 3.0, 2.2, inertia, np.zeros(3))
-    p = dynamics.build_params(
+    p = dynamics_inputs.build_params(
         sat,
         lambda h: np.full_like(np.asarray(h, float), 1e-12),
         (4.5e5, 4.5e5),
@@ -87,7 +87,7 @@ def test_torque_free_body_loses_energy_monotonically():
         orbital_decay=False,
     )
     cp = bdot.bdot_params(5e4, 0.2, 1.2, ideal=True)
-    y0 = dynamics.initial_state(0.2, 1.0, 0.3, np.radians([3.0, 8.0, -4.0]), 450e3)
+    y0 = dynamics_inputs.initial_state(0.2, 1.0, 0.3, np.radians([3.0, 8.0, -4.0]), 450e3)
     inv = np.linalg.inv(inertia)
 
     def fun(t, y):
@@ -168,7 +168,7 @@ def test_fixed_altitude_runs_use_the_density_at_the_orbit():
 
     from cubesat_res.analysis.simulate import spatial_params
     from cubesat_res.config import load_scenario
-    from cubesat_res.models import dynamics
+    from cubesat_res.models import dynamics, dynamics_inputs
 
     sc = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "damp-bdot-10deg-s.yaml")
     assert sc.environment.orbital_decay is False
@@ -177,6 +177,6 @@ def test_fixed_altitude_runs_use_the_density_at_the_orbit():
     assert int(p[dynamics.P_RHO_N]) == 1
     assert math.exp(p[dynamics.P_RHO_TABLE]) == pytest.approx(rho, rel=1e-12)
     with pytest.raises(ValueError, match="fixed altitude"):
-        dynamics.build_params(
+        dynamics_inputs.build_params(
             sc.satellite.derived(), sc.environment.atmosphere.density_function(), (86e3, 1000e3), orbital_decay=False
         )

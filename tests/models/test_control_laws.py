@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models.control_laws import bdot, layout, pitch, registry
 
 
@@ -73,7 +74,7 @@ def test_build_params_takes_the_typed_block_and_checks_its_size():
 
     sat = SatelliteParams("t", 1.8, 0.328, 0.01, 3.28, 2.2, np.diag([0.004, 0.014, 0.014]), np.array([0.05, 0.0, 0.0]))
     rec = pitch.BangBangParams(*np.arange(1.0, 14.0))
-    p = dyn.build_params(
+    p = dyn_in.build_params(
         sat,
         lambda h: np.full(np.shape(h), 1e-11),
         (3e5, 3e5),
@@ -84,7 +85,7 @@ def test_build_params_takes_the_typed_block_and_checks_its_size():
     assert p[dyn.P_CONTROL_LAW] == registry.CONTROL_PITCH_BANG_BANG
     np.testing.assert_array_equal(p[dyn.P_CONTROL : dyn.P_CONTROL + 13], np.arange(1.0, 14.0))
     with pytest.raises(ValueError, match="pitch-table.*4 parameters"):
-        dyn.build_params(
+        dyn_in.build_params(
             sat,
             lambda h: np.full(np.shape(h), 1e-11),
             (3e5, 3e5),

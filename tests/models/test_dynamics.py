@@ -7,6 +7,7 @@ import pytest
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
 from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models import frames, torques
 from cubesat_res.models.satellite import SatelliteParams
 from cubesat_res.numerics.integrate import integrate_dopri853
@@ -82,7 +83,7 @@ def test_gravity_gradient_torque_expanded_form():
 
 
 def _run(sat, y0, t_end, **sw):
-    p = dyn.build_params(sat, const_density(2e-11), (3.0e5, 3.0e5), **sw)
+    p = dyn_in.build_params(sat, const_density(2e-11), (3.0e5, 3.0e5), **sw)
     return p, integrate_dopri853(p, y0, 0.0, t_end, rtol=1e-12, atol=1e-14, output_step_s=100.0)
 
 
@@ -90,7 +91,7 @@ def test_torque_free_conserves_energy_momentum_and_quaternion_norm():
     # Euler's equations without torques: T and the inertial angular momentum are invariants;
     # tolerance 1e-10 relative over 1e5 s, rtol 1e-12.
     sat = samsat(inertia_kg_m2=ASYM_INERTIA)
-    y0 = dyn.initial_state(0.3, 0.8, -0.4, np.radians([2.0, 0.7, -1.1]), 3.0e5)
+    y0 = dyn_in.initial_state(0.3, 0.8, -0.4, np.radians([2.0, 0.7, -1.1]), 3.0e5)
     p, r = _run(sat, y0, 1.0e5, aerodynamics=False, gravity_gradient=False, orbital_decay=False)
     w = r.y[:, 4:7]
     h_body = w @ ASYM_INERTIA.T
@@ -110,7 +111,7 @@ def test_gravity_gradient_jacobi_integral():
     # conserved (Beletsky's integral; energy in the rotating orbital frame); tolerance 1e-9 relative
     # of the kinetic scale (rtol 1e-12 over 2e4 s).
     sat = samsat(inertia_kg_m2=ASYM_INERTIA)
-    y0 = dyn.initial_state(0.3, 0.8, -0.4, np.radians([0.5, 0.05, -0.08]), 3.0e5)
+    y0 = dyn_in.initial_state(0.3, 0.8, -0.4, np.radians([0.5, 0.05, -0.08]), 3.0e5)
     p, r = _run(sat, y0, 2.0e4, aerodynamics=False, gravity_gradient=True, orbital_decay=False)
     b = frames.dcm_from_quat(r.y[:, 0:4])
     w0 = float(dyn.orbital_rate_rad_s(3.0e5))
@@ -131,8 +132,8 @@ def test_small_planar_oscillation_frequency_matches_linear_stiffness():
     sat = samsat(side_area_ratio=0.0)
     rho = 2.0e-11
     h = 3.0e5
-    p = dyn.build_params(sat, const_density(rho), (h, h), orbital_decay=False)
-    y0 = dyn.initial_state(0.0, math.radians(0.05), 0.0, np.zeros(3), h)
+    p = dyn_in.build_params(sat, const_density(rho), (h, h), orbital_decay=False)
+    y0 = dyn_in.initial_state(0.0, math.radians(0.05), 0.0, np.zeros(3), h)
     r = integrate_dopri853(p, y0, 0.0, 12000.0, rtol=1e-12, atol=1e-15, output_step_s=0.5)
     b = frames.dcm_from_quat(r.y[:, 0:4])
     theta = np.arctan2(-b[:, 0, 2], b[:, 0, 0])  # pitch in the orbit plane (B = A_y(θ))
@@ -151,8 +152,8 @@ def test_decay_rate_formula_and_switches():
     # P eq. (12): H' = −2 σ q V / g, σ = c0 S̃ S / m; at α = 0 S̃ = 1 (tolerance: rounding, 1e-12)
     sat = samsat()
     rho = 1.9e-11
-    p = dyn.build_params(sat, const_density(rho), (2.0e5, 3.2e5))
-    y0 = dyn.initial_state(0.0, 0.0, 0.0, np.zeros(3), 3.0e5)
+    p = dyn_in.build_params(sat, const_density(rho), (2.0e5, 3.2e5))
+    y0 = dyn_in.initial_state(0.0, 0.0, 0.0, np.zeros(3), 3.0e5)
     d = dyn.rhs(0.0, y0, p)
     rad = R_EARTH_M + 3.0e5
     v = math.sqrt(MU_EARTH_M3_S2 / rad)
@@ -161,17 +162,17 @@ def test_decay_rate_formula_and_switches():
     assert d[7] == pytest.approx(expected, rel=1e-6)  # 1e-6: ln ρ table interpolation of a constant
     assert d[8] == pytest.approx(math.sqrt(MU_EARTH_M3_S2 / rad**3), rel=1e-15)
     # S̃ couples attitude and decay: broadside (α = 90°, φ = 0) the drag area is k_s S
-    y90 = dyn.initial_state(0.0, math.pi / 2, 0.0, np.zeros(3), 3.0e5)
+    y90 = dyn_in.initial_state(0.0, math.pi / 2, 0.0, np.zeros(3), 3.0e5)
     assert dyn.rhs(0.0, y90, p)[7] == pytest.approx(3.28 * expected, rel=1e-6)
     # switches: no decay, no torques → only gyroscopic terms (zero for ω = 0 relative at α = 0... ω = ω0 y)
-    p0 = dyn.build_params(
+    p0 = dyn_in.build_params(
         sat, const_density(rho), (3e5, 3e5), aerodynamics=False, gravity_gradient=False, orbital_decay=False
     )
-    d0 = dyn.rhs(0.0, dyn.initial_state(0.0, 0.3, 0.0, np.zeros(3), 3.0e5), p0)
+    d0 = dyn.rhs(0.0, dyn_in.initial_state(0.0, 0.3, 0.0, np.zeros(3), 3.0e5), p0)
     assert d0[7] == 0.0
     np.testing.assert_allclose(d0[4:7], 0.0, atol=1e-20)
-    pa = dyn.build_params(sat, const_density(rho), (3e5, 3e5), gravity_gradient=False, orbital_decay=False)
-    assert abs(dyn.rhs(0.0, dyn.initial_state(0.0, 0.3, 0.0, np.zeros(3), 3.0e5), pa)[5]) > 1e-6
+    pa = dyn_in.build_params(sat, const_density(rho), (3e5, 3e5), gravity_gradient=False, orbital_decay=False)
+    assert abs(dyn.rhs(0.0, dyn_in.initial_state(0.0, 0.3, 0.0, np.zeros(3), 3.0e5), pa)[5]) > 1e-6
 
 
 def test_density_table_interpolation_is_exact_for_exponential():
@@ -179,7 +180,7 @@ def test_density_table_interpolation_is_exact_for_exponential():
     from cubesat_res.models.frames import njit  # noqa: F401  (numba available)
 
     f = lambda h: 1.9e-11 * np.exp(-(np.asarray(h) - 3.0e5) / 4.5e4)  # noqa: E731
-    p = dyn.build_params(samsat(), f, (2.0e5, 3.2e5))
+    p = dyn_in.build_params(samsat(), f, (2.0e5, 3.2e5))
     for h in (2.0e5, 2.5e5 + 17.3, 3.2e5):
         assert dyn.density_nb(h, p) == pytest.approx(float(f(h)), rel=1e-12)
 
@@ -188,12 +189,12 @@ def test_initial_rates_frames():
     # relative (default) adds ω0 (b12, b22, b32); inertial takes the rates as absolute
     h = 3.125e5
     w = np.radians([0.35, 0.0, 0.0])
-    y_rel = dyn.initial_state(0.0, math.radians(30), 0.0, w, h)
-    y_abs = dyn.initial_state(0.0, math.radians(30), 0.0, w, h, rates_frame="inertial")
+    y_rel = dyn_in.initial_state(0.0, math.radians(30), 0.0, w, h)
+    y_abs = dyn_in.initial_state(0.0, math.radians(30), 0.0, w, h, rates_frame="inertial")
     w0 = float(dyn.orbital_rate_rad_s(h))
     np.testing.assert_allclose(y_rel[4:7] - y_abs[4:7], [0.0, w0, 0.0], atol=1e-18)
     with pytest.raises(ValueError, match="trajectory"):
-        dyn.initial_state(0.0, 0.1, 0.0, w, h, rates_frame="body")
+        dyn_in.initial_state(0.0, 0.1, 0.0, w, h, rates_frame="body")
 
 
 def test_branch_rhs_equals_rhs_on_its_branch_and_continues_it_smoothly():
@@ -201,11 +202,11 @@ def test_branch_rhs_equals_rhs_on_its_branch_and_continues_it_smoothly():
     # e_v it is rhs_nb bit for bit (|x| = sign(x)·x exactly); with one sign flipped only S̃ changes, by
     # −2 k_s |b21| in the decay rate (tolerance: rounding, 1e-12).
     sat = samsat(com_offset_m=np.array([0.05, 0.004, -0.003]))
-    p = dyn.build_params(sat, const_density(1.9e-11), (2.0e5, 3.2e5))
+    p = dyn_in.build_params(sat, const_density(1.9e-11), (2.0e5, 3.2e5))
     rng = np.random.default_rng(7)
     ev = np.empty(3)
     for _ in range(50):
-        y = dyn.initial_state(*rng.uniform(-3, 3, 3), rng.normal(0, 0.02, 3), 3.0e5)
+        y = dyn_in.initial_state(*rng.uniform(-3, 3, 3), rng.normal(0, 0.02, 3), 3.0e5)
         assert dyn.switching_nb(y, p, ev) == 3
         np.testing.assert_allclose(ev, frames.dcm_from_quat(y[None, :4] / np.linalg.norm(y[:4]))[0][:, 0], atol=1e-15)
         signs = np.where(ev < 0, -1.0, 1.0)
@@ -219,5 +220,5 @@ def test_branch_rhs_equals_rhs_on_its_branch_and_continues_it_smoothly():
         d_ref = dyn.rhs(0.0, y, p)
         assert out[7] == pytest.approx(d_ref[7] * (s_tilde - 2 * 3.28 * abs(ev[1])) / s_tilde, rel=1e-12)
         np.testing.assert_array_equal(out[:4], d_ref[:4])
-    p_off = dyn.build_params(sat, const_density(1.9e-11), (3e5, 3e5), aerodynamics=False, orbital_decay=False)
+    p_off = dyn_in.build_params(sat, const_density(1.9e-11), (3e5, 3e5), aerodynamics=False, orbital_decay=False)
     assert dyn.switching_nb(y, p_off, ev) == 0  # no S̃ in the right-hand side: no kinks

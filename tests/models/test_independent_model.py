@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models import frames
 from cubesat_res.models.atmosphere import ussa76_density
 from cubesat_res.models.satellite import SatelliteParams
@@ -86,8 +86,8 @@ def test_compiled_model_matches_independent_dcm_model(name, h_km, a0, f0, p0, w,
     sat = SatelliteParams("SamSat-218D", 1.8, 0.328, 0.01, 3.28, 2.2, inertia, delta)
     h = h_km * 1e3
     t_end = 3000.0
-    p = dyn.build_params(sat, ussa76_density, (h, h), orbital_decay=False)  # fixed altitude: density at h
-    y0 = dyn.initial_state(math.radians(p0), math.radians(a0), math.radians(f0), np.radians(w), h)
+    p = dyn_in.build_params(sat, ussa76_density, (h, h), orbital_decay=False)  # fixed altitude: density at h
+    y0 = dyn_in.initial_state(math.radians(p0), math.radians(a0), math.radians(f0), np.radians(w), h)
     ours = integrate_dopri853(p, y0, 0.0, t_end, rtol=1e-11, atol=1e-14, output_step_s=10.0)
     a_ours = frames.euler_from_quat(ours.y[:, 0:4])[1]
     a_ref = reference_alpha(

@@ -7,6 +7,7 @@ import pytest
 
 from cubesat_res.errors import Interrupted, Terminated
 from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models import frames
 from cubesat_res.models.satellite import SatelliteParams
 from cubesat_res.numerics import integrate as integ
@@ -25,8 +26,8 @@ def exp_density(h):
 
 def fig07_setup(**sw):
     h0 = 3.125e5
-    p = dyn.build_params(SAT, exp_density, (2.0e5, h0) if sw.get("orbital_decay", True) else (h0, h0), **sw)
-    y0 = dyn.initial_state(0.0, math.radians(30), 0.0, np.radians([0.35, 0.0, 0.0]), h0)
+    p = dyn_in.build_params(SAT, exp_density, (2.0e5, h0) if sw.get("orbital_decay", True) else (h0, h0), **sw)
+    y0 = dyn_in.initial_state(0.0, math.radians(30), 0.0, np.radians([0.35, 0.0, 0.0]), h0)
     return p, y0
 
 
@@ -80,8 +81,8 @@ def test_chunking_does_not_change_the_solution():
 
 def test_altitude_floor_event():
     # 1000× denser air decays fast; the run must stop on the floor with H = floor (bisection, 1e-6 m)
-    p = dyn.build_params(SAT, lambda h: 1e3 * exp_density(h), (2.0e5, 3.0e5))
-    y0 = dyn.initial_state(0.0, 0.2, 0.0, np.zeros(3), 3.0e5)
+    p = dyn_in.build_params(SAT, lambda h: 1e3 * exp_density(h), (2.0e5, 3.0e5))
+    y0 = dyn_in.initial_state(0.0, 0.2, 0.0, np.zeros(3), 3.0e5)
     floor = 2.99e5
     for fn in (integ.integrate_dopri853, integrate_scipy):
         r = fn(p, y0, 0.0, 1.0e5, output_step_s=10.0, floor_altitude_m=floor)

@@ -31,6 +31,7 @@ from cubesat_res import defaults
 from cubesat_res.analysis.reorient.problem import MethodResult, ReorientProblem, ReorientResult
 from cubesat_res.errors import ScenarioError
 from cubesat_res.models import dynamics as dyn
+from cubesat_res.models import dynamics_inputs as dyn_in
 from cubesat_res.models.control_laws import pitch as pc
 from cubesat_res.models.control_laws.registry import CONTROL_LAWS
 from cubesat_res.models.reorient.inverse_dynamics import inverse_dynamics_torque
@@ -262,7 +263,9 @@ def fly_method(
     spin = setup.spin_rad_s if spin_rad_s is None else float(spin_rad_s)
     law, params = _params(setup, p, r)
     T = float(r.duration_s)
-    y0 = dyn.initial_state(0.0, p.alpha0_rad, 0.0, [spin, p.rate0_rad_s, setup.transverse_rate_rad_s], setup.altitude_m)
+    y0 = dyn_in.initial_state(
+        0.0, p.alpha0_rad, 0.0, [spin, p.rate0_rad_s, setup.transverse_rate_rad_s], setup.altitude_m
+    )
     out = integrate_dopri853(params, y0, 0.0, T, rtol=RTOL, atol=ATOL, output_step_s=T / samples, chunk_s=max(T, 1.0))
     t, y = out.t_s, out.y
     if t[-1] < T * (1.0 - 1e-9):  # the grid stopped one rounding short of T: add the end state
