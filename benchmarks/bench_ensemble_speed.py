@@ -408,6 +408,7 @@ def scaling(cday, plan_small, plan_large, repeats):
         f"parallel efficiency {cpu[1] / cpu[2]:.2f}; start-up of a 2-worker pool with one sample each "
         f"{t_pool:.1f} s wall (once per run: spawn, imports, JIT cache load)"
     )
+    return c_scale, cpu[1]
 
 
 def big_run(tmp: Path, n: int):
@@ -484,17 +485,24 @@ def main() -> None:
         per_sample(plan, cday, c_day, True)
         per_sample(plan, cday, c_day, False)
         same_answers(tmp, args.same_answers or (10 if q else 40), plan.alpha_limit_rad)
-        small, _ = dispersed_plan(tmp, 20 if q else 40)
-        large, _ = dispersed_plan(tmp, 40 if q else 80)
-        scaling(cday, small, large, 1 if q else 2)
+        small, _ = dispersed_plan(tmp, 20 if q else 200)  # 200: the wall difference must dwarf the noise
+        large, _ = dispersed_plan(tmp, 40 if q else 400)
+        machine = scaling(cday, small, large, 1 if q else 2)
         if n_big:
-            _big(tmp, n_big)
+            _big(tmp, n_big, machine)
 
 
-def _big(tmp, n):
+def _big(tmp, n, machine=None):
     w_small = big_run(tmp, n // 10)
     w = big_run(tmp, n)
     print(f"    linearity: wall({n}) / wall({n // 10}) = {w / w_small:.2f} (10 = linear; start-up counts once)")
+    if machine is not None:  # [5]'s two-process scaling of the C loop and in-process CPU per sample
+        c_scale, cpu_one = machine
+        x = n * cpu_one / w
+        print(
+            f"    2-worker scaling of the {n}-sample run: {n} x {cpu_one * 1e3:.1f} ms CPU in {w:.0f} s wall = {x:.2f}x "
+            f"one core, start-up included; the machine's own {c_scale:.2f}x -> {x / c_scale:.2f} of it"
+        )
     files_at_scale(tmp, n, 100_000)
 
 
