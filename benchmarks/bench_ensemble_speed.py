@@ -496,14 +496,10 @@ def _big(tmp, n, machine=None):
     w_small = big_run(tmp, n // 10)
     w = big_run(tmp, n)
     print(f"    linearity: wall({n}) / wall({n // 10}) = {w / w_small:.2f} (10 = linear; start-up counts once)")
-    if machine is not None:  # [5]'s two-process scaling of the C loop and in-process CPU per sample
-        c_scale, cpu_one = machine
-        x = n * cpu_one / w
-        print(
-            f"    2-worker scaling of the {n}-sample run: {n} x {cpu_one * 1e3:.1f} ms CPU in {w:.0f} s wall = {x:.2f}x "
-            f"one core, start-up included; the machine's own {c_scale:.2f}x -> {x / c_scale:.2f} of it"
-        )
-    files_at_scale(tmp, n, 100_000)
+    if machine is not None:
+        # the scaling target is [5]'s paired measure (1 and 2 workers on the same samples, minutes apart at most);
+        # a CPU per sample taken in another phase of this run is not comparable on a host whose speed drifts
+        print(f"    (2-worker scaling: see [5]; the machine's own two-process scaling there {machine[0]:.2f}x)")
 
 
 def files_at_scale(tmp: Path, n_run: int, n_rows: int):
