@@ -408,7 +408,6 @@ def scaling(cday, plan_small, plan_large, repeats):
         f"parallel efficiency {cpu[1] / cpu[2]:.2f}; start-up of a 2-worker pool with one sample each "
         f"{t_pool:.1f} s wall (once per run: spawn, imports, JIT cache load)"
     )
-    return c_scale, cpu[1]
 
 
 def big_run(tmp: Path, n: int):
@@ -487,19 +486,16 @@ def main() -> None:
         same_answers(tmp, args.same_answers or (10 if q else 40), plan.alpha_limit_rad)
         small, _ = dispersed_plan(tmp, 20 if q else 200)  # 200: the wall difference must dwarf the noise
         large, _ = dispersed_plan(tmp, 40 if q else 400)
-        machine = scaling(cday, small, large, 1 if q else 2)
+        scaling(cday, small, large, 1 if q else 2)  # the 2-worker target: its paired, same-minutes measure
         if n_big:
-            _big(tmp, n_big, machine)
+            _big(tmp, n_big)
 
 
-def _big(tmp, n, machine=None):
+def _big(tmp, n):
     w_small = big_run(tmp, n // 10)
     w = big_run(tmp, n)
     print(f"    linearity: wall({n}) / wall({n // 10}) = {w / w_small:.2f} (10 = linear; start-up counts once)")
-    if machine is not None:
-        # the scaling target is [5]'s paired measure (1 and 2 workers on the same samples, minutes apart at most);
-        # a CPU per sample taken in another phase of this run is not comparable on a host whose speed drifts
-        print(f"    (2-worker scaling: see [5]; the machine's own two-process scaling there {machine[0]:.2f}x)")
+    files_at_scale(tmp, n, 100_000)
 
 
 def files_at_scale(tmp: Path, n_run: int, n_rows: int):
@@ -509,7 +505,7 @@ def files_at_scale(tmp: Path, n_run: int, n_rows: int):
     included), summarises and draws the charts; wall time of the whole command and of reading the table."""
     import csv
 
-    _, path = dispersed_plan(tmp, n_run)
+    plan, path = dispersed_plan(tmp, n_run)  # the scenario of [6]; its dispersed paths name the columns
     src, out = tmp / f"big-{n_run}", tmp / f"rows-{n_rows}"
     shutil.copytree(src, out)
     with (src / "samples.csv").open(newline="", encoding="utf-8") as fh:
@@ -532,7 +528,7 @@ def files_at_scale(tmp: Path, n_run: int, n_rows: int):
     from cubesat_res.outputs.reports import montecarlo as mcf
 
     t = time.perf_counter()
-    n_read = len(mcf.SamplesCsv(out / "samples.csv", dispersed_plan(tmp, n_rows)[0].paths).read())
+    n_read = len(mcf.SamplesCsv(out / "samples.csv", plan.paths).read())
     t_read = time.perf_counter() - t
     print(
         f"[7] {n_rows} finished rows ({size_mb:.1f} MB samples.csv, rows of [6] repeated): montecarlo --resume "
