@@ -83,7 +83,7 @@ P_RHO_N = P_RHO_H0 + 2  # number of nodes
 P_RHO_TABLE = P_RHO_H0 + 3  # ln ρ [ln(kg/m^3)] at the nodes follow
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def density_nb(altitude_m: float, p: FloatArray) -> float:
     """Density from the ln ρ table in ``p`` [kg/m^3], linear in ln ρ, extrapolated at the ends.
 
@@ -152,7 +152,7 @@ def rhs_branch_nb(t: float, y: FloatArray, p: FloatArray, signs: FloatArray, dyd
     _rhs_core(t, y, p, True, signs[0], signs[1], signs[2], dydt)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def switching_nb(y: FloatArray, p: FloatArray, out: FloatArray) -> int:
     """The switching functions of the right-hand side: the flow direction's body components (b11, b21, b31).
 
@@ -179,7 +179,7 @@ def switching_nb(y: FloatArray, p: FloatArray, out: FloatArray) -> int:
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rhs_core(
     t: float, y: FloatArray, p: FloatArray, frozen: bool, sx: float, sy: float, sz: float, dydt: FloatArray
 ) -> None:
@@ -232,7 +232,7 @@ def _rhs_core(
     else:
         dydt[7] = 0.0
     if p[P_GG_ON] != 0.0:
-        gx, gy, gz = gravity_gradient_torque_nb(r[6], r[7], r[8], p[P_INERTIA : P_INERTIA + 9], omega0_sq)
+        gx, gy, gz = gravity_gradient_torque_nb(r[6], r[7], r[8], p, omega0_sq, P_INERTIA)
         mx += gx
         my += gy
         mz += gz

@@ -36,7 +36,7 @@ _F = TypeVar("_F", bound=Callable[..., Any])
 
 if TYPE_CHECKING:  # numba ships no annotations: to mypy a compiled function keeps its Python signature
 
-    def njit(*, cache: bool = ...) -> Callable[[_F], _F]: ...
+    def njit(*, cache: bool = ..., inline: str = ...) -> Callable[[_F], _F]: ...
 else:
     try:  # numba is a hard dependency; the guard only keeps this module importable without it
         from numba import njit

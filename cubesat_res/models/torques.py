@@ -143,9 +143,9 @@ def aerodynamic_torque_signed_nb(
     return k * (dy * evz - dz * evy), k * (dz * evx - dx * evz), k * (dx * evy - dy * evx), s_tilde
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def gravity_gradient_torque_nb(
-    erx: float, ery: float, erz: float, inertia: FloatArray, omega0_sq: float
+    erx: float, ery: float, erz: float, inertia: FloatArray, omega0_sq: float, first: int = 0
 ) -> tuple[float, float, float]:
     """Scalar numba version of :func:`gravity_gradient_torque_Nm`.
 
@@ -153,18 +153,22 @@ def gravity_gradient_torque_nb(
     ----------
     erx, ery, erz : float
         ``e_r`` in body axes [-].
-    inertia : numpy.ndarray, shape (9,)
-        Inertia tensor row-major, body axes [kg m^2].
+    inertia : numpy.ndarray
+        ``inertia[first : first + 9]``: the inertia tensor row-major, body axes [kg m^2] (an offset, not a
+        slice: the right-hand side passes its parameter vector without taking a view of it).
     omega0_sq : float
         ω0² = μ / r³ [1/s^2].
+    first : int
+        Index of the tensor's first entry in ``inertia``.
 
     Returns
     -------
     tuple
         (M_x, M_y, M_z) [N m].
     """
-    ix = inertia[0] * erx + inertia[1] * ery + inertia[2] * erz
-    iy = inertia[3] * erx + inertia[4] * ery + inertia[5] * erz
-    iz = inertia[6] * erx + inertia[7] * ery + inertia[8] * erz
+    j = first
+    ix = inertia[j] * erx + inertia[j + 1] * ery + inertia[j + 2] * erz
+    iy = inertia[j + 3] * erx + inertia[j + 4] * ery + inertia[j + 5] * erz
+    iz = inertia[j + 6] * erx + inertia[j + 7] * ery + inertia[j + 8] * erz
     k = 3.0 * omega0_sq
     return k * (ery * iz - erz * iy), k * (erz * ix - erx * iz), k * (erx * iy - ery * ix)

@@ -28,13 +28,13 @@ _N_BISECT = 60
 _N_PROBES = 8
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dense_eval(x, y_old, F, out):
     """Evaluate the DOP853 dense output at the fraction x of the step into ``out``."""
     _dense_eval_n(x, y_old, F, out, N_STATE)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dense_eval_n(x, y_old, F, out, m):
     """:func:`_dense_eval` of the first ``m`` entries of the state (the quaternion: m = 4).
 
@@ -53,7 +53,7 @@ def _dense_eval_n(x, y_old, F, out, m):
         out[i] = acc + y_old[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _switching_at(x, k, y, F, p, signs, ytmp, sw):
     """``signs[k] · s_k`` at the fraction x of the step, s_k the k-th switching function on the dense output."""
     _dense_eval_n(x, y, F, ytmp, 4)
@@ -61,7 +61,7 @@ def _switching_at(x, k, y, F, p, signs, ytmp, sw):
     return signs[k] * sw[k]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _locate_change(k, lo, hi, g_lo, g_hi, y, F, p, signs, ytmp, sw):
     """The fraction just past the sign change of switching function k in [lo, hi] (``g_lo ≥ 0 > g_hi``, g =
     signs[k] · s_k on the dense output): Illinois regula falsi, the bracket shrunk to 1e-13 of the step."""
@@ -86,20 +86,21 @@ def _locate_change(k, lo, hi, g_lo, g_hi, y, F, p, signs, ytmp, sw):
     return hi
 
 
-@njit(cache=True)
-def _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp):
-    """The three extra stages of the dense output and its coefficients ``F`` for the step t → t + h."""
+@njit(cache=True, inline="always")
+def _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp, acc):
+    """The three extra stages of the dense output and its coefficients ``F`` for the step t → t + h
+    (``ytmp``, ``acc``: scratch)."""
     n = N_STATE
     n_st = K.shape[0] - 4
     for s in range(n_st + 1, A.shape[0]):
-        _combine(A[s], s, K, F[0])  # F[0] as scratch, set below
+        _combine(A, s, s, K, acc)
         for i in range(n):
-            ytmp[i] = y[i] + h * F[0, i]
-        _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
+            ytmp[i] = y[i] + h * acc[i]
+        _stage(t + C[s] * h, ytmp, p, signs, locate, K, s, acc)
     for r in range(D.shape[0]):
-        _combine(D[r], D.shape[1], K, F[3 + r])
+        _combine(D, r, D.shape[1], K, acc)
         for i in range(n):
-            F[3 + r, i] *= h
+            F[3 + r, i] = acc[i] * h
     for i in range(n):
         dy = y_new[i] - y[i]
         F[0, i] = dy
@@ -107,26 +108,38 @@ def _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, 
         F[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
 
 
-@njit(cache=True)
-def _combine(w, m, K, out):
-    """``out[i] = Σ_{j<m} w[j] K[j, i]``, summed in order of j (zero weights skipped: the same sums)."""
+@njit(cache=True, inline="always")
+def _combine(W, r, m, K, out):
+    """``out[i] = Σ_{j<m} W[r, j] K[j, i]``, summed in order of j (zero weights skipped: the same sums).
+
+    Row ``r`` of the 2-D ``W`` by index, not as a view: a view is a reference count taken and dropped
+    (two atomic operations) on every call, which in this loop cost more than the sums.
+    """
     n = N_STATE
     for i in range(n):
         out[i] = 0.0
     for j in range(m):
-        wj = w[j]
+        wj = W[r, j]
         if wj != 0.0:
             for i in range(n):
                 out[i] += wj * K[j, i]
 
 
-@njit(cache=True)
-def _stage(t, y, p, signs, locate, out):
-    """One right-hand-side evaluation: on the step's branch (``locate``) or with S̃'s |·| as is."""
+@njit(cache=True, inline="always")
+def _rhs(t, y, p, signs, locate, out):
+    """One right-hand-side evaluation into ``out``: on the step's branch (``locate``) or with S̃'s |·| as is."""
     if locate:
         rhs_branch_nb(t, y, p, signs, out)
     else:
         rhs_nb(t, y, p, out)
+
+
+@njit(cache=True, inline="always")
+def _stage(t, y, p, signs, locate, K, s, tmp):
+    """:func:`_rhs` into row ``s`` of ``K`` (through ``tmp``: no view of ``K``, see :func:`_combine`)."""
+    _rhs(t, y, p, signs, locate, tmp)
+    for i in range(N_STATE):
+        K[s, i] = tmp[i]
 
 
 @njit(cache=True)
@@ -218,21 +231,21 @@ def _dop853_chunk(
                 K[0, i] = f[i]
             # (sums over the stages j with i innermost, in the same order for each i; zero weights skipped)
             for s in range(1, n_st):
-                _combine(A[s], s, K, acc_v)
+                _combine(A, s, s, K, acc_v)
                 for i in range(n):
                     ytmp[i] = y[i] + h * acc_v[i]
-                _stage(t + C[s] * h, ytmp, p, signs, locate, K[s])
-            _combine(B, n_st, K, acc_v)
+                _stage(t + C[s] * h, ytmp, p, signs, locate, K, s, acc_v)
+            _combine(B, 0, n_st, K, acc_v)
             for i in range(n):
                 y_new[i] = y[i] + h * acc_v[i]
-            _stage(t_new, y_new, p, signs, locate, f_new)
+            _rhs(t_new, y_new, p, signs, locate, f_new)
             for i in range(n):
                 K[n_st, i] = f_new[i]
             counters[C_NFEV] += n_st
             e5 = 0.0
             e3 = 0.0
-            _combine(E5, n_st + 1, K, acc_v)
-            _combine(E3, n_st + 1, K, acc3_v)
+            _combine(E5, 0, n_st + 1, K, acc_v)
+            _combine(E3, 0, n_st + 1, K, acc3_v)
             for i in range(n):
                 sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
                 a5 = acc_v[i] / sc
@@ -277,7 +290,7 @@ def _dop853_chunk(
         k_out = counters[C_KOUT]
         need_dense = n_sw > 0 or y_new[IDX_ALT] < floor_alt or (k_out < n_out_max and t_grid0 + k_out * dt_out <= t_new)
         if need_dense:
-            _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp)
+            _dense_coefficients(t, h, y, f, f_new, y_new, p, signs, locate, A, C, D, K, F, ytmp, acc_v)
             counters[C_NFEV] += A.shape[0] - n_st - 1
         kink = -1
         x_lo = 0.0
@@ -335,7 +348,7 @@ def _dop853_chunk(
             x_end = hi
             state[2] = t + x_end * h
             _dense_eval(x_end, y, F, y_new)
-            _stage(t + x_end * h, y_new, p, signs, locate, f_new)
+            _rhs(t + x_end * h, y_new, p, signs, locate, f_new)
             counters[C_NFEV] += 1
         t_lim = t_new if x_end == 1.0 else t + x_end * h
         ks = counters[C_STEPS]
@@ -347,7 +360,9 @@ def _dop853_chunk(
                 tk = t_grid0 + k_out * dt_out
                 if tk > t_lim:
                     break
-                _dense_eval((tk - t) / h, y, F, out_y[k_out])
+                _dense_eval((tk - t) / h, y, F, ytmp)
+                for i in range(n):
+                    out_y[k_out, i] = ytmp[i]
                 k_out += 1
             counters[C_KOUT] = k_out
         for i in range(n):

@@ -61,10 +61,10 @@ def _tableau() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarr
     n = c.N_STAGES
     return (
         np.ascontiguousarray(c.A, dtype=float),
-        np.ascontiguousarray(c.B, dtype=float),
+        np.ascontiguousarray(c.B, dtype=float).reshape(1, -1),  # the weight vectors as 1-row matrices
         np.ascontiguousarray(c.C, dtype=float),
-        np.ascontiguousarray(c.E3, dtype=float),
-        np.ascontiguousarray(c.E5, dtype=float),
+        np.ascontiguousarray(c.E3, dtype=float).reshape(1, -1),
+        np.ascontiguousarray(c.E5, dtype=float).reshape(1, -1),
         np.ascontiguousarray(c.D, dtype=float),
         n,
     )
