@@ -123,7 +123,7 @@ def rhs_nb(t: float, y: FloatArray, p: FloatArray, dydt: FloatArray) -> None:
     dydt : numpy.ndarray, shape (N_STATE,)
         Output: dy/dt in the units of y per second.
     """
-    _rhs_core(t, y, p, False, 1.0, 1.0, 1.0, dydt)
+    _store(rhs_state_nb(t, state_tuple(y), p, False, 1.0, 1.0, 1.0), dydt)
 
 
 @njit(cache=True)
@@ -149,7 +149,20 @@ def rhs_branch_nb(t: float, y: FloatArray, p: FloatArray, signs: FloatArray, dyd
     dydt : numpy.ndarray, shape (N_STATE,)
         Output: dy/dt in the units of y per second.
     """
-    _rhs_core(t, y, p, True, signs[0], signs[1], signs[2], dydt)
+    _store(rhs_state_nb(t, state_tuple(y), p, True, signs[0], signs[1], signs[2]), dydt)
+
+
+@njit(cache=True, inline="always")
+def state_tuple(y: FloatArray) -> tuple[float, ...]:
+    """The ``N_STATE`` (= 9) entries of a state array as a tuple, the argument of :func:`rhs_state_nb`."""
+    return (y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], y[8])
+
+
+@njit(cache=True, inline="always")
+def _store(d: tuple[float, ...], out: FloatArray) -> None:
+    """Write the tuple ``d`` of :func:`rhs_state_nb` into the array ``out``."""
+    for i in range(N_STATE):
+        out[i] = d[i]
 
 
 @njit(cache=True, inline="always")
@@ -179,11 +192,37 @@ def switching_nb(y: FloatArray, p: FloatArray, out: FloatArray) -> int:
     return 0
 
 
-@njit(cache=True, inline="always")
-def _rhs_core(
-    t: float, y: FloatArray, p: FloatArray, frozen: bool, sx: float, sy: float, sz: float, dydt: FloatArray
-) -> None:
-    """:func:`rhs_nb` (``frozen`` False: S̃ with |·|) or :func:`rhs_branch_nb` (True: the signs sx, sy, sz)."""
+@njit(cache=True)
+def rhs_state_nb(
+    t: float, y: tuple[float, ...], p: FloatArray, frozen: bool, sx: float, sy: float, sz: float
+) -> tuple[float, ...]:
+    """:func:`rhs_nb` (``frozen`` False: S̃ with |·|) or :func:`rhs_branch_nb` (True: the signs sx, sy, sz)
+    of a state given as a tuple, dy/dt returned as a tuple: the form the compiled integrator calls.
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    y : tuple of N_STATE float
+        State (module docstring; :func:`state_tuple`).
+    p : numpy.ndarray
+        Parameters (:func:`build_params`).
+    frozen : bool
+        True: S̃ on the branch of the signs ``sx, sy, sz`` (:func:`rhs_branch_nb`); False: with |·|.
+    sx, sy, sz : float
+        ±1, the signs taken for b11, b21, b31 when ``frozen`` [-].
+
+    Returns
+    -------
+    tuple of N_STATE float
+        dy/dt in the units of y per second.
+
+    Notes
+    -----
+    Only ``p`` is an array: numba takes and drops a reference (two atomic operations) for each array
+    argument of a call it does not inline, which for array states and outputs cost about as much as
+    the arithmetic of this function.
+    """
     qw, qx, qy, qz = y[0], y[1], y[2], y[3]
     wx, wy, wz = y[4], y[5], y[6]
     alt = y[7]
@@ -198,10 +237,10 @@ def _rhs_core(
     wry = wy - omega0 * r[4]
     wrz = wz - omega0 * r[5]
 
-    dydt[0] = -0.5 * (qx * wrx + qy * wry + qz * wrz)
-    dydt[1] = 0.5 * (qw * wrx + qy * wrz - qz * wry)
-    dydt[2] = 0.5 * (qw * wry + qz * wrx - qx * wrz)
-    dydt[3] = 0.5 * (qw * wrz + qx * wry - qy * wrx)
+    d0 = -0.5 * (qx * wrx + qy * wry + qz * wrz)
+    d1 = 0.5 * (qw * wrx + qy * wrz - qz * wry)
+    d2 = 0.5 * (qw * wry + qz * wrx - qx * wrz)
+    d3 = 0.5 * (qw * wrz + qx * wry - qy * wrx)
 
     mx = 0.0
     my = 0.0
@@ -226,11 +265,11 @@ def _rhs_core(
         if decay:
             g = mu / (rad * rad)
             sigma = p[P_C0S] * s_tilde / p[P_MASS]
-            dydt[7] = -2.0 * sigma * qdyn * math.sqrt(v_sq) / g
+            d7 = -2.0 * sigma * qdyn * math.sqrt(v_sq) / g
         else:
-            dydt[7] = 0.0
+            d7 = 0.0
     else:
-        dydt[7] = 0.0
+        d7 = 0.0
     if p[P_GG_ON] != 0.0:
         gx, gy, gz = gravity_gradient_torque_nb(r[6], r[7], r[8], p, omega0_sq, P_INERTIA)
         mx += gx
@@ -251,10 +290,11 @@ def _rhs_core(
     ty = my - (wz * hx - wx * hz)
     tz = mz - (wx * hy - wy * hx)
     j = P_INERTIA_INV
-    dydt[4] = p[j] * tx + p[j + 1] * ty + p[j + 2] * tz
-    dydt[5] = p[j + 3] * tx + p[j + 4] * ty + p[j + 5] * tz
-    dydt[6] = p[j + 6] * tx + p[j + 7] * ty + p[j + 8] * tz
-    dydt[8] = omega0
+    d4 = p[j] * tx + p[j + 1] * ty + p[j + 2] * tz
+    d5 = p[j + 3] * tx + p[j + 4] * ty + p[j + 5] * tz
+    d6 = p[j + 6] * tx + p[j + 7] * ty + p[j + 8] * tz
+    d8 = omega0
+    return d0, d1, d2, d3, d4, d5, d6, d7, d8
 
 
 def rhs(t: float, y: ArrayLike, p: FloatArray) -> FloatArray:

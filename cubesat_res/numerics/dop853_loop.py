@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs_branch_nb, rhs_nb, switching_nb
+from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs_state_nb, state_tuple, switching_nb
 from cubesat_res.models.frames import njit
 
 # kernel status codes (counters[C_STATUS])
@@ -127,11 +127,15 @@ def _combine(W, r, m, K, out):
 
 @njit(cache=True, inline="always")
 def _rhs(t, y, p, signs, locate, out):
-    """One right-hand-side evaluation into ``out``: on the step's branch (``locate``) or with S̃'s |·| as is."""
+    """One right-hand-side evaluation into ``out``: on the step's branch (``locate``) or with S̃'s |·| as is
+    (:func:`~cubesat_res.models.dynamics.rhs_branch_nb`, :func:`~cubesat_res.models.dynamics.rhs_nb`, called
+    in their tuple form: one array argument instead of four)."""
     if locate:
-        rhs_branch_nb(t, y, p, signs, out)
+        d = rhs_state_nb(t, state_tuple(y), p, True, signs[0], signs[1], signs[2])
     else:
-        rhs_nb(t, y, p, out)
+        d = rhs_state_nb(t, state_tuple(y), p, False, 1.0, 1.0, 1.0)
+    for i in range(N_STATE):
+        out[i] = d[i]
 
 
 @njit(cache=True, inline="always")
@@ -332,7 +336,7 @@ def _dop853_chunk(
             _dense_eval(x_end, y, F, y_new)
             signs[kink] = -signs[kink]
             counters[C_KINKS] += 1
-            rhs_branch_nb(t + x_end * h, y_new, p, signs, f_new)
+            _rhs(t + x_end * h, y_new, p, signs, True, f_new)
             counters[C_NFEV] += 1
         below = y_new[IDX_ALT] < floor_alt
         if below:
