@@ -16,3 +16,6 @@ Floats: TypeAlias = FloatArray | float
 #: The rotation matrix R (body -> trajectory frame), its 9 entries row-major, as the compiled right-hand side passes
 #: it to a control law (the tuple of :func:`cubesat_res.models.frames.body_to_traj_nb`) or as a float array.
 Rotation9: TypeAlias = FloatArray | tuple[float, ...]
+#: A state of the spatial right-hand side (:mod:`cubesat_res.models.dynamics`): a float array, or the tuple of its
+#: N_STATE entries that the compiled integrator passes (:func:`cubesat_res.models.dynamics.state_tuple`).
+State: TypeAlias = FloatArray | tuple[float, ...]

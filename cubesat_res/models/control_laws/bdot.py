@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from cubesat_res.constants import DIPOLE_B0_T, DIPOLE_LONGITUDE_RAD, EARTH_ROTATION_RAD_S, R_EARTH_M
-from cubesat_res.models.arrays import ArrayLike, FloatArray, Rotation9
+from cubesat_res.models.arrays import ArrayLike, FloatArray, Rotation9, State
 from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 from cubesat_res.models.igrf import IGRF_REFERENCE_RADIUS_M, igrf_eci_nb
@@ -373,7 +373,7 @@ def bdot_dipole_nb(
 
 @njit(cache=True)
 def bdot_torque_nb(
-    t: float, y: FloatArray, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
+    t: float, y: State, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
 ) -> tuple[float, float, float]:
     """B-dot control torque M = m × B_b [N m], body axes, for the spatial right-hand side's control seam.
 

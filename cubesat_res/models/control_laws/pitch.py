@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from cubesat_res.models.arrays import ArrayLike, FloatArray, Rotation9
+from cubesat_res.models.arrays import ArrayLike, FloatArray, Rotation9, State
 from cubesat_res.models.control_laws.layout import offsets, pack, size
 from cubesat_res.models.frames import njit
 
@@ -105,7 +105,7 @@ def pitch_angle_rate_nb(r: Rotation9, wry: float, wrz: float) -> tuple[float, fl
 
 @njit(cache=True)
 def pitch_table_torque_nb(
-    t: float, y: FloatArray, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
+    t: float, y: State, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
 ) -> tuple[float, float, float]:
     """Tabulated pitch torque (0, u(t), 0) [N m], body axes (seam branch; T eq. (3.16) or (3.33) flown open-loop).
 
@@ -113,7 +113,7 @@ def pitch_table_torque_nb(
     ----------
     t : float
         Time [s].
-    y : numpy.ndarray
+    y : numpy.ndarray or tuple
         State (unused).
     cp : numpy.ndarray
         ``p[P_CONTROL:]``: ``PT_*`` entries, the table at ``cp[PT_OFFSET:PT_OFFSET + PT_N]`` [N m].
@@ -154,7 +154,7 @@ def _reference_alpha(t: float, cp: FloatArray) -> float:
 
 @njit(cache=True)
 def pitch_bang_bang_torque_nb(
-    t: float, y: FloatArray, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
+    t: float, y: State, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
 ) -> tuple[float, float, float]:
     """Closed-loop time-optimal pitch torque (0, u, 0) [N m], body axes (T eq. (3.28), boundary layer ε).
 
@@ -166,7 +166,7 @@ def pitch_bang_bang_torque_nb(
     ----------
     t : float
         Time [s].
-    y : numpy.ndarray
+    y : numpy.ndarray or tuple
         State (unused).
     cp : numpy.ndarray
         ``PB_*`` parameters.

@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, NamedTuple, Optional
 
-from cubesat_res.models.arrays import FloatArray, Rotation9
+from cubesat_res.models.arrays import FloatArray, Rotation9, State
 from cubesat_res.models.control_laws.bdot import BdotParams, bdot_torque_nb
 from cubesat_res.models.control_laws.pitch import (
     BangBangParams,
@@ -64,7 +64,7 @@ CONTROL_LAWS = {law.name: law.law_id for law in LAWS}
 
 @njit(cache=True)
 def control_torque_nb(
-    law: int, t: float, y: FloatArray, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
+    law: int, t: float, y: State, cp: FloatArray, r: Rotation9, wrx: float, wry: float, wrz: float, omega0: float
 ) -> tuple[float, float, float]:
     """Control torque in body axes [N m] of the law with id ``law`` (the control seam; :data:`LAWS`).
 
@@ -74,7 +74,7 @@ def control_torque_nb(
         A law id of :data:`LAWS` (``p[P_CONTROL_LAW]``); an unknown id gives no torque.
     t : float
         Time [s].
-    y : numpy.ndarray, shape (N_STATE,)
+    y : numpy.ndarray or tuple, shape (N_STATE,)
         State (:mod:`cubesat_res.models.dynamics`): ``y[4:7]`` the absolute rate [rad/s], ``y[7]`` the
         altitude [m], ``y[8]`` the argument of latitude u [rad].
     cp : numpy.ndarray
