@@ -196,6 +196,14 @@ def switching_nb(y: FloatArray, p: FloatArray, out: FloatArray) -> int:
 def rhs_state_nb(
     t: float, y: tuple[float, ...], p: FloatArray, frozen: bool, sx: float, sy: float, sz: float
 ) -> tuple[float, ...]:
+    """:func:`rhs_state_inline_nb` as a function of its own (compiled once, called)."""
+    return rhs_state_inline_nb(t, y, p, frozen, sx, sy, sz)
+
+
+@njit(cache=True, inline="always")
+def rhs_state_inline_nb(
+    t: float, y: tuple[float, ...], p: FloatArray, frozen: bool, sx: float, sy: float, sz: float
+) -> tuple[float, ...]:
     """:func:`rhs_nb` (``frozen`` False: S̃ with |·|) or :func:`rhs_branch_nb` (True: the signs sx, sy, sz)
     of a state given as a tuple, dy/dt returned as a tuple: the form the compiled integrator calls.
 

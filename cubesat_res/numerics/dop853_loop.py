@@ -5,7 +5,11 @@ Wanner, *Solving ODEs I*, §II.5–II.6, II.10), the 7th-order dense output samp
 output grid, the altitude floor located on it, and the kinks of the right-hand side (the |·| in
 S̃, :func:`cubesat_res.models.dynamics.switching_nb`) located on it so that no step crosses one
 (see :func:`_dop853_chunk`). The state size is the compile-time constant ``N_STATE`` (the loops over
-the components unroll: 10–15 % of the loop's time), checked on entry. Everything here is numba-compiled; the Python side (arguments,
+the components unroll: 10–15 % of the loop's time), checked on entry. What else the loop's speed rests
+on (docs/benchmarks.md#ensemble-speed): its helpers are inlined by numba (``inline="always"``); no array
+view is taken inside a step (a row by index, not ``K[s]``: a view is a reference count taken and dropped,
+two atomic operations); the right-hand side is called in its tuple form (one array argument) and the
+twelve stage evaluations of a trial step go through one call site that numba compiles into the loop. Everything here is numba-compiled; the Python side (arguments,
 chunks, streaming, results) is :mod:`cubesat_res.numerics.integrate`.
 """
 
@@ -15,7 +19,7 @@ import math
 
 import numpy as np
 
-from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs_state_nb, state_tuple, switching_nb
+from cubesat_res.models.dynamics import IDX_ALT, N_STATE, rhs_state_inline_nb, rhs_state_nb, state_tuple, switching_nb
 from cubesat_res.models.frames import njit
 
 # kernel status codes (counters[C_STATUS])
@@ -220,6 +224,7 @@ def _dop853_chunk(
         elif h_abs < min_step:
             h_abs = min_step
         rejected = False
+        sx, sy, sz = (signs[0], signs[1], signs[2]) if locate else (1.0, 1.0, 1.0)  # the step's branch
         while True:
             if not h_abs >= min_step:  # also catches NaN
                 counters[C_STATUS] = _TOO_SMALL
@@ -234,17 +239,18 @@ def _dop853_chunk(
             for i in range(n):
                 K[0, i] = f[i]
             # (sums over the stages j with i innermost, in the same order for each i; zero weights skipped)
-            for s in range(1, n_st):
+            # stages 1 … n_st − 1, then the end point (row n_st of A is B, C[n_st] = 1: y_new and f_new),
+            # through one call site of the right-hand side, which is compiled into this loop
+            for s in range(1, n_st + 1):
                 _combine(A, s, s, K, acc_v)
                 for i in range(n):
                     ytmp[i] = y[i] + h * acc_v[i]
-                _stage(t + C[s] * h, ytmp, p, signs, locate, K, s, acc_v)
-            _combine(B, 0, n_st, K, acc_v)
+                d = rhs_state_inline_nb(t_new if s == n_st else t + C[s] * h, state_tuple(ytmp), p, locate, sx, sy, sz)
+                for i in range(n):
+                    K[s, i] = d[i]
             for i in range(n):
-                y_new[i] = y[i] + h * acc_v[i]
-            _rhs(t_new, y_new, p, signs, locate, f_new)
-            for i in range(n):
-                K[n_st, i] = f_new[i]
+                y_new[i] = ytmp[i]
+                f_new[i] = K[n_st, i]
             counters[C_NFEV] += n_st
             e5 = 0.0
             e3 = 0.0

@@ -26,3 +26,12 @@ def test_weights_are_consistent():
     np.testing.assert_allclose(ours.A[:n, :n].sum(axis=1), ours.C[:n], rtol=0, atol=1e-15)
     assert abs(ours.B.sum() - 1.0) < 1e-15
     assert abs(ours.E5.sum()) < 1e-15 and abs(ours.E3.sum()) < 1e-15
+
+
+def test_end_point_is_the_last_stage_row():
+    # the compiled loop evaluates y_new and f_new as stage N_STAGES (numerics/dop853_loop.py): that needs
+    # A[N_STAGES, :N_STAGES] == B and A[N_STAGES, N_STAGES:] == 0 exactly, C[N_STAGES] == 1
+    n = ours.N_STAGES
+    assert np.array_equal(ours.A[n, :n], ours.B)
+    assert not np.any(ours.A[n, n:])
+    assert ours.C[n] == 1.0
