@@ -20,6 +20,9 @@ built here with gcc (or $CC). Counts (RHS evaluations, rejected steps) are deter
    scaling of the C loop measured in the same run.
 6. (--samples-1e4) 10⁴ one-day samples on 2 workers through the CLI: wall time, samples/s and peak
    RSS of parent and workers, with a 10³ run for the linearity of the cost.
+7. (with 6) The files at 10⁵ finished rows: ``montecarlo --resume`` with summary and charts.
+8. A cluster started with Dask's own CLIs (``dask scheduler``, two ``dask worker``): ``montecarlo
+   --scheduler tcp://…`` against the local 2-worker pool on the same samples, rows compared.
 """
 
 from __future__ import annotations
@@ -452,6 +455,81 @@ def big_run(tmp: Path, n: int):
     return wall
 
 
+def _cli_run(argv, out: Path):
+    """A ``cubesat-res`` run in a subprocess: (wall [s], exit code, its samples.csv rows but the wall column)."""
+    import csv
+
+    t = time.perf_counter()
+    p = subprocess.run(
+        [sys.executable, "-m", "cubesat_res.cli", *argv, "--out", str(out), "--no-plots", "-q"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+    )
+    wall = time.perf_counter() - t
+    rows = []
+    if (out / "samples.csv").exists():
+        with (out / "samples.csv").open(newline="", encoding="utf-8") as fh:
+            rows = [{k: v for k, v in r.items() if k != "wall_s"} for r in csv.DictReader(fh)]
+    return wall, p.returncode, rows
+
+
+def dask_cli_cluster(tmp: Path, n: int):
+    """[8]: a cluster started with Dask's own command-line tools (``dask scheduler`` and two ``dask worker``
+    processes, one thread each, on 127.0.0.1: the topology of several hosts on one), ``montecarlo --scheduler
+    tcp://…`` on it against the local 2-worker pool on the same samples: wall times and identical rows."""
+    import socket
+
+    dask_cli = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
+    if dask_cli is None:
+        print("[8] skipped: the dask command-line tool is not installed (pip install 'cubesat-res[dask]')")
+        return
+    _, path = dispersed_plan(tmp, n)
+    with socket.socket() as so:
+        so.bind(("127.0.0.1", 0))
+        port = so.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    t_up = time.perf_counter()
+    procs = [
+        subprocess.Popen([dask_cli, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet)
+    ]
+    try:
+        for _ in range(2):
+            worker = [dask_cli, "worker", address, "--nthreads", "1", "--nworkers", "1", "--no-dashboard"]
+            procs.append(subprocess.Popen([*worker, "--memory-limit", "0"], **quiet))
+        from distributed import Client
+
+        deadline = time.monotonic() + 120.0
+        while True:
+            try:
+                with Client(address, timeout="5s") as client:
+                    client.wait_for_workers(2, timeout=max(1.0, deadline - time.monotonic()))
+                break
+            except (OSError, TimeoutError):
+                if time.monotonic() > deadline:
+                    print("[8] the Dask cluster did not come up within 120 s")
+                    return
+                time.sleep(1.0)
+        t_up = time.perf_counter() - t_up
+        w_cluster, rc_c, rows_c = _cli_run(
+            ["montecarlo", str(path), "-n", str(n), "--scheduler", address], tmp / "dask-cli"
+        )
+    finally:
+        for pr in reversed(procs):
+            pr.terminate()
+        for pr in procs:
+            pr.wait(timeout=30)
+    w_local, rc_l, rows_l = _cli_run(["montecarlo", str(path), "-n", str(n), "-j", "2"], tmp / "dask-local")
+    print(
+        f"[8] Dask CLI cluster (dask scheduler + 2 dask worker processes, 1 thread each), {n} one-day samples: "
+        f"montecarlo --scheduler tcp://… {w_cluster:.1f} s wall (exit {rc_c}; cluster start {t_up:.1f} s, "
+        f"not included), local 2-worker pool {w_local:.1f} s (exit {rc_l}); rows identical: "
+        f"{bool(rows_c) and rows_c == rows_l} ({len(rows_c)} rows)"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer repeats and samples")
@@ -487,6 +565,7 @@ def main() -> None:
         small, _ = dispersed_plan(tmp, 20 if q else 200)  # 200: the wall difference must dwarf the noise
         large, _ = dispersed_plan(tmp, 40 if q else 400)
         scaling(cday, small, large, 1 if q else 2)  # the 2-worker target: its paired, same-minutes measure
+        dask_cli_cluster(tmp, 40 if q else 200)
         if n_big:
             _big(tmp, n_big)
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from cubesat_res.analysis.reorient.plan_inverse import inverse_max_torque_Nm, run_inverse
@@ -136,6 +136,10 @@ def test_bang_bang_reaches_the_target_on_the_double_integrator(a0, v0, aT, vT):
     # the time the last arc needs to cross the target box: the flight stops on entering the box
     # (|Δα| < ANGLE_TOL, |Δα'| < RATE_TOL), up to sqrt(2 ANGLE_TOL/a) + RATE_TOL/a ≈ 0.09 s before the
     # analytic end (a = u_max/J_n) — that is all that separates them for a start near the target.
+    # A start already inside that box is excluded: the flight is over at t = 0 while the analytic program
+    # still answers "pass through (α^T, α'^T) exactly", which with α'^T ≠ 0 and the start a hair behind the
+    # target can mean a whole loop (hypothesis found α0 = −2.9e-70, α'0 = α'^T = −0.0156 rad/s: 246.9 s).
+    assume(not (abs(a0 - aT) < ANGLE_TOL and abs(v0 - vT) < RATE_TOL))
     p = problem(a0, v0, aT, vT, k_a=0.0, k_g=0.0)
     r = run_time_optimal(p)
     assert r.feasible and r.details["reached"]
