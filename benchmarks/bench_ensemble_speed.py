@@ -370,21 +370,21 @@ def scaling(cday, plan_small, plan_large, repeats):
         out = fn()
         return time.perf_counter() - t, out
 
-    def c_pair():
-        procs = [cday.popen(3 * DAY_S) for _ in range(2)]
-        return [cday.parse(pr) for pr in procs]
-
-    c1, c2, m1, m2s, m2l = [], [], [], [], []
+    c_days = 3.0 if repeats == 1 else 20.0  # the C pair long enough (≈ 1 s) to be timed on this host
+    c1, c2, m1, m2s, m2l, paired = [], [], [], [], [], []
     same = True
     for _ in range(repeats):
-        c1.append(wall(lambda: cday.run(3 * DAY_S))[0])
-        c2.append(wall(c_pair)[0])
+        c1.append(wall(lambda: cday.run(c_days * DAY_S))[0])
+        c2.append(wall(lambda: [cday.parse(pr) for pr in [cday.popen(c_days * DAY_S) for _ in range(2)]])[0])
         w, a = wall(lambda: run_montecarlo(plan_small, workers=1))
         m1.append(w)
         w, b = wall(lambda: run_montecarlo(plan_small, workers=2))
         m2s.append(w)
         m2l.append(wall(lambda: run_montecarlo(plan_large, workers=2))[0])
         same = same and all(x.alpha_max_rad == y.alpha_max_rad for x, y in zip(a, b))
+        # this repeat's own ratio: the workers' scaling against the C pair's, measured in the same minute
+        if m2l[-1] > m2s[-1]:
+            paired.append((m1[-1] / (m2l[-1] - m2s[-1])) / (2 * c1[-1] / c2[-1]))
     c_scale = 2 * min(c1) / min(c2)
     n = plan_small.samples
     s_incl = min(m1) / min(m2s)
@@ -396,6 +396,11 @@ def scaling(cday, plan_small, plan_large, repeats):
         f"{s_incl:.2f}x ({s_incl / c_scale:.2f} of the machine's); extra {n} of a {2 * n}-sample run {steady:.2f} s "
         f"-> {s_steady:.2f}x ({s_steady / c_scale:.2f} of the machine's); identical α max on 1 and 2 workers: {same}"
     )
+    if paired:
+        print(
+            f"    the same, paired within each of {len(paired)} repeats (start-up removed): "
+            f"{', '.join(f'{r:.2f}' for r in paired)} of the machine's -> median {statistics.median(paired):.2f}"
+        )
     cpu = {}
     for w in (1, 2):
         per = [
@@ -564,7 +569,7 @@ def main() -> None:
         same_answers(tmp, args.same_answers or (10 if q else 40), plan.alpha_limit_rad)
         small, _ = dispersed_plan(tmp, 20 if q else 200)  # 200: the wall difference must dwarf the noise
         large, _ = dispersed_plan(tmp, 40 if q else 400)
-        scaling(cday, small, large, 1 if q else 2)  # the 2-worker target: its paired, same-minutes measure
+        scaling(cday, small, large, 1 if q else 3)  # the 2-worker target: its paired, same-minutes measure
         dask_cli_cluster(tmp, 40 if q else 200)
         if n_big:
             _big(tmp, n_big)
