@@ -207,6 +207,10 @@ def rhs_state_inline_nb(
     """:func:`rhs_nb` (``frozen`` False: S̃ with |·|) or :func:`rhs_branch_nb` (True: the signs sx, sy, sz)
     of a state given as a tuple, dy/dt returned as a tuple: the form the compiled integrator calls.
 
+    The one source of the spatial equations (module docstring: Barinova et al. 2021, eqs (2)–(4) and (12));
+    :func:`rhs_state_nb` is this function compiled on its own, :func:`rhs_nb` and :func:`rhs_branch_nb` its
+    array forms, and the DOP853 loop compiles it into its stage loop.
+
     Parameters
     ----------
     t : float

@@ -5,11 +5,13 @@ Wanner, *Solving ODEs I*, §II.5–II.6, II.10), the 7th-order dense output samp
 output grid, the altitude floor located on it, and the kinks of the right-hand side (the |·| in
 S̃, :func:`cubesat_res.models.dynamics.switching_nb`) located on it so that no step crosses one
 (see :func:`_dop853_chunk`). The state size is the compile-time constant ``N_STATE`` (the loops over
-the components unroll: 10–15 % of the loop's time), checked on entry. What else the loop's speed rests
-on (docs/benchmarks.md#ensemble-speed): its helpers are inlined by numba (``inline="always"``); no array
-view is taken inside a step (a row by index, not ``K[s]``: a view is a reference count taken and dropped,
-two atomic operations); the right-hand side is called in its tuple form (one array argument) and the
-twelve stage evaluations of a trial step go through one call site that numba compiles into the loop. Everything here is numba-compiled; the Python side (arguments,
+the components unroll: 10–15 % of the loop's time), checked on entry.
+
+What else the loop's speed rests on (docs/benchmarks.md#ensemble-speed): its helpers are inlined by
+numba (``inline="always"``); no array view is taken inside a step (a row by index, not ``K[s]``: a view
+is a reference count taken and dropped, two atomic operations); the right-hand side is called in its
+tuple form (one array argument), and the twelve evaluations of a trial step go through one call site
+that numba compiles into the loop. Everything here is numba-compiled; the Python side (arguments,
 chunks, streaming, results) is :mod:`cubesat_res.numerics.integrate`.
 """
 

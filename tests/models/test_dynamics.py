@@ -222,3 +222,28 @@ def test_branch_rhs_equals_rhs_on_its_branch_and_continues_it_smoothly():
         np.testing.assert_array_equal(out[:4], d_ref[:4])
     p_off = dyn_in.build_params(sat, const_density(1.9e-11), (3e5, 3e5), aerodynamics=False, orbital_decay=False)
     assert dyn.switching_nb(y, p_off, ev) == 0  # no S̃ in the right-hand side: no kinks
+
+
+def test_state_tuple_carries_every_entry_of_the_state():
+    # the compiled integrator calls the RHS with dyn.state_tuple(y): it must hold all N_STATE entries in
+    # order (it is written out by hand, so a change of the state layout must change it too)
+    y = np.arange(1.0, dyn.N_STATE + 1.0)
+    assert dyn.state_tuple(y) == tuple(y)
+
+
+def test_tuple_form_on_the_branch_of_the_signs_equals_the_kinked_form():
+    # rhs_state_nb is what the DOP853 loop evaluates, rhs_nb what everything else calls: with the signs of
+    # e_v held (frozen) the branch equals |·| wherever they are e_v's own signs (exactly: same operations),
+    # and on the other branch it differs (the held signs are what the kink location relies on)
+    sat = samsat()
+    p = dyn_in.build_params(sat, const_density(2e-11), (2.0e5, 3.2e5))
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        y = dyn_in.initial_state(*rng.uniform(-1.0, 1.0, 3), rng.normal(0.0, 0.02, 3), 2.9e5)
+        sw = np.empty(3)
+        dyn.switching_nb(y, p, sw)
+        signs = np.where(sw < 0.0, -1.0, 1.0)
+        held = np.array(dyn.rhs_state_nb(0.0, dyn.state_tuple(y), p, True, *signs))
+        np.testing.assert_array_equal(held, dyn.rhs(0.0, y, p))
+        flipped = np.array(dyn.rhs_state_nb(0.0, dyn.state_tuple(y), p, True, -signs[0], signs[1], signs[2]))
+        assert flipped[7] != held[7]  # the drag area, hence the decay rate, changes with the branch
