@@ -35,9 +35,10 @@ from typing import Any, Optional
 
 import numpy as np
 
-from cubesat_res.analysis.check.gate import band_distance
+from cubesat_res.analysis import timeline_atlas as tla
 from cubesat_res.analysis.critical import require_resonance_inertia
 from cubesat_res.analysis.results import compact_repr
+from cubesat_res.analysis.timeline_atlas import AtlasMap
 from cubesat_res.config.schema_environment import CycleActivity, NrlmsisAtmosphere
 from cubesat_res.constants import R_EARTH_M
 from cubesat_res.errors import ParameterError, ScenarioError, param
@@ -418,7 +419,12 @@ class CrossingWindow:
 
 @dataclass(frozen=True)
 class CurveTimeline:
-    """One excitable curve along one run: its rate at the run's samples and its windows within the margin."""
+    """One excitable curve along one run: its rate at the run's samples and its windows within the margin.
+
+    ``source`` "eq29": a curve of eq. (29) (``rate_rad_s`` its critical rate); "atlas": an atlas's bands of one
+    ratio (:mod:`cubesat_res.analysis.timeline_atlas`; ``rate_rad_s`` the band's rate nearest the spin band, NaN
+    where the atlas has no band of the ratio or does not reach; ``ratio_value`` NaN, ``causes`` empty).
+    """
 
     ratio_label: str
     ratio_value: float
@@ -428,6 +434,7 @@ class CurveTimeline:
     level: str
     rate_rad_s: np.ndarray
     windows: tuple[CrossingWindow, ...]
+    source: str = "eq29"
 
     @property
     def first(self) -> Optional[CrossingWindow]:
@@ -450,6 +457,8 @@ class TimelineResult:
     curves : tuple of CurveTimeline
         Per run and excitable curve (every curve with ``all_curves``) with a solution somewhere along the run.
     all_curves : bool
+    atlas_source : str, optional
+        The atlas file whose bands are among the curves (None: eq. (29) only).
     """
 
     lifetime: LifetimeResult
@@ -458,6 +467,7 @@ class TimelineResult:
     precessions: tuple[str, ...]
     curves: tuple[CurveTimeline, ...]
     all_curves: bool = False
+    atlas_source: Optional[str] = None
 
     def for_level(self, level: str) -> tuple[CurveTimeline, ...]:
         return tuple(c for c in self.curves if c.level == level)
@@ -468,27 +478,45 @@ class TimelineResult:
         return sorted(out, key=lambda x: x[0].start_s)  # type: ignore[union-attr]
 
 
-def signed_band_distance(rate_rad_s: np.ndarray, lo: float, hi: float) -> np.ndarray:
-    """The distance of :func:`cubesat_res.analysis.check.gate.band_distance` with a sign: negative below the band,
-    positive above it, 0 inside (NaN where no rate)."""
-    r = np.asarray(rate_rad_s, dtype=float)
-    return np.where(r < lo, -band_distance(r, lo, hi), band_distance(r, lo, hi))
+def band_gaps(rate_lo_rad_s, rate_hi_rad_s, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """How far the rates [rate_lo, rate_hi] (a critical rate: both the same) lie below and above the spin band
+    [lo, hi], relative as in :func:`cubesat_res.analysis.check.gate.band_distance`: ``below`` = (lo − rate_hi)/lo,
+    ``above`` = (rate_lo − hi)/hi [-], each negative once the rates reach into the band from that side (NaN where
+    no rate). Within the margin m means below ≤ m and above ≤ m; both are continuous, so the entry is located
+    between samples even where the band or the rates have a width."""
+    r_lo = np.asarray(rate_lo_rad_s, dtype=float)
+    r_hi = np.asarray(rate_hi_rad_s, dtype=float)
+    big = 1e30  # a side that cannot be missed (a band from 0): a finite stand-in for -inf
+    with np.errstate(divide="ignore", invalid="ignore"):
+        below = (lo - r_hi) / lo if lo > 0 else np.where(r_hi >= lo, -big, big)
+        above = (r_lo - hi) / hi if hi > 0 else np.where(r_lo <= hi, -big, big)
+    return np.clip(below, -big, big), np.clip(above, -big, big)
 
 
-def _windows(t, h, sd, rate, margin, lo_s: float, hi_s: float) -> tuple[CrossingWindow, ...]:
-    """The windows where |sd| <= margin within [lo_s, hi_s], sd taken linear in t between samples (so a curve that
-    passes a narrow band between two samples is found, as a short window)."""
-    a, b = sd[:-1], sd[1:]
+def _within(a: np.ndarray, b: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment between samples (values a then b, linear in between), the fractions [s_lo, s_hi] of it where the
+    value is ≤ margin (empty: s_lo > s_hi)."""
     d = b - a
     with np.errstate(divide="ignore", invalid="ignore"):
-        s1, s2 = (-margin - a) / d, (margin - a) / d
-        flat = d == 0.0
-        s_lo = np.where(flat, np.where(np.abs(a) <= margin, 0.0, np.inf), np.maximum(0.0, np.minimum(s1, s2)))
-        s_hi = np.where(flat, np.where(np.abs(a) <= margin, 1.0, -np.inf), np.minimum(1.0, np.maximum(s1, s2)))
+        s = (margin - a) / d
+    flat = d == 0.0
+    s_lo = np.where(flat, np.where(a <= margin, 0.0, np.inf), np.where(d > 0, 0.0, np.maximum(0.0, s)))
+    s_hi = np.where(flat, np.where(a <= margin, 1.0, -np.inf), np.where(d > 0, np.minimum(1.0, s), 1.0))
+    return s_lo, s_hi
+
+
+def _windows(t, h, gaps, rate, margin, lo_s: float, hi_s: float) -> tuple[CrossingWindow, ...]:
+    """The windows where both gaps of :func:`band_gaps` are ≤ margin within [lo_s, hi_s], each taken linear in t
+    between samples (so a curve that passes a narrow band between two samples is found, as a short window)."""
+    below, above = gaps
+    lo1, hi1 = _within(below[:-1], below[1:], margin)
+    lo2, hi2 = _within(above[:-1], above[1:], margin)
+    s_lo, s_hi = np.maximum(lo1, lo2), np.minimum(hi1, hi2)
+    finite = np.isfinite(below[:-1]) & np.isfinite(below[1:]) & np.isfinite(above[:-1]) & np.isfinite(above[1:])
     dt = t[1:] - t[:-1]
-    ok = np.isfinite(a) & np.isfinite(b) & (s_lo <= s_hi)
-    start = np.maximum(t[:-1] + s_lo * dt, lo_s)
-    end = np.minimum(t[:-1] + s_hi * dt, hi_s)
+    ok = finite & (s_lo <= s_hi)
+    start = np.maximum(t[:-1] + np.where(ok, s_lo, 0.0) * dt, lo_s)
+    end = np.minimum(t[:-1] + np.where(ok, s_hi, 0.0) * dt, hi_s)
     ok &= start <= end
     out: list[CrossingWindow] = []
     cur: Optional[list[float]] = None
@@ -527,8 +555,10 @@ def timeline(
     altitude_m: Optional[tuple[float, float]] = None,
     until_s: Optional[float] = None,
     all_curves: bool = False,
+    atlas: Optional[AtlasMap] = None,
 ) -> TimelineResult:
-    """Every excitable curve (eq. (29)) along each decay of ``lifetime``, with its windows within the margin.
+    """Every excitable curve (eq. (29)) along each decay of ``lifetime``, with its windows within the margin, and
+    the bands of an atlas of the design when one is given.
 
     Parameters
     ----------
@@ -547,6 +577,9 @@ def timeline(
         Judge only up to this time from the epoch [s]; default the whole run.
     all_curves : bool
         Every curve of eq. (29), not only those the design can excite (the paper's Figs. 11–12).
+    atlas : AtlasMap, optional
+        The design's atlas (:func:`cubesat_res.analysis.timeline_atlas.atlas_map`): each ratio's bands become a
+        curve of ``source`` "atlas", judged like the eq. (29) ones (the full model found them, so excitable).
 
     Raises
     ------
@@ -577,11 +610,27 @@ def timeline(
                 rate = resonance.critical_rate_rad_s(r.value, prec, wa, ix_bar)
                 if not np.isfinite(rate).any():
                     continue
-                wins = _windows(t, h, signed_band_distance(rate, lo, hi), rate, margin, lo_s, hi_s)
+                wins = _windows(t, h, band_gaps(rate, rate, lo, hi), rate, margin, lo_s, hi_s)
                 excitable = resonance.is_excitable(r, present)
                 curves.append(CurveTimeline(r.label, r.value, prec, r.causes, excitable, run.level, rate, wins))
+        if atlas is not None:
+            for g in atlas.groups:
+                if g.precession and g.precession not in precessions:
+                    continue
+                band_lo, band_hi = tla.group_along(atlas, g, wa)
+                if not np.isfinite(band_lo).any():
+                    continue
+                rate = tla.nearest_rate(band_lo, band_hi, lo, hi)
+                wins = _windows(t, h, band_gaps(band_lo, band_hi, lo, hi), rate, margin, lo_s, hi_s)
+                curves.append(CurveTimeline(g.ratio, math.nan, g.precession, (), True, run.level, rate, wins, "atlas"))
     return TimelineResult(
-        lifetime, (float(lo), float(hi)), float(margin), tuple(precessions), tuple(curves), all_curves
+        lifetime,
+        (float(lo), float(hi)),
+        float(margin),
+        tuple(precessions),
+        tuple(curves),
+        all_curves,
+        atlas.source if atlas is not None else None,
     )
 
 
@@ -593,7 +642,8 @@ class LifetimeOptions:
     ``attitude``: front | tumbling; ``solar_cycle``: the bundled solar-cycle table whatever the scenario's
     atmosphere; ``spin_deg_s`` (lo, hi) [°/s], ``margin_pct`` [%], ``precession`` direct | reverse | both: the
     timeline's band (None: the design's requirements; no band at all: no timeline); ``all_curves``: every curve
-    of eq. (29), not only the excitable ones.
+    of eq. (29), not only the excitable ones; ``atlas``: a finished atlas of the design
+    (:class:`cubesat_res.atlas_file.AtlasFile`) whose bands join the timeline.
     """
 
     floor_km: Optional[float] = None
@@ -604,6 +654,7 @@ class LifetimeOptions:
     margin_pct: Optional[float] = None
     precession: Optional[str] = None
     all_curves: bool = False
+    atlas: Any = None
 
 
 def timeline_band(scenario, options: LifetimeOptions) -> Optional[tuple[tuple[float, float], float, tuple[str, ...]]]:
@@ -635,9 +686,12 @@ def lifetime_and_timeline(
     )
     band = timeline_band(scenario, options)
     if band is None:
+        if options.atlas is not None:
+            raise ParameterError("--atlas: the timeline needs a spin band (--spin LO:HI or requirements.spin_deg_s)")
         return res, None
     spin, margin, precs = band
-    return res, timeline(res, scenario, spin, margin, precs, all_curves=options.all_curves)
+    amap = tla.atlas_map(options.atlas, scenario) if options.atlas is not None else None
+    return res, timeline(res, scenario, spin, margin, precs, all_curves=options.all_curves, atlas=amap)
 
 
 def level_densities(

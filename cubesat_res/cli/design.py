@@ -27,6 +27,12 @@ from cubesat_res.cli.core import (
 _ALT_HELP = "altitude range LO:HI[:STEP] [km] (LO = HI for one altitude); default step 10 km (text) or 1 km (csv/json)"
 
 
+ATLAS_HELP = (
+    "a finished atlas of this design (its output folder or atlas.json): its resonant bands join the crossing "
+    "timeline beside eq. (29), carried along the decay by the aerodynamic frequency"
+)
+
+
 @app.command("critical")
 @app.command("critical-speeds", help="Alias of `critical`.")
 @_domain_errors
@@ -189,6 +195,9 @@ def check(
     lifetime: bool = typer.Option(
         False, "--lifetime", help="formula: as --until, to re-entry (the decay's floor, 120 km)"
     ),
+    atlas: Optional[Path] = typer.Option(
+        None, "--atlas", metavar="PATH", help=ATLAS_HELP + " (with --until / --lifetime)"
+    ),
     tle: Optional[Path] = typer.Option(None, "--tle", metavar="FILE", help=TLE_HELP),
 ) -> None:
     """CI gate: exit 0 when the design is statically stable, holds the α limit and no excitable critical curve comes
@@ -215,12 +224,26 @@ def check(
         suggest=suggest,
         until=_date(until, "--until") if until is not None else None,
         lifetime=lifetime,
+        atlas=_atlas(atlas),
     )
     if (until is not None or lifetime) and not formula:
         from cubesat_res.errors import ScenarioError
 
         raise ScenarioError("--until / --lifetime: only with --method formula")
+    if atlas is not None and until is None and not lifetime:
+        from cubesat_res.errors import ScenarioError
+
+        raise ScenarioError("--atlas: only with --until or --lifetime (the crossing timeline)")
     _exit(run_check(scenario, design, opts, _console(), progress=_progress))
+
+
+def _atlas(path: Optional[Path]):
+    """``--atlas``: the atlas file read (exit 2 naming it when it is not a finished atlas), or None."""
+    if path is None:
+        return None
+    from cubesat_res.atlas_file import read_atlas_file
+
+    return read_atlas_file(path)
 
 
 def _date(text: str, flag: str):
@@ -285,9 +308,11 @@ def lifetime_cmd(
         None, "--plot", help="also draw altitude and the critical curves against the date (.png, .pdf or .svg)"
     ),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="write the table to this file"),
+    atlas: Optional[Path] = typer.Option(None, "--atlas", metavar="PATH", help=ATLAS_HELP),
 ) -> None:
     """Orbit lifetime at the 5th/50th/95th percentile of the solar cycle and the crossing timeline: the dates the
-    decaying orbit brings each excitable critical curve (eq. (29)) within the margin of the spin band."""
+    decaying orbit brings each excitable critical curve (eq. (29), and an atlas's bands with --atlas) within the
+    margin of the spin band."""
     from cubesat_res.cli.parsing import output_file
     from cubesat_res.pipelines.lifetime import LifetimeCommand, LifetimeOptions, run_lifetime
 
@@ -302,6 +327,7 @@ def lifetime_cmd(
         margin_pct=margin,
         precession=precession.value if precession is not None else None,
         all_curves=all_curves,
+        atlas=_atlas(atlas),
     )
     opts = LifetimeCommand(study=study, fmt=Format(fmt.value), plot=plot, output=output)
     _exit(run_lifetime(scenario, file, opts, _console()))

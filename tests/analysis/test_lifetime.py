@@ -92,12 +92,25 @@ def test_a_band_passed_between_two_samples_is_found():
     t = np.array([0.0, 10.0, 20.0])
     h = np.array([3.0, 2.0, 1.0])
     rate = np.array([1.0, 3.0, 5.0])
-    sd = lt.signed_band_distance(rate, 2.0, 2.0)  # -0.5, +0.5, +1.5: 2.0 is crossed at t = 5
-    (w,) = lt._windows(t, h, sd, rate, 0.0, 0.0, 20.0)
+    gaps = lt.band_gaps(rate, rate, 2.0, 2.0)  # below 0.5, -0.5, -1.5; above -0.5, 0.5, 1.5: crossed at t = 5
+    (w,) = lt._windows(t, h, gaps, rate, 0.0, 0.0, 20.0)
     assert w.start_s == pytest.approx(5.0) and w.end_s == pytest.approx(5.0) and not w.at_start
-    (w,) = lt._windows(t, h, sd, rate, 0.25, 0.0, 20.0)  # |sd| <= 0.25 between t = 2.5 and 7.5
+    (w,) = lt._windows(t, h, gaps, rate, 0.25, 0.0, 20.0)  # both gaps <= 0.25 between t = 2.5 and 7.5
     assert (w.start_s, w.end_s) == pytest.approx((2.5, 7.5))
-    assert lt._windows(t, h, sd, rate, 0.25, 8.0, 20.0) == ()  # judged from t = 8 only
+    assert lt._windows(t, h, gaps, rate, 0.25, 8.0, 20.0) == ()  # judged from t = 8 only
+
+
+def test_a_wide_band_is_entered_between_two_samples():
+    """A band [2, 3] and rates 1, 3.5 a segment apart: the rate reaches 2 at t = 4 (of 10), leaves 3 at t = 8; with
+    the gaps clamped to 0 inside, the entry would fall on a sample (t = 10)."""
+    t = np.array([0.0, 10.0])
+    h = np.array([2.0, 1.0])
+    rate = np.array([1.0, 3.5])
+    (w,) = lt._windows(t, h, lt.band_gaps(rate, rate, 2.0, 3.0), rate, 0.0, 0.0, 10.0)
+    assert (w.start_s, w.end_s) == pytest.approx((4.0, 8.0))
+    # an interval of rates [r - 0.5, r + 0.5] reaches the band half a unit of rate earlier: t = 2 … 10
+    (w,) = lt._windows(t, h, lt.band_gaps(rate - 0.5, rate + 0.5, 2.0, 3.0), rate, 0.0, 0.0, 10.0)
+    assert (w.start_s, w.end_s) == pytest.approx((2.0, 10.0))
 
 
 def test_the_timeline_is_fast_from_a_warm_start(cycle):

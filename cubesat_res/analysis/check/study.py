@@ -56,7 +56,8 @@ class CheckOptions:
     (:func:`cubesat_res.analysis.explore.suggest.suggest`), carried in the failures' messages; ``until`` (a UTC
     time) / ``lifetime``: the formula method gates on the crossing timeline of the orbit's decay instead of the
     altitude range alone — no excitable curve within the margin before that date / before re-entry
-    (:mod:`cubesat_res.analysis.lifetime`, the p50 solar cycle judged).
+    (:mod:`cubesat_res.analysis.lifetime`, the p50 solar cycle judged); ``atlas``: with those, a finished atlas of
+    the design (:class:`cubesat_res.atlas_file.AtlasFile`) whose bands the timeline judges beside eq. (29).
     """
 
     method: CheckMethod = CheckMethod.FORMULA
@@ -72,6 +73,7 @@ class CheckOptions:
     suggest: bool = False
     until: Optional[datetime] = None
     lifetime: bool = False
+    atlas: Any = None
 
     def __post_init__(self) -> None:  # names given as text (the Python API) become the types
         object.__setattr__(self, "method", CheckMethod(self.method))
@@ -227,6 +229,7 @@ def _timeline_check(scenario, options: CheckOptions, settings, curves, result, v
     """``--until`` / ``--lifetime``: the formula's static and hold cases, and the crossing timeline's instead of the
     altitude-range margins (judged while the orbit is within the requirement's altitudes)."""
     from cubesat_res.analysis.lifetime import lifetime_study, posix_s, timeline
+    from cubesat_res.analysis.timeline_atlas import atlas_map
 
     if options.activity is not None:
         raise ScenarioError("--activity: not with --until / --lifetime (they follow the solar cycle)", source=where)
@@ -246,8 +249,16 @@ def _timeline_check(scenario, options: CheckOptions, settings, curves, result, v
     life = lifetime_study(scenario, max_years=max_years)
     spin = result.spin_rad_s
     alt = (settings.altitude_km[0] * 1e3, settings.altitude_km[1] * 1e3)
+    amap = atlas_map(options.atlas, scenario) if options.atlas is not None else None
     tl = timeline(
-        life, scenario, spin, settings.margin_pct / 100.0, settings.precessions, altitude_m=alt, until_s=until_s
+        life,
+        scenario,
+        spin,
+        settings.margin_pct / 100.0,
+        settings.precessions,
+        altitude_m=alt,
+        until_s=until_s,
+        atlas=amap,
     )
     horizon = f"{options.until:%Y-%m-%d}" if options.until is not None else "re-entry"
     verdict = timeline_verdict(verdict, tl, horizon, result.unstable)

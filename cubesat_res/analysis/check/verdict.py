@@ -312,7 +312,7 @@ def timeline_cases(timeline: TimelineResult, horizon: str, unstable: Optional[st
     lo, hi = (rad_to_deg(x) for x in timeline.spin_rad_s)
     band = f"spin band {lo:g}–{hi:g} °/s"
     others = [r.level for r in res.runs if r.level != gate]
-    by = {(c.ratio_label, c.precession, c.level): c for c in timeline.curves}
+    by = {(c.ratio_label, c.precession, c.source, c.level): c for c in timeline.curves}
     level_words = f"{gate} solar cycle" if gate.startswith("p") else f"{gate} atmosphere"
     cases = []
     for prec in timeline.precessions:
@@ -324,32 +324,52 @@ def timeline_cases(timeline: TimelineResult, horizon: str, unstable: Optional[st
         for w, c in timeline.first_crossings(gate):
             if c.precession != prec or not c.excitable:
                 continue
-            when = (
-                f"at the start ({_date(res.epoch_utc, w.start_s)})"
-                if w.at_start
-                else f"on {_date(res.epoch_utc, w.start_s)}"
-            )
-            spread = []
-            for lv in others:
-                oc = by.get((c.ratio_label, prec, lv))
-                ow = oc.first if oc is not None else None
-                spread.append(
-                    f"{lv}: {_date(res.epoch_utc, ow.start_s) if ow is not None else 'not before ' + horizon}"
-                )
-            tail = f" ({level_words}; {', '.join(spread)})" if spread else f" ({level_words})"
-            message = (
-                f"ratio {c.ratio_label} ({prec} precession) comes within the {_pct(timeline.margin)} margin {when} "
-                f"at {w.start_altitude_m / 1e3:.1f} km (critical rate {rad_to_deg(w.start_rate_rad_s):.4g} °/s, "
-                f"eq. (29)){tail}"
-            )
-            details = (
-                f"curve: ratio {c.ratio_label}, {prec} precession, causes {', '.join(c.causes) or '-'}\n"
-                f"orbit-only decay from {res.initial_altitude_m / 1e3:.1f} km on {_date(res.epoch_utc, 0.0)}; "
-                f"within the margin until {_date(res.epoch_utc, w.end_s)} ({w.end_altitude_m / 1e3:.1f} km)"
-            )
-            failures.append(Failure(message, details))
+            failures.append(_crossing_failure(timeline, c, w, by, others, level_words, horizon))
         cases.append(GateCase(name, SPIN_FIELD, FindingKind.CROSSING, tuple(failures)))
+    unlocked = [(w, c) for w, c in timeline.first_crossings(gate) if c.source == "atlas" and not c.precession]
+    if any(c.source == "atlas" and not c.precession for c in timeline.curves):
+        name = f"{band} x the atlas's unlocked bands: none within the margin before {horizon} ({level_words})"
+        if unstable is not None:
+            cases.append(GateCase(name, SPIN_FIELD, FindingKind.CROSSING, skipped=NOT_JUDGED_UNSTABLE))
+        else:
+            failures = [_crossing_failure(timeline, c, w, by, others, level_words, horizon) for w, c in unlocked]
+            cases.append(GateCase(name, SPIN_FIELD, FindingKind.CROSSING, tuple(failures)))
     return cases
+
+
+def _crossing_failure(timeline: TimelineResult, c, w, by, others, level_words: str, horizon: str) -> Failure:
+    """The failure of curve ``c`` entering the margin in window ``w``, with the other levels' first entries."""
+    res = timeline.lifetime
+    when = (
+        f"at the start ({_date(res.epoch_utc, w.start_s)})" if w.at_start else f"on {_date(res.epoch_utc, w.start_s)}"
+    )
+    spread = []
+    for lv in others:
+        oc = by.get((c.ratio_label, c.precession, c.source, lv))
+        ow = oc.first if oc is not None else None
+        spread.append(f"{lv}: {_date(res.epoch_utc, ow.start_s) if ow is not None else 'not before ' + horizon}")
+    tail = f" ({level_words}; {', '.join(spread)})" if spread else f" ({level_words})"
+    if c.source == "atlas":
+        what = (
+            f"the atlas's {c.ratio_label} band"
+            + (f" ({c.precession} precession)" if c.precession else "")
+            + f" comes within the {_pct(timeline.margin)} margin {when} at {w.start_altitude_m / 1e3:.1f} km "
+            f"(band edge {rad_to_deg(w.start_rate_rad_s):.4g} °/s, {timeline.atlas_source})"
+        )
+        curve = f"curve: the {c.ratio_label} bands of the atlas {timeline.atlas_source}"
+    else:
+        what = (
+            f"ratio {c.ratio_label} ({c.precession} precession) comes within the {_pct(timeline.margin)} margin "
+            f"{when} at {w.start_altitude_m / 1e3:.1f} km (critical rate {rad_to_deg(w.start_rate_rad_s):.4g} °/s, "
+            f"eq. (29))"
+        )
+        curve = f"curve: ratio {c.ratio_label}, {c.precession} precession, causes {', '.join(c.causes) or '-'}"
+    details = (
+        f"{curve}\n"
+        f"orbit-only decay from {res.initial_altitude_m / 1e3:.1f} km on {_date(res.epoch_utc, 0.0)}; "
+        f"within the margin until {_date(res.epoch_utc, w.end_s)} ({w.end_altitude_m / 1e3:.1f} km)"
+    )
+    return Failure(what + tail, details)
 
 
 def timeline_verdict(formula: Verdict, timeline: TimelineResult, horizon: str, unstable: Optional[str]) -> Verdict:

@@ -20,6 +20,18 @@ def _dates(res: LifetimeResult, t_s: np.ndarray) -> np.ndarray:
     return start + (np.asarray(t_s, dtype=float) * 1e3).astype("timedelta64[ms]")
 
 
+def _short(c) -> str:
+    """A curve's mark on the decay: ratio and precession initial; an atlas band's with "atlas"."""
+    text = f"{c.ratio_label} {c.precession[:1]}".strip()
+    return f"atlas {text}" if c.source == "atlas" else text
+
+
+def _long(c) -> str:
+    if c.source == "atlas":
+        return f"atlas band {c.ratio_label} {c.precession}".strip()
+    return f"λ/ω = {c.ratio_label} {c.precession}"
+
+
 def lifetime_figure(res: LifetimeResult, tl: Optional[TimelineResult] = None):
     """Altitude [km] against the date (UTC) for each run, the floor dashed; with a timeline, the first entries of the
     gate level's curves marked on its decay, and a second panel of those curves' critical rates [°/s] against the
@@ -52,7 +64,7 @@ def lifetime_figure(res: LifetimeResult, tl: Optional[TimelineResult] = None):
         for w, c in firsts:
             ax.plot(_dates(res, np.array([w.start_s])), [w.start_altitude_m / 1e3], "o", color="tab:orange", ms=5)
             ax.annotate(
-                f"{c.ratio_label} {c.precession[0]}",
+                _short(c),
                 (_dates(res, np.array([w.start_s]))[0], w.start_altitude_m / 1e3),
                 textcoords="offset points",
                 xytext=(4, 4),
@@ -73,11 +85,13 @@ def lifetime_figure(res: LifetimeResult, tl: Optional[TimelineResult] = None):
                 dates,
                 rad_to_deg(c.rate_rad_s),
                 lw=2.0 if c.excitable else 1.0,
-                label=f"λ/ω = {c.ratio_label} {c.precession}",
-                **style,
+                label=_long(c),
+                **(style if c.source != "atlas" else {**style, "ls": ":"}),
             )
         bx.set_ylim(0.0, max(3.0 * hi, 1.0))
-        bx.set_ylabel("critical rate ω_x,kr [°/s] (eq. (29))")
+        bx.set_ylabel(
+            "critical rate ω_x,kr [°/s] (eq. (29)" + ("; dotted: atlas band edge)" if tl.atlas_source else ")")
+        )
         bx.set_xlabel("date (UTC)")
         bx.set_title(f"critical curves along the {gate.level} decay against the spin band")
         bx.grid(alpha=0.3)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from typing import Any, Optional
 
 from cubesat_res.analysis.lifetime import DecayRun, LifetimeResult, TimelineResult, date_of
@@ -80,31 +81,36 @@ def timeline_text(tl: TimelineResult) -> str:
     lo, hi = (rad_to_deg(x) for x in tl.spin_rad_s)
     band = f"{lo:g} °/s" if lo == hi else f"{lo:g}–{hi:g} °/s"
     which = "every curve of eq. (29)" if tl.all_curves else "the excitable curves of eq. (29)"
+    if tl.atlas_source is not None:
+        which += f" and the bands of {tl.atlas_source} (atlas)"
     head = f"Crossing timeline: {which} within {tl.margin * 100:g} % of the spin band {band} (date UTC, altitude [km])"
     levels = [r.level for r in res.runs]
     gate = res.gate_run.level
     order = {}
     for c in tl.curves:
-        key = (c.ratio_label, c.precession)
+        key = (c.ratio_label, c.precession, c.source)
         first = c.first
         if c.level == gate:
-            order[key] = (first.start_s if first is not None else float("inf"), -c.ratio_value)
+            value = c.ratio_value if math.isfinite(c.ratio_value) else 0.0
+            order[key] = (first.start_s if first is not None else float("inf"), -value, c.source)
     rows = sorted(order, key=lambda k: order[k])
-    by = {(c.ratio_label, c.precession, c.level): c for c in tl.curves}
+    by = {(c.ratio_label, c.precession, c.source, c.level): c for c in tl.curves}
     cols = "".join(f"  {lv + ' entry':<23}" for lv in levels)
-    lines = [head, f"{'ratio':>6} {'precession':<10}{cols}"]
-    for label, prec in rows:
+    src = tl.atlas_source is not None
+    lines = [head, f"{'ratio':>8} {'precession':<10}" + (f" {'source':<6}" if src else "") + cols]
+    for label, prec, source in rows:
         cells = []
         for lv in levels:
-            got = by.get((label, prec, lv))
+            got = by.get((label, prec, source, lv))
             w = got.first if got is not None else None
             if w is None:
                 cells.append(f"  {'—':<23}")
             else:
                 mark = " (at start)" if w.at_start else ""
                 cells.append(f"  {_date(res, w.start_s) + f' {w.start_altitude_m / 1e3:.1f}{mark}':<23}")
-        star = "*" if tl.all_curves and by[(label, prec, gate)].excitable else ""
-        lines.append(f"{label + star:>6} {prec:<10}{''.join(cells)}")
+        star = "*" if tl.all_curves and by[(label, prec, source, gate)].excitable else ""
+        where = f" {source:<6}" if src else ""
+        lines.append(f"{label + star:>8} {prec or '—':<10}{where}{''.join(cells)}")
     if not any(c.windows for c in tl.curves):
         lines.append("no curve comes within the margin before the end of the run, at any level")
     elif all(order[k][0] == float("inf") for k in rows):
@@ -138,7 +144,8 @@ def _windows(tl: TimelineResult) -> list[dict[str, Any]]:
                 {
                     "level": c.level,
                     "ratio": c.ratio_label,
-                    "k_res_value": c.ratio_value,
+                    "source": c.source,
+                    "k_res_value": c.ratio_value if math.isfinite(c.ratio_value) else None,
                     "precession": c.precession,
                     "excitable": c.excitable,
                     "causes": list(c.causes),
@@ -172,6 +179,7 @@ def lifetime_dict(res: LifetimeResult, tl: Optional[TimelineResult] = None) -> d
             "margin_pct": tl.margin * 100.0,
             "precessions": list(tl.precessions),
             "all_curves": tl.all_curves,
+            "atlas": tl.atlas_source,
             "windows": _windows(tl),
         }
     return doc
@@ -196,6 +204,7 @@ def lifetime_csv(res: LifetimeResult, tl: Optional[TimelineResult] = None) -> st
         "entry_altitude_km",
         "exit_utc",
         "exit_altitude_km",
+        "source",
     ]
     w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n", extrasaction="ignore")
     w.writeheader()
