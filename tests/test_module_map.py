@@ -457,6 +457,9 @@ COVERED_BY: dict[str, tuple[str, ...] | str] = {
     "pipelines/workers/forked.py": ("tests/pipelines/test_simulate_workers.py",),
     "pipelines/workers/mcap_process.py": ("tests/pipelines/test_simulate_workers.py",),
     "tle_history.py": ("tests/analysis/test_monitor_tle_history.py",),
+    "atlas_file.py": ("tests/analysis/test_lifetime_atlas.py",),
+    "analysis/timeline_atlas.py": ("tests/analysis/test_lifetime_atlas.py",),
+    "models/jit.py": ("tests/models/test_jit_cache.py",),
     "telemetry.py": (
         "tests/outputs/test_charts.py",
         "tests/analysis/test_monitor.py",

@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from cubesat_res.constants import MU_EARTH_M3_S2, R_EARTH_M
+from cubesat_res.models.jit import njit  # the package's cache folder (cubesat_res.models.jit)
 
 #: Columns of :func:`window_measures_nb`'s result (σ_{λ/ω} = ``math.hypot`` of its two terms
 #: ``W_SIGMA_LAMBDA``, ``W_SIGMA_OMEGA``: Python's own hypot, which the reference uses, is not libm's).

@@ -13,9 +13,11 @@ Executors (:data:`EXECUTORS`, chosen by :func:`executor_name`):
 - ``"serial"``: in this process (``workers=1``). SIGINT and SIGTERM are held while a batch runs
   and delivered between batches (:func:`cubesat_res.interrupts.deferred`), so a batch is never cut
   short.
-- ``"processes"``: a ``concurrent.futures`` process pool with the ``spawn`` start method (default
-  for ``workers > 1``). The compiled code is cached on disk by numba, so a worker starts in ≈ 1–2 s.
-  Workers ignore SIGINT; on an interrupt they are terminated.
+- ``"processes"`` (default for ``workers > 1``): the first batch runs in this process and times a task; when
+  the rest would take less than starting a pool (:data:`POOL_START_S`) it runs here too, else a
+  ``concurrent.futures`` process pool takes it. The pool forks on Linux (:func:`start_method`: the workers
+  inherit the modules and the compiled code the first batch loaded, and start in milliseconds), else spawns
+  (each worker loads the numba disk cache, ≈ 1–2 s). Workers ignore SIGINT; on an interrupt they are terminated.
   Measured against numba ``nogil`` threads in ``benchmarks/bench_montecarlo.py``: a task is
   ≈ 2/3 compiled integration and ≈ 1/3 numpy post-processing that holds the GIL, so threads
   cannot scale as well as processes.
@@ -210,6 +212,7 @@ _WORKER: dict = {}
 
 def _init_process_worker(evaluate, context) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides; it terminates the pool
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked worker must not inherit the parent's handler
     _WORKER["evaluate"] = evaluate
     _WORKER["context"] = context
 
@@ -218,21 +221,57 @@ def _process_batch(start, tasks) -> Batch:
     return run_batch(_WORKER["evaluate"], _WORKER["context"], start, tasks)
 
 
+def start_method() -> str:
+    """The process pool's start method: ``fork`` on Linux while this process runs one thread (a worker then starts
+    in milliseconds with the modules and the compiled code this process has loaded), else ``spawn`` (a fresh
+    interpreter per worker that loads them itself, ≈ 1–2 s: macOS, Windows, a threaded host such as a notebook
+    server)."""
+    import sys
+    import threading
+
+    return "fork" if sys.platform.startswith("linux") and threading.active_count() == 1 else "spawn"
+
+
+#: What starting the pool costs [s] against running on in this process (:func:`_processes`): a forked worker's
+#: start, its first batch's hand-over and the pool's shut-down (measured ≈ 0.05–0.1 s on Linux); with ``spawn``
+#: each worker also imports the package and loads the compiled code (≈ 1.5 s).
+POOL_START_S = {"fork": 0.15, "spawn": 1.5}
+
+
 def _processes(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
     import multiprocessing
+    import time
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
+    # The first batch runs here: it loads the compiled code into this process (which forked workers inherit)
+    # and measures a task; when the rest would take less than starting the pool, it runs here too.
+    pending = iter(batches)
+    first = next(pending, None)
+    if first is None:
+        return
+    t0 = time.perf_counter()
+    with deferred(deliver=False) as held:
+        batch = run_batch(evaluate, context, *first)
+    per_task_s = (time.perf_counter() - t0) / max(1, len(first[1]))
+    yield batch
+    held.deliver()
+    rest = len(batches) - 1
+    if rest == 0:
+        return
+    method = start_method()
+    if rest * len(first[1]) * per_task_s / workers <= POOL_START_S[method]:
+        yield from _serial(pending, evaluate, context, 1, None)
+        return
     # concurrent.futures (not multiprocessing.Pool): a worker that dies (OOM kill, failed start)
     # raises BrokenProcessPool here instead of hanging the ensemble
     pool = ProcessPoolExecutor(
-        min(workers, len(batches)),
-        mp_context=multiprocessing.get_context("spawn"),
+        min(workers, rest),
+        mp_context=multiprocessing.get_context(method),
         initializer=_init_process_worker,
         initargs=(evaluate, context),
     )
     ok = False
     try:
-        pending = iter(batches)
         live = {pool.submit(_process_batch, s, t) for _, (s, t) in zip(range(2 * workers), pending)}
         while live:
             done, live = wait(live, timeout=_POLL_S, return_when=FIRST_COMPLETED)

@@ -25,27 +25,10 @@ numba-compiled scalar versions for the right-hand side.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, TypeVar
-
 import numpy as np
 
 from cubesat_res.models.arrays import ArrayLike, FloatArray, Floats
-
-_F = TypeVar("_F", bound=Callable[..., Any])
-
-if TYPE_CHECKING:  # numba ships no annotations: to mypy a compiled function keeps its Python signature
-
-    def njit(*, cache: bool = ..., inline: str = ...) -> Callable[[_F], _F]: ...
-else:
-    try:  # numba is a hard dependency; the guard only keeps this module importable without it
-        from numba import njit
-    except ImportError:  # pragma: no cover
-
-        def njit(*args, **kwargs):
-            if args and callable(args[0]):
-                return args[0]
-            return lambda f: f
+from cubesat_res.models.jit import njit as njit  # re-exported: the models' compiled functions take it from here
 
 
 def rot_x(angle_rad: ArrayLike) -> FloatArray:

@@ -36,6 +36,7 @@ from cubesat_res.analysis.check.verdict import (
 )
 from cubesat_res.analysis.critical import CriticalResult
 from cubesat_res.analysis.results import compact_repr
+from cubesat_res.analysis.timeline_atlas import atlas_map
 from cubesat_res.analysis.torque_budget import TorqueBudget, budget_over
 from cubesat_res.analysis.verdict import Failure, Verdict
 from cubesat_res.choices import CheckMethod, Format
@@ -229,7 +230,6 @@ def _timeline_check(scenario, options: CheckOptions, settings, curves, result, v
     """``--until`` / ``--lifetime``: the formula's static and hold cases, and the crossing timeline's instead of the
     altitude-range margins (judged while the orbit is within the requirement's altitudes)."""
     from cubesat_res.analysis.lifetime import lifetime_study, posix_s, timeline
-    from cubesat_res.analysis.timeline_atlas import atlas_map
 
     if options.activity is not None:
         raise ScenarioError("--activity: not with --until / --lifetime (they follow the solar cycle)", source=where)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Optional, Sequence
 
+from cubesat_res.analysis.torque_budget import UNMODELLED
 from cubesat_res.analysis.verdict import Failure, FindingKind, GateCase, Verdict
 from cubesat_res.choices import CheckMethod
 from cubesat_res.units import rad_to_deg
@@ -143,8 +144,6 @@ def dominance_case(
     band (module docstring). ``budget`` is the design's :class:`~cubesat_res.analysis.torque_budget.TorqueBudget`
     over the band (None: not judged, no case); no case either for a design without magnetic elements whose solar
     pressure stays below aerodynamics."""
-    from cubesat_res.analysis.torque_budget import UNMODELLED
-
     if budget is None:
         return None
     a, b = (x / 1e3 for x in altitude_m)

@@ -40,7 +40,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 
 from cubesat_res.models.arrays import ArrayLike, FloatArray
 from cubesat_res.models.frames import njit
@@ -215,6 +214,8 @@ def midline_flux_T(
     lim = bs * (1.0 - 1e-15)
     if f(0.0) == 0.0:
         return 0.0
+    from scipy.optimize import brentq  # scipy at first use: the config's import chain stays light
+
     return float(brentq(f, 0.0, math.copysign(lim, external_A_m), xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
 
@@ -236,6 +237,8 @@ def apparent_remanence_T(demag: float, coercivity_A_m: float, remanence_T: float
     def f(b: float) -> float:
         h = -demag * b / (MU0 * (1.0 - demag))
         return float(limiting_branch_T(h, coercivity_A_m, remanence_T, saturation_T, ascending=False)) - b
+
+    from scipy.optimize import brentq
 
     return float(brentq(f, 0.0, remanence_T, xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
