@@ -13,8 +13,9 @@ Executors (:data:`EXECUTORS`, chosen by :func:`executor_name`):
 - ``"serial"``: in this process (``workers=1``). SIGINT and SIGTERM are held while a batch runs
   and delivered between batches (:func:`cubesat_res.interrupts.deferred`), so a batch is never cut
   short.
-- ``"processes"`` (default for ``workers > 1``): the first batch runs in this process and times a task; when
-  the rest would take less than starting a pool (:data:`POOL_START_S`) it runs here too, else a
+- ``"processes"`` (default for ``workers > 1``): the first batches run in this process until a task after the
+  first (which loads the compiled code) is timed; when what a pool would save on the rest is less than starting
+  it (:data:`POOL_START_S`) the rest runs here too, else a
   ``concurrent.futures`` process pool takes it. The pool forks on Linux (:func:`start_method`: the workers
   inherit the modules and the compiled code the first batch loaded, and start in milliseconds), else spawns
   (each worker loads the numba disk cache, ≈ 1–2 s). Workers ignore SIGINT; on an interrupt they are terminated.
@@ -207,6 +208,18 @@ def _serial(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
         held.deliver()
 
 
+def _timed_batch(evaluate: Callable, context: Any, start: int, tasks: Sequence) -> tuple[Batch, float]:
+    """:func:`run_batch`, and the wall time of its last task [s]."""
+    import time
+
+    outcomes, last_s = [], 0.0
+    for t in tasks:
+        t0 = time.perf_counter()
+        outcomes.append(evaluate(context, t))
+        last_s = time.perf_counter() - t0
+    return Batch(start=start, outcomes=tuple(outcomes)), last_s
+
+
 _WORKER: dict = {}
 
 
@@ -240,32 +253,33 @@ POOL_START_S = {"fork": 0.15, "spawn": 1.5}
 
 def _processes(batches, evaluate, context, workers, scheduler) -> Iterator[Batch]:
     import multiprocessing
-    import time
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    # The first batch runs here: it loads the compiled code into this process (which forked workers inherit)
-    # and measures a task; when the rest would take less than starting the pool, it runs here too.
+    # The first batches run here until a task after the first has been timed (the first loads the compiled code
+    # into this process, which forked workers inherit); when what the pool would save on the rest is less than its
+    # start, the rest runs here too.
     pending = iter(batches)
-    first = next(pending, None)
-    if first is None:
-        return
-    t0 = time.perf_counter()
-    with deferred(deliver=False) as held:
-        batch = run_batch(evaluate, context, *first)
-    per_task_s = (time.perf_counter() - t0) / max(1, len(first[1]))
-    yield batch
-    held.deliver()
-    rest = len(batches) - 1
+    total, n_here, task_s = len(batches.tasks), 0, math.inf
+    while n_here < min(2, total):
+        first = next(pending)
+        with deferred(deliver=False) as held:
+            batch, last_s = _timed_batch(evaluate, context, *first)
+        task_s = last_s if n_here + len(first[1]) >= 2 else task_s
+        n_here += len(first[1])
+        yield batch
+        held.deliver()
+    rest = total - n_here
     if rest == 0:
         return
     method = start_method()
-    if rest * len(first[1]) * per_task_s / workers <= POOL_START_S[method]:
+    if rest * task_s * (1.0 - 1.0 / workers) <= POOL_START_S[method]:  # what the pool would save, against its start
         yield from _serial(pending, evaluate, context, 1, None)
         return
+    rest_batches = len(batches) - math.ceil(n_here / batches.size)
     # concurrent.futures (not multiprocessing.Pool): a worker that dies (OOM kill, failed start)
     # raises BrokenProcessPool here instead of hanging the ensemble
     pool = ProcessPoolExecutor(
-        min(workers, rest),
+        min(workers, rest_batches),
         mp_context=multiprocessing.get_context(method),
         initializer=_init_process_worker,
         initargs=(evaluate, context),
