@@ -4,8 +4,7 @@
 # simulation settles within 10° of the field lines after 6.5 days; this model takes 13.5
 # (docs/validation.md#passive-magnetic-settling-csswe). The inputs are those of a public re-implementation of the
 # paper (see the docs); the mass, the centre-of-mass offset and the aerodynamic data are placeholders: at 600 km
-# the aerodynamic and
-# gravity-gradient torques are below 1e-7 N·m against the magnet's ~1e-5 N·m.
+# the aerodynamic and gravity-gradient torques are below 1e-7 N·m against the magnet's ~1e-5 N·m.
 name: magnetic-csswe-pmac
 satellite:
   name: CSSWE
