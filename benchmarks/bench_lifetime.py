@@ -25,7 +25,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
 
-    from cubesat_res.analysis.lifetime import LifetimeOptions, lifetime_and_timeline, lifetime_study
+    from cubesat_res.analysis.lifetime import lifetime_study
+    from cubesat_res.analysis.timeline import LifetimeOptions, lifetime_and_timeline
     from cubesat_res.config import load_scenario
     from cubesat_res.config.overrides import with_overrides
 

@@ -459,6 +459,7 @@ COVERED_BY: dict[str, tuple[str, ...] | str] = {
     "tle_history.py": ("tests/analysis/test_monitor_tle_history.py",),
     "atlas_file.py": ("tests/analysis/test_lifetime_atlas.py",),
     "analysis/timeline_atlas.py": ("tests/analysis/test_lifetime_atlas.py",),
+    "analysis/timeline.py": ("tests/analysis/test_lifetime.py", "tests/analysis/test_lifetime_atlas.py"),
     "models/jit.py": ("tests/models/test_jit_cache.py",),
     "telemetry.py": (
         "tests/outputs/test_charts.py",

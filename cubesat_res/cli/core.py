@@ -111,6 +111,7 @@ PARAMETER_FLAGS = {
     "max_years": "--max-years",
     "attitude": "--attitude",
     "until": "--until",
+    "atlas": "--atlas",
 }
 
 #: ``--tle FILE``, shared by the commands that start from an orbit.

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
-from cubesat_res.analysis.lifetime import LifetimeOptions, lifetime_and_timeline
+from cubesat_res.analysis.timeline import LifetimeOptions, lifetime_and_timeline
 from cubesat_res.choices import Format
 from cubesat_res.outputs.reports.lifetime import lifetime_csv, lifetime_json, lifetime_text
 from cubesat_res.pipelines.console import CommandReport, Console, from_source
@@ -16,7 +16,7 @@ __all__ = ["LifetimeCommand", "LifetimeOptions", "run_lifetime"]
 
 @dataclass(frozen=True)
 class LifetimeCommand:
-    """``study``: the :class:`~cubesat_res.analysis.lifetime.LifetimeOptions`; ``fmt`` text | csv | json;
+    """``study``: the :class:`~cubesat_res.analysis.timeline.LifetimeOptions`; ``fmt`` text | csv | json;
     ``plot``/``output``: the chart and the table file (None: no chart, the table on stdout)."""
 
     study: LifetimeOptions = field(default_factory=LifetimeOptions)

@@ -1,4 +1,4 @@
-"""The lifetime study and the crossing timeline (analysis/lifetime.py)."""
+"""The lifetime study and the crossing timeline (analysis/lifetime.py, analysis/timeline.py)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from cubesat_res.analysis import lifetime as lt
+from cubesat_res.analysis import timeline as tm
 from cubesat_res.analysis.critical import critical_rates
 from cubesat_res.config import load_scenario, validate_scenario
 from cubesat_res.config.overrides import with_overrides
@@ -47,7 +48,7 @@ def test_the_levels_of_the_cycle_order_the_lifetimes(cycle):
 
 def test_the_timeline_follows_the_cycle(cycle):
     sc, res = cycle
-    tl = lt.timeline(res, sc, TWO, 0.05)
+    tl = tm.timeline(res, sc, TWO, 0.05)
     first = {lv: tl.first_crossings(lv)[0] for lv in ("p05", "p50", "p95")}
     # the first excitable curve met at 2 °/s is 3/4 direct at every level, met earliest at p95
     assert {(c.ratio_label, c.precession) for _, c in first.values()} == {("3/4", "direct")}
@@ -60,7 +61,7 @@ def test_the_timeline_follows_the_cycle(cycle):
 def test_the_paper_case_crosses_3_2_where_critical_puts_it(paper):
     """Barinova et al. 2021 §5: ω_x0 = 2 °/s, no curve at 400 km, λ = 3ω/2 first, at ≈ 374 km (`critical`: 377.8)."""
     sc, res = paper
-    tl = lt.timeline(res, sc, TWO, 0.0, all_curves=True, altitude_m=(200e3, 400e3))
+    tl = tm.timeline(res, sc, TWO, 0.0, all_curves=True, altitude_m=(200e3, 400e3))
     crossings = tl.first_crossings("profile")
     w, c = crossings[0]
     assert (c.ratio_label, c.precession) == ("3/2", "direct") and not w.at_start
@@ -92,12 +93,12 @@ def test_a_band_passed_between_two_samples_is_found():
     t = np.array([0.0, 10.0, 20.0])
     h = np.array([3.0, 2.0, 1.0])
     rate = np.array([1.0, 3.0, 5.0])
-    gaps = lt.band_gaps(rate, rate, 2.0, 2.0)  # below 0.5, -0.5, -1.5; above -0.5, 0.5, 1.5: crossed at t = 5
-    (w,) = lt._windows(t, h, gaps, rate, 0.0, 0.0, 20.0)
+    gaps = tm.band_gaps(rate, rate, 2.0, 2.0)  # below 0.5, -0.5, -1.5; above -0.5, 0.5, 1.5: crossed at t = 5
+    (w,) = tm._windows(t, h, gaps, rate, 0.0, 0.0, 20.0)
     assert w.start_s == pytest.approx(5.0) and w.end_s == pytest.approx(5.0) and not w.at_start
-    (w,) = lt._windows(t, h, gaps, rate, 0.25, 0.0, 20.0)  # both gaps <= 0.25 between t = 2.5 and 7.5
+    (w,) = tm._windows(t, h, gaps, rate, 0.25, 0.0, 20.0)  # both gaps <= 0.25 between t = 2.5 and 7.5
     assert (w.start_s, w.end_s) == pytest.approx((2.5, 7.5))
-    assert lt._windows(t, h, gaps, rate, 0.25, 8.0, 20.0) == ()  # judged from t = 8 only
+    assert tm._windows(t, h, gaps, rate, 0.25, 8.0, 20.0) == ()  # judged from t = 8 only
 
 
 def test_a_wide_band_is_entered_between_two_samples():
@@ -106,18 +107,18 @@ def test_a_wide_band_is_entered_between_two_samples():
     t = np.array([0.0, 10.0])
     h = np.array([2.0, 1.0])
     rate = np.array([1.0, 3.5])
-    (w,) = lt._windows(t, h, lt.band_gaps(rate, rate, 2.0, 3.0), rate, 0.0, 0.0, 10.0)
+    (w,) = tm._windows(t, h, tm.band_gaps(rate, rate, 2.0, 3.0), rate, 0.0, 0.0, 10.0)
     assert (w.start_s, w.end_s) == pytest.approx((4.0, 8.0))
     # an interval of rates [r - 0.5, r + 0.5] reaches the band half a unit of rate earlier: t = 2 … 10
-    (w,) = lt._windows(t, h, lt.band_gaps(rate - 0.5, rate + 0.5, 2.0, 3.0), rate, 0.0, 0.0, 10.0)
+    (w,) = tm._windows(t, h, tm.band_gaps(rate - 0.5, rate + 0.5, 2.0, 3.0), rate, 0.0, 0.0, 10.0)
     assert (w.start_s, w.end_s) == pytest.approx((2.0, 10.0))
 
 
 def test_the_timeline_is_fast_from_a_warm_start(cycle):
     sc, _ = cycle
-    lt.lifetime_and_timeline(sc)
+    tm.lifetime_and_timeline(sc)
     t0 = time.perf_counter()
-    lt.lifetime_and_timeline(sc)
+    tm.lifetime_and_timeline(sc)
     # measured 0.52 s on the 2-core machine (benchmarks/bench_lifetime.py); the issue's target is 1 s, the bound
     # leaves room for a loaded CI machine
     assert time.perf_counter() - t0 < 3.0

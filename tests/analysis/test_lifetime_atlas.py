@@ -15,7 +15,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cubesat_res.analysis import lifetime as lt
+from cubesat_res.analysis import timeline as tm
 from cubesat_res.analysis import timeline_atlas as tla
 from cubesat_res.atlas_file import read_atlas_file
 from cubesat_res.cli import app
@@ -98,7 +98,7 @@ def test_the_band_sweeps_the_spin_between_its_two_rows(case):
     """Widened by half the 0.01 °/s step the band is 0.315–0.335 °/s at 310 km and 0.355–0.375 °/s at 300 km,
     moving linearly in ω_a: 0.345 °/s is inside from a quarter to three quarters of the way (f = 0.25 … 0.75)."""
     sc, atlas = case
-    res, tl = lt.lifetime_and_timeline(sc, lt.LifetimeOptions(atlas=atlas, precession="reverse"))
+    res, tl = tm.lifetime_and_timeline(sc, tm.LifetimeOptions(atlas=atlas, precession="reverse"))
     (curve,) = _atlas_curves(tl)
     assert curve.ratio_label == "3/4" and curve.precession == "reverse" and curve.excitable
     (w,) = curve.windows
@@ -112,7 +112,7 @@ def test_the_band_sweeps_the_spin_between_its_two_rows(case):
     # the band's edge at the entry is the spin; interpolated between a sample below the spin and one at it: 0.3 %
     assert w.start_rate_rad_s == pytest.approx(SPIN, rel=3e-3)
     # the eq. (29) curves are the same with and without the atlas
-    _, plain = lt.lifetime_and_timeline(sc, lt.LifetimeOptions(precession="reverse"))
+    _, plain = tm.lifetime_and_timeline(sc, tm.LifetimeOptions(precession="reverse"))
     eq = [(c.ratio_label, [x.start_s for x in c.windows]) for c in tl.curves if c.source == "eq29"]
     assert eq == [(c.ratio_label, [x.start_s for x in c.windows]) for c in plain.curves]
     assert tl.atlas_source is not None and plain.atlas_source is None
@@ -141,8 +141,8 @@ def test_a_denser_atmosphere_meets_the_band_higher_up(tmp_path):
     sc = load_scenario(design(tmp_path))
     atlas = read_atlas_file(atlas_json(tmp_path, sc))
     dense = with_overrides(sc, {"environment.atmosphere.density_scale": 1.5, "orbit.altitude_km": 340.0})
-    _, tl1 = lt.lifetime_and_timeline(sc, lt.LifetimeOptions(atlas=atlas, precession="reverse"))
-    _, tl2 = lt.lifetime_and_timeline(dense, lt.LifetimeOptions(atlas=atlas, precession="reverse"))
+    _, tl1 = tm.lifetime_and_timeline(sc, tm.LifetimeOptions(atlas=atlas, precession="reverse"))
+    _, tl2 = tm.lifetime_and_timeline(dense, tm.LifetimeOptions(atlas=atlas, precession="reverse"))
     h1 = _atlas_curves(tl1)[0].windows[0].start_altitude_m
     h2 = _atlas_curves(tl2)[0].windows[0].start_altitude_m
     w_entry = float(omega_a(sc, np.array([h1]))[0])

@@ -57,7 +57,7 @@ class CheckOptions:
     (:func:`cubesat_res.analysis.explore.suggest.suggest`), carried in the failures' messages; ``until`` (a UTC
     time) / ``lifetime``: the formula method gates on the crossing timeline of the orbit's decay instead of the
     altitude range alone — no excitable curve within the margin before that date / before re-entry
-    (:mod:`cubesat_res.analysis.lifetime`, the p50 solar cycle judged); ``atlas``: with those, a finished atlas of
+    (:mod:`cubesat_res.analysis.timeline`, the p50 solar cycle judged); ``atlas``: with those, a finished atlas of
     the design (:class:`cubesat_res.atlas_file.AtlasFile`) whose bands the timeline judges beside eq. (29).
     """
 
@@ -229,7 +229,8 @@ def formula_check(scenario, options: CheckOptions, where: str) -> CheckOutcome:
 def _timeline_check(scenario, options: CheckOptions, settings, curves, result, verdict, where: str) -> CheckOutcome:
     """``--until`` / ``--lifetime``: the formula's static and hold cases, and the crossing timeline's instead of the
     altitude-range margins (judged while the orbit is within the requirement's altitudes)."""
-    from cubesat_res.analysis.lifetime import lifetime_study, posix_s, timeline
+    from cubesat_res.analysis.lifetime import lifetime_study, posix_s
+    from cubesat_res.analysis.timeline import timeline
 
     if options.activity is not None:
         raise ScenarioError("--activity: not with --until / --lifetime (they follow the solar cycle)", source=where)

@@ -29,7 +29,7 @@ from cubesat_res.units import rad_to_deg
 if TYPE_CHECKING:  # the result types import this module (their ``verdict`` properties)
     from cubesat_res.analysis.atlas.bands import AtlasResult
     from cubesat_res.analysis.check.gate import CheckResult, ProbabilityCheck
-    from cubesat_res.analysis.lifetime import TimelineResult
+    from cubesat_res.analysis.timeline import TimelineResult
     from cubesat_res.analysis.torque_budget import TorqueBudget
 
 #: Requirement fields the cases point at (for the line of an annotation).

@@ -7,7 +7,8 @@ from typing import Optional
 
 import numpy as np
 
-from cubesat_res.analysis.lifetime import LifetimeResult, TimelineResult
+from cubesat_res.analysis.lifetime import LifetimeResult
+from cubesat_res.analysis.timeline import TimelineResult
 from cubesat_res.outputs.charts.figures import pyplot
 from cubesat_res.outputs.charts.style import SOLID_STYLES, distinct_styles
 from cubesat_res.units import rad_to_deg

@@ -8,7 +8,8 @@ import io
 import math
 from typing import Any, Optional
 
-from cubesat_res.analysis.lifetime import DecayRun, LifetimeResult, TimelineResult, date_of
+from cubesat_res.analysis.lifetime import DecayRun, LifetimeResult, date_of
+from cubesat_res.analysis.timeline import TimelineResult
 from cubesat_res.outputs.files import dumps_json
 from cubesat_res.outputs.reports.verdict import verdict_lines
 from cubesat_res.units import rad_to_deg
