@@ -91,11 +91,15 @@ def is_textbook_example(gain, initial_rates_rad_s, target_rate_rad_s, rel=1e-9) 
 
 
 def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
-    """The spatial run at the scenario's inclination, or at ``inclination_rad`` [rad] when given."""
+    """The spatial run at the scenario's inclination, or at ``inclination_rad`` [rad] when given; the satellite's
+    magnetic elements (``satellite.magnetic``) act in ``environment.magnetic_field`` at that inclination."""
+    from cubesat_res.analysis.simulate.run import scenario_magnetics
+
     ctl = scenario.control
     sim = scenario.simulation
     incl = scenario.orbit.inclination_rad if inclination_rad is None else float(inclination_rad)
     try:
+        magnetics = scenario_magnetics(scenario, inclination_rad=incl)
         sp = run_bdot_spatial(
             scenario.satellite.derived(),
             scenario.environment,
@@ -112,6 +116,7 @@ def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
             inclination_rad=incl,
             field_model=ctl.field.model,
             epoch=scenario.epoch,
+            magnetics=magnetics,
         )
     except ScenarioError as exc:  # name the scenario (the CLI shows its file) in a field error
         if exc.source is None:

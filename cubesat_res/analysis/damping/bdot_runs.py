@@ -1,8 +1,9 @@
 """B-dot detumbling runs, m = −k Ḃ (Belokonov & Kramlikh 2022, §3.1): what :mod:`cubesat_res.analysis.damping.bdot` compares.
 
 The spatial run on the dynamics of :mod:`cubesat_res.models.dynamics` through the control seam
-(:mod:`cubesat_res.models.control_laws.bdot`), set up and integrated by the spatial-run driver
-(:mod:`cubesat_res.analysis.simulate.run`), and the textbook's planar model
+(:mod:`cubesat_res.models.control_laws.bdot`), set up by the one builder of ``simulate``
+(:func:`cubesat_res.analysis.simulate.run.run_inputs`: with the satellite's residual dipole, magnet and hysteresis
+rods when it carries them) and integrated by the spatial-run driver (:mod:`cubesat_res.analysis.simulate.run`), and the textbook's planar model
 (:func:`cubesat_res.models.magnetic_field.planar_field_rate_coefficient`); both give a :class:`BdotRun`.
 """
 
@@ -57,10 +58,14 @@ class BdotRun:
         "spatial" or "planar".
     integrator : str
     y : numpy.ndarray or None
-        The integrated states.
+        The integrated states (spatial: the 9 attitude entries of :mod:`cubesat_res.models.dynamics`, then the
+        flux density of each hysteresis rod [T]).
     milestone_times_s : dict
         {rate [rad/s]: time after which ``rate_rad_s`` stays at or below it [s] or None}, for
         :data:`BDOT_MILESTONES_RAD_S`.
+    magnetic_torque_Nm : numpy.ndarray, shape (n, 3), or None
+        Torque of the satellite's magnetic elements (residual dipole, magnet, rods), body axes [N m], from the run's
+        own right-hand side (:func:`cubesat_res.models.torque_history.torques_along`); None without them.
     """
 
     gain: float
@@ -78,6 +83,7 @@ class BdotRun:
     integrator: str
     y: np.ndarray | None = None
     milestone_times_s: dict = field(default_factory=dict)
+    magnetic_torque_Nm: np.ndarray | None = None
 
 
 def settle_time_s(t_s, value, threshold):
@@ -117,8 +123,13 @@ def run_bdot_spatial(
     field_model="dipole",
     epoch=None,
     raan_rad=None,
+    magnetics=None,
 ) -> BdotRun:
     """B-dot on the spatial dynamics (:mod:`cubesat_res.models.dynamics`) with the dipole field along the orbit.
+
+    The parameters and the initial state come from the builder of ``simulate``
+    (:func:`cubesat_res.analysis.simulate.run.run_inputs`), the law's block and tables in its control seam and,
+    with ``magnetics``, the satellite's magnetic elements acting beside the law.
 
     Parameters
     ----------
@@ -154,6 +165,10 @@ def run_bdot_spatial(
         UTC time of t = 0 (IGRF coefficients and the Earth rotation angle); needed for "igrf".
     raan_rad : float or None
         Right ascension of the ascending node Ω [rad]; default ``orbit.raan_rad`` (0 when the orbit has none).
+    magnetics : cubesat_res.analysis.simulate.run.MagneticInputs or None
+        The satellite's residual dipole, magnet and hysteresis rods in their field
+        (:func:`cubesat_res.analysis.simulate.run.scenario_magnetics`, at the run's inclination); their torque acts
+        beside the law's and each rod's flux density is a state. None: no magnetic elements.
     """
     from cubesat_res.analysis.simulate import run
     from cubesat_res.analysis.simulate.types import SpatialRun
@@ -179,16 +194,25 @@ def run_bdot_spatial(
         gain, max_dipole_Am2, incl, raan, tilt_rad, ideal=ideal, field_model=field_model, earth_angle0_rad=earth_angle0
     )
     use_compiled = integrator in ("compiled", "auto")
-    p = run.spatial_params(sat, environment, orbit.altitude_m, control_law="bdot", control_params=cp)
+    extend = None
     if field_model == "igrf":
         from cubesat_res.models.control_laws.bdot import append_igrf_table
 
-        p = append_igrf_table(p, dynamics.P_CONTROL, coefs.table(), coefs.nmax)
+        def extend(p):
+            return append_igrf_table(p, dynamics.P_CONTROL, coefs.table(), coefs.nmax)
+
+    p, y0 = run.run_inputs(
+        sat,
+        environment,
+        orbit.altitude_m,
+        run.initial_state_y0(initial_state, orbit, alpha_rate=False),
+        control=run.ControlBlock("bdot", cp, extend),
+        magnetics=magnetics,
+    )
     cp = p[dynamics.P_CONTROL :].copy()
     if not use_compiled:
         p = p.copy()
         p[dynamics.P_CONTROL_LAW] = CONTROL_LAWS["none"]
-    y0 = run.initial_state_y0(initial_state, orbit, alpha_rate=False)
     inertia = np.asarray(sat.inertia_kg_m2, dtype=float)
     inv = np.linalg.inv(inertia)
     re = p[dynamics.P_RE]
@@ -228,7 +252,7 @@ def run_bdot_spatial(
     for j in range(n):
         m, b, wr = control(float(t_s[j]), ys[j])
         dip[j], tq[j], wrel[j] = m, np.cross(m, b), wr
-    w = ys[:, 4:7]
+    w = ys[:, dynamics.IDX_OMEGA : dynamics.IDX_OMEGA + 3]
     energy = 0.5 * np.einsum("ni,ij,nj->n", w, inertia, w)
     rate = np.linalg.norm(w, axis=1)
     peak = float(np.max(np.abs(dip))) if n else 0.0
@@ -253,7 +277,19 @@ def run_bdot_spatial(
         name,
         ys,
         _milestone_times(t_s, rate),
+        magnetic_torque_Nm(t_s, ys, p),
     )
+
+
+def magnetic_torque_Nm(t_s, ys, p):
+    """The torque of the magnetic elements at the saved states of a spatial run [N m] (n, 3), body axes, from the
+    run's own right-hand side (:func:`cubesat_res.models.torque_history.torques_along`); None without them."""
+    from cubesat_res.models import dynamics
+    from cubesat_res.models.torque_history import torques_along
+
+    if p[dynamics.P_MAG_ON] == 0.0:
+        return None
+    return torques_along(t_s, ys, p)["magnetic_Nm"]
 
 
 def run_bdot_planar(

@@ -12,6 +12,10 @@ tensor) through its control seam:
   attitude (:func:`cubesat_res.models.control_laws.pitch_bang_bang.pitch_bang_bang_torque_nb`), boundary layer
   :data:`BOUNDARY_LAYER_RAD`.
 
+The flights are set up by the one builder of ``simulate`` (:func:`cubesat_res.analysis.simulate.run.run_inputs`):
+the satellite's residual dipole, magnet and hysteresis rods (``satellite.magnetic``, in ``environment.magnetic_field``)
+act beside the program's torque, each rod's flux density a state after the 9 attitude entries.
+
 Each flight lasts the planar method's duration (for time-optimal, the planar closed-loop time to the
 target). The result is the state at its end: pitch angle θ (the planar α), its rate, the out-of-plane
 tilt of the long axis, ψ, α, φ and the rates, and whether the target box (scenario
@@ -40,6 +44,7 @@ from cubesat_res.models.control_laws.pitch_table import N_TABLE_PARAMS, append_t
 from cubesat_res.models.frames import body_to_traj_nb
 from cubesat_res.models.reorient.inverse_dynamics import inverse_dynamics_torque
 from cubesat_res.models.reorient.time_optimal import time_optimal_program
+from cubesat_res.models.torque_history import torques_along
 from cubesat_res.units import DEG_PER_RAD, deg_to_rad
 
 if TYPE_CHECKING:
@@ -80,15 +85,18 @@ class SpatialFlight(StateHistory):
         ``pitch-table`` (open loop) or ``pitch-bang-bang`` (closed loop).
     duration_s : float
         Flight time [s] (the planar method's duration).
-    y : numpy.ndarray, shape (n, N_STATE)
-        States at ``t_s`` (:mod:`cubesat_res.models.dynamics` layout); the attributes below it have one row per
-        sample.
+    y : numpy.ndarray, shape (n, N_STATE + n_rods)
+        States at ``t_s`` (:mod:`cubesat_res.models.dynamics` layout: the attitude, then each hysteresis rod's flux
+        density [T]); the attributes below it have one row per sample.
     pitch_rad, pitch_rate_rad_s : numpy.ndarray
         θ (unwrapped from α0) [rad], θ' [rad/s].
     tilt_rad : numpy.ndarray
         Out-of-plane tilt of the long axis, asin(b12) [rad].
     torque_Nm : numpy.ndarray, shape (n, 3)
         Control torque, body axes [N m].
+    magnetic_torque_Nm : numpy.ndarray, shape (n, 3), or None
+        Torque of the satellite's magnetic elements, body axes [N m], from the flight's own right-hand side
+        (:func:`cubesat_res.models.torque_history.torques_along`); None without them.
     planned_t_s, planned_alpha_rad, planned_rate_rad_s : numpy.ndarray
         The planar program (for time-optimal, its planar closed-loop flight).
     final_alpha_error_rad, final_rate_error_rad_s, final_tilt_rad : float
@@ -133,6 +141,7 @@ class SpatialFlight(StateHistory):
     n_steps: int
     n_rhs: int
     history: dict
+    magnetic_torque_Nm: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,7 +155,9 @@ class SpatialReorientResult:
 
 @dataclass(frozen=True)
 class SpatialSetup:
-    """What the flights need from a scenario: satellite, environment, altitude [m], box, initial rates [rad/s]."""
+    """What the flights need from a scenario: satellite, environment, altitude [m], box, initial rates [rad/s] and
+    the satellite's magnetic elements in their field (:func:`cubesat_res.analysis.simulate.run.scenario_magnetics`;
+    None: none)."""
 
     sat: SatelliteParams
     environment: Environment
@@ -154,6 +165,7 @@ class SpatialSetup:
     box: TargetBox
     spin_rad_s: float
     transverse_rate_rad_s: float
+    magnetics: spatial_run.MagneticInputs | None = None
 
 
 def setup_from_scenario(scenario, spin_rad_s: float | None = None) -> SpatialSetup:
@@ -173,8 +185,20 @@ def setup_from_scenario(scenario, spin_rad_s: float | None = None) -> SpatialSet
         spin, transverse = float(w[0]), float(w[2])
     if spin_rad_s is not None:
         spin = float(spin_rad_s)
+    try:
+        magnetics = spatial_run.scenario_magnetics(scenario)
+    except ScenarioError as exc:  # name the scenario (the CLI shows its file)
+        if exc.source is None:
+            exc.source = scenario.name
+        raise exc from None
     return SpatialSetup(
-        scenario.satellite.derived(), scenario.environment, float(scenario.orbit.altitude_m), box, spin, transverse
+        scenario.satellite.derived(),
+        scenario.environment,
+        float(scenario.orbit.altitude_m),
+        box,
+        spin,
+        transverse,
+        magnetics,
     )
 
 
@@ -190,7 +214,8 @@ def _torque_table(p: ReorientProblem, r: MethodResult):
     return np.interp(t, tr.time_s, tr.torque_Nm), 0.0, float(t[1] - t[0])
 
 
-def _params(setup: SpatialSetup, p: ReorientProblem, r: MethodResult):
+def _control(p: ReorientProblem, r: MethodResult) -> tuple[str, spatial_run.ControlBlock]:
+    """The law flying method ``r`` and its block in the control seam (:class:`~cubesat_res.analysis.simulate.run.ControlBlock`)."""
     if r.method in CLOSED_LOOP:
         prog = time_optimal_program(
             p.alpha0_rad,
@@ -209,18 +234,13 @@ def _params(setup: SpatialSetup, p: ReorientProblem, r: MethodResult):
             BOUNDARY_LAYER_RAD,
             math.inf,
         )
-        return "pitch-bang-bang", spatial_run.spatial_params(
-            setup.sat, setup.environment, setup.altitude_m, control_law="pitch-bang-bang", control_params=cp
-        )
-    base = spatial_run.spatial_params(
-        setup.sat,
-        setup.environment,
-        setup.altitude_m,
-        control_law="pitch-table",
-        control_params=np.zeros(N_TABLE_PARAMS),
-    )
+        return "pitch-bang-bang", spatial_run.ControlBlock("pitch-bang-bang", cp)
     u, t0, dt = _torque_table(p, r)
-    return "pitch-table", append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
+
+    def extend(base):
+        return append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
+
+    return "pitch-table", spatial_run.ControlBlock("pitch-table", np.zeros(N_TABLE_PARAMS), extend)
 
 
 def _control_torque(t_s, y, params):
@@ -254,10 +274,13 @@ def fly_method(
     ω_x the spin and ω_z the transverse rate of ``setup`` (``spin_rad_s`` overrides the spin).
     """
     spin = setup.spin_rad_s if spin_rad_s is None else float(spin_rad_s)
-    law, params = _params(setup, p, r)
+    law, control = _control(p, r)
     T = float(r.duration_s)
     y0 = dyn_in.initial_state(
         0.0, p.alpha0_rad, 0.0, [spin, p.rate0_rad_s, setup.transverse_rate_rad_s], setup.altitude_m
+    )
+    params, y0 = spatial_run.run_inputs(
+        setup.sat, setup.environment, setup.altitude_m, y0, control=control, magnetics=setup.magnetics
     )
     flown = SpatialRun(params, y0, T, T / samples, RTOL, ATOL)
     out = spatial_run.integrate(flown, chunk_s=max(T, 1.0), end_sample=True)
@@ -273,7 +296,7 @@ def fly_method(
     rate = (z_ * xd - x_ * zd) / np.maximum(x_ * x_ + z_ * z_, 1e-300)
     tilt = np.arcsin(np.clip(b[:, 0, 1], -1.0, 1.0))
     torque = _control_torque(t, y, params)
-    power = np.einsum("ij,ij->i", y[:, 4:7], torque)
+    power = np.einsum("ij,ij->i", y[:, dyn.IDX_OMEGA : dyn.IDX_OMEGA + 3], torque)
     ea = float(math.remainder(theta[-1] - p.alpha_target_rad, 2.0 * math.pi))  # α is modulo 2π: a turn more arrives too
     er, et = float(rate[-1] - p.rate_target_rad_s), float(tilt[-1])
     box = setup.box
@@ -304,6 +327,7 @@ def fly_method(
         n_steps=out.n_steps,
         n_rhs=out.n_rhs,
         history=chunk_from_derived(t, y, d).history,
+        magnetic_torque_Nm=None if params[dyn.P_MAG_ON] == 0.0 else torques_along(t, y, params)["magnetic_Nm"],
     )
 
 

@@ -3,11 +3,14 @@ atlas cells (:mod:`~cubesat_res.analysis.montecarlo.run`, :mod:`~cubesat_res.ana
 spatial runs (:mod:`~cubesat_res.analysis.damping.bdot_runs`) and the reorientation flights
 (:mod:`~cubesat_res.analysis.reorient.flight`) all go through it.
 
-- The set-up: :func:`spatial_params` (the right-hand side's parameter vector: mass properties, torque switches,
-  the density table, the control law's block) and :func:`initial_state_y0` (the initial state of a scenario's
-  ``initial_state`` on its ``orbit``); for a scenario, :func:`build_setup` adds the checks, the tolerances, the
-  output step, the floor and the density function (a :class:`~cubesat_res.analysis.simulate.types.SimulationSetup`;
-  an ensemble task's set-up takes from its template's what the task does not change).
+- The set-up: :func:`run_inputs`, the one builder of every run's parameter vector and initial state
+  (:func:`spatial_params`: mass properties, torque switches, the density table, a control law's block and tables
+  (:class:`ControlBlock`); the density along the orbit; the satellite's magnetic elements, :class:`MagneticInputs`
+  of :func:`scenario_magnetics`, with one state per hysteresis rod), from the initial attitude state
+  (:func:`initial_state_y0` of a scenario's ``initial_state`` on its ``orbit``, or a flight's own); for a scenario,
+  :func:`build_setup` adds the checks, the tolerances, the output step, the floor and the density function (a
+  :class:`~cubesat_res.analysis.simulate.types.SimulationSetup`; an ensemble task's set-up takes from its
+  template's what the task does not change).
 - The integration: :func:`integrate`, the one call of :data:`cubesat_res.numerics.integrate.INTEGRATORS`, in chunks
   of simulated time, the output states streamed block by block to a consumer or collected; how it stopped is one
   of :data:`STOP_COMPLETED`, :data:`STOP_FLOOR`, :data:`STOP_INTERRUPTED`.
@@ -160,15 +163,18 @@ def build_setup(
             params = like_setup.params
         if like.initial_state is scenario.initial_state and like.orbit is scenario.orbit:
             y0 = like_setup.y0
-    if params is None:
-        params = spatial_params(sat, env, h0, density_fn=density_fn if along else None)
-        if table is not None:
-            params = dyn_in.with_orbit_density(
-                params, orbit_density_block(table, table.t0_s, env.atmosphere.density_scale)
-            )
     if y0 is None:
         y0 = initial_state_y0(scenario.initial_state, scenario.orbit, source=scenario.name)
-    params, y0 = with_scenario_magnetics(scenario, params, y0)
+    params, y0 = run_inputs(
+        sat,
+        env,
+        h0,
+        y0,
+        params=params,
+        density_fn=density_fn if along else None,
+        orbit_density=None if table is None else (table, env.atmosphere.density_scale),
+        magnetics=scenario_magnetics(scenario),
+    )
     avoidance = None
     if avoiding:
         from cubesat_res.analysis.simulate.avoidance import with_avoidance
@@ -201,21 +207,101 @@ def has_magnetics(scenario) -> bool:
     return design is not None and design.active
 
 
-def with_scenario_magnetics(scenario, params, y0):
-    """``params`` and ``y0`` with the scenario's magnetic elements (``satellite.magnetic``) in its field
-    (``environment.magnetic_field`` at the orbit and epoch): :func:`cubesat_res.models.dynamics_inputs.with_magnetics`.
-    Unchanged without magnetic elements. Raises ScenarioError for an epoch the IGRF does not cover."""
-    if not has_magnetics(scenario):
+@dataclasses.dataclass(frozen=True)
+class MagneticInputs:
+    """A design's magnetic elements and the field they act in: what
+    :func:`cubesat_res.models.dynamics_inputs.with_magnetics` adds to a run (:func:`scenario_magnetics`)."""
+
+    design: Any  # cubesat_res.models.magnetics.layout.MagneticDesign, active
+    field: Any  # cubesat_res.models.magnetic_field.FieldParams
+    igrf_table: Optional[tuple]  # (coefficient table [T], degree) for an IGRF field, None for the dipole
+
+
+@dataclasses.dataclass(frozen=True)
+class ControlBlock:
+    """A control law in the seam of a spatial run (:func:`run_inputs`): a law name of
+    :data:`cubesat_res.models.control_laws.registry.LAWS`, its parameter block (as
+    :func:`cubesat_res.models.dynamics_inputs.build_params` takes it) and, optionally, ``extend(p) -> p`` that
+    appends the law's tables to the parameter vector (the B-dot law's IGRF coefficients, a pitch program's torque
+    table), the offsets counted by the law itself."""
+
+    law: str = "none"
+    params: Any = None
+    extend: Optional[Callable[[np.ndarray], np.ndarray]] = None
+
+
+def run_inputs(
+    sat,
+    env,
+    altitude_m: float,
+    y0: np.ndarray,
+    *,
+    control: Optional[ControlBlock] = None,
+    magnetics: Optional[MagneticInputs] = None,
+    density_fn=None,
+    orbit_density=None,
+    params: Optional[np.ndarray] = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The parameter vector and initial state of a spatial run: the one builder of ``simulate``, the ensembles
+    (:func:`build_setup`), the B-dot runs of ``damp`` and the flights of ``reorient --fly spatial``.
+
+    In order: :func:`spatial_params` (mass properties, torque switches, density table, the control law's block),
+    the law's tables (``control.extend``), the density along the orbit
+    (:func:`cubesat_res.models.dynamics_inputs.with_orbit_density`), and the magnetic elements
+    (:func:`cubesat_res.models.dynamics_inputs.with_magnetics`: the magnetic block, the field's table, one state per
+    hysteresis rod after the 9 attitude entries of ``y0``).
+
+    Parameters
+    ----------
+    sat : SatelliteParams
+    env : cubesat_res.config.Environment
+    altitude_m : float
+        Initial altitude [m] (the density table's top).
+    y0 : numpy.ndarray, shape (N_STATE,)
+        The initial attitude state (:func:`initial_state_y0` or
+        :func:`cubesat_res.models.dynamics_inputs.initial_state`).
+    control : ControlBlock, optional
+        The control law (default: none).
+    magnetics : MagneticInputs, optional
+        The magnetic elements (:func:`scenario_magnetics`); None: none.
+    density_fn : callable, optional
+        As :func:`spatial_params`.
+    orbit_density : (table, density scale), optional
+        A table of the density along the orbit (:func:`orbit_density_table`) and its scale [-].
+    params : numpy.ndarray, optional
+        A parameter vector already built from the same inputs (an ensemble's template), the magnetic elements not
+        yet added: the steps before them are skipped.
+    """
+    if params is None:
+        ctl = control if control is not None else ControlBlock()
+        params = spatial_params(
+            sat, env, altitude_m, control_law=ctl.law, control_params=ctl.params, density_fn=density_fn
+        )
+        if ctl.extend is not None:
+            params = ctl.extend(params)
+        if orbit_density is not None:
+            table, scale = orbit_density
+            params = dyn_in.with_orbit_density(params, orbit_density_block(table, table.t0_s, scale))
+    if magnetics is None:
         return params, y0
-    design = scenario.satellite.magnetic.design()
-    field, table = scenario_field(scenario)
-    return dyn_in.with_magnetics(params, y0, design, field, table)
+    return dyn_in.with_magnetics(params, y0, magnetics.design, magnetics.field, magnetics.igrf_table)
 
 
-def scenario_field(scenario):
+def scenario_magnetics(scenario, *, inclination_rad: Optional[float] = None) -> Optional[MagneticInputs]:
+    """The scenario's magnetic elements (``satellite.magnetic``) in its field (``environment.magnetic_field`` at the
+    orbit and epoch, :func:`scenario_field`; ``inclination_rad`` [rad] replaces the orbit's), or None without magnetic
+    elements that act. Raises ScenarioError for an epoch the IGRF does not cover."""
+    if not has_magnetics(scenario):
+        return None
+    field, table = scenario_field(scenario, inclination_rad=inclination_rad)
+    return MagneticInputs(scenario.satellite.magnetic.design(), field, table)
+
+
+def scenario_field(scenario, *, inclination_rad: Optional[float] = None):
     """The geomagnetic field of ``environment.magnetic_field`` on the scenario's orbit at its epoch: the
     :class:`~cubesat_res.models.magnetic_field.FieldParams` block and, for IGRF, ``(coefficient table, degree)``
-    (None for the dipole). Raises ScenarioError for an epoch the IGRF does not cover."""
+    (None for the dipole); ``inclination_rad`` [rad] replaces the orbit's inclination. Raises ScenarioError for an
+    epoch the IGRF does not cover."""
     fm = scenario.environment.field_model()
     orbit = scenario.orbit
     table, earth_angle0 = None, 0.0
@@ -233,7 +319,7 @@ def scenario_field(scenario):
             ) from None
         table, earth_angle0 = (coefs.table(), coefs.nmax), gmst_rad(julian_date(scenario.epoch))
     field = field_params(
-        float(orbit.inclination_rad),
+        float(orbit.inclination_rad if inclination_rad is None else inclination_rad),
         float(orbit.raan_rad),
         fm.tilt_rad,
         field_model=fm.model,
