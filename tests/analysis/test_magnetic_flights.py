@@ -64,7 +64,9 @@ def _bdot_params_as_before(sc, inclination_rad):
     """The B-dot run's parameters and initial state built as ``run_bdot_spatial`` built them before the one builder."""
     c = sc.control
     cp = bdot_params(c.gain, c.max_dipole_Am2, inclination_rad, sc.orbit.raan_rad, c.field.tilt_rad)
-    p = sm.spatial_params(sc.satellite.derived(), sc.environment, sc.orbit.altitude_m, control_law="bdot", control_params=cp)
+    p = sm.spatial_params(
+        sc.satellite.derived(), sc.environment, sc.orbit.altitude_m, control_law="bdot", control_params=cp
+    )
     return p, sm.initial_state_y0(sc.initial_state, sc.orbit, alpha_rate=False)
 
 
@@ -172,7 +174,11 @@ def test_reorient_flights_without_magnetic_elements_are_unchanged(reorient_all, 
     if method == "inverse":  # the parameters as fly_method built them before the one builder
         u, t0, dt = rs._torque_table(p, r)
         base = sm.spatial_params(
-            setup.sat, setup.environment, setup.altitude_m, control_law="pitch-table", control_params=np.zeros(N_TABLE_PARAMS)
+            setup.sat,
+            setup.environment,
+            setup.altitude_m,
+            control_law="pitch-table",
+            control_params=np.zeros(N_TABLE_PARAMS),
         )
         params = append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
         y0 = dyn_in.initial_state(0.0, p.alpha0_rad, 0.0, [0.5 * DEG, p.rate0_rad_s, 0.0], setup.altitude_m)
@@ -246,7 +252,11 @@ def test_reorient_flight_with_a_residual_dipole_adds_its_torque(time_optimal_sce
     u, t0, dt = rs._torque_table(p, r)
     setup = rs.setup_from_scenario(sc0)
     base = sm.spatial_params(
-        setup.sat, setup.environment, setup.altitude_m, control_law="pitch-table", control_params=np.zeros(N_TABLE_PARAMS)
+        setup.sat,
+        setup.environment,
+        setup.altitude_m,
+        control_law="pitch-table",
+        control_params=np.zeros(N_TABLE_PARAMS),
     )
     p_off = append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
     hand = _hand_flight(p_off, off.y[0], f.t_s, m, np.asarray(setup.sat.inertia_kg_m2), incl, 1e-10)
@@ -309,11 +319,13 @@ def test_cli_damp_with_rods(tmp_path):
     path.write_text(
         "name: damp-rods\n"
         + SATELLITE_WITH_RODS
-        + "orbit: {altitude_km: 450, inclination_deg: 51.6}\n"
-        "environment: {atmosphere: {model: ussa76}, orbital_decay: false}\n"
-        "initial_state: {alpha_deg: 62.3, rates_deg_s: {x: 0.0, y: 10.0, z: 0.0}}\n"
-        "control: {mode: bdot, gain: 42400, max_dipole_Am2: 0.2, field: {model: dipole, tilt_deg: 0}}\n"
-        "simulation: {duration_s: 300, output_step_s: 5, rtol: 1.0e-9, atol: 1.0e-10}\n"
+        + (
+            "orbit: {altitude_km: 450, inclination_deg: 51.6}\n"
+            "environment: {atmosphere: {model: ussa76}, orbital_decay: false}\n"
+            "initial_state: {alpha_deg: 62.3, rates_deg_s: {x: 0.0, y: 10.0, z: 0.0}}\n"
+            "control: {mode: bdot, gain: 42400, max_dipole_Am2: 0.2, field: {model: dipole, tilt_deg: 0}}\n"
+            "simulation: {duration_s: 300, output_step_s: 5, rtol: 1.0e-9, atol: 1.0e-10}\n"
+        )
     )
     done = _cli("damp", path, "--out", tmp_path / "out", "--no-plots")
     assert done.returncode == 0, done.stderr
@@ -328,12 +340,14 @@ def test_cli_reorient_fly_spatial_with_rods(tmp_path):
     path.write_text(
         "name: reorient-rods\n"
         + SATELLITE_WITH_RODS
-        + "orbit: {altitude_km: 415.0, inclination_deg: 51.6}\n"
-        "environment: {atmosphere: {model: ussa76}, orbital_decay: false}\n"
-        "control: {mode: reorient, max_torque_Nm: 5.0e-6, from: {alpha_deg: 180, rate_deg_s: 2},\n"
-        "          to: {alpha_deg: 0, rate_deg_s: 0}, duration_s: 1400, target_turns: as_written,\n"
-        # the rods tilt the light long axis by a few degrees in 487 s: a 10° box, so the verdict passes (exit 0)
-        "          target_box: {alpha_deg: 10, rate_deg_s: 0.05}}\n"
+        + (
+            "orbit: {altitude_km: 415.0, inclination_deg: 51.6}\n"
+            "environment: {atmosphere: {model: ussa76}, orbital_decay: false}\n"
+            "control: {mode: reorient, max_torque_Nm: 5.0e-6, from: {alpha_deg: 180, rate_deg_s: 2},\n"
+            "          to: {alpha_deg: 0, rate_deg_s: 0}, duration_s: 1400, target_turns: as_written,\n"
+            # the rods tilt the light long axis by a few degrees in 487 s: a 10° box, so the verdict passes (exit 0)
+            "          target_box: {alpha_deg: 10, rate_deg_s: 0.05}}\n"
+        )
     )
     out = tmp_path / "out"
     done = _cli("reorient", path, "--method", "time-optimal", "--fly", "spatial", "--out", out)
