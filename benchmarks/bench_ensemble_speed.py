@@ -26,6 +26,9 @@ built here with gcc (or $CC). Counts (RHS evaluations, rejected steps) are deter
 9. (``--along-orbit``, or ``--only-along-orbit``) The Fig. 7 day in NRLMSIS along the orbit
    (scenarios/fig07-along-orbit-nrlmsis.yaml for a day): the table's set-up cost (cold, cached) and the day's CPU
    against the C day, interleaved with the 1-D Fig. 7 day.
+10. (``--magnetic``, or ``--only-magnetic``) The Fig. 7 day with a 0.01 A·m² residual dipole along body z, the field
+   IGRF-14 tabulated along the orbit (the default) and the tilted dipole, against the C day and the day without
+   magnetic elements, interleaved (issue 25: with a dipole ≤ 0.5× the C day).
 """
 
 from __future__ import annotations
@@ -185,6 +188,48 @@ def fig07_along_orbit_day(cday, setup_1d, repeats):
             f"    {name} day: {r.n_rhs / 1e3:.1f} k RHS, {r.n_steps} steps, {r.n_rejected} rejected; CPU "
             f"{best * 1e3:.1f} ms = {best / c_best:.2f}x the C day (median ratio "
             f"{statistics.median(cpu[name]) / statistics.median(c_cpu):.2f})"
+        )
+
+
+def fig07_magnetic_day(cday, setup_plain, repeats):
+    """[10]: the Fig. 7 day with a residual dipole (IGRF and dipole field) against the C day, interleaved."""
+    from cubesat_res.analysis.simulate import run as sm
+    from cubesat_res.config import load_scenario, with_overrides
+    from cubesat_res.numerics.integrate import integrate_dopri853
+
+    base = load_scenario(ROOT / "scenarios" / "fig07-reverse-3-4.yaml")
+    dipole = {"satellite.magnetic": {"residual_dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.01}}}
+    cases = {
+        "no magnetic elements": setup_plain,
+        "dipole, IGRF-14 tabulated": sm.build_setup(with_overrides(base, dipole, "igrf"), duration_s=DAY_S),
+        "dipole, dipole field": sm.build_setup(
+            with_overrides(base, {**dipole, "environment.magnetic_field": {"model": "dipole"}}, "dip"), duration_s=DAY_S
+        ),
+    }
+
+    def kw(s):
+        return dict(rtol=s.rtol, atol=s.atol, output_step_s=s.output_step_s, floor_altitude_m=s.floor_altitude_m)
+
+    for s in cases.values():
+        integrate_dopri853(s.params, s.y0, 0.0, 100.0)  # JIT cache load
+    c_cpu, cpu, res = [], {k: [] for k in cases}, {}
+    for _ in range(repeats):
+        c_cpu.append(cday.run()[1])
+        for name, s in cases.items():
+            c, r = _cpu(lambda s=s: integrate_dopri853(s.params, s.y0, 0.0, DAY_S, chunk_s=20000.0, **kw(s)))
+            cpu[name].append(c)
+            res[name] = r
+    c_best = min(c_cpu)
+    print(
+        f"[10] magnetic torques: C RK4 day CPU {c_best * 1e3:.1f} ms (best of {repeats}; "
+        f"median {statistics.median(c_cpu) * 1e3:.1f} ms)"
+    )
+    for name, r in res.items():
+        best = min(cpu[name])
+        ratios = [a / b for a, b in zip(cpu[name], c_cpu)]
+        print(
+            f"    {name}: {r.n_rhs / 1e3:.1f} k RHS, {r.n_steps} steps; CPU {best * 1e3:.1f} ms = "
+            f"{best / c_best:.2f}x the C day (paired median ratio {statistics.median(ratios):.2f})"
         )
 
 
@@ -597,6 +642,8 @@ def main() -> None:
     ap.add_argument("--same-answers", type=int, default=None, help="samples in [4] (default 40, quick 10)")
     ap.add_argument("--along-orbit", action="store_true", help="also [9]: the Fig. 7 day in NRLMSIS along the orbit")
     ap.add_argument("--only-along-orbit", action="store_true", help="only [9]")
+    ap.add_argument("--magnetic", action="store_true", help="also [10]: the Fig. 7 day with a residual dipole")
+    ap.add_argument("--only-magnetic", action="store_true", help="only [10]")
     args = ap.parse_args()
     q = args.quick
     from cubesat_res.analysis.simulate.run import build_setup
@@ -617,6 +664,9 @@ def main() -> None:
         if args.only_along_orbit:
             fig07_along_orbit_day(cday, setup, 3 if q else 7)
             return
+        if args.only_magnetic:
+            fig07_magnetic_day(cday, setup, 3 if q else 10)
+            return
         fig07_day(cday, setup, 3 if q else 5)
         fig07_counts_other([p for p in FIG07 if p.name != "fig07-reverse-3-4.yaml"])
         accuracy(setup, cday)
@@ -633,6 +683,8 @@ def main() -> None:
             _big(tmp, n_big)
         if args.along_orbit:
             fig07_along_orbit_day(cday, setup, 3 if q else 7)
+        if args.magnetic:
+            fig07_magnetic_day(cday, setup, 3 if q else 10)
 
 
 def _big(tmp, n):
