@@ -57,7 +57,8 @@ class CurveTimeline:
 
     ``source`` "eq29": a curve of eq. (29) (``rate_rad_s`` its critical rate); "atlas": an atlas's bands of one
     ratio (:mod:`cubesat_res.analysis.timeline_atlas`; ``rate_rad_s`` the band's rate nearest the spin band, NaN
-    where the atlas has no band of the ratio or does not reach; ``ratio_value`` NaN, ``causes`` empty).
+    where the atlas has no band of the ratio or does not reach; ``band_rad_s`` the band's (lo, hi) [rad/s] at the
+    run's samples; ``ratio_value`` NaN, ``causes`` empty).
     """
 
     ratio_label: str
@@ -69,6 +70,7 @@ class CurveTimeline:
     rate_rad_s: np.ndarray
     windows: tuple[CrossingWindow, ...]
     source: str = "eq29"
+    band_rad_s: Optional[tuple[np.ndarray, np.ndarray]] = None
 
     @property
     def first(self) -> Optional[CrossingWindow]:
@@ -256,7 +258,11 @@ def timeline(
                     continue
                 rate = tla.nearest_rate(band_lo, band_hi, lo, hi)
                 wins = _windows(t, h, band_gaps(band_lo, band_hi, lo, hi), rate, margin, lo_s, hi_s)
-                curves.append(CurveTimeline(g.ratio, math.nan, g.precession, (), True, run.level, rate, wins, "atlas"))
+                curves.append(
+                    CurveTimeline(
+                        g.ratio, math.nan, g.precession, (), True, run.level, rate, wins, "atlas", (band_lo, band_hi)
+                    )
+                )
     return TimelineResult(
         lifetime,
         (float(lo), float(hi)),

@@ -82,17 +82,13 @@ def lifetime_figure(res: LifetimeResult, tl: Optional[TimelineResult] = None):
         dates = _dates(res, gate.time_s)
         for c in mine:
             style = next(styles)
-            bx.plot(
-                dates,
-                rad_to_deg(c.rate_rad_s),
-                lw=2.0 if c.excitable else 1.0,
-                label=_long(c),
-                **(style if c.source != "atlas" else {**style, "ls": ":"}),
-            )
+            if c.band_rad_s is not None:  # an atlas's band: shaded between its edges
+                lo_b, hi_b = (rad_to_deg(x) for x in c.band_rad_s)
+                bx.fill_between(dates, lo_b, hi_b, color=style.get("color"), alpha=0.35, lw=0, label=_long(c))
+                continue
+            bx.plot(dates, rad_to_deg(c.rate_rad_s), lw=2.0 if c.excitable else 1.0, label=_long(c), **style)
         bx.set_ylim(0.0, max(3.0 * hi, 1.0))
-        bx.set_ylabel(
-            "critical rate ω_x,kr [°/s] (eq. (29)" + ("; dotted: atlas band edge)" if tl.atlas_source else ")")
-        )
+        bx.set_ylabel("critical rate ω_x,kr [°/s] (eq. (29)" + ("; shaded: atlas bands)" if tl.atlas_source else ")"))
         bx.set_xlabel("date (UTC)")
         bx.set_title(f"critical curves along the {gate.level} decay against the spin band")
         bx.grid(alpha=0.3)
