@@ -152,7 +152,9 @@ def fig07_along_orbit_day(cday, setup_1d, repeats):
     sc = with_overrides(
         load_scenario(ROOT / "scenarios" / "fig07-along-orbit-nrlmsis.yaml"), {"simulation.duration_s": DAY_S}, "day"
     )
-    sm._ORBIT_TABLES.clear()
+    from cubesat_res.analysis.simulate import inputs as sm_inputs
+
+    sm_inputs._ORBIT_TABLES.clear()
     t = time.perf_counter()
     along = sm.build_setup(sc)
     cold = time.perf_counter() - t

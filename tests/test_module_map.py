@@ -148,6 +148,11 @@ COVERED_BY: dict[str, tuple[str, ...] | str] = {
         "tests/test_interrupts.py",
         "tests/outputs/test_mcap.py",
     ),
+    "analysis/simulate/inputs.py": (
+        "tests/analysis/test_magnetic_flights.py",
+        "tests/analysis/test_along_orbit_density.py",
+        "tests/analysis/test_simulate_run.py",
+    ),
     "analysis/simulate/series.py": ("tests/outputs/test_charts.py",),  # through the command or the study that uses it
     "analysis/simulate/types.py": (
         "tests/test_api.py",

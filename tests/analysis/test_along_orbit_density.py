@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from cubesat_res.analysis.ensemble_plans import TaskTemplate
+from cubesat_res.analysis.simulate import inputs as si
 from cubesat_res.analysis.simulate import run as sm
 from cubesat_res.config import load_scenario, with_overrides
 from cubesat_res.errors import ScenarioError
@@ -110,7 +111,7 @@ def test_a_day_of_decay_is_the_decay_of_the_revolution_mean(scenario, setup):
     # measured 1928.2 m against 1914.9 m (+0.69 %): the revolution mean rises over the day (+0.64 % on average, the
     # indices and the local time of the plane); what is left is the interpolation in u and t (0.05 %)
     assert along / mean - 1.0 == pytest.approx(0.0069, abs=0.002)
-    table = sm.orbit_density_table(scenario, DAY_S, 149e3, float(y0[7]))
+    table = si.orbit_density_table(scenario, DAY_S, 149e3, float(y0[7]))
     ln_mean = od.orbit_mean_ln_density(table)
     args = (table.t0_s, table.step_s, table.altitude0_m, table.altitude_step_m)
     day = [od.orbit_mean_density_nb(table.t0_s + x, 311.5e3, *args, ln_mean) for x in np.linspace(0, DAY_S, 97)]
@@ -123,7 +124,7 @@ def test_the_compiled_reader_and_its_plain_python_body_agree(scenario, setup):
     k = int(p[dyn.P_RHO_ORBIT])
     plain = getattr(od.orbit_density_flat_nb, "py_func", od.orbit_density_flat_nb)
     along_plain = getattr(dyn.density_along_nb, "py_func", dyn.density_along_nb)
-    table = sm.orbit_density_table(scenario, DAY_S, 149e3, float(setup.y0[7]))
+    table = si.orbit_density_table(scenario, DAY_S, 149e3, float(setup.y0[7]))
     for t, h, u in ((0.0, 312e3, 0.0), (12345.6, 250e3, 3.1), (DAY_S, 160e3, -7.0), (5e3, 151e3, 100.0)):
         a = od.orbit_density_flat_nb(t, h, u, p, k)
         assert plain(t, h, u, p, k) == a and along_plain(t, h, u, p) == a
@@ -146,10 +147,10 @@ def test_the_samples_of_one_sky_share_the_table(scenario, setup):
     sc2, s2 = template.task({"orbit.altitude_km": 311.0}, "s2", DAY_S)
     _, s3 = template.task({"initial_state.alpha_deg": 20.0}, "s3", DAY_S)
     assert s3.params is setup.params  # nothing of its sky changed: the template's vector
-    n_before = len(sm._ORBIT_TABLES)
-    key_tables = list(sm._ORBIT_TABLES.values())
-    assert any(t is sm.orbit_density_table(sc2, DAY_S, 149e3, 311e3) for t in key_tables)  # one table for all
-    assert len(sm._ORBIT_TABLES) == n_before
+    n_before = len(si._ORBIT_TABLES)
+    key_tables = list(si._ORBIT_TABLES.values())
+    assert any(t is si.orbit_density_table(sc2, DAY_S, 149e3, 311e3) for t in key_tables)  # one table for all
+    assert len(si._ORBIT_TABLES) == n_before
     k1, k = int(s1.params[dyn.P_RHO_ORBIT]), int(setup.params[dyn.P_RHO_ORBIT])
     assert dyn.density_along_nb(100.0, 300e3, 1.0, s1.params) == pytest.approx(
         1.3 * dyn.density_along_nb(100.0, 300e3, 1.0, setup.params), rel=1e-12

@@ -166,7 +166,7 @@ def test_fixed_altitude_runs_use_the_density_at_the_orbit():
     build_params refuses an ambiguous altitude range for a fixed-altitude run."""
     from pathlib import Path
 
-    from cubesat_res.analysis.simulate.run import spatial_params
+    from cubesat_res.analysis.simulate.inputs import spatial_params
     from cubesat_res.config import load_scenario
     from cubesat_res.models import dynamics, dynamics_inputs
 

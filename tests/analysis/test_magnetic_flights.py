@@ -1,6 +1,6 @@
 """The satellite's magnetic elements in the spatial flights of ``damp`` (B-dot) and ``reorient --fly spatial``.
 
-Both are set up by the one builder of ``simulate`` (:func:`cubesat_res.analysis.simulate.run.run_inputs`): without
+Both are set up by the one builder of ``simulate`` (:func:`cubesat_res.analysis.simulate.inputs.run_inputs`): without
 magnetic elements the flights are bit for bit what they were before it (the parameters built as they used to be, and
 values recorded on the tree before the change); with a residual dipole the flight differs from the one without by the
 dipole's torque m × B alone (a hand integration: the flight without it plus I⁻¹ (m × B) of a numpy dipole field); with
@@ -21,6 +21,7 @@ from scipy.integrate import solve_ivp
 from cubesat_res.analysis.damping import bdot as bdot_analysis
 from cubesat_res.analysis.reorient import flight as rs
 from cubesat_res.analysis.reorient.plan import analyse, reorient_problem
+from cubesat_res.analysis.simulate import inputs as si
 from cubesat_res.analysis.simulate import run as sm
 from cubesat_res.analysis.simulate.types import SpatialRun
 from cubesat_res.config import load_scenario, with_overrides
@@ -64,7 +65,7 @@ def _bdot_params_as_before(sc, inclination_rad):
     """The B-dot run's parameters and initial state built as ``run_bdot_spatial`` built them before the one builder."""
     c = sc.control
     cp = bdot_params(c.gain, c.max_dipole_Am2, inclination_rad, sc.orbit.raan_rad, c.field.tilt_rad)
-    p = sm.spatial_params(
+    p = si.spatial_params(
         sc.satellite.derived(), sc.environment, sc.orbit.altitude_m, control_law="bdot", control_params=cp
     )
     return p, sm.initial_state_y0(sc.initial_state, sc.orbit, alpha_rate=False)
@@ -146,7 +147,7 @@ MAIN_RTOL = 1e-10
 
 def test_bdot_without_magnetic_elements_is_unchanged():
     sc = _bdot_scenario()
-    assert sm.scenario_magnetics(sc) is None
+    assert si.scenario_magnetics(sc) is None
     run = _bdot_run(sc)
     assert run.y.shape == (301, dyn.N_STATE) and run.magnetic_torque_Nm is None
     p, y0 = _bdot_params_as_before(sc, sc.orbit.inclination_rad)
@@ -173,7 +174,7 @@ def test_reorient_flights_without_magnetic_elements_are_unchanged(reorient_all, 
     assert f.y.shape[1] == dyn.N_STATE and f.magnetic_torque_Nm is None
     if method == "inverse":  # the parameters as fly_method built them before the one builder
         u, t0, dt = rs._torque_table(p, r)
-        base = sm.spatial_params(
+        base = si.spatial_params(
             setup.sat,
             setup.environment,
             setup.altitude_m,
@@ -251,7 +252,7 @@ def test_reorient_flight_with_a_residual_dipole_adds_its_torque(time_optimal_sce
     # the no-dipole parameters (the program's torque table compiled in) plus I⁻¹ (m × B) by hand
     u, t0, dt = rs._torque_table(p, r)
     setup = rs.setup_from_scenario(sc0)
-    base = sm.spatial_params(
+    base = si.spatial_params(
         setup.sat,
         setup.environment,
         setup.altitude_m,

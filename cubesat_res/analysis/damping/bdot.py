@@ -93,7 +93,7 @@ def is_textbook_example(gain, initial_rates_rad_s, target_rate_rad_s, rel=1e-9) 
 def _bdot_runs(scenario, gain, inclination_rad, duration_s, target_rate):
     """The spatial run at the scenario's inclination, or at ``inclination_rad`` [rad] when given; the satellite's
     magnetic elements (``satellite.magnetic``) act in ``environment.magnetic_field`` at that inclination."""
-    from cubesat_res.analysis.simulate.run import scenario_magnetics
+    from cubesat_res.analysis.simulate.inputs import scenario_magnetics
 
     ctl = scenario.control
     sim = scenario.simulation

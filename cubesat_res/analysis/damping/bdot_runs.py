@@ -2,7 +2,7 @@
 
 The spatial run on the dynamics of :mod:`cubesat_res.models.dynamics` through the control seam
 (:mod:`cubesat_res.models.control_laws.bdot`), set up by the one builder of ``simulate``
-(:func:`cubesat_res.analysis.simulate.run.run_inputs`: with the satellite's residual dipole, magnet and hysteresis
+(:func:`cubesat_res.analysis.simulate.inputs.run_inputs`: with the satellite's residual dipole, magnet and hysteresis
 rods when it carries them) and integrated by the spatial-run driver (:mod:`cubesat_res.analysis.simulate.run`), and the textbook's planar model
 (:func:`cubesat_res.models.magnetic_field.planar_field_rate_coefficient`); both give a :class:`BdotRun`.
 """
@@ -128,7 +128,7 @@ def run_bdot_spatial(
     """B-dot on the spatial dynamics (:mod:`cubesat_res.models.dynamics`) with the dipole field along the orbit.
 
     The parameters and the initial state come from the builder of ``simulate``
-    (:func:`cubesat_res.analysis.simulate.run.run_inputs`), the law's block and tables in its control seam and,
+    (:func:`cubesat_res.analysis.simulate.inputs.run_inputs`), the law's block and tables in its control seam and,
     with ``magnetics``, the satellite's magnetic elements acting beside the law.
 
     Parameters
@@ -165,12 +165,12 @@ def run_bdot_spatial(
         UTC time of t = 0 (IGRF coefficients and the Earth rotation angle); needed for "igrf".
     raan_rad : float or None
         Right ascension of the ascending node Ω [rad]; default ``orbit.raan_rad`` (0 when the orbit has none).
-    magnetics : cubesat_res.analysis.simulate.run.MagneticInputs or None
+    magnetics : cubesat_res.analysis.simulate.inputs.MagneticInputs or None
         The satellite's residual dipole, magnet and hysteresis rods in their field
-        (:func:`cubesat_res.analysis.simulate.run.scenario_magnetics`, at the run's inclination); their torque acts
+        (:func:`cubesat_res.analysis.simulate.inputs.scenario_magnetics`, at the run's inclination); their torque acts
         beside the law's and each rod's flux density is a state. None: no magnetic elements.
     """
-    from cubesat_res.analysis.simulate import run
+    from cubesat_res.analysis.simulate import inputs, run
     from cubesat_res.analysis.simulate.types import SpatialRun
     from cubesat_res.models import dynamics
     from cubesat_res.models.control_laws.bdot import bdot_dipole_nb, bdot_params
@@ -201,12 +201,12 @@ def run_bdot_spatial(
         def extend(p):
             return append_igrf_table(p, dynamics.P_CONTROL, coefs.table(), coefs.nmax)
 
-    p, y0 = run.run_inputs(
+    p, y0 = inputs.run_inputs(
         sat,
         environment,
         orbit.altitude_m,
         run.initial_state_y0(initial_state, orbit, alpha_rate=False),
-        control=run.ControlBlock("bdot", cp, extend),
+        control=inputs.ControlBlock("bdot", cp, extend),
         magnetics=magnetics,
     )
     cp = p[dynamics.P_CONTROL :].copy()

@@ -12,7 +12,7 @@ tensor) through its control seam:
   attitude (:func:`cubesat_res.models.control_laws.pitch_bang_bang.pitch_bang_bang_torque_nb`), boundary layer
   :data:`BOUNDARY_LAYER_RAD`.
 
-The flights are set up by the one builder of ``simulate`` (:func:`cubesat_res.analysis.simulate.run.run_inputs`):
+The flights are set up by the one builder of ``simulate`` (:func:`cubesat_res.analysis.simulate.inputs.run_inputs`):
 the satellite's residual dipole, magnet and hysteresis rods (``satellite.magnetic``, in ``environment.magnetic_field``)
 act beside the program's torque, each rod's flux density a state after the 9 attitude entries.
 
@@ -33,6 +33,7 @@ import numpy as np
 
 from cubesat_res import defaults
 from cubesat_res.analysis.reorient.problem import MethodResult, ReorientProblem, ReorientResult
+from cubesat_res.analysis.simulate import inputs as spatial_inputs
 from cubesat_res.analysis.simulate import run as spatial_run
 from cubesat_res.analysis.simulate.derived import StateHistory, chunk_from_derived, derive_outputs
 from cubesat_res.analysis.simulate.types import SpatialRun
@@ -156,7 +157,7 @@ class SpatialReorientResult:
 @dataclass(frozen=True)
 class SpatialSetup:
     """What the flights need from a scenario: satellite, environment, altitude [m], box, initial rates [rad/s] and
-    the satellite's magnetic elements in their field (:func:`cubesat_res.analysis.simulate.run.scenario_magnetics`;
+    the satellite's magnetic elements in their field (:func:`cubesat_res.analysis.simulate.inputs.scenario_magnetics`;
     None: none)."""
 
     sat: SatelliteParams
@@ -165,7 +166,7 @@ class SpatialSetup:
     box: TargetBox
     spin_rad_s: float
     transverse_rate_rad_s: float
-    magnetics: spatial_run.MagneticInputs | None = None
+    magnetics: spatial_inputs.MagneticInputs | None = None
 
 
 def setup_from_scenario(scenario, spin_rad_s: float | None = None) -> SpatialSetup:
@@ -186,7 +187,7 @@ def setup_from_scenario(scenario, spin_rad_s: float | None = None) -> SpatialSet
     if spin_rad_s is not None:
         spin = float(spin_rad_s)
     try:
-        magnetics = spatial_run.scenario_magnetics(scenario)
+        magnetics = spatial_inputs.scenario_magnetics(scenario)
     except ScenarioError as exc:  # name the scenario (the CLI shows its file)
         if exc.source is None:
             exc.source = scenario.name
@@ -214,8 +215,8 @@ def _torque_table(p: ReorientProblem, r: MethodResult):
     return np.interp(t, tr.time_s, tr.torque_Nm), 0.0, float(t[1] - t[0])
 
 
-def _control(p: ReorientProblem, r: MethodResult) -> tuple[str, spatial_run.ControlBlock]:
-    """The law flying method ``r`` and its block in the control seam (:class:`~cubesat_res.analysis.simulate.run.ControlBlock`)."""
+def _control(p: ReorientProblem, r: MethodResult) -> tuple[str, spatial_inputs.ControlBlock]:
+    """The law flying method ``r`` and its block in the control seam (:class:`~cubesat_res.analysis.simulate.inputs.ControlBlock`)."""
     if r.method in CLOSED_LOOP:
         prog = time_optimal_program(
             p.alpha0_rad,
@@ -234,13 +235,13 @@ def _control(p: ReorientProblem, r: MethodResult) -> tuple[str, spatial_run.Cont
             BOUNDARY_LAYER_RAD,
             math.inf,
         )
-        return "pitch-bang-bang", spatial_run.ControlBlock("pitch-bang-bang", cp)
+        return "pitch-bang-bang", spatial_inputs.ControlBlock("pitch-bang-bang", cp)
     u, t0, dt = _torque_table(p, r)
 
     def extend(base):
         return append_torque_table(base, dyn.P_CONTROL, u, t0, dt)
 
-    return "pitch-table", spatial_run.ControlBlock("pitch-table", np.zeros(N_TABLE_PARAMS), extend)
+    return "pitch-table", spatial_inputs.ControlBlock("pitch-table", np.zeros(N_TABLE_PARAMS), extend)
 
 
 def _control_torque(t_s, y, params):
@@ -279,7 +280,7 @@ def fly_method(
     y0 = dyn_in.initial_state(
         0.0, p.alpha0_rad, 0.0, [spin, p.rate0_rad_s, setup.transverse_rate_rad_s], setup.altitude_m
     )
-    params, y0 = spatial_run.run_inputs(
+    params, y0 = spatial_inputs.run_inputs(
         setup.sat, setup.environment, setup.altitude_m, y0, control=control, magnetics=setup.magnetics
     )
     flown = SpatialRun(params, y0, T, T / samples, RTOL, ATOL)

@@ -26,7 +26,7 @@ from cubesat_res.units import rad_to_deg
 @dataclass(frozen=True)
 class SpatialRun:
     """What the integrator needs for one spatial run (SI units): the right-hand side's parameters (from
-    :func:`cubesat_res.analysis.simulate.run.spatial_params`), the initial state, the run from t = 0 to
+    :func:`cubesat_res.analysis.simulate.inputs.spatial_params`), the initial state, the run from t = 0 to
     ``duration_s``, its output grid, tolerances, integrator (a name of
     :data:`cubesat_res.numerics.integrate.INTEGRATORS`) and the altitude floor it stops at."""
 
