@@ -207,3 +207,20 @@ def test_lifetime_and_check_take_the_atlas(tmp_path):
     nospin = design(tmp_path, name="nospin", requirements=None)
     msg = _one_line_error(runner.invoke(app, ["lifetime", str(nospin), "--atlas", str(folder)]))
     assert "--atlas: the timeline needs a spin band" in msg
+
+
+def test_an_unstable_design_with_an_atlas_fails_on_stability_not_on_the_atlas(tmp_path):
+    """Δx < 0 (centre of mass behind the centre of pressure): `check --lifetime --atlas` gives the stability
+    failure (exit 1, the verdict), not an input error about the atlas (exit 2)."""
+    import yaml as _yaml
+
+    sat = _yaml.safe_load((ROOT / "configs" / "samsat-218d.yaml").read_text(encoding="utf-8"))
+    sat["com_offset_m"]["x"] = -0.01
+    (tmp_path / "aft-sat.yaml").write_text(_yaml.safe_dump(sat), encoding="utf-8")
+    path = design(tmp_path, name="aft", satellite=str(tmp_path / "aft-sat.yaml"))
+    sc = load_scenario(path)
+    folder = atlas_json(tmp_path, sc)
+    r = CliRunner().invoke(app, ["check", str(path), "--lifetime", "--atlas", str(folder), "-f", "json"])
+    assert r.exit_code == 1, (r.stdout, r.stderr)
+    doc = json.loads(r.stdout)
+    assert doc["passed"] is False

@@ -250,7 +250,8 @@ def _timeline_check(scenario, options: CheckOptions, settings, curves, result, v
     life = lifetime_study(scenario, max_years=max_years)
     spin = result.spin_rad_s
     alt = (settings.altitude_km[0] * 1e3, settings.altitude_km[1] * 1e3)
-    amap = atlas_map(options.atlas, scenario) if options.atlas is not None else None
+    # an unstable design has no aerodynamic frequency to carry bands by: its timeline cases are not judged
+    amap = atlas_map(options.atlas, scenario) if options.atlas is not None and result.unstable is None else None
     tl = timeline(
         life,
         scenario,
