@@ -93,6 +93,7 @@ COVERED_BY: dict[str, tuple[str, ...] | str] = {
         "tests/analysis/test_monitor_guards.py",
     ),  # through the command or the study that uses it
     "analysis/montecarlo/__init__.py": PACKAGE,
+    "analysis/montecarlo/columns.py": ("tests/analysis/test_montecarlo_columns.py",),
     "analysis/montecarlo/run.py": (
         "tests/analysis/test_simulate_run.py",
         "tests/test_api.py",

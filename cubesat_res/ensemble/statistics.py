@@ -57,27 +57,32 @@ def wilson_interval(successes, n, z: float = Z95):
 
 def ranks(x) -> np.ndarray:
     """Ranks 1…n of ``x``, ties given their mean rank [-]."""
-    x = np.asarray(x, dtype=float)
+    x = np.asarray(x, dtype=float).ravel()
+    n = x.size
+    if n == 0:
+        return np.empty(0)
     order = np.argsort(x, kind="mergesort")
     xs = x[order]
-    r = np.empty(x.size)
-    i = 0
-    while i < x.size:
-        j = i
-        while j + 1 < x.size and xs[j + 1] == xs[i]:
-            j += 1
-        r[order[i : j + 1]] = 0.5 * (i + j) + 1.0
-        i = j + 1
+    # groups of equal values in sorted order, positions first…last: each gets 0.5 (first + last) + 1 (NaNs
+    # compare unequal, so each is a group of its own)
+    new = np.ones(n, dtype=bool)
+    new[1:] = xs[1:] != xs[:-1]
+    first = np.flatnonzero(new)
+    last = np.append(first[1:], n) - 1
+    r = np.empty(n)
+    r[order] = np.repeat(0.5 * (first + last) + 1.0, last - first + 1)
     return r
 
 
-def spearman_rho(x, y) -> float:
+def spearman_rho(x, y, *, y_ranks=None) -> float:
     """Spearman's rank correlation of two samples [-]; NaN when either is constant or n < 3.
 
     Parameters
     ----------
     x, y : array_like, shape (n,)
         Paired values (NaNs must be removed by the caller).
+    y_ranks : array_like, shape (n,), optional
+        ``ranks(y)``, when the caller correlates several ``x`` with one ``y`` (not ranked again).
     """
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -85,7 +90,7 @@ def spearman_rho(x, y) -> float:
         raise ValueError("x and y need the same length")
     if x.size < 3:
         return float("nan")
-    rx, ry = ranks(x), ranks(y)
+    rx, ry = ranks(x), (ranks(y) if y_ranks is None else np.array(y_ranks, dtype=float))
     rx -= rx.mean()
     ry -= ry.mean()
     den = math.sqrt(float(np.dot(rx, rx)) * float(np.dot(ry, ry)))

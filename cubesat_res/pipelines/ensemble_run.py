@@ -150,8 +150,10 @@ class TableRun:
 
     def outcomes(self, read: Callable[[], list]) -> list:
         """The outcomes the table holds now: those read at the resume when this run appended none (the same
-        rows, not read twice), else ``read()``."""
-        return list(self.old) if self.appended == 0 else read()
+        rows, not read twice; a list copied, a read-only sequence such as columns as it is), else ``read()``."""
+        if self.appended:
+            return read()
+        return list(self.old) if isinstance(self.old, list) else self.old
 
     def needs_rewrite(self, kept: int) -> bool:
         """Whether the table must be rewritten in task order to hold exactly the ``kept`` outcomes of a

@@ -16,6 +16,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Optional
 
+import numpy as np
+
+from cubesat_res.analysis.montecarlo.columns import SampleColumns, first_samples, sample_indices
 from cubesat_res.analysis.montecarlo.run import (
     MonteCarloPlan,
     SampleOutcome,
@@ -78,7 +81,8 @@ def resume_state(
     """
     table = mcf.outcome_table(folder, plan)
     old = ensemble_run.previous_outcomes(MONTECARLO_RUNS, plan, folder, table)
-    finished = max((o.index for o in old), default=-1) + 1
+    indices = sample_indices(old)
+    finished = int(indices.max()) + 1 if indices.size else 0
     if samples_given:
         if plan.samples < finished:
             raise ScenarioError(
@@ -122,7 +126,7 @@ def execute(
     csv_file = run.table
     workers, scheduler = engine.workers, engine.scheduler
     old, interrupt, files = run.old, run.interrupt, run.files
-    outcomes = [o for o in run.outcomes(csv_file.read) if o.index < plan.samples]
+    outcomes = first_samples(run.outcomes(csv_file.read), plan.samples)
     partial = interrupt is not None or len(outcomes) < plan.samples
     n_workers = workers if workers is not None else default_workers()
     result = montecarlo_result(
@@ -134,7 +138,7 @@ def execute(
             workers=n_workers,
             executor=executor_name(n_workers, scheduler),
             scheduler=scheduler,
-            resumed_samples=len([o for o in old if o.index < plan.samples]),
+            resumed_samples=int(np.count_nonzero(sample_indices(old) < plan.samples)),
         ),
     )
     if not partial and run.needs_rewrite(len(outcomes)):
@@ -179,7 +183,10 @@ def run_montecarlo_command(
         plan = resumed[0]
     record = provenance(effective_scenario(sc, plan, source))
 
-    finished = len({o.index for o in resumed[1][0] if o.index < plan.samples}) if resumed is not None else 0
+    finished = 0
+    if resumed is not None:
+        done = sample_indices(resumed[1][0])
+        finished = int(np.unique(done[done < plan.samples]).size)
     budget = montecarlo_budget(plan, opts.engine, finished=finished, max_samples=opts.max_tasks)
     if opts.dry_run:
         return ensemble_run.dry_run_report(
@@ -210,11 +217,16 @@ def run_montecarlo_command(
 
         path = "initial_state.rates_deg_s.x"
         base_wx = plan.context.base.get("initial_state", {}).get("rates_deg_s", {}).get("x", 0.0)
-        wx = [o.values.get(path, base_wx) for o in run.outcomes]
+        outcomes = run.result.outcomes  # the columns read back stay columns (no object per sample held)
+        wx = (
+            outcomes.column(path).tolist()
+            if isinstance(outcomes, SampleColumns) and path in outcomes.paths
+            else [o.values.get(path, base_wx) for o in outcomes]
+        )
         pngs = [
             run.files.commit(p)
             for p in write_montecarlo_plots(
-                run.outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc)
+                outcomes, run.summary, folder, sc.name, wx, critical_rates_at_start(plan, sc)
             )
         ]
     return ensemble_run.finish_command(

@@ -49,7 +49,8 @@ def run_appending(
             progress(list(outcomes))
 
     try:
-        run({o.index for o in old}, on_batch)
+        indices = getattr(old, "indices", None)  # columns read back: their index column, no object per outcome
+        run(set(indices.tolist()) if indices is not None else {o.index for o in old}, on_batch)
     except KeyboardInterrupt as exc:
         return exc
     except BaseException:

@@ -5,6 +5,7 @@ interval, the probability of each resonant ratio, α_max quantiles and a rank-co
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -13,9 +14,10 @@ from typing import Any, Optional
 import numpy as np
 
 from cubesat_res.analysis.labelled import montecarlo_frame, summary_series
+from cubesat_res.analysis.montecarlo.columns import SampleColumns
 from cubesat_res.analysis.montecarlo.run import MonteCarloPlan, SampleOutcome
 from cubesat_res.analysis.results import compact_repr
-from cubesat_res.ensemble.statistics import quartile_rates, spearman_rho, value_rates, wilson_interval
+from cubesat_res.ensemble.statistics import quartile_rates, ranks, spearman_rho, value_rates, wilson_interval
 
 #: α_max quantiles reported [-].
 ALPHA_QUANTILES = (0.05, 0.5, 0.95, 0.99)
@@ -74,10 +76,11 @@ class MonteCarloSummary:
 @compact_repr
 @dataclass(frozen=True)
 class MonteCarloResult:
-    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index."""
+    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index (a
+    tuple, or the :class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns` of a table read back)."""
 
     summary: MonteCarloSummary
-    outcomes: tuple[SampleOutcome, ...]
+    outcomes: Sequence[SampleOutcome]
     paths: tuple[str, ...]  # the dispersed fields, in file order
 
     _repr_properties = ("p_violation",)
@@ -99,30 +102,41 @@ class MonteCarloResult:
 def summarise(
     plan: MonteCarloPlan, outcomes: Sequence[SampleOutcome], *, partial: bool = False, wall_s: float = 0.0
 ) -> MonteCarloSummary:
-    """Counts, P(violation) with its 95 % Wilson interval, ratio probabilities, quantiles, sensitivity."""
-    valid = [o for o in outcomes if o.valid]
-    n_valid = len(valid)
-    k = sum(o.violated for o in valid)
+    """Counts, P(violation) with its 95 % Wilson interval, ratio probabilities, quantiles, sensitivity.
+
+    ``outcomes``: any sequence of :class:`SampleOutcome` (the ratio and reason tables list their ties in its
+    order), or the :class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns` a table is read into (reduced
+    column by column, without an object per sample). The quantiles are exact (``numpy.quantile`` of every
+    valid α max)."""
+    cols = (
+        outcomes
+        if isinstance(outcomes, SampleColumns) and outcomes.paths == plan.paths
+        else SampleColumns.from_outcomes(plan.paths, outcomes, keep_order=True)
+    )
+    valid_mask = cols.valid
+    n_valid = int(np.count_nonzero(valid_mask))
+    k = int(np.count_nonzero(cols.violated & valid_mask))
     lo, hi = wilson_interval(k, n_valid)
-    amax = np.array([o.alpha_max_rad for o in valid])
-    viol = np.array([o.violated for o in valid], dtype=bool)
+    amax = cols.alpha_max_rad[valid_mask]
+    viol = cols.violated[valid_mask]
     quant = {f"p{int(round(q * 100))}": (float(np.quantile(amax, q)) if n_valid else math.nan) for q in ALPHA_QUANTILES}
     ratios: dict[str, int] = {}
-    for o in valid:
-        for key in sorted({f"{lab} {prec}" for lab, prec in o.resonances}):
-            ratios[key] = ratios.get(key, 0) + 1
+    for res in itertools.compress(cols.resonances, valid_mask):
+        if res:
+            for key in sorted({f"{lab} {prec}" for lab, prec in res}):
+                ratios[key] = ratios.get(key, 0) + 1
     reasons: dict[str, int] = {}
-    for o in outcomes:
-        if not o.valid:
-            reasons[o.reason] = reasons.get(o.reason, 0) + 1
+    for why in itertools.compress(cols.reason, ~valid_mask):
+        reasons[why] = reasons.get(why, 0) + 1
     sens = []
+    amax_ranks = ranks(amax) if n_valid >= 3 else None  # the same for every field
     for path, disp in plan.dispersions:
-        x = np.array([o.values[path] for o in valid], dtype=float)
+        x = cols.column(path)[valid_mask]
         by_value = getattr(disp, "kind", None) == "choice"  # a list of values: a bin per value, not quartiles
         sens.append(
             Sensitivity(
                 path=path,
-                spearman_alpha_max=spearman_rho(x, amax) if n_valid else math.nan,
+                spearman_alpha_max=spearman_rho(x, amax, y_ranks=amax_ranks) if n_valid else math.nan,
                 quartiles=(value_rates if by_value else quartile_rates)(x, viol),
                 by_value=by_value,
             )
@@ -149,16 +163,16 @@ def summarise(
         start_altitude_m=plan.start_altitude_m,
         wall_s=wall_s,
         unstable=plan.unstable,
-        **_loop_off(plan, valid),
+        **_loop_off(plan, cols),
     )
 
 
-def _loop_off(plan: MonteCarloPlan, valid: Sequence[SampleOutcome]) -> dict:
+def _loop_off(plan: MonteCarloPlan, cols: SampleColumns) -> dict:
     """P(violation) of the loop-off twins with its Wilson interval (empty when the plan runs none)."""
     if not plan.loop_off:
         return {}
-    k = sum(bool(o.violated_off) for o in valid)
-    n = len(valid)
+    k = int(np.count_nonzero(cols.valid & (cols.violated_off == 1)))
+    n = int(np.count_nonzero(cols.valid))
     return dict(
         violated_off=int(k), p_violation_off=k / n if n else math.nan, p_violation_off_ci95=wilson_interval(k, n)
     )
@@ -178,4 +192,5 @@ def montecarlo_result(
     summary = summarise(plan, outcomes, partial=partial, wall_s=wall_s)
     if extra:
         summary = replace(summary, extra=dict(extra))
-    return MonteCarloResult(summary=summary, outcomes=tuple(sorted(outcomes, key=lambda o: o.index)), paths=plan.paths)
+    by_index = outcomes if isinstance(outcomes, SampleColumns) else tuple(sorted(outcomes, key=lambda o: o.index))
+    return MonteCarloResult(summary=summary, outcomes=by_index, paths=plan.paths)

@@ -13,12 +13,15 @@ first sample) holds what ``--resume`` checks: the plan's fingerprint and seed.
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
+import numpy as np
+
 from cubesat_res.outputs.charts.style import format_probability
 from cubesat_res.outputs.files import write_json_atomic
-from cubesat_res.outputs.reports.outcome_csv import OutcomeCsv, csv_float, csv_number
+from cubesat_res.outputs.reports.outcome_csv import NotPlain, OutcomeCsv, PlainBlock, csv_number, plain_blocks
 from cubesat_res.units import DEG_PER_RAD
 
 RESULT_COLUMNS = (
@@ -82,43 +85,110 @@ class SamplesCsv(OutcomeCsv):
             ),
         ]
 
-    def read(self) -> list:
-        """The complete rows as :class:`~cubesat_res.analysis.montecarlo.run.SampleOutcome` (a torn last line is
-        dropped); raises ValueError when the header does not match the plan's dispersions."""
-        from cubesat_res.analysis.montecarlo.run import SampleOutcome
+    def read(self):
+        """The complete rows as :class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns` (a sequence of
+        :class:`~cubesat_res.analysis.montecarlo.run.SampleOutcome` in sample order, the last row of a repeated
+        sample kept; a torn last line dropped); raises ValueError when the header does not match the plan's
+        dispersions. The table is parsed in blocks into numpy columns (numbers by numpy's C parser,
+        :func:`~cubesat_res.outputs.reports.outcome_csv.plain_blocks`; a table with a quoted cell by ``csv``,
+        to the same columns), so that 10⁶ rows are never 10⁶ objects."""
+        from cubesat_res.analysis.montecarlo.columns import SampleColumns
 
-        f = csv_float
-        out = {}
-        order = []
+        try:
+            memo: dict = {}
+            parts = [self._plain_part(b, memo) for b in plain_blocks(self.path, self.header)]
+        except NotPlain:
+            parts = self._csv_parts()
+        out = SampleColumns.concatenate(self.paths, parts)
+        file_order = np.concatenate([p["indices"] for p in parts]) if parts else np.empty(0, dtype=np.int64)
+        self.in_task_order = len(out) == file_order.size and bool(np.all(file_order[1:] > file_order[:-1]))
+        return out
+
+    def _plain_part(self, b: PlainBlock, memo: dict) -> dict:
+        """The columns of one block of unquoted rows (the same as :meth:`_csv_parts` gives)."""
+        n_p, r = len(self.paths), 1 + len(self.paths)  # r: the first result column
+        n = b.rows
+        index = b.numbers(0, empty_nan=False, kind=int)
+        events: dict = {"": ()}
+        return dict(
+            indices=index,
+            values=np.column_stack([b.numbers(1 + j) for j in range(n_p)]).reshape(n, n_p),
+            valid=b.is_text(r, "true"),
+            reason=b.texts(r + 12, memo),
+            alpha_max_rad=b.numbers(r + 1) / DEG_PER_RAD,
+            t_exceed_s=b.numbers(r + 2),
+            violated=b.is_text(r + 3, "true"),
+            precession_start=b.texts(r + 4, memo),
+            resonances=[_events(x, events) for x in b.texts(r + 11, memo)],
+            resonance_t_s=b.numbers(r + 7),
+            resonance_altitude_m=b.numbers(r + 8) * 1e3,
+            end_altitude_m=b.numbers(r + 9) * 1e3,
+            wall_s=b.numbers(r + 10, empty_nan=False),  # as float(): an empty one is refused
+            violated_off=(
+                np.where(b.is_text(r + 14, ""), -1, b.is_text(r + 14, "true")).astype(np.int8)
+                if self.loop_off
+                else np.full(n, -1, dtype=np.int8)
+            ),
+            alpha_max_off_rad=b.numbers(r + 13) / DEG_PER_RAD if self.loop_off else np.full(n, math.nan),
+        )
+
+    def _csv_parts(self) -> list[dict]:
+        """The columns of the table read with ``csv`` (any table :meth:`rows` reads), blocks of rows at a time."""
         n_p = len(self.paths)
-        for r in self.rows():
-            i = int(r[0])
-            order.append(i)
-            vals = {p: float(r[1 + j]) for j, p in enumerate(self.paths)}
-            (valid, amax, tex, viol, prec, _rr, _rp, rt, ralt, endalt, wall, allres, reason) = r[
+        parts: list[dict] = []
+        memo: dict = {}  # equal strings (reasons, precessions) share one object
+        events: dict = {"": ()}
+        rows = self.rows()
+        while True:
+            block = list(itertools.islice(rows, _ROWS_PER_BLOCK))
+            if not block:
+                return parts
+            cols = list(zip(*block))
+            del block
+            (valid, amax, tex, viol, prec, _rr, _rp, rt, ralt, endalt, wall, allres, reason) = cols[
                 1 + n_p : 1 + n_p + len(RESULT_COLUMNS)
             ]
-            amax_off, viol_off = r[1 + n_p + len(RESULT_COLUMNS) :] if self.loop_off else ("", "")
-            events = tuple(tuple(e.split(" ", 1)) for e in allres.split(";") if e)
-            out[i] = SampleOutcome(
-                index=i,
-                values=vals,
-                valid=valid == "true",
-                reason=reason,
-                alpha_max_rad=f(amax) / DEG_PER_RAD,
-                t_exceed_s=f(tex),
-                violated=viol == "true",
-                precession_start=prec,
-                resonances=events,
-                resonance_t_s=f(rt),
-                resonance_altitude_m=f(ralt) * 1e3,
-                end_altitude_m=f(endalt) * 1e3,
-                wall_s=float(wall),
-                violated_off=None if viol_off == "" else viol_off == "true",
-                alpha_max_off_rad=f(amax_off) / DEG_PER_RAD,
+            amax_off, viol_off = cols[1 + n_p + len(RESULT_COLUMNS) :] if self.loop_off else ((), ())
+            n = len(cols[0])
+            parts.append(
+                dict(
+                    indices=np.fromiter(map(int, cols[0]), dtype=np.int64, count=n),
+                    values=np.array([_floats(cols[1 + j], n) for j in range(n_p)], dtype=float).T.reshape(n, n_p),
+                    valid=np.array(valid) == "true",
+                    reason=[memo.setdefault(x, x) for x in reason],
+                    alpha_max_rad=_floats(amax, n) / DEG_PER_RAD,
+                    t_exceed_s=_floats(tex, n),
+                    violated=np.array(viol) == "true",
+                    precession_start=[memo.setdefault(x, x) for x in prec],
+                    resonances=[_events(x, events) for x in allres],
+                    resonance_t_s=_floats(rt, n),
+                    resonance_altitude_m=_floats(ralt, n) * 1e3,
+                    end_altitude_m=_floats(endalt, n) * 1e3,
+                    wall_s=np.fromiter(map(float, wall), dtype=float, count=n),
+                    violated_off=np.fromiter((-1 if x == "" else x == "true" for x in viol_off), dtype=np.int8, count=n)
+                    if self.loop_off
+                    else np.full(n, -1, dtype=np.int8),
+                    alpha_max_off_rad=_floats(amax_off, n) / DEG_PER_RAD if self.loop_off else np.full(n, math.nan),
+                )
             )
-        self._note_order(order, len(out))
-        return [out[i] for i in sorted(out)]
+
+
+#: Rows parsed per block by :meth:`SamplesCsv.read` (≈ 25 MB of row strings at a time).
+_ROWS_PER_BLOCK = 20_000
+
+
+def _floats(cells, n: int) -> np.ndarray:
+    """Cells written by :func:`csv_number` as floats (empty -> NaN); ``float`` of the shortest repr is exact."""
+    nan = math.nan
+    return np.array([float(c) if c else nan for c in cells], dtype=float).reshape(n)
+
+
+def _events(text: str, seen: dict) -> tuple:
+    """The ``resonances`` cell as ``((label, precession), ...)``, one tuple per distinct cell."""
+    got = seen.get(text)
+    if got is None:
+        got = seen[text] = tuple(tuple(e.split(" ", 1)) for e in text.split(";") if e)
+    return got
 
 
 def write_manifest(folder: Path, plan) -> Path:
