@@ -2,7 +2,7 @@
 a Dask cluster. Prints numbers; asserts nothing. About 3 minutes on 2 cores.
 
 Run from the repository root:  python benchmarks/bench_scale.py [--rows N] [--dask-samples N] [--skip-dask]
-[--skip-cli-resume] [--parquet]
+[--skip-cli-resume] [--parquet] [--rewrite]
 
 1. ``samples.csv`` at N rows (default 10⁶): N synthetic outcomes of scenarios/montecarlo-samsat-218d.yaml's
    plan (its 7 dispersed fields; values, α max, wall times drawn at random; 2 % with a resonance, 0.5 %
@@ -11,8 +11,9 @@ Run from the repository root:  python benchmarks/bench_scale.py [--rows N] [--da
 2. ``--resume``'s read of that table (``SamplesCsv.read``, what ``montecarlo --resume`` calls) and the summary
    of its rows (``summarise``: quantiles, P(violation) and its Wilson interval, ratio probabilities,
    sensitivity), each in a fresh process: wall time and peak RSS (and its growth over the process before the
-   read); the rewrite in sample order (``SamplesCsv.rewrite``, what a resume that appended does at the end).
-   With ``--parquet`` (needs pyarrow, not a dependency): the same columns as a Parquet file, size and read.
+   read); with ``--rewrite`` the rewrite in sample order (``SamplesCsv.rewrite``, what a resume that appended
+   does at the end). With ``--parquet`` (needs pyarrow, not a dependency): the same columns as a Parquet file,
+   size and read.
 3. The whole ``montecarlo --resume`` of the 10⁶ finished rows (nothing left to run: read, summary, charts,
    summary.json), wall time and peak RSS (``--skip-cli-resume`` leaves it out).
 4. Planning: peak RSS of ``montecarlo --samples N --dry-run`` for N = 10², 10⁸ (and 10¹¹), of the plan object
@@ -22,7 +23,8 @@ Run from the repository root:  python benchmarks/bench_scale.py [--rows N] [--da
    --scheduler tcp://…`` of 1-day samples of SamSat-218D through the CLI: wall time of a small and a larger
    run on the warm cluster, their difference per sample (the marginal cost, the CLI's start removed), the
    samples' own ``wall_s`` (time inside a worker), peak RSS of each worker, and what that gives for 10⁶
-   samples on N cores.
+   samples on N cores; the C RK4 day of bench_ensemble_speed.py before and after, to place the cost against
+   this host's speed in the same minutes.
 """
 
 from __future__ import annotations
@@ -67,19 +69,16 @@ def _plan(samples: int):
     return plan_montecarlo(load_scenario(SCENARIO), str(SCENARIO), samples=samples)
 
 
-def _timed_subprocess(argv, **kw) -> tuple[float, int, float, str, str]:
-    """(wall [s], exit code, peak RSS [MB] of that process, stdout, stderr)."""
+def _timed_subprocess(argv) -> tuple[float, int, str, str]:
+    """(wall [s], exit code, stdout, stderr)."""
     t = time.perf_counter()
-    p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(), **kw)
-    out, err = p.communicate()
-    wall = time.perf_counter() - t
-    # the process is reaped by communicate(); its own peak comes from a wrapper that reports it
-    return wall, p.returncode, math.nan, out, err
+    p = subprocess.run(argv, capture_output=True, text=True, env=_env())
+    return time.perf_counter() - t, p.returncode, p.stdout, p.stderr
 
 
 def _measured(argv) -> dict:
     """Run ``argv`` under this script's ``--child rusage`` wrapper: wall, exit code, peak RSS, output."""
-    wall, rc, _, out, err = _timed_subprocess([sys.executable, __file__, "--child", "rusage", "--", *argv])
+    wall, rc, out, err = _timed_subprocess([sys.executable, __file__, "--child", "rusage", "--", *argv])
     lines = err.rstrip("\n").split("\n")
     stats = json.loads(lines[-1])
     return dict(wall_s=wall, rc=stats["rc"], peak_mb=stats["peak_mb"], stdout=out, stderr="\n".join(lines[:-1]))
@@ -99,8 +98,6 @@ def _child(args) -> None:
         print(json.dumps(_write_rows(folder, args.rows)))
     elif what == "read":
         print(json.dumps(_read_rows(folder, args.rows)))
-    elif what == "summary":
-        print(json.dumps(_summary(folder, args.rows)))
     elif what == "rewrite":
         print(json.dumps(_rewrite(folder, args.rows)))
     elif what == "parquet":
@@ -177,8 +174,11 @@ def _write_rows(folder: Path, n: int) -> dict:
 
 
 def _read_rows(folder: Path, n: int) -> dict:
-    """[2] SamplesCsv.read of the table: wall, peak RSS, growth."""
+    """[2] SamplesCsv.read of the table (wall, peak RSS, growth), then the summary of the rows read back
+    (montecarlo_result, what the command makes: wall, and the peak it adds)."""
+    from cubesat_res.analysis.montecarlo.summary import montecarlo_result
     from cubesat_res.outputs.reports import montecarlo as mcf
+    from cubesat_res.units import DEG_PER_RAD
 
     plan = _plan(n)
     table = mcf.outcome_table(folder, plan)
@@ -186,26 +186,19 @@ def _read_rows(folder: Path, n: int) -> dict:
     t = time.perf_counter()
     out = table.read()
     wall = time.perf_counter() - t
-    return dict(rows=len(out), read_s=wall, peak_mb=_peak_mb(), rss_before_mb=before, in_order=table.in_task_order)
-
-
-def _summary(folder: Path, n: int) -> dict:
-    """[2] summarise of the rows read back (and montecarlo_result, which the command makes)."""
-    from cubesat_res.analysis.montecarlo.summary import montecarlo_result
-    from cubesat_res.outputs.reports import montecarlo as mcf
-    from cubesat_res.units import DEG_PER_RAD
-
-    plan = _plan(n)
-    out = mcf.outcome_table(folder, plan).read()
-    before = _rss_now_mb()
+    peak_read, held = _peak_mb(), _rss_now_mb()
     t = time.perf_counter()
     s = montecarlo_result(plan, out).summary
-    wall = time.perf_counter() - t
+    wall_summary = time.perf_counter() - t
     return dict(
-        rows=s.samples,
-        summary_s=wall,
-        peak_mb=_peak_mb(),
+        rows=len(out),
+        read_s=wall,
+        peak_mb=peak_read,
         rss_before_mb=before,
+        rss_held_mb=held,
+        in_order=table.in_task_order,
+        summary_s=wall_summary,
+        summary_peak_mb=_peak_mb(),
         p_violation=s.p_violation,
         ci95=list(s.p_violation_ci95),
         quantiles_deg={k: v * DEG_PER_RAD for k, v in s.alpha_max_quantiles_rad.items()},
@@ -223,7 +216,9 @@ def _rewrite(folder: Path, n: int) -> dict:
     t = time.perf_counter()
     copy.rewrite(out)
     wall = time.perf_counter() - t
-    same = copy.path.read_bytes() == (folder / "samples.csv").read_bytes()
+    import filecmp
+
+    same = filecmp.cmp(copy.path, folder / "samples.csv", shallow=False)
     copy.path.unlink()
     return dict(rewrite_s=wall, peak_mb=_peak_mb(), rss_before_mb=before, identical=same)
 
@@ -273,7 +268,7 @@ def _parquet(folder: Path, n: int) -> dict:
         read_s=t_read,
         peak_mb=_peak_mb(),
         rss_before_mb=before,
-        equal=bool(np.array_equal(amax, cols.alpha_max_rad)),
+        equal=bool(np.array_equal(amax, cols.alpha_max_rad, equal_nan=True)),
         pyarrow=pa.__version__,
     )
 
@@ -305,7 +300,7 @@ def _child_json(what: str, folder: Path, rows: int, extra=()) -> dict:
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def files_at_scale(tmp: Path, n: int, parquet: bool, cli_resume: bool) -> None:
+def files_at_scale(tmp: Path, n: int, parquet: bool, cli_resume: bool, rewrite: bool) -> None:
     folder = tmp / f"rows-{n}"
     w = _child_json("write", folder, n)
     print(
@@ -317,22 +312,22 @@ def files_at_scale(tmp: Path, n: int, parquet: bool, cli_resume: bool) -> None:
     print(
         f"[2] --resume's read (SamplesCsv.read, fresh process) of {r['rows']} rows: {r['read_s']:.2f} s, "
         f"peak RSS {r['peak_mb']:.0f} MB ({r['peak_mb'] - r['rss_before_mb']:.0f} MB over the "
-        f"{r['rss_before_mb']:.0f} MB before the read); in sample order: {r['in_order']}"
+        f"{r['rss_before_mb']:.0f} MB before the read; the columns held after it: "
+        f"{r['rss_held_mb'] - r['rss_before_mb']:.0f} MB); in sample order: {r['in_order']}"
     )
-    s = _child_json("summary", folder, n)
-    q = ", ".join(f"{k} {v:.4f}" for k, v in s["quantiles_deg"].items())
+    q = ", ".join(f"{k} {v:.4f}" for k, v in r["quantiles_deg"].items())
     print(
         f"[2] summary (montecarlo_result: exact quantiles, P(violation), Wilson interval, ratios, sensitivity of 7 "
-        f"fields) of {s['rows']} rows read back: {s['summary_s']:.2f} s, peak RSS {s['peak_mb']:.0f} MB "
-        f"({s['peak_mb'] - s['rss_before_mb']:.0f} MB over the {s['rss_before_mb']:.0f} MB of the rows read); "
-        f"P = {s['p_violation']:.6f} [{s['ci95'][0]:.6f}, {s['ci95'][1]:.6f}]; alpha max {q} deg"
+        f"fields) of the {r['rows']} rows read: {r['summary_s']:.2f} s, peak RSS {r['summary_peak_mb']:.0f} MB "
+        f"(+{max(0.0, r['summary_peak_mb'] - r['peak_mb']):.0f} MB over the read's peak); "
+        f"P = {r['p_violation']:.6f} [{r['ci95'][0]:.6f}, {r['ci95'][1]:.6f}]; alpha max {q} deg"
     )
-    rw = _child_json("rewrite", folder, n)
-    print(
-        f"[2] rewrite in sample order (SamplesCsv.rewrite of the rows read back): {rw['rewrite_s']:.1f} s, peak RSS "
-        f"{rw['peak_mb']:.0f} MB ({rw['peak_mb'] - rw['rss_before_mb']:.0f} MB over the rows read); the bytes "
-        f"identical to the table: {rw['identical']}"
-    )
+    if rewrite:
+        rw = _child_json("rewrite", folder, n)
+        print(
+            f"[2] rewrite in sample order (SamplesCsv.rewrite of the rows read back): {rw['rewrite_s']:.1f} s, "
+            f"peak RSS {rw['peak_mb']:.0f} MB; the bytes identical to the table: {rw['identical']}"
+        )
     if parquet:
         try:
             pqr = _child_json("parquet", folder, n)
@@ -400,10 +395,30 @@ def planning(tmp: Path) -> None:
             print(f"      {ln}")
 
 
+def _c_day(tmp: Path):
+    """The C RK4 day of benchmarks/bench_ensemble_speed.py (the Fig. 7 satellite), built here; None without a
+    C compiler. Its CPU time anchors a sample's cost to this host's speed in the same minutes."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    try:
+        from bench_ensemble_speed import CDay
+
+        from cubesat_res.analysis.simulate.run import build_setup
+        from cubesat_res.config import load_scenario
+
+        setup = build_setup(load_scenario(ROOT / "scenarios" / "fig07-reverse-3-4.yaml"))
+        return CDay(tmp, setup.params, setup.y0)
+    except (SystemExit, OSError, subprocess.CalledProcessError) as exc:
+        print(f"[5] the C RK4 day is not built ({exc}): no anchor")
+        return None
+
+
 def dask_cluster(tmp: Path, n_small: int, n_large: int) -> None:
     import logging
 
     from distributed import Client, LocalCluster
+
+    cday = _c_day(tmp)
+    c_before = cday.run(repeats=3)[1] if cday is not None else math.nan
 
     t = time.perf_counter()
     cluster = LocalCluster(
@@ -439,6 +454,7 @@ def dask_cluster(tmp: Path, n_small: int, n_large: int) -> None:
     finally:
         client.close()
         cluster.close()
+    c_after = cday.run(repeats=3)[1] if cday is not None else math.nan
     (n0, w0, _), (n1, w1, _), (n2, w2, walls2) = runs[0], runs[1], runs[2]
     marginal = (w2 - w1) / (n2 - n1)  # wall per sample on 2 workers
     per_worker = 2 * marginal
@@ -452,6 +468,12 @@ def dask_cluster(tmp: Path, n_small: int, n_large: int) -> None:
         f"[5] marginal cost ({n2} against {n1}, the CLI's start removed): {marginal * 1e3:.1f} ms wall a sample "
         f"on 2 workers = {per_worker * 1e3:.1f} ms of one worker; inside a worker (samples.csv wall_s, mean of "
         f"{len(walls2)}): {inside * 1e3:.1f} ms"
+    )
+    c_day = 0.5 * (c_before + c_after)
+    print(
+        f"[5] the C RK4 day (benchmarks/rk4_day.c, best of 3) before and after: {c_before * 1e3:.1f} and "
+        f"{c_after * 1e3:.1f} ms CPU; a sample on a worker = {per_worker / c_day:.2f}x the C day "
+        f"(with the two C loops' mean)"
     )
     print(
         "[5] memory per worker: peak RSS "
@@ -476,6 +498,7 @@ def main() -> None:
     ap.add_argument("--skip-planning", action="store_true")
     ap.add_argument("--skip-cli-resume", action="store_true")
     ap.add_argument("--parquet", action="store_true", help="measure the table as Parquet too (needs pyarrow)")
+    ap.add_argument("--rewrite", action="store_true", help="time the rewrite of the table in sample order (≈ 1 min)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     ap.add_argument("--folder", help=argparse.SUPPRESS)
     ap.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
@@ -488,7 +511,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-scale-") as d:
         tmp = Path(d)
         if not args.skip_files:
-            files_at_scale(tmp, args.rows, args.parquet, not args.skip_cli_resume)
+            files_at_scale(tmp, args.rows, args.parquet, not args.skip_cli_resume, args.rewrite)
         if not args.skip_planning:
             planning(tmp)
         if not args.skip_dask:

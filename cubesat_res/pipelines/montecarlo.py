@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from functools import partial
 from pathlib import Path
 from typing import Any, Callable, Optional
 
@@ -59,9 +60,10 @@ class MonteCarloRun(ensemble_run.EnsembleRun):
         return list(self.result.outcomes)
 
 
-#: Monte Carlo's part in the run store (a resume rewrites the manifest: the sample count it extends to).
+#: Monte Carlo's part in the run store (a resume rewrites the manifest: the sample count it extends to). The
+#: runner holds no outcome: each batch goes to samples.csv, which is read back as columns at the end.
 MONTECARLO_RUNS = ensemble_run.Ensemble(
-    command="montecarlo", noun="run", runner=run_montecarlo, files=mcf, manifest_on_resume=True
+    command="montecarlo", noun="run", runner=partial(run_montecarlo, keep=False), files=mcf, manifest_on_resume=True
 )
 
 

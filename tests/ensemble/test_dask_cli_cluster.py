@@ -131,3 +131,42 @@ def test_montecarlo_on_a_cluster_of_dask_cli_processes(tmp_path):
         a.pop("wall_s")
         b.pop("wall_s")
         assert a == b
+
+
+def test_montecarlo_on_a_local_multi_process_cluster_by_its_tcp_address(tmp_path, monkeypatch):
+    """A ``LocalCluster`` of 2 worker processes started here, reached as any remote cluster is (``--scheduler
+    tcp://…``, not ``local``), batches of 3 samples spread over both: samples.csv equal to the serial run's."""
+    distributed = pytest.importorskip("distributed")
+    import json
+    import logging
+
+    path = _scenario(tmp_path)
+    runner = CliRunner()
+    ref = runner.invoke(app, ["mc", str(path), "-j", "1", "--out", str(tmp_path / "serial"), "--no-plots", "-q"])
+    assert ref.exit_code == 0, ref.stderr
+    # the worker processes import cubesat_res from this checkout, as the test process does
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+    ) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tcp://")
+        with distributed.Client(address) as client:
+            client.wait_for_workers(2, timeout=60)  # both registered before the batches are placed
+        r = runner.invoke(
+            app,
+            ["mc", str(path), "--scheduler", address, "--batch-size", "3"]
+            + ["--out", str(tmp_path / "cluster"), "--no-plots", "-q"],
+        )
+        assert r.exit_code == 0, r.stderr
+        with distributed.Client(address) as client:  # both workers ran batches (8 samples: 3 batches)
+            executed = client.run(lambda dask_worker: dask_worker.state.executed_count)
+        assert len(executed) == 2 and all(n >= 1 for n in executed.values()), executed
+    summary = json.loads((tmp_path / "cluster" / "summary.json").read_text(encoding="utf-8"))
+    assert summary["executor"] == "dask" and summary["scheduler"] == address
+    got, want = _rows(tmp_path / "cluster" / "samples.csv"), _rows(tmp_path / "serial" / "samples.csv")
+    assert len(got) == len(want) == 8
+    for a, b in zip(got, want):  # every column but the wall time, as written (repr of the numbers)
+        a.pop("wall_s")
+        b.pop("wall_s")
+        assert a == b

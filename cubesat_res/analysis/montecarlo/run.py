@@ -343,19 +343,30 @@ def run_montecarlo(
     batch_size: Optional[int] = None,
     done: Iterable[int] = (),
     on_batch: Optional[Callable[[Sequence[Any]], None]] = None,
+    keep: bool = True,
 ) -> list[SampleOutcome]:
     """Run the samples of ``plan`` not in ``done`` on the ensemble engine
     (:func:`~cubesat_res.ensemble.engine.run_collected`).
 
     ``on_batch(outcomes)`` is called with each finished batch (in completion order), e.g. to
     append it to ``samples.csv`` and advance a progress bar. Returns the new outcomes sorted by
-    sample index (one small record per sample). KeyboardInterrupt propagates after the workers
-    are stopped; every batch passed to ``on_batch`` before it is complete.
+    sample index (one small record per sample); with ``keep=False`` none are held (``[]``: the caller
+    keeps what ``on_batch`` receives, e.g. the command's table, so that memory stays flat over 10⁶ samples).
+    KeyboardInterrupt propagates after the workers are stopped; every batch passed to ``on_batch`` before
+    it is complete.
     """
-    from cubesat_res.ensemble.engine import run_collected
+    from cubesat_res.ensemble.engine import run_collected, run_ensemble
 
+    tasks = plan.tasks(0, plan.samples, skip=done)
+    if not keep:
+        for batch in run_ensemble(
+            tasks, evaluate_sample, plan.context, workers=workers, scheduler=scheduler, batch_size=batch_size
+        ):
+            if on_batch is not None:
+                on_batch(batch.outcomes)
+        return []
     return run_collected(
-        plan.tasks(0, plan.samples, skip=done),
+        tasks,
         evaluate_sample,
         plan.context,
         workers=workers,

@@ -76,11 +76,12 @@ class MonteCarloSummary:
 @compact_repr
 @dataclass(frozen=True)
 class MonteCarloResult:
-    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index (a
-    tuple, or the :class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns` of a table read back)."""
+    """An ensemble run (the Python API's ``montecarlo``): the summary and one outcome per sample, by index (as
+    :class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns`: a sequence of the outcomes, whose columns are
+    arrays, ``outcomes.alpha_max_rad`` and so on)."""
 
     summary: MonteCarloSummary
-    outcomes: Sequence[SampleOutcome]
+    outcomes: SampleColumns
     paths: tuple[str, ...]  # the dispersed fields, in file order
 
     _repr_properties = ("p_violation",)
@@ -192,5 +193,9 @@ def montecarlo_result(
     summary = summarise(plan, outcomes, partial=partial, wall_s=wall_s)
     if extra:
         summary = replace(summary, extra=dict(extra))
-    by_index = outcomes if isinstance(outcomes, SampleColumns) else tuple(sorted(outcomes, key=lambda o: o.index))
+    by_index = (
+        outcomes
+        if isinstance(outcomes, SampleColumns) and outcomes.paths == plan.paths
+        else SampleColumns.from_outcomes(plan.paths, outcomes)
+    )
     return MonteCarloResult(summary=summary, outcomes=by_index, paths=plan.paths)

@@ -36,9 +36,23 @@ def _save(fig, path: Path) -> Path:
     return save_figure(fig, path, dpi=100)
 
 
+def _outcome_columns(outcomes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(valid, α max [rad], violated) per outcome: the columns themselves of the columns a table is read into
+    (:class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns`; no object per sample made), else gathered."""
+    if isinstance(getattr(outcomes, "alpha_max_rad", None), np.ndarray):
+        return outcomes.valid, outcomes.alpha_max_rad, outcomes.violated
+    obs = list(outcomes)
+    return (
+        np.array([o.valid for o in obs], dtype=bool),
+        np.array([o.alpha_max_rad for o in obs], dtype=float),
+        np.array([o.violated for o in obs], dtype=bool),
+    )
+
+
 def alpha_max_figure(outcomes, summary):
     """Histogram and CDF of α_max [deg] with the violation limit."""
-    a = np.array([o.alpha_max_rad for o in outcomes if o.valid]) * DEG_PER_RAD
+    valid, amax, _ = _outcome_columns(outcomes)
+    a = amax[valid] * DEG_PER_RAD
     fig = _figure((9.5, 4.5))
     fig.subplots_adjust(right=0.74)
     ax = fig.add_subplot(1, 1, 1)
@@ -65,10 +79,10 @@ def omega_x_figure(outcomes, summary, omega_x_deg_s, critical):
 
     ``omega_x_deg_s``: the initial ω_x per outcome; ``critical``: (label, precession, rate [rad/s]).
     """
-    valid = np.array([o.valid for o in outcomes], dtype=bool)
+    valid, amax, violated = _outcome_columns(outcomes)
     wx = np.asarray(omega_x_deg_s, dtype=float)[valid]
-    a = np.array([o.alpha_max_rad for o in outcomes])[valid] * DEG_PER_RAD
-    v = np.array([o.violated for o in outcomes], dtype=bool)[valid]
+    a = amax[valid] * DEG_PER_RAD
+    v = violated[valid]
     fig = _figure((11.0, 4.8))
     fig.subplots_adjust(left=0.08, right=0.62)
     ax = fig.add_subplot(1, 1, 1)
@@ -115,8 +129,8 @@ def omega_x_figure(outcomes, summary, omega_x_deg_s, critical):
 
 def convergence_figure(outcomes, summary):
     """P(violation) after each valid sample (in sample order) with its 95 % Wilson band."""
-    v = np.array([o.violated for o in outcomes if o.valid], dtype=bool)
-    n, p, lo, hi = running_proportion(v)
+    valid, _, violated = _outcome_columns(outcomes)
+    n, p, lo, hi = running_proportion(violated[valid])
     fig = _figure((9.5, 4.5))
     fig.subplots_adjust(right=0.76)
     ax = fig.add_subplot(1, 1, 1)
@@ -210,7 +224,7 @@ def sensitivity_figure(summary):
 def write_montecarlo_plots(outcomes, summary, folder: Path, name: str, omega_x_deg_s, critical) -> list[Path]:
     """Draw the four charts into ``folder``; returns their paths."""
     folder = Path(folder)
-    if not any(o.valid for o in outcomes):
+    if not _outcome_columns(outcomes)[0].any():
         return []
     return [
         _save(alpha_max_figure(outcomes, summary), folder / f"{name}-alpha-max.png"),
