@@ -50,8 +50,9 @@ class TaskCost:
 
 
 #: Per-task costs. montecarlo: 13.6 ms for a 1-day sample of scenarios/montecarlo-samsat-218d.yaml in process,
-#: 20 ms per sample and worker over 10⁴ samples on 2 workers (docs/benchmarks.md); 0.95 kB per sample read
-#: back and summarised, 1.16 kB with the charts (7 dispersed fields; 200 B a row of samples.csv). atlas:
+#: 20 ms per sample and worker over 10⁴ samples on 2 workers (docs/benchmarks.md); the outcomes read back as
+#: numpy columns: 0.36 kB per sample read, 0.70 kB with the summary and the charts (10⁶ rows of 7 dispersed
+#: fields, ``benchmarks/bench_scale.py``: peak 857 MB from 155 MB; 206 B a row of samples.csv). atlas:
 #: 15 ms for a 30 000 s cell of scenarios/atlas-fig07-map.yaml (45 ms per cell-day); 0.73-0.80 kB per
 #: cell assembled and drawn; 111 B a row of atlas.csv. The sizes carry a margin of about 1.5 for a
 #: resumed run, which holds its finished outcomes twice at the end.
@@ -60,8 +61,8 @@ COSTS = {
         noun="samples",
         fixed_s=0.005,
         per_day_s=0.020,
-        bytes=1500.0,
-        bytes_per_field=100.0,
+        bytes=700.0,
+        bytes_per_field=50.0,
         row_bytes=60.0,
         row_bytes_per_field=20.0,
         table="samples.csv",
