@@ -66,6 +66,7 @@ nav:
   - Model: model.md
   - Validation: validation.md
   - Ensembles on Dask: dask.md
+  - Ensembles at scale: ensembles-at-scale.md
   - Operations: operations.md
   - CI recipes: ci.md
   - Python API: api.md

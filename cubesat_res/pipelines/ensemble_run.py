@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Optional, Protocol, TypeVar
+from typing import Any, Callable, Optional, Protocol, Sequence, TypeVar
 
 from cubesat_res.choices import Format
 from cubesat_res.errors import ScenarioError
@@ -86,8 +86,9 @@ class EnsembleFiles(Protocol):
     def outcome_table(self, folder: Path, plan: Any) -> Any:
         """The run's outcome table in ``folder`` (an :class:`~cubesat_res.outputs.reports.outcome_csv.OutcomeCsv`)."""
 
-    def read_outcomes(self, table: Any, plan: Any) -> list:
-        """The complete rows of ``table`` as outcomes (ValueError on a foreign header)."""
+    def read_outcomes(self, table: Any, plan: Any) -> Sequence[Any]:
+        """The complete rows of ``table`` as outcomes, a list or a read-only sequence such as columns (ValueError
+        on a foreign header)."""
 
     def write_manifest(self, folder: Path, plan: Any) -> Path:
         """Write ``manifest.json``: what a resume must find unchanged."""
@@ -110,7 +111,7 @@ class Ensemble:
     manifest_on_resume: bool = False
 
 
-def previous_outcomes(ensemble: Ensemble, plan: Any, folder: Path, table: Any = None) -> list:
+def previous_outcomes(ensemble: Ensemble, plan: Any, folder: Path, table: Any = None) -> Sequence[Any]:
     """The finished outcomes of an earlier run of the same plan in ``folder`` (for ``--resume``), read from
     ``table`` (default: a new :meth:`EnsembleFiles.outcome_table` of the folder; pass the run's own to keep
     what the read learnt, e.g. whether the rows were in task order).
@@ -143,12 +144,12 @@ class TableRun:
 
     table: Any
     files: RunSet
-    old: list
+    old: Sequence[Any]
     interrupt: Optional[BaseException]
     started: float
     appended: int = 0  # outcomes this run appended to the table
 
-    def outcomes(self, read: Callable[[], list]) -> list:
+    def outcomes(self, read: Callable[[], Sequence[Any]]) -> Sequence[Any]:
         """The outcomes the table holds now: those read at the resume when this run appended none (the same
         rows, not read twice; a list copied, a read-only sequence such as columns as it is), else ``read()``."""
         if self.appended:
@@ -169,7 +170,7 @@ def run_into_table(
     engine: EngineSettings,
     resume: bool,
     progress: Optional[Callable[[list], None]] = None,
-    previous: Optional[tuple[list, Any]] = None,
+    previous: Optional[tuple[Sequence[Any], Any]] = None,
 ) -> TableRun:
     """Open (or, with ``resume``, reopen: :func:`previous_outcomes`) ``folder``'s outcome table and run the missing
     tasks of ``plan`` with :attr:`Ensemble.runner` on ``engine``, every finished batch appended to the table

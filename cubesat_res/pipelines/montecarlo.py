@@ -15,7 +15,7 @@ import time
 from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 
@@ -69,7 +69,7 @@ MONTECARLO_RUNS = ensemble_run.Ensemble(
 
 def resume_state(
     plan: MonteCarloPlan, folder: Path, *, samples_given: bool
-) -> tuple[MonteCarloPlan, tuple[list, mcf.SamplesCsv]]:
+) -> tuple[MonteCarloPlan, tuple[Sequence[SampleOutcome], mcf.SamplesCsv]]:
     """The plan of a ``--resume`` in ``folder`` — every finished sample kept, extended to the requested
     count — and the finished samples with the table they were read from (read once).
 
@@ -106,7 +106,7 @@ def execute(
     resume: bool = False,
     progress: Optional[Callable[[list], None]] = None,
     samples_given: bool = True,
-    resumed: Optional[tuple[MonteCarloPlan, tuple[list, mcf.SamplesCsv]]] = None,
+    resumed: Optional[tuple[MonteCarloPlan, tuple[Sequence[SampleOutcome], mcf.SamplesCsv]]] = None,
     provenance: Optional[dict] = None,
 ) -> MonteCarloRun:
     """Run the plan's missing samples into ``folder`` on ``engine`` and write ``summary.json``.

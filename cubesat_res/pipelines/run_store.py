@@ -10,8 +10,8 @@ from typing import Any, Callable, Optional, Sequence
 
 
 def open_table(
-    folder: Path, csv_file, *, resume: bool, previous: Callable[[], list], write_manifest: Callable[[], object]
-) -> list:
+    folder: Path, csv_file, *, resume: bool, previous: Callable[[], Sequence], write_manifest: Callable[[], object]
+) -> Sequence:
     """The outcomes already in ``folder`` (``resume``: checked by ``previous``, a row torn by a kill cut
     off) or a fresh folder with its manifest and an empty table (``[]``)."""
     if resume:
@@ -27,7 +27,7 @@ def open_table(
 def run_appending(
     run: Callable[[set, Callable[[Sequence[Any]], None]], object],
     csv_file,
-    old: list,
+    old: Sequence,
     *,
     fresh_files=(),
     progress: Optional[Callable[[list], None]] = None,

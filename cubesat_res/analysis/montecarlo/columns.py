@@ -159,7 +159,9 @@ class SampleColumns(Sequence):
         lists), rows of a repeated sample index reduced to the last one read, sorted by sample index."""
         names = [f.name for f in fields(cls) if f.name != "paths"]
         if not parts:
-            empty = {n: [] if n in ("reason", "precession_start", "resonances") else np.empty(0) for n in names}
+            empty: dict[str, Any] = {
+                n: [] if n in ("reason", "precession_start", "resonances") else np.empty(0) for n in names
+            }
             empty.update(
                 indices=np.empty(0, dtype=np.int64),
                 values=np.empty((0, len(paths))),
@@ -174,13 +176,15 @@ class SampleColumns(Sequence):
         last = np.ones(s.size, dtype=bool)
         last[:-1] = s[1:] != s[:-1]
         keep = order[last]
+        as_read = keep.size == idx.size and bool(np.all(keep[1:] > keep[:-1]))  # each once, in order: no reindexing
         out: dict[str, Any] = {}
         for n in names:
             if isinstance(parts[0][n], list):
                 joined = [x for p in parts for x in p[n]]
-                out[n] = [joined[i] for i in keep.tolist()]
+                out[n] = joined if as_read else [joined[i] for i in keep.tolist()]
             else:
-                out[n] = np.concatenate([p[n] for p in parts])[keep]
+                col = np.concatenate([p[n] for p in parts])
+                out[n] = col if as_read else col[keep]
         return cls(paths=paths, **out)
 
 

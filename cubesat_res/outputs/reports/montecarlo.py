@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +24,9 @@ from cubesat_res.outputs.charts.style import format_probability
 from cubesat_res.outputs.files import write_json_atomic
 from cubesat_res.outputs.reports.outcome_csv import NotPlain, OutcomeCsv, PlainBlock, csv_number, plain_blocks
 from cubesat_res.units import DEG_PER_RAD
+
+if TYPE_CHECKING:
+    from cubesat_res.analysis.montecarlo.columns import SampleColumns
 
 RESULT_COLUMNS = (
     "valid",
@@ -85,13 +89,13 @@ class SamplesCsv(OutcomeCsv):
             ),
         ]
 
-    def read(self):
+    def read(self) -> SampleColumns:
         """The complete rows as :class:`~cubesat_res.analysis.montecarlo.columns.SampleColumns` (a sequence of
         :class:`~cubesat_res.analysis.montecarlo.run.SampleOutcome` in sample order, the last row of a repeated
         sample kept; a torn last line dropped); raises ValueError when the header does not match the plan's
-        dispersions. The table is parsed in blocks into numpy columns (numbers by numpy's C parser,
-        :func:`~cubesat_res.outputs.reports.outcome_csv.plain_blocks`; a table with a quoted cell by ``csv``,
-        to the same columns), so that 10⁶ rows are never 10⁶ objects."""
+        dispersions. The table is parsed in blocks into numpy columns (a table of unquoted cells split at once,
+        :func:`~cubesat_res.outputs.reports.outcome_csv.plain_blocks`; one with a quoted cell by ``csv``, to the
+        same columns; numbers by ``float``, exact), so that 10⁶ rows are never 10⁶ objects."""
         from cubesat_res.analysis.montecarlo.columns import SampleColumns
 
         try:
@@ -211,7 +215,7 @@ def outcome_table(folder: Path, plan) -> SamplesCsv:
     return SamplesCsv(Path(folder) / "samples.csv", plan.paths, plan.loop_off)
 
 
-def read_outcomes(table: SamplesCsv, plan) -> list:
+def read_outcomes(table: SamplesCsv, plan) -> SampleColumns:
     """The samples of ``table`` (:meth:`SamplesCsv.read`)."""
     return table.read()
 

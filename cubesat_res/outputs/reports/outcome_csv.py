@@ -4,8 +4,8 @@ Batches are appended as they finish (one write, flushed to disk), so a killed ru
 row; ``--resume`` cuts a row torn by the kill (:meth:`OutcomeCsv.trim`), reads the complete rows back
 (:meth:`OutcomeCsv.rows`) and appends the rest; a complete run is rewritten in task order
 (:meth:`OutcomeCsv.rewrite`, atomic). Subclasses give the header and the row of an outcome.
-:func:`plain_blocks` reads a table of unquoted cells as numpy offsets, block by block, so that its numbers are
-parsed by numpy's C parser (10⁶ rows in seconds, where ``csv`` makes an object of every cell).
+:func:`plain_blocks` reads a table of unquoted cells block by block, each split into its cells at once (``csv``
+parses cell by cell), so that a reader can take whole columns (10⁶ rows of ``samples.csv`` in ≈ 11 s).
 """
 
 from __future__ import annotations
