@@ -17,8 +17,9 @@ Run from the repository root:  python benchmarks/bench_scale.py [--rows N] [--da
 3. The whole ``montecarlo --resume`` of the 10⁶ finished rows (nothing left to run: read, summary, charts,
    summary.json), wall time and peak RSS (``--skip-cli-resume`` leaves it out).
 4. Planning: peak RSS of ``montecarlo --samples N --dry-run`` for N = 10², 10⁸ (and 10¹¹), of the plan object
-   with its task sequence and first batch (in process), and the refusal of a real start of 10⁸ and 10¹¹
-   samples (exit code, the message, whether a file was made, peak RSS).
+   with its task sequence and first batch (in process), a real run of 10² and 10⁸ samples with the limit lifted
+   stopped after its first batch (peak RSS), and the refusal of a real start of 10⁸ and 10¹¹ samples (exit
+   code, the message, whether a file was made, peak RSS).
 5. A dask.distributed LocalCluster of 2 single-threaded worker processes (started here), ``montecarlo
    --scheduler tcp://…`` of 1-day samples of SamSat-218D through the CLI: wall time of a small and a larger
    run on the warm cluster, their difference per sample (the marginal cost, the CLI's start removed), the
@@ -383,6 +384,12 @@ def planning(tmp: Path) -> None:
             f"{p['first_batch']}): {p['plan_s']:.2f} s, RSS {p['rss_before_mb']:.0f} -> {p['rss_after_mb']:.0f} MB, "
             f"peak {p['peak_mb']:.0f} MB"
         )
+    for n in (100, 10**8):
+        f = first_batch(tmp, n)
+        print(
+            f"[4] a real run of {n:.0e} samples, --max-samples {n:.0e} -j 1, stopped by SIGTERM once its first batch "
+            f"({f['rows']} rows) was in samples.csv ({f['wall_s']:.1f} s): exit {f['rc']}, peak RSS {f['peak_mb']:.0f} MB"
+        )
     for n in (10**8, 10**11):
         out = tmp / f"start-{n}"
         m = _measured([*CLI, "montecarlo", str(SCENARIO), "-n", str(n), "--out", str(out), "-q", "--no-plots"])
@@ -410,6 +417,32 @@ def _c_day(tmp: Path):
     except (SystemExit, OSError, subprocess.CalledProcessError) as exc:
         print(f"[5] the C RK4 day is not built ({exc}): no anchor")
         return None
+
+
+def first_batch(tmp: Path, n: int) -> dict:
+    """[4] a real run of ``n`` samples with the limit lifted (``--max-samples n``, one worker), stopped by SIGTERM
+    once its first batch is in samples.csv: wall to that batch, exit code, peak RSS (os.wait4: that process)."""
+    import signal
+
+    out = tmp / f"first-{n}"
+    argv = [*CLI, "montecarlo", str(SCENARIO), "-n", str(n), "--max-samples", str(n), "-j", "1"]
+    t = time.perf_counter()
+    p = subprocess.Popen(
+        [*argv, "--out", str(out), "-q", "--no-plots"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=_env()
+    )
+    table = out / "samples.csv"
+    while p.poll() is None:
+        if table.exists() and table.read_bytes().count(b"\n") > 1:
+            break
+        time.sleep(0.05)
+    wall = time.perf_counter() - t
+    if p.poll() is None:
+        os.kill(p.pid, signal.SIGTERM)
+    _, status, usage = os.wait4(p.pid, 0)
+    p.returncode = os.waitstatus_to_exitcode(status)
+    rows = table.read_bytes().count(b"\n") - 1 if table.exists() else 0
+    shutil.rmtree(out, ignore_errors=True)
+    return dict(wall_s=wall, rc=p.returncode, peak_mb=usage.ru_maxrss / 1e3, rows=rows)
 
 
 def dask_cluster(tmp: Path, n_small: int, n_large: int) -> None:
