@@ -98,7 +98,8 @@ def timeline_text(tl: TimelineResult) -> str:
     by = {(c.ratio_label, c.precession, c.source, c.level): c for c in tl.curves}
     cols = "".join(f"  {lv + ' entry':<23}" for lv in levels)
     src = tl.atlas_source is not None
-    lines = [head, f"{'ratio':>8} {'precession':<10}" + (f" {'source':<6}" if src else "") + cols]
+    rw = 8 if src else 6  # "unlocked" (an atlas's bands) needs 8
+    lines = [head, f"{'ratio':>{rw}} {'precession':<10}" + (f" {'source':<6}" if src else "") + cols]
     for label, prec, source in rows:
         cells = []
         for lv in levels:
@@ -111,7 +112,7 @@ def timeline_text(tl: TimelineResult) -> str:
                 cells.append(f"  {_date(res, w.start_s) + f' {w.start_altitude_m / 1e3:.1f}{mark}':<23}")
         star = "*" if tl.all_curves and by[(label, prec, source, gate)].excitable else ""
         where = f" {source:<6}" if src else ""
-        lines.append(f"{label + star:>8} {prec or '—':<10}{where}{''.join(cells)}")
+        lines.append(f"{label + star:>{rw}} {prec or '—':<10}{where}{''.join(cells)}")
     if not any(c.windows for c in tl.curves):
         lines.append("no curve comes within the margin before the end of the run, at any level")
     elif all(order[k][0] == float("inf") for k in rows):
