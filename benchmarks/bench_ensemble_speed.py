@@ -142,12 +142,31 @@ def fig07_day(cday, setup, repeats):
     return res
 
 
+def _interleaved_days(cday, cases, repeats):
+    """One day of each set-up in ``cases`` ({name: SimulationSetup}) and the C day, interleaved ``repeats`` times:
+    the C day's CPU times, each case's CPU times and its last integration result."""
+    from cubesat_res.numerics.integrate import integrate_dopri853
+
+    def kw(s):
+        return dict(rtol=s.rtol, atol=s.atol, output_step_s=s.output_step_s, floor_altitude_m=s.floor_altitude_m)
+
+    for s in cases.values():
+        integrate_dopri853(s.params, s.y0, 0.0, 100.0)  # JIT cache load
+    c_cpu, cpu, res = [], {k: [] for k in cases}, {}
+    for _ in range(repeats):
+        c_cpu.append(cday.run()[1])
+        for name, s in cases.items():
+            c, r = _cpu(lambda s=s: integrate_dopri853(s.params, s.y0, 0.0, DAY_S, chunk_s=20000.0, **kw(s)))
+            cpu[name].append(c)
+            res[name] = r
+    return c_cpu, cpu, res
+
+
 def fig07_along_orbit_day(cday, setup_1d, repeats):
     """[9]: the Fig. 7 day with NRLMSIS along the orbit against the C day and the 1-D day, interleaved."""
     from cubesat_res.analysis.simulate import run as sm
     from cubesat_res.config import load_scenario, with_overrides
     from cubesat_res.models.dynamics import P_RHO_ORBIT
-    from cubesat_res.numerics.integrate import integrate_dopri853
 
     sc = with_overrides(
         load_scenario(ROOT / "scenarios" / "fig07-along-orbit-nrlmsis.yaml"), {"simulation.duration_s": DAY_S}, "day"
@@ -168,18 +187,7 @@ def fig07_along_orbit_day(cday, setup_1d, repeats):
         f"{cached * 1e3:.0f} ms with the table cached (another density scale)"
     )
 
-    def kw(s):
-        return dict(rtol=s.rtol, atol=s.atol, output_step_s=s.output_step_s, floor_altitude_m=s.floor_altitude_m)
-
-    integrate_dopri853(along.params, along.y0, 0.0, 100.0)  # JIT cache load
-    c_cpu, cpu = [], {"1-D": [], "along": []}
-    res = {}
-    for _ in range(repeats):
-        c_cpu.append(cday.run()[1])
-        for name, s in (("1-D", setup_1d), ("along", along)):
-            c, r = _cpu(lambda s=s: integrate_dopri853(s.params, s.y0, 0.0, DAY_S, chunk_s=20000.0, **kw(s)))
-            cpu[name].append(c)
-            res[name] = r
+    c_cpu, cpu, res = _interleaved_days(cday, {"1-D": setup_1d, "along": along}, repeats)
     c_best = min(c_cpu)
     print(
         f"    C RK4 day: CPU {c_best * 1e3:.1f} ms (best of {repeats}; median {statistics.median(c_cpu) * 1e3:.1f} ms)"
@@ -197,7 +205,6 @@ def fig07_magnetic_day(cday, setup_plain, repeats):
     """[10]: the Fig. 7 day with a residual dipole (IGRF and dipole field) against the C day, interleaved."""
     from cubesat_res.analysis.simulate import run as sm
     from cubesat_res.config import load_scenario, with_overrides
-    from cubesat_res.numerics.integrate import integrate_dopri853
 
     base = load_scenario(ROOT / "scenarios" / "fig07-reverse-3-4.yaml")
     dipole = {"satellite.magnetic": {"residual_dipole_Am2": {"x": 0.0, "y": 0.0, "z": 0.01}}}
@@ -209,18 +216,7 @@ def fig07_magnetic_day(cday, setup_plain, repeats):
         ),
     }
 
-    def kw(s):
-        return dict(rtol=s.rtol, atol=s.atol, output_step_s=s.output_step_s, floor_altitude_m=s.floor_altitude_m)
-
-    for s in cases.values():
-        integrate_dopri853(s.params, s.y0, 0.0, 100.0)  # JIT cache load
-    c_cpu, cpu, res = [], {k: [] for k in cases}, {}
-    for _ in range(repeats):
-        c_cpu.append(cday.run()[1])
-        for name, s in cases.items():
-            c, r = _cpu(lambda s=s: integrate_dopri853(s.params, s.y0, 0.0, DAY_S, chunk_s=20000.0, **kw(s)))
-            cpu[name].append(c)
-            res[name] = r
+    c_cpu, cpu, res = _interleaved_days(cday, cases, repeats)
     c_best = min(c_cpu)
     print(
         f"[10] magnetic torques: C RK4 day CPU {c_best * 1e3:.1f} ms (best of {repeats}; "

@@ -16,6 +16,7 @@ from cubesat_res.analysis.monitor.decay import TleMonitorResult, monitor_tle_his
 from cubesat_res.analysis.monitor.track import check_monitor_parameters, monitor_telemetry
 from cubesat_res.choices import Format
 from cubesat_res.errors import ParameterError, param
+from cubesat_res.outputs.files import write_text_atomic
 from cubesat_res.outputs.reports.monitor import (
     monitor_json,
     monitor_text,
@@ -24,7 +25,7 @@ from cubesat_res.outputs.reports.monitor import (
     tle_monitor_text,
     tle_sorted_note,
 )
-from cubesat_res.outputs.reports.verdict import github_annotations, verdict_csv
+from cubesat_res.outputs.reports.verdict import github_annotations, junit_xml, verdict_csv
 from cubesat_res.pipelines.console import CommandReport, Console, from_source
 from cubesat_res.tle_history import read_tle_history
 
@@ -100,21 +101,7 @@ def run_monitor(
             console.note(tle_sorted_note(result.decay))
     console.emit(monitor_report(result, telemetry, opts.fmt))
     if opts.junit_xml is not None:
-        from cubesat_res.outputs.files import write_text_atomic
-        from cubesat_res.outputs.reports.verdict import junit_xml
-
-        write_text_atomic(
-            opts.junit_xml,
-            junit_xml(
-                result.verdict,
-                suite=f"monitor {result.satellite}",
-                classname="cubesat-res.monitor",
-                file=str(telemetry),
-                lines=result.lines,
-                properties=[("telemetry", str(telemetry)), ("satellite", result.satellite)],
-            ),
-        )
-        console.note(f"wrote {opts.junit_xml}")
+        _write_junit(opts.junit_xml, result, str(telemetry), "telemetry", console)
     if opts.plot is not None:
         from cubesat_res.outputs.charts.figures import save_figure
         from cubesat_res.outputs.charts.monitor import monitor_figure
@@ -134,19 +121,22 @@ def _run_tle_history(scenario, opts: MonitorOptions, console: Console) -> Comman
         console.note(tle_sorted_note(result.decay))
     console.emit(tle_monitor_report(result, opts.fmt))
     if opts.junit_xml is not None:
-        from cubesat_res.outputs.files import write_text_atomic
-        from cubesat_res.outputs.reports.verdict import junit_xml
-
-        write_text_atomic(
-            opts.junit_xml,
-            junit_xml(
-                result.verdict,
-                suite=f"monitor {result.satellite}",
-                classname="cubesat-res.monitor",
-                file=result.decay.source,
-                lines=result.lines,
-                properties=[("tle_history", result.decay.source), ("satellite", result.satellite)],
-            ),
-        )
-        console.note(f"wrote {opts.junit_xml}")
+        _write_junit(opts.junit_xml, result, result.decay.source, "tle_history", console)
     return console.report(exit_code=result.exit_code, files=(opts.junit_xml,), result=result)
+
+
+def _write_junit(path: Path, result, source: str, role: str, console: Console) -> None:
+    """The verdict of ``result`` as JUnit XML at ``path``: one suite per satellite, the input file ``source`` (a
+    telemetry file or a TLE history, ``role``) named in it."""
+    write_text_atomic(
+        path,
+        junit_xml(
+            result.verdict,
+            suite=f"monitor {result.satellite}",
+            classname="cubesat-res.monitor",
+            file=source,
+            lines=result.lines,
+            properties=[(role, source), ("satellite", result.satellite)],
+        ),
+    )
+    console.note(f"wrote {path}")
